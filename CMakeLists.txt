@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.20)
+project(lmm VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(LMM_NATIVE "Compile with -march=native (binaries then only run on this CPU family)" OFF)
+option(LMM_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Compiler flags live on one INTERFACE target that every lmm target links.
+add_library(lmm_flags INTERFACE)
+target_compile_options(lmm_flags INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter
+  $<$<CONFIG:Release>:-O3>
+  $<$<BOOL:${LMM_NATIVE}>:-march=native>)
+target_include_directories(lmm_flags INTERFACE ${PROJECT_SOURCE_DIR})
+
+find_package(TBB REQUIRED)
+find_package(OpenImageIO REQUIRED)
+# Debian's OpenImageIO config names /usr/include/opencv4 although OpenCV is optional at run time;
+# drop include directories that do not exist instead of installing OpenCV.
+get_target_property(_oiio_includes OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
+if(_oiio_includes)
+  set(_oiio_existing)
+  foreach(_dir IN LISTS _oiio_includes)
+    if(EXISTS "${_dir}")
+      list(APPEND _oiio_existing "${_dir}")
+    endif()
+  endforeach()
+  set_target_properties(OpenImageIO::OpenImageIO PROPERTIES
+    INTERFACE_INCLUDE_DIRECTORIES "${_oiio_existing}")
+endif()
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_package(embree 3.13 REQUIRED)
+
+# One-way dependencies: core <- accel <- lightmesh <- integrators <- apps.
+add_subdirectory(core)
+add_subdirectory(accel)
+add_subdirectory(lightmesh)
+add_subdirectory(integrators)
+add_subdirectory(apps)
+
+if(LMM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,10 @@
+# accel: the only code that includes Embree. Its headers expose no Embree types.
+add_library(lmm_accel STATIC
+  ray_tracer.cpp
+  embree_tracer.cpp
+  embree_filters.cpp
+  brute_force_tracer.cpp
+  raw_throughput.cpp)
+target_link_libraries(lmm_accel
+  PUBLIC lmm_core TBB::tbb
+  PRIVATE embree)

@@ -1,0 +1,208 @@
+#pragma once
+// Private to accel/: the Embree device, the committed scene, and the per-query state that the kt
+// filter and the sphere callbacks share. Only accel/*.cpp include this header (it pulls in Embree).
+
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "accel/ray_tracer.h"
+#include "core/scene.h"
+
+namespace lmm::embree {
+
+// An RTCDevice whose errors become lmm::Error. Embree calls the error callback from inside its own
+// C-ABI frames, which an exception must not cross, so the callback only records the error for the
+// calling thread and check() throws once the API call has returned.
+class Device {
+ public:
+  Device(int threads, size_t memory_limit_bytes, const std::string& extra_config);
+  ~Device();
+  Device(const Device&) = delete;
+  Device& operator=(const Device&) = delete;
+
+  RTCDevice handle() const { return device_; }
+  // Throws lmm::Error if Embree reported an error on this thread since the last check.
+  void check(const char* operation) const;
+
+ private:
+  static void on_error(void* self, RTCError code, const char* message);
+  static bool on_memory(void* self, ssize_t bytes, bool post);
+
+  RTCDevice device_ = nullptr;
+  size_t memory_limit_ = 0;
+  std::atomic<int64_t> allocated_{0};
+};
+
+// One crossing already multiplied into a ray's transmittance.
+struct Crossing {
+  uint32_t geometry;
+  uint32_t primitive;
+  float t;
+};
+
+// Transmittance accumulated along one segment, reached from the filter through ray.id (streams
+// re-pack rays, so the ray's address says nothing about which segment it is).
+struct RayState {
+  // Filter calls for one (geometry, primitive) can repeat (see docs/embree-notes.md); the last few
+  // crossings are remembered to count each once. Crossings of distinct triangles arrive in no
+  // particular order, but the duplicates seen in practice arrive from the same BVH leaf, so a short
+  // ring suffices.
+  static constexpr uint32_t kRing = 8;
+
+  double transmittance = 1.0;
+  uint32_t crossings = 0;  // total recorded; the ring holds the last kRing
+  Crossing recent[kRing];
+
+  void reset() {
+    transmittance = 1.0;
+    crossings = 0;
+  }
+  // Has this exact primitive been counted?
+  bool counted(uint32_t geometry, uint32_t primitive) const;
+  // Has this primitive, or another triangle of the same mesh at the same t, been counted? A ray
+  // through a shared edge or vertex of a closed mesh hits every triangle around it at one point.
+  bool counted_mesh_crossing(uint32_t geometry, uint32_t primitive, float t) const;
+  void record(uint32_t geometry, uint32_t primitive, float t);
+};
+
+enum class QueryMode : uint32_t {
+  AnyHit,         // occluded(): every surface stops the ray; the kt filter accepts at once
+  Transmittance,  // transmittance(): semitransparent crossings multiply kt into RayState
+};
+
+// The extended intersect context: Embree hands the same pointer back to filters and callbacks.
+struct QueryContext : RTCIntersectContext {
+  QueryMode mode;
+  RayState* states;  // indexed by ray.id; null in AnyHit mode
+
+  QueryContext(QueryMode m, RayState* s, RTCIntersectContextFlags coherence) : mode(m), states(s) {
+    rtcInitIntersectContext(this);
+    flags = coherence;
+  }
+};
+
+// Two filter reports of one mesh closer than this in t (t in [0, 1] along a segment) are one
+// crossing: the shared-edge double report, with float rounding.
+inline constexpr float kSameCrossingT = 1e-6f;
+
+// Largest tfar of a segment ray (direction = to - from): Embree accepts t <= tfar, and a surface
+// exactly at `to` must not count.
+inline constexpr float kSegmentTfar = 1.0f - 0x1p-24f;
+
+// Geometry user data of a triangle mesh.
+struct MeshData {
+  uint32_t mesh;  // index into Scene::meshes
+  double kt;
+};
+
+// Geometry user data of the single user geometry holding every sphere (primID = sphere index).
+struct SphereData {
+  struct Entry {
+    double cx, cy, cz, radius, kt;
+  };
+  std::vector<Entry> spheres;
+};
+
+struct SphereRoots {
+  double t0, t1;  // t0 <= t1
+};
+
+// Both roots of |o + t d - c| = r, or false when the line misses. The discriminant is formed from
+// the distance between the centre and the ray's line (Ray Tracing Gems, ch. 7), which stays exact
+// for small spheres far from the ray origin, where b^2 - 4ac cancels catastrophically.
+inline bool sphere_roots(const SphereData::Entry& s, const Vec3& o, const Vec3& d, SphereRoots& out) {
+  const Vec3 f = o - Vec3{s.cx, s.cy, s.cz};
+  const double a = dot(d, d);
+  if (!(a > 0.0)) return false;
+  const double b = dot(f, d);  // half the linear coefficient
+  const Vec3 l = f - d * (b / a);
+  const double r2 = s.radius * s.radius;
+  const double discriminant = a * (r2 - dot(l, l));
+  if (discriminant < 0.0) return false;
+  const double q = -(b + std::copysign(std::sqrt(discriminant), b));
+  if (q == 0.0) {
+    out = {0.0, 0.0};  // b = 0 on a tangent line: the origin lies on the sphere
+    return true;
+  }
+  const double ta = (dot(f, f) - r2) / q, tb = q / a;
+  out = {std::min(ta, tb), std::max(ta, tb)};
+  return true;
+}
+
+// Which meshes get the kt occlusion filter.
+enum class FilterPolicy {
+  Semitransparent,  // lmm's rule: exactly the meshes with kt > 0
+  None,             // pure occlusion (raw throughput baseline); kt of meshes is ignored
+  AllMeshes,        // every mesh, as if semitransparent with kt 0.5 (worst-case cost measurement)
+};
+
+struct GeometryRef {
+  ShapeKind kind;
+  uint32_t shape;  // mesh index; unused for the sphere geometry (primID is the sphere)
+};
+
+// The committed RTCScene of a lmm::Scene: meshes share the scene's buffers, spheres are one double
+// precision user geometry.
+class SceneBvh {
+ public:
+  SceneBvh(const Scene& scene, const Device& device, FilterPolicy policy);
+  ~SceneBvh();
+  SceneBvh(const SceneBvh&) = delete;
+  SceneBvh& operator=(const SceneBvh&) = delete;
+
+  RTCScene handle() const { return scene_; }
+  const GeometryRef& geometry(uint32_t geom_id) const { return geometries_[geom_id]; }
+  size_t geometry_count() const { return geometries_.size(); }
+  const std::vector<uint32_t>& filtered_meshes() const { return filtered_meshes_; }
+  const SphereData::Entry& sphere(uint32_t index) const { return sphere_data_->spheres[index]; }
+  double build_seconds() const { return build_seconds_; }
+
+ private:
+  RTCScene scene_ = nullptr;
+  std::vector<GeometryRef> geometries_;  // by geomID
+  std::vector<MeshData> mesh_data_;      // stable addresses: reserved before geometries are made
+  std::vector<std::vector<float>> padded_positions_;  // copies of meshes lacking the padding float
+  std::unique_ptr<SphereData> sphere_data_;
+  std::vector<uint32_t> filtered_meshes_;
+  double build_seconds_ = 0.0;
+};
+
+// The kt occlusion filter of semitransparent meshes (embree_filters.cpp).
+void mesh_transmittance_filter(const RTCFilterFunctionNArguments* args);
+
+// Callbacks of the sphere user geometry (embree_filters.cpp).
+void sphere_bounds(const RTCBoundsFunctionArguments* args);
+void sphere_intersect(const RTCIntersectFunctionNArguments* args);
+void sphere_occluded(const RTCOccludedFunctionNArguments* args);
+
+// A ray for the open segment: direction to - from, so t is the fraction of the segment.
+inline RTCRay segment_ray(const Segment& s, uint32_t id) {
+  RTCRay r;
+  r.org_x = float(s.from.x);
+  r.org_y = float(s.from.y);
+  r.org_z = float(s.from.z);
+  r.tnear = 0.0f;
+  r.dir_x = float(s.to.x - s.from.x);
+  r.dir_y = float(s.to.y - s.from.y);
+  r.dir_z = float(s.to.z - s.from.z);
+  r.time = 0.0f;
+  r.tfar = kSegmentTfar;
+  r.mask = std::numeric_limits<uint32_t>::max();
+  r.id = id;
+  r.flags = 0;
+  return r;
+}
+
+// rtcOccluded sets tfar to -inf on a hit.
+inline bool was_occluded(float tfar) { return tfar < 0.0f; }
+
+}  // namespace lmm::embree

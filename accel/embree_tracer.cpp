@@ -1,0 +1,412 @@
+// The Embree implementation of RayTracer: device and error handling, the BVH over a lmm::Scene,
+// and the single and batch queries.
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "accel/embree_device.h"
+#include "core/error.h"
+
+namespace lmm::embree {
+
+namespace {
+
+const char* error_name(RTCError code) {
+  switch (code) {
+    case RTC_ERROR_NONE: return "no error";
+    case RTC_ERROR_UNKNOWN: return "unknown error";
+    case RTC_ERROR_INVALID_ARGUMENT: return "invalid argument";
+    case RTC_ERROR_INVALID_OPERATION: return "invalid operation";
+    case RTC_ERROR_OUT_OF_MEMORY: return "out of memory";
+    case RTC_ERROR_UNSUPPORTED_CPU: return "unsupported CPU";
+    case RTC_ERROR_CANCELLED: return "cancelled";
+  }
+  return "unrecognised error";
+}
+
+// The first error Embree reported on this thread and not yet thrown. Embree raises device errors
+// on the thread that made the API call (build tasks hand theirs back to it), so a thread-local slot
+// needs no locking and cannot mix up concurrent callers.
+struct PendingError {
+  const void* device = nullptr;
+  RTCError code = RTC_ERROR_NONE;
+  std::string message;
+};
+thread_local PendingError t_pending;
+
+}  // namespace
+
+Device::Device(int threads, size_t memory_limit_bytes, const std::string& extra_config)
+    : memory_limit_(memory_limit_bytes) {
+  std::string config;
+  if (threads > 0) config = "threads=" + std::to_string(threads);
+  if (!extra_config.empty()) config += (config.empty() ? "" : ",") + extra_config;
+  device_ = rtcNewDevice(config.empty() ? nullptr : config.c_str());
+  if (!device_) {
+    const RTCError code = rtcGetDeviceError(nullptr);
+    throw Error("Embree: cannot create a device with configuration \"" + config +
+                "\": " + error_name(code));
+  }
+  rtcSetDeviceErrorFunction(device_, &Device::on_error, this);
+  if (memory_limit_ > 0) rtcSetDeviceMemoryMonitorFunction(device_, &Device::on_memory, this);
+}
+
+Device::~Device() {
+  if (device_) rtcReleaseDevice(device_);
+  if (t_pending.device == this) t_pending = {};
+}
+
+void Device::on_error(void* self, RTCError code, const char* message) {
+  if (t_pending.device) return;  // the first error explains the rest
+  t_pending = {self, code, message ? message : ""};
+}
+
+bool Device::on_memory(void* self, ssize_t bytes, bool post) {
+  auto* device = static_cast<Device*>(self);
+  const int64_t now = device->allocated_.fetch_add(bytes) + bytes;
+  if (bytes <= 0 || now <= int64_t(device->memory_limit_)) return true;
+  // A refused allocation that has not happened yet is never freed: do not count it.
+  if (!post) device->allocated_.fetch_sub(bytes);
+  return false;
+}
+
+void Device::check(const char* operation) const {
+  const RTCError code = rtcGetDeviceError(device_);  // also clears Embree's per-thread code
+  if (t_pending.device != this && code == RTC_ERROR_NONE) return;
+  PendingError pending = std::move(t_pending);
+  t_pending = {};
+  if (pending.device != this) pending = {this, code, ""};
+  std::string what = std::string("Embree: ") + operation + " failed: " + error_name(pending.code);
+  if (!pending.message.empty()) what += " (" + pending.message + ")";
+  throw Error(what);
+}
+
+namespace {
+
+void validate(const Scene& scene) {
+  const size_t materials = scene.materials.size();
+  for (const TriangleMesh& mesh : scene.meshes) {
+    const std::string name = "mesh \"" + mesh.name + "\": ";
+    if (mesh.material >= materials) throw SceneError(mesh.where, name + "material index out of range");
+    if (mesh.indices.size() % 3 != 0)
+      throw SceneError(mesh.where, name + "index count is not a multiple of 3");
+    if (mesh.vertex_count > std::numeric_limits<uint32_t>::max() ||
+        mesh.triangle_count() > std::numeric_limits<uint32_t>::max())
+      throw SceneError(mesh.where, name + "more than 2^32 vertices or triangles");
+    if (mesh.positions.size() < 3 * mesh.vertex_count)
+      throw SceneError(mesh.where, name + "fewer positions than vertex_count");
+    // Embree reads whatever an index points at: check here rather than crash in traversal.
+    for (uint32_t index : mesh.indices)
+      if (index >= mesh.vertex_count) throw SceneError(mesh.where, name + "vertex index out of range");
+  }
+  for (const Sphere& s : scene.spheres) {
+    if (s.material >= materials) throw SceneError(s.where, "sphere: material index out of range");
+    if (!is_finite(s.centre) || !(s.radius > 0.0) || !std::isfinite(s.radius))
+      throw SceneError(s.where, "sphere: centre must be finite and radius positive");
+  }
+}
+
+// Releases an Embree handle unless ownership was passed on.
+template <class Handle, void (*Release)(Handle)>
+struct Owned {
+  Handle handle;
+  ~Owned() {
+    if (handle) Release(handle);
+  }
+};
+
+}  // namespace
+
+SceneBvh::SceneBvh(const Scene& scene, const Device& device, FilterPolicy policy) {
+  validate(scene);
+  const auto start = std::chrono::steady_clock::now();
+  const RTCDevice dev = device.handle();
+  Owned<RTCScene, rtcReleaseScene> owned_scene{rtcNewScene(dev)};
+  device.check("rtcNewScene");
+  RTCScene rtc_scene = owned_scene.handle;
+  rtcSetSceneBuildQuality(rtc_scene, RTC_BUILD_QUALITY_MEDIUM);  // HIGH: 3.5x the build, <6 % faster
+
+  auto attach = [&](RTCGeometry geometry, GeometryRef ref) {
+    rtcCommitGeometry(geometry);
+    const unsigned id = rtcAttachGeometry(rtc_scene, geometry);
+    device.check("attaching a geometry");
+    if (id >= geometries_.size()) geometries_.resize(id + 1, GeometryRef{ShapeKind::Mesh, 0});
+    geometries_[id] = ref;
+  };
+
+  mesh_data_.reserve(scene.meshes.size());  // geometry user pointers point into it
+  for (uint32_t m = 0; m < scene.meshes.size(); ++m) {
+    const TriangleMesh& mesh = scene.meshes[m];
+    if (mesh.triangle_count() == 0 || mesh.vertex_count == 0) continue;
+    const float* positions = mesh.positions.data();
+    if (mesh.positions.size() < 3 * mesh.vertex_count + 1) {
+      // Without the padding float Embree's 16-byte load of the last vertex reads past the buffer.
+      std::vector<float>& copy = padded_positions_.emplace_back(mesh.positions);
+      copy.resize(3 * mesh.vertex_count + 1, 0.0f);
+      positions = copy.data();
+    }
+    const double material_kt = scene.materials[mesh.material].kt;
+    const bool filtered = policy == FilterPolicy::AllMeshes ||
+                          (policy == FilterPolicy::Semitransparent && material_kt > 0.0);
+    const double kt = policy == FilterPolicy::AllMeshes && !(material_kt > 0.0) ? 0.5 : material_kt;
+    MeshData& data = mesh_data_.emplace_back(MeshData{m, kt});
+
+    Owned<RTCGeometry, rtcReleaseGeometry> geometry{rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE)};
+    device.check("rtcNewGeometry");
+    rtcSetSharedGeometryBuffer(geometry.handle, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                               positions, 0, 3 * sizeof(float), mesh.vertex_count);
+    rtcSetSharedGeometryBuffer(geometry.handle, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                               mesh.indices.data(), 0, 3 * sizeof(uint32_t), mesh.triangle_count());
+    rtcSetGeometryUserData(geometry.handle, &data);
+    if (filtered) {
+      // Occlusion only: closest-hit queries never need kt, and a filter there would slow them.
+      rtcSetGeometryOccludedFilterFunction(geometry.handle, &mesh_transmittance_filter);
+      filtered_meshes_.push_back(m);
+    }
+    attach(geometry.handle, {ShapeKind::Mesh, m});
+  }
+
+  if (!scene.spheres.empty()) {
+    sphere_data_ = std::make_unique<SphereData>();
+    for (const Sphere& s : scene.spheres)
+      sphere_data_->spheres.push_back(
+          {s.centre.x, s.centre.y, s.centre.z, s.radius, scene.materials[s.material].kt});
+    Owned<RTCGeometry, rtcReleaseGeometry> geometry{rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_USER)};
+    device.check("rtcNewGeometry");
+    rtcSetGeometryUserPrimitiveCount(geometry.handle, unsigned(scene.spheres.size()));
+    rtcSetGeometryUserData(geometry.handle, sphere_data_.get());
+    rtcSetGeometryBoundsFunction(geometry.handle, &sphere_bounds, nullptr);
+    rtcSetGeometryIntersectFunction(geometry.handle, &sphere_intersect);
+    rtcSetGeometryOccludedFunction(geometry.handle, &sphere_occluded);
+    attach(geometry.handle, {ShapeKind::Sphere, 0});
+  }
+
+  rtcCommitScene(rtc_scene);
+  device.check("building the BVH (rtcCommitScene)");
+  scene_ = owned_scene.handle;
+  owned_scene.handle = nullptr;
+  build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+SceneBvh::~SceneBvh() {
+  if (scene_) rtcReleaseScene(scene_);
+}
+
+namespace {
+
+// Largest float <= x and smallest float >= x: the float interval never admits a t the double
+// interval excludes.
+float float_below(double x) {
+  float f = float(x);
+  if (double(f) > x) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+  return f;
+}
+float float_above(double x) {
+  float f = float(x);
+  if (double(f) < x) f = std::nextafter(f, std::numeric_limits<float>::infinity());
+  return f;
+}
+
+// Segments whose float direction vanishes get an empty interval: Embree skips them, and they
+// read as unoccluded (tfar stays >= 0).
+RTCRay query_ray(const Segment& s, uint32_t id) {
+  RTCRay r = segment_ray(s, id);
+  if (r.dir_x == 0.0f && r.dir_y == 0.0f && r.dir_z == 0.0f) {
+    r.tnear = 1.0f;
+    r.tfar = 0.0f;
+  }
+  return r;
+}
+
+// Embree found the sphere with the float ray and returns a float t; the root of the double ray
+// next to it gives the hit to double precision. A root farther than float rounding explains is a
+// different crossing (the entry behind a ray starting inside): then the float hit stands.
+double refined_sphere_t(const SphereData::Entry& s, const Ray& ray, double t_float) {
+  SphereRoots roots;
+  if (!sphere_roots(s, ray.origin, ray.direction, roots)) return t_float;
+  const double d = length(ray.direction);
+  const double tolerance = 1e-5 * (length(ray.origin) + std::abs(t_float) * d + s.radius) / d;
+  double best = t_float, best_error = tolerance;
+  for (double t : {roots.t0, roots.t1}) {
+    const double error = std::abs(t - t_float);
+    if (t > ray.tmin && t <= ray.tmax && error <= best_error) {
+      best = t;
+      best_error = error;
+    }
+  }
+  return best;
+}
+
+void set_lane(RTCRay16& p, unsigned j, const RTCRay& r) {
+  p.org_x[j] = r.org_x;
+  p.org_y[j] = r.org_y;
+  p.org_z[j] = r.org_z;
+  p.tnear[j] = r.tnear;
+  p.dir_x[j] = r.dir_x;
+  p.dir_y[j] = r.dir_y;
+  p.dir_z[j] = r.dir_z;
+  p.time[j] = r.time;
+  p.tfar[j] = r.tfar;
+  p.mask[j] = r.mask;
+  p.id[j] = r.id;
+  p.flags[j] = r.flags;
+}
+
+// Streams re-pack rays internally; 256 per call measured fastest (128 within 2 %, 32 about 10 %
+// slower), and the states of a chunk (28 KiB) stay on the stack.
+constexpr size_t kStreamChunk = 256;
+
+class EmbreeTracer final : public RayTracer {
+ public:
+  EmbreeTracer(const Scene& scene, const AccelOptions& options)
+      : device_(options.threads, options.memory_limit_bytes, options.embree_config),
+        bvh_(scene, device_, FilterPolicy::Semitransparent),
+        batch_(options.batch) {}
+
+  SurfaceHit intersect(const Ray& ray) const override {
+    SurfaceHit result;
+    if (!is_finite(ray.origin) || !is_finite(ray.direction) || ray.direction == Vec3{}) return result;
+    RTCRayHit rh;
+    rh.ray.org_x = float(ray.origin.x);
+    rh.ray.org_y = float(ray.origin.y);
+    rh.ray.org_z = float(ray.origin.z);
+    rh.ray.tnear = std::max(0.0f, float_above(ray.tmin));
+    rh.ray.dir_x = float(ray.direction.x);
+    rh.ray.dir_y = float(ray.direction.y);
+    rh.ray.dir_z = float(ray.direction.z);
+    rh.ray.time = 0.0f;
+    rh.ray.tfar = float_below(ray.tmax);
+    rh.ray.mask = std::numeric_limits<uint32_t>::max();
+    rh.ray.id = 0;
+    rh.ray.flags = 0;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    if (!(rh.ray.tnear <= rh.ray.tfar)) return result;
+    RTCIntersectContext context;  // closest hit: no filter or callback reads lmm's context
+    rtcInitIntersectContext(&context);
+    rtcIntersect1(bvh_.handle(), &context, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return result;
+    const GeometryRef& ref = bvh_.geometry(rh.hit.geomID);
+    result.hit = true;
+    result.t = rh.ray.tfar;
+    result.kind = ref.kind;
+    if (ref.kind == ShapeKind::Mesh) {
+      result.shape = ref.shape;
+      result.primitive = rh.hit.primID;
+      result.u = rh.hit.u;
+      result.v = rh.hit.v;
+    } else {
+      result.shape = rh.hit.primID;
+      result.t = refined_sphere_t(bvh_.sphere(rh.hit.primID), ray, result.t);
+    }
+    return result;
+  }
+
+  bool occluded(const Segment& segment) const override {
+    RTCRay ray = query_ray(segment, 0);
+    QueryContext context(QueryMode::AnyHit, nullptr, RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT);
+    rtcOccluded1(bvh_.handle(), &context, &ray);
+    return was_occluded(ray.tfar);
+  }
+
+  double transmittance(const Segment& segment) const override {
+    RTCRay ray = query_ray(segment, 0);
+    RayState state;
+    QueryContext context(QueryMode::Transmittance, &state, RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT);
+    rtcOccluded1(bvh_.handle(), &context, &ray);
+    return was_occluded(ray.tfar) ? 0.0 : state.transmittance;
+  }
+
+  void occluded(std::span<const Segment> segments, std::span<uint8_t> out) const override {
+    if (segments.size() != out.size()) throw Error("RayTracer::occluded: span sizes differ");
+    run_batch(QueryMode::AnyHit, segments, [&](size_t i, bool hit, const RayState&) {
+      out[i] = hit ? 1 : 0;
+    });
+  }
+
+  void transmittance(std::span<const Segment> segments, std::span<float> out) const override {
+    if (segments.size() != out.size()) throw Error("RayTracer::transmittance: span sizes differ");
+    run_batch(QueryMode::Transmittance, segments, [&](size_t i, bool hit, const RayState& state) {
+      out[i] = hit ? 0.0f : float(state.transmittance);
+    });
+  }
+
+  std::string name() const override { return "embree"; }
+
+  Stats stats() const override { return {bvh_.geometry_count(), bvh_.filtered_meshes()}; }
+
+ private:
+  // Runs the segments through the configured batch method; emit(i, occluded, state) per segment.
+  template <class Emit>
+  void run_batch(QueryMode mode, std::span<const Segment> segments, Emit&& emit) const {
+    const bool need_state = mode == QueryMode::Transmittance;
+    switch (batch_) {
+      case BatchMethod::Stream: {
+        RTCRay rays[kStreamChunk];
+        RayState states[kStreamChunk];
+        for (size_t base = 0; base < segments.size(); base += kStreamChunk) {
+          const size_t m = std::min(kStreamChunk, segments.size() - base);
+          for (size_t j = 0; j < m; ++j) {
+            rays[j] = query_ray(segments[base + j], uint32_t(j));
+            if (need_state) states[j].reset();
+          }
+          // Filtered rays must be INCOHERENT: coherent streams repeat filter calls (embree-notes).
+          QueryContext context(mode, need_state ? states : nullptr,
+                               RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT);
+          rtcOccluded1M(bvh_.handle(), &context, rays, unsigned(m), sizeof(RTCRay));
+          for (size_t j = 0; j < m; ++j) emit(base + j, was_occluded(rays[j].tfar), states[j]);
+        }
+        return;
+      }
+      case BatchMethod::Packet16: {
+        alignas(64) RTCRay16 packet;
+        alignas(64) int valid[16];
+        RayState states[16];
+        for (size_t base = 0; base < segments.size(); base += 16) {
+          const size_t m = std::min<size_t>(16, segments.size() - base);
+          for (unsigned j = 0; j < 16; ++j) {
+            valid[j] = j < m ? -1 : 0;
+            if (j < m) set_lane(packet, j, query_ray(segments[base + j], j));
+            if (need_state) states[j].reset();
+          }
+          QueryContext context(mode, need_state ? states : nullptr,
+                               RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT);
+          rtcOccluded16(valid, bvh_.handle(), &context, &packet);
+          for (size_t j = 0; j < m; ++j) emit(base + j, was_occluded(packet.tfar[j]), states[j]);
+        }
+        return;
+      }
+      case BatchMethod::Single: {
+        RayState state;
+        for (size_t i = 0; i < segments.size(); ++i) {
+          RTCRay ray = query_ray(segments[i], 0);
+          state.reset();
+          QueryContext context(mode, need_state ? &state : nullptr,
+                               RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT);
+          rtcOccluded1(bvh_.handle(), &context, &ray);
+          emit(i, was_occluded(ray.tfar), state);
+        }
+        return;
+      }
+    }
+  }
+
+  Device device_;  // declared first: destroyed after the BVH that uses it
+  SceneBvh bvh_;
+  BatchMethod batch_;
+};
+
+}  // namespace
+
+}  // namespace lmm::embree
+
+namespace lmm {
+
+std::unique_ptr<RayTracer> make_embree_tracer(const Scene& scene, const AccelOptions& options) {
+  return std::make_unique<embree::EmbreeTracer>(scene, options);
+}
+
+}  // namespace lmm

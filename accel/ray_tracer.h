@@ -1,0 +1,82 @@
+#pragma once
+// The narrow ray-tracing interface every other module uses. No Embree type appears here: the
+// Embree implementation lives in accel/embree_*.cpp, and a brute-force implementation beside it
+// lets tests fire random rays at both and compare.
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/math.h"
+#include "core/scene.h"
+
+namespace lmm {
+
+// The open segment from `from` to `to`. `from` is already moved off its surface (see
+// SurfacePoint::spawn_point); `to` is a light or lattice point in free space. Surfaces exactly at
+// `to` do not count.
+struct Segment {
+  Vec3 from;
+  Vec3 to;
+};
+
+class RayTracer {
+ public:
+  virtual ~RayTracer() = default;
+
+  // Closest hit of the ray with t in (tmin, tmax]. t is in units of |direction|.
+  virtual SurfaceHit intersect(const Ray& ray) const = 0;
+
+  // Is any surface, opaque or semitransparent, on the segment?
+  virtual bool occluded(const Segment& segment) const = 0;
+
+  // Straight-segment transmittance: 0 if an opaque surface blocks the segment, else the product of
+  // kt over every surface crossing (a sphere crossed through is two crossings). Refraction is
+  // ignored: this is the standard Whitted shadow rule (figure 1 of the paper).
+  virtual double transmittance(const Segment& segment) const = 0;
+
+  // Batch forms for many independent segments (light-mesh preprocessing and interpolation sets).
+  // out.size() must equal segments.size() (lmm::Error otherwise). Each call is independent and
+  // thread-safe: callers parallelise over batches.
+  virtual void occluded(std::span<const Segment> segments, std::span<uint8_t> out) const;
+  virtual void transmittance(std::span<const Segment> segments, std::span<float> out) const;
+
+  virtual std::string name() const = 0;
+
+  // How the tracer mapped the scene; for tests and diagnostics.
+  struct Stats {
+    size_t geometries = 0;  // backend geometries (Embree: one per non-empty mesh, one for all spheres)
+    // Meshes carrying the kt occlusion filter. Only semitransparent meshes may: a filter slows the
+    // packet kernels of the whole scene. Spheres handle kt in their own callbacks.
+    std::vector<uint32_t> filtered_meshes;
+  };
+  virtual Stats stats() const { return {}; }
+};
+
+enum class BatchMethod {
+  Stream,    // rtcOccluded1M, incoherent (fastest measured for short segments in Embree 3)
+  Packet16,  // rtcOccluded16, incoherent (what a port to Embree 4 would use)
+  Single,    // one rtcOccluded1 per segment
+};
+
+struct AccelOptions {
+  BatchMethod batch = BatchMethod::Stream;
+  int threads = 0;  // Embree's internal build threads; 0 = all
+  // The BVH build fails with lmm::Error instead of allocating more than this; 0 = no limit.
+  size_t memory_limit_bytes = 0;
+  // Extra rtcNewDevice configuration ("key=value,..."), appended after lmm's own settings.
+  std::string embree_config;
+};
+
+// One BVH (build quality MEDIUM) over all meshes and spheres of the scene. Spheres are exact
+// analytic spheres in double precision, also for rays that start inside. Occlusion filters that
+// multiply kt are installed on semitransparent geometry only. The scene must outlive the tracer
+// (vertex and index buffers are shared, not copied).
+std::unique_ptr<RayTracer> make_embree_tracer(const Scene& scene, const AccelOptions& options = {});
+
+// Tests every primitive for every ray, in double precision. The oracle for tests.
+std::unique_ptr<RayTracer> make_brute_force_tracer(const Scene& scene);
+
+}  // namespace lmm

@@ -1,0 +1,101 @@
+// `lmm compare A.exr B.exr [--json]`: error metrics of a render against a reference.
+
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "apps/commands.h"
+#include "core/image_compare.h"
+
+namespace lmm {
+
+namespace {
+
+struct CompareOptions {
+  std::string a;
+  std::string b;
+  bool json = false;
+};
+
+constexpr const char* kChannelNames[] = {"R", "G", "B"};
+
+const char* channel_name(int c) { return c >= 0 && c < 3 ? kChannelNames[c] : "?"; }
+
+std::string number(double v) { return fmt::format("{:.6g}", v); }
+
+void print_text(const CompareOptions& options, const ImageComparison& r) {
+  fmt::print("A (test)       {}\n", options.a);
+  fmt::print("B (reference)  {}\n", options.b);
+  fmt::print("size           {}x{}\n", r.width, r.height);
+  fmt::print("RMSE           {}\n", number(r.rmse));
+  fmt::print("relative MSE   {}\n", number(r.rel_mse));
+  fmt::print("PSNR           {}{}\n", format_psnr(r.psnr), std::isfinite(r.psnr) ? " dB" : "");
+  fmt::print("mean abs diff  {}\n", number(r.mean_abs_diff));
+  if (r.max_abs_diff > 0) {
+    fmt::print("max abs diff   {} at pixel ({}, {}) channel {}\n", number(r.max_abs_diff),
+               r.max_diff_x, r.max_diff_y, channel_name(r.max_diff_channel));
+  } else {
+    fmt::print("max abs diff   0\n");
+  }
+  if (r.identical()) fmt::print("the images are identical\n");
+  if (r.non_finite_samples > 0) {
+    fmt::print("warning: {} samples are NaN or infinite; the metrics above are not reliable\n",
+               r.non_finite_samples);
+  }
+}
+
+void print_json(const CompareOptions& options, const ImageComparison& r) {
+  nlohmann::ordered_json out;
+  out["a"] = options.a;
+  out["b"] = options.b;
+  out["width"] = r.width;
+  out["height"] = r.height;
+  out["rmse"] = r.rmse;
+  out["mse"] = r.mse;
+  out["rel_mse"] = r.rel_mse;
+  // JSON has no infinity: identical images give null here and "identical": true.
+  out["psnr"] = std::isfinite(r.psnr) ? nlohmann::ordered_json(r.psnr) : nullptr;
+  out["identical"] = r.identical();
+  out["mean_abs_diff"] = r.mean_abs_diff;
+  out["max_abs_diff"] = r.max_abs_diff;
+  out["max_diff_pixel"] = {r.max_diff_x, r.max_diff_y};
+  out["max_diff_channel"] = channel_name(r.max_diff_channel);
+  out["non_finite_samples"] = r.non_finite_samples;
+  fmt::print("{}\n", out.dump(2));
+}
+
+}  // namespace
+
+CLI::App* add_compare_command(CLI::App& root) {
+  auto options = std::make_shared<CompareOptions>();
+  CLI::App* cmd = root.add_subcommand(
+      "compare", "Compare the beauty (RGB) of two EXR images: RMSE, relative MSE, PSNR, max diff");
+  cmd->footer(
+      "Metrics are over all pixels and the R, G, B channels (AOVs are ignored):\n"
+      "  RMSE          sqrt(mean((A - B)^2))\n"
+      "  relative MSE  mean((A - B)^2 / (B^2 + 0.01)), B being the reference\n"
+      "  PSNR          10 log10(1 / MSE) dB with peak 1.0; 'inf' (JSON: null) when identical\n"
+      "  max abs diff  the largest |A - B| and the pixel (x, y from the top-left) and channel\n"
+      "Exits with status 1 when a file cannot be read or the image sizes differ.");
+  // No CLI::ExistingFile check: read_exr's IoError says more ("not an OpenEXR file") and exits 1
+  // like every other failure of this command.
+  cmd->add_option("A", options->a, "the image under test")->required()->type_name("EXR");
+  cmd->add_option("B", options->b, "the reference image")->required()->type_name("EXR");
+  cmd->add_flag("--json", options->json, "print the metrics as a JSON object instead of text");
+  cmd->callback([options] {
+    // ImageSizeMismatch and IoError are lmm::Errors: main() prints them and exits 1.
+    const ImageComparison result = compare_files(options->a, options->b);
+    if (options->json) {
+      print_json(*options, result);
+    } else {
+      print_text(*options, result);
+    }
+  });
+  return cmd;
+}
+
+}  // namespace lmm

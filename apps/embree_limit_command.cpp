@@ -1,0 +1,121 @@
+// lmm embree-limit: the raw Embree ray rates on this machine for the ray kinds lmm traces, the
+// ceiling against which `lmm render` timings are judged.
+
+#include <fmt/core.h>
+
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "accel/raw_throughput.h"
+#include "apps/commands.h"
+#include "core/error.h"
+#include "core/scene_loader.h"
+
+namespace lmm {
+
+namespace {
+
+struct EmbreeLimitArgs {
+  std::string scene_path;
+  int threads = 0;
+  std::string json_path;
+  double seconds = 1.0;
+  std::string resolution;
+  bool filter_all = false;
+  std::vector<std::string> defines;
+};
+
+void print_report(const RawThroughputReport& r) {
+  fmt::print("scene \"{}\": {} triangles, {} spheres, {} lights; {}x{} primary rays, {} threads\n",
+             r.scene, r.triangles, r.spheres, r.lights, r.width, r.height, r.threads);
+  fmt::print("BVH build (quality MEDIUM): {:.3f} s; kt filter on {} meshes\n", r.build_seconds,
+             r.filtered_meshes);
+  fmt::print("shadow rays and segments start at {} primary hits; segments are {:.4g} long\n\n",
+             r.primary_hits, r.segment_length);
+  fmt::print("{:<10} {:<46} {:>9} {:>12} {:>6}\n", "rays", "Embree call", "Mrays/s", "rays", "hit");
+  for (const RawThroughputResult& x : r.results)
+    fmt::print("{:<10} {:<46} {:>9.2f} {:>12} {:>6.3f}\n", x.kind, x.method, x.mrays_per_second(),
+               x.rays, x.hit_fraction);
+  fmt::print("\ntotal {:.1f} s\n", r.total_seconds);
+}
+
+void write_json(const RawThroughputReport& r, const std::string& path) {
+  nlohmann::json results = nlohmann::json::array();
+  for (const RawThroughputResult& x : r.results)
+    results.push_back({{"kind", x.kind},
+                       {"method", x.method},
+                       {"rays", x.rays},
+                       {"seconds", x.seconds},
+                       {"mrays_per_second", x.mrays_per_second()},
+                       {"hit_fraction", x.hit_fraction}});
+  const nlohmann::json j = {{"scene", r.scene},
+                            {"triangles", r.triangles},
+                            {"spheres", r.spheres},
+                            {"lights", r.lights},
+                            {"width", r.width},
+                            {"height", r.height},
+                            {"threads", r.threads},
+                            {"filtered_meshes", r.filtered_meshes},
+                            {"build_seconds", r.build_seconds},
+                            {"primary_hits", r.primary_hits},
+                            {"segment_length", r.segment_length},
+                            {"total_seconds", r.total_seconds},
+                            {"results", results}};
+  std::ofstream out(path);
+  if (!out) throw IoError("cannot write '" + path + "'");
+  out << j.dump(2) << '\n';
+  if (!out) throw IoError("error writing '" + path + "'");
+}
+
+void run_embree_limit(const EmbreeLimitArgs& args) {
+  SceneLoadOptions load;
+  load.overrides = args.defines;
+  if (!args.resolution.empty()) {
+    int w = 0, h = 0;
+    char extra = 0;
+    if (std::sscanf(args.resolution.c_str(), "%dx%d%c", &w, &h, &extra) != 2 || w <= 0 || h <= 0)
+      throw UsageError("--res expects WIDTHxHEIGHT with positive integers, e.g. 1280x720; got '" +
+                       args.resolution + "'");
+    load.overrides.push_back("camera.resolution=[" + std::to_string(w) + "," + std::to_string(h) + "]");
+  }
+  const Scene scene = load_scene(args.scene_path, load);
+
+  RawThroughputOptions options;
+  options.threads = args.threads;
+  options.seconds_per_kind = args.seconds;
+  options.filter_all_meshes = args.filter_all;
+  std::fprintf(stderr, "embree-limit: measuring, about %.0f s per ray kind...\n", 2 * args.seconds);
+  const RawThroughputReport report = measure_raw_throughput(scene, options);
+  print_report(report);
+  if (!args.json_path.empty()) write_json(report, args.json_path);
+}
+
+}  // namespace
+
+CLI::App* add_embree_limit_command(CLI::App& root) {
+  auto args = std::make_shared<EmbreeLimitArgs>();
+  CLI::App* cmd = root.add_subcommand(
+      "embree-limit",
+      "Measure raw Embree ray rates (primary rays, shadow rays with and without the kt filter, "
+      "short segments) on a scene: the limit a renderer can reach on this machine");
+  cmd->add_option("scene", args->scene_path, "Scene file (.json) or OBJ model (.obj)")
+      ->required();
+  cmd->add_option("--threads", args->threads, "Worker threads (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--json", args->json_path, "Also write the report as JSON to this file");
+  cmd->add_option("--seconds", args->seconds, "Time spent on each ray kind (default 1)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--res", args->resolution, "Resolution WIDTHxHEIGHT (overrides the scene)");
+  cmd->add_flag("--filter-all", args->filter_all,
+                "Put the kt filter on every mesh for the filtered shadow rays (worst case)");
+  cmd->add_option("-D,--define", args->defines,
+                  "Override a scene value before loading, e.g. -D camera.fov=30");
+  cmd->callback([args] { run_embree_limit(*args); });
+  return cmd;
+}
+
+}  // namespace lmm

@@ -1,0 +1,52 @@
+// lmm generate: procedural benchmark scenes (a field of tessellated spheres on a floor, or a
+// terrain) with a chosen triangle count, written as a binary PLY and a scene file beside it.
+
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "apps/commands.h"
+#include "core/mesh_generator.h"
+#include "core/stats.h"
+
+namespace lmm {
+
+namespace {
+
+struct GenerateArgs {
+  std::string kind = "spheres";
+  size_t triangles = 1'000'000;
+  int lights = 1;
+  std::string directory = "out/generated";
+  std::string name;
+};
+
+void run_generate(const GenerateArgs& args) {
+  const Timer timer;
+  const GeneratedScene made = write_generated_scene(args.directory, parse_generated_kind(args.kind),
+                                                    args.triangles, args.lights, args.name);
+  std::printf("wrote %s (%zu triangles) and %s in %.2f s\n", made.mesh_path.c_str(),
+              made.triangles, made.scene_path.c_str(), timer.seconds());
+}
+
+}  // namespace
+
+CLI::App* add_generate_command(CLI::App& root) {
+  auto args = std::make_shared<GenerateArgs>();
+  CLI::App* cmd = root.add_subcommand(
+      "generate", "Write a procedural benchmark scene: a binary PLY mesh and a scene file");
+  cmd->add_option("kind", args->kind, "spheres (tessellated spheres on a floor) or terrain")
+      ->capture_default_str();
+  cmd->add_option("-t,--triangles", args->triangles, "Target triangle count (100 .. 1e8)")
+      ->capture_default_str();
+  cmd->add_option("-l,--lights", args->lights, "Number of point lights")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("-o,--output-dir", args->directory, "Directory for NAME.ply and NAME.json")
+      ->capture_default_str();
+  cmd->add_option("--name", args->name, "File stem (default: <kind>_<triangles>)");
+  cmd->callback([args] { run_generate(*args); });
+  return cmd;
+}
+
+}  // namespace lmm

@@ -1,0 +1,36 @@
+// The lmm command line: render, compare, generate, embree-limit. Libraries throw; this file alone
+// prints errors and chooses the exit code.
+
+#include <cstdio>
+#include <exception>
+#include <new>
+
+#include "apps/commands.h"
+#include "core/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "lmm: Whitted ray tracing (RRTA) and the light meshes method (LMM) for scenes with "
+      "semitransparent surfaces"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "lmm 0.1.0");
+  lmm::add_render_command(app);
+  lmm::add_compare_command(app);
+  lmm::add_generate_command(app);
+  lmm::add_embree_limit_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const lmm::Error& e) {
+    std::fprintf(stderr, "lmm: %s\n", e.what());
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "lmm: error: out of memory\n");
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "lmm: internal error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

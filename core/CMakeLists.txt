@@ -1,0 +1,33 @@
+# core: math, colour, scene description and loading, film/image output, errors, progress, options.
+set(CORE_BASE_SOURCES
+  error.cpp
+  scene.cpp
+  camera.cpp)
+
+# Scene files, meshes and the located JSON they are read from.
+set(CORE_SCENE_SOURCES
+  json.cpp
+  json_value.cpp
+  json_reader.cpp
+  scene_loader.cpp
+  transform.cpp
+  shapes.cpp
+  obj_loader.cpp
+  ply_loader.cpp
+  ply_writer.cpp
+  obj_scene.cpp
+  mesh_generator.cpp)
+
+# Images, their files, comparison, progress and statistics.
+set(CORE_IMAGE_SOURCES
+  image.cpp
+  image_io.cpp
+  image_compare.cpp
+  progress.cpp
+  stats.cpp)
+
+add_library(lmm_core STATIC ${CORE_BASE_SOURCES} ${CORE_SCENE_SOURCES} ${CORE_IMAGE_SOURCES})
+target_link_libraries(lmm_core
+  PUBLIC lmm_flags
+  PRIVATE OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader
+          fmt::fmt)

@@ -1,0 +1,95 @@
+#include "core/image_compare.h"
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+#include <fmt/format.h>
+
+#include <cmath>
+#include <limits>
+
+#include "core/image_io.h"
+
+namespace lmm {
+
+ImageSizeMismatch::ImageSizeMismatch(int a_width, int a_height, int b_width, int b_height)
+    : Error(fmt::format("size mismatch: A is {}x{}, B is {}x{}", a_width, a_height, b_width,
+                        b_height)) {}
+
+namespace {
+
+// A copy rather than a wrapper around the plane's memory: wrapping needs a non-const pointer,
+// and one copy is cheap next to the render that produced the image.
+OIIO::ImageBuf to_image_buf(const ImagePlane& plane) {
+  OIIO::ImageSpec spec(plane.width(), plane.height(), plane.channels(), OIIO::TypeDesc::FLOAT);
+  OIIO::ImageBuf buf(spec);
+  if (!buf.set_pixels(buf.roi(), OIIO::TypeDesc::FLOAT, plane.data().data())) {
+    throw Error("cannot compare images: " + buf.geterror());
+  }
+  return buf;
+}
+
+}  // namespace
+
+ImageComparison compare_images(const Image& a, const Image& b) {
+  if (a.width() != b.width() || a.height() != b.height()) {
+    throw ImageSizeMismatch(a.width(), a.height(), b.width(), b.height());
+  }
+  ImageComparison result;
+  result.width = a.width();
+  result.height = a.height();
+  if (a.empty()) return result;
+
+  // ImageBufAlgo has no relative MSE; the same pass counts the non-finite samples, which also
+  // decide below whether OIIO's error flag means a real failure.
+  std::span<const float> pa = a.beauty().data();
+  std::span<const float> pb = b.beauty().data();
+  double rel_sum = 0;
+  for (std::size_t i = 0; i < pa.size(); ++i) {
+    const double va = pa[i];
+    const double vb = pb[i];
+    if (!std::isfinite(va) || !std::isfinite(vb)) {
+      ++result.non_finite_samples;
+      continue;
+    }
+    const double d = va - vb;
+    rel_sum += d * d / (vb * vb + kRelMseEpsilon);
+  }
+  result.rel_mse = rel_sum / static_cast<double>(pa.size());
+
+  const OIIO::ImageBuf buf_a = to_image_buf(a.beauty());
+  const OIIO::ImageBuf buf_b = to_image_buf(b.beauty());
+  // compare() flags `error` whenever a difference exceeds failthresh; we want statistics, not
+  // a verdict, so no finite difference may count as a failure.
+  constexpr float kNeverFail = std::numeric_limits<float>::max();
+  const OIIO::ImageBufAlgo::CompareResults oiio =
+      OIIO::ImageBufAlgo::compare(buf_a, buf_b, kNeverFail, kNeverFail);
+  // A NaN or infinity also sets `error`; then OIIO still fills in the statistics (RMSE and max
+  // difference become infinite, located at a non-finite sample), which is worth reporting.
+  if (oiio.error && result.non_finite_samples == 0) {
+    throw Error("cannot compare images: " + OIIO::geterror());
+  }
+  result.rmse = oiio.rms_error;
+  result.mse = oiio.rms_error * oiio.rms_error;
+  result.mean_abs_diff = oiio.meanerror;
+  result.max_abs_diff = oiio.maxerror;
+  result.max_diff_x = oiio.maxx;
+  result.max_diff_y = oiio.maxy;
+  result.max_diff_channel = oiio.maxc;
+  result.psnr = oiio.rms_error == 0 ? std::numeric_limits<double>::infinity() : oiio.PSNR;
+  return result;
+}
+
+ImageComparison compare_files(const std::filesystem::path& a_path,
+                              const std::filesystem::path& b_path) {
+  const Image a = read_exr(a_path);
+  const Image b = read_exr(b_path);
+  return compare_images(a, b);
+}
+
+std::string format_psnr(double psnr, int decimals) {
+  if (std::isinf(psnr)) return psnr > 0 ? "inf" : "-inf";
+  if (std::isnan(psnr)) return "nan";
+  return fmt::format("{:.{}f}", psnr, decimals);
+}
+
+}  // namespace lmm

@@ -1,0 +1,54 @@
+#pragma once
+// Numerical comparison of a rendered image against a reference, over the beauty RGB channels.
+
+#include <filesystem>
+#include <string>
+
+#include "core/error.h"
+#include "core/image.h"
+
+namespace lmm {
+
+struct ImageComparison {
+  int width = 0;
+  int height = 0;
+  double mse = 0;      // Mean over pixels and R,G,B of (a - b)^2.
+  double rmse = 0;     // sqrt(mse).
+  double rel_mse = 0;  // Mean over pixels and R,G,B of (a - b)^2 / (b^2 + 1e-2), b = reference.
+  double psnr = 0;     // 10 log10(1 / mse) in dB (peak 1.0); +infinity when the images are equal.
+  double mean_abs_diff = 0;
+  double max_abs_diff = 0;
+  // Where max_abs_diff occurs: pixel (x, y) with y = 0 the top row, channel 0..2 = R,G,B.
+  // (0, 0, 0) when the images are identical.
+  int max_diff_x = 0;
+  int max_diff_y = 0;
+  int max_diff_channel = 0;
+  // Channel samples where either image holds a NaN or infinity. rel_mse skips them; the other
+  // statistics (from OIIO) do not: rmse and max_abs_diff become infinite, psnr NaN, and the max
+  // location points at a non-finite sample. Report this count rather than trust the numbers.
+  long long non_finite_samples = 0;
+
+  bool identical() const { return max_abs_diff == 0 && non_finite_samples == 0; }
+};
+
+// The epsilon in rel_mse's denominator: keeps near-black reference pixels from dominating.
+inline constexpr double kRelMseEpsilon = 1e-2;
+
+// Thrown when two images cannot be compared because their sizes differ.
+// what() reads "size mismatch: A is 800x600, B is 640x480".
+class ImageSizeMismatch : public Error {
+ public:
+  ImageSizeMismatch(int a_width, int a_height, int b_width, int b_height);
+};
+
+// a is the image under test, b the reference (rel_mse divides by b). Throws ImageSizeMismatch.
+ImageComparison compare_images(const Image& a, const Image& b);
+
+// Reads both EXRs and compares them. Throws IoError or ImageSizeMismatch.
+ImageComparison compare_files(const std::filesystem::path& a_path,
+                              const std::filesystem::path& b_path);
+
+// "inf" for +infinity, otherwise fixed-point with the given number of decimals (for PSNR).
+std::string format_psnr(double psnr, int decimals = 2);
+
+}  // namespace lmm

@@ -1,0 +1,94 @@
+#pragma once
+// Image files: lossless 32-bit float OpenEXR for results, an 8-bit sRGB PNG for a quick look.
+//
+// EXR channel layout follows OpenEXR's layer convention: the beauty is the unprefixed R, G, B
+// channels and each AOV plane P with channel suffixes S is stored as "P.S" (depth.Z, normal.X,
+// normal.Y, normal.Z, shadow_rays.Y). Metadata keys K are stored as header attributes "lmm:K".
+// All failures throw lmm::IoError with the path in the message.
+
+#include <concepts>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "core/image.h"
+
+namespace lmm {
+
+// Ordered key -> string / number attributes describing a render (scene, settings, timings).
+class ImageMetadata {
+ public:
+  using Value = std::variant<std::string, double, std::int64_t>;
+  using Entry = std::pair<std::string, Value>;
+
+  // Setting an existing key replaces its value and keeps its position.
+  // Keys must be non-empty; the "lmm:" file prefix is added on write, so do not include it.
+  ImageMetadata& set(std::string key, std::string value);
+  ImageMetadata& set(std::string key, const char* value) {
+    return set(std::move(key), std::string(value));
+  }
+  ImageMetadata& set(std::string key, double value);
+  ImageMetadata& set(std::string key, std::int64_t value);
+  // Any other integer type (int, uint64_t, size_t, ...), which would otherwise be ambiguous.
+  // Unsigned values beyond int64 are kept as double.
+  template <std::integral T>
+  requires(!std::same_as<T, bool> &&
+           !std::same_as<T, std::int64_t>) ImageMetadata& set(std::string key, T value) {
+    if constexpr (std::is_unsigned_v<T> && sizeof(T) >= sizeof(std::int64_t)) {
+      if (value > static_cast<T>(INT64_MAX)) return set(std::move(key), static_cast<double>(value));
+    }
+    return set(std::move(key), static_cast<std::int64_t>(value));
+  }
+
+  const std::vector<Entry>& entries() const { return entries_; }
+  bool empty() const { return entries_.empty(); }
+  std::size_t size() const { return entries_.size(); }
+  const Value* find(std::string_view key) const;
+  // nullopt when the key is absent or holds the other kind of value.
+  std::optional<std::string> get_string(std::string_view key) const;
+  // Integers are returned as double too.
+  std::optional<double> get_number(std::string_view key) const;
+
+  bool operator==(const ImageMetadata&) const = default;
+
+ private:
+  std::vector<Entry> entries_;
+};
+
+// The header attribute prefix that marks lmm's own metadata.
+inline constexpr std::string_view kMetadataPrefix = "lmm:";
+
+// Writes every plane as 32-bit float channels, ZIP-compressed (lossless). The file appears
+// atomically: it is written under a temporary name and renamed, so a crash never leaves a
+// truncated EXR behind. Integer metadata outside the 32-bit range is stored as a double
+// (EXR has no 64-bit integer attribute).
+void write_exr(const std::filesystem::path& path, const Image& image,
+               const ImageMetadata& metadata = {});
+
+// 8-bit RGB PNG of the beauty plane: each channel clamped to [0,1] (NaN -> 0) and encoded with
+// the sRGB transfer function. AOVs are not written.
+void write_png_preview(const std::filesystem::path& path, const Image& image);
+
+// The 8-bit sRGB code for a linear value, as write_png_preview stores it.
+std::uint8_t linear_to_srgb8(float linear);
+
+// Reads an EXR written by write_exr (or any scanline/tiled flat EXR with R, G, B channels).
+// Planes come back in the file's channel order (OpenEXR sorts channel names), with each plane's
+// channels in R,G,B,A / X,Y,Z,W order. Unprefixed channels other than R, G, B are ignored.
+// When metadata is not null it receives the "lmm:" attributes, as read_exr_metadata returns them.
+Image read_exr(const std::filesystem::path& path, ImageMetadata* metadata = nullptr);
+
+// The "lmm:" attributes of an EXR, prefix removed, in alphabetical key order (EXR headers do not
+// keep insertion order).
+ImageMetadata read_exr_metadata(const std::filesystem::path& path);
+
+// "out.exr" -> "out.png", "renders/a.b.exr" -> "renders/a.b.png", "out" -> "out.png".
+std::string preview_path_for(const std::filesystem::path& exr_path);
+
+}  // namespace lmm

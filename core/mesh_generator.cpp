@@ -1,0 +1,327 @@
+#include "core/mesh_generator.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "core/obj_scene.h"
+
+namespace lmm {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+void check_target(size_t target) {
+  if (target < kMinGeneratedTriangles || target > kMaxGeneratedTriangles)
+    throw UsageError("the triangle count must be in [" + std::to_string(kMinGeneratedTriangles) +
+                     ", " + std::to_string(kMaxGeneratedTriangles) + "], found " +
+                     std::to_string(target));
+}
+
+void push(std::vector<float>& v, const Vec3& p) {
+  v.push_back(static_cast<float>(p.x));
+  v.push_back(static_cast<float>(p.y));
+  v.push_back(static_cast<float>(p.z));
+}
+
+// Appends `part` to `into`, offsetting its indices.
+void append_mesh(TriangleMesh& into, const TriangleMesh& part) {
+  const uint32_t base = static_cast<uint32_t>(into.vertex_count);
+  if (!into.positions.empty()) into.positions.pop_back();  // padding goes back at the end
+  into.positions.insert(into.positions.end(), part.positions.begin(), part.positions.end() - 1);
+  into.positions.push_back(0.0f);
+  into.normals.insert(into.normals.end(), part.normals.begin(), part.normals.end());
+  for (const uint32_t i : part.indices) into.indices.push_back(base + i);
+  into.vertex_count += part.vertex_count;
+}
+
+// splitmix64's finaliser: a well-mixed hash that is the same on every platform.
+uint64_t mix(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+double lattice_value(int64_t ix, int64_t iz, uint64_t octave) {
+  const uint64_t h = mix(static_cast<uint64_t>(ix) * 0x100000001B3ull ^
+                         mix(static_cast<uint64_t>(iz) + (octave << 40)));
+  return static_cast<double>(h >> 11) * (1.0 / 9007199254740992.0);  // [0, 1)
+}
+
+// Value noise with a quintic fade: C2-smooth, so the shading normals are smooth too.
+double value_noise(double x, double z, uint64_t octave) {
+  const double fx = std::floor(x), fz = std::floor(z);
+  const auto ix = static_cast<int64_t>(fx), iz = static_cast<int64_t>(fz);
+  auto fade = [](double t) { return t * t * t * (t * (t * 6.0 - 15.0) + 10.0); };
+  const double u = fade(x - fx), w = fade(z - fz);
+  const double a = lattice_value(ix, iz, octave), b = lattice_value(ix + 1, iz, octave);
+  const double c = lattice_value(ix, iz + 1, octave), d = lattice_value(ix + 1, iz + 1, octave);
+  return (a + (b - a) * u) * (1.0 - w) + (c + (d - c) * u) * w;
+}
+
+constexpr double kTerrainSize = 100.0;
+constexpr double kTerrainAmplitude = 8.0;
+
+double terrain_height(double x, double z) {
+  double sum = 0.0, amplitude = 1.0, frequency = 1.0 / 25.0;
+  for (uint64_t octave = 0; octave < 5; ++octave) {
+    sum += amplitude * (value_noise(x * frequency, z * frequency, octave) - 0.5);
+    amplitude *= 0.5;
+    frequency *= 2.0;
+  }
+  return kTerrainAmplitude * sum;
+}
+
+// `v` with at most `decimals` decimals, written without trailing zeros.
+JsonValue tidy_number(double v, int decimals, const SourceLocation& where) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  std::string text = buf;
+  if (text.find('.') != std::string::npos) {
+    while (text.back() == '0') text.pop_back();
+    if (text.back() == '.') text.pop_back();
+  }
+  if (text == "-0") text = "0";
+  return JsonValue::make_number(std::strtod(text.c_str(), nullptr), where, text);
+}
+
+}  // namespace
+
+TriangleMesh make_uv_sphere(const Vec3& centre, double radius, int slices, int stacks) {
+  TriangleMesh mesh;
+  mesh.name = "sphere";
+  auto add = [&](const Vec3& unit) {
+    push(mesh.positions, centre + unit * radius);
+    push(mesh.normals, unit);
+  };
+  add({0, 1, 0});
+  for (int j = 1; j < stacks; ++j) {
+    const double phi = kPi * j / stacks;
+    for (int i = 0; i < slices; ++i) {
+      const double theta = 2.0 * kPi * i / slices;
+      add({std::sin(phi) * std::cos(theta), std::cos(phi), std::sin(phi) * std::sin(theta)});
+    }
+  }
+  add({0, -1, 0});
+  mesh.positions.push_back(0.0f);
+  mesh.vertex_count = 2 + static_cast<size_t>(slices) * static_cast<size_t>(stacks - 1);
+  const uint32_t S = static_cast<uint32_t>(slices);
+  const uint32_t south = static_cast<uint32_t>(mesh.vertex_count - 1);
+  auto ring = [&](int j, uint32_t i) { return 1 + static_cast<uint32_t>(j - 1) * S + i % S; };
+  for (uint32_t i = 0; i < S; ++i) {
+    mesh.indices.insert(mesh.indices.end(), {0, ring(1, i + 1), ring(1, i)});
+    for (int j = 1; j + 1 < stacks; ++j) {
+      const uint32_t a = ring(j, i), b = ring(j, i + 1), c = ring(j + 1, i), d = ring(j + 1, i + 1);
+      mesh.indices.insert(mesh.indices.end(), {a, b, c, b, d, c});
+    }
+    mesh.indices.insert(mesh.indices.end(), {ring(stacks - 1, i), ring(stacks - 1, i + 1), south});
+  }
+  return mesh;
+}
+
+TriangleMesh generate_sphere_field(size_t target_triangles) {
+  check_target(target_triangles);
+  const double target = static_cast<double>(target_triangles);
+  const int n = std::max(1, static_cast<int>(std::lround(std::sqrt(target / 1000.0))));
+  // Per sphere 2 S (T - 1) triangles; S about 2 T keeps the quads square-ish, then S absorbs the
+  // rounding of T.
+  const double budget = (target - 2.0) / (static_cast<double>(n) * n);
+  const int stacks =
+      std::max(3, static_cast<int>(std::lround((1.0 + std::sqrt(1.0 + budget)) / 2.0)));
+  const int slices = std::max(3, static_cast<int>(std::lround(budget / (2.0 * (stacks - 1)))));
+
+  constexpr double kSpacing = 3.0, kRadius = 1.0, kGap = 0.25;
+  TriangleMesh field;
+  field.name = "sphere_field";
+  const size_t per_sphere = 2 * static_cast<size_t>(slices) * static_cast<size_t>(stacks - 1);
+  field.indices.reserve(3 * (per_sphere * static_cast<size_t>(n) * n + 2));
+  const double half = 0.5 * (n - 1) * kSpacing;
+  for (int row = 0; row < n; ++row)
+    for (int col = 0; col < n; ++col)
+      append_mesh(field,
+                  make_uv_sphere({col * kSpacing - half, kRadius + kGap, row * kSpacing - half},
+                                 kRadius, slices, stacks));
+  const double floor_half = half + kSpacing;
+  TriangleMesh floor;
+  for (const Vec3& p : {Vec3{-floor_half, 0, -floor_half}, Vec3{-floor_half, 0, floor_half},
+                        Vec3{floor_half, 0, floor_half}, Vec3{floor_half, 0, -floor_half}}) {
+    push(floor.positions, p);
+    push(floor.normals, {0, 1, 0});
+  }
+  floor.positions.push_back(0.0f);
+  floor.vertex_count = 4;
+  floor.indices = {0, 1, 2, 0, 2, 3};  // normal (+z) x (+x) = +y
+  append_mesh(field, floor);
+  return field;
+}
+
+TriangleMesh generate_terrain(size_t target_triangles) {
+  check_target(target_triangles);
+  const double cells = static_cast<double>(target_triangles) / 2.0;
+  const size_t nx = std::max<size_t>(1, static_cast<size_t>(std::llround(std::sqrt(cells))));
+  const size_t nz =
+      std::max<size_t>(1, static_cast<size_t>(std::llround(cells / static_cast<double>(nx))));
+  TriangleMesh mesh;
+  mesh.name = "terrain";
+  mesh.vertex_count = (nx + 1) * (nz + 1);
+  mesh.positions.reserve(3 * mesh.vertex_count + 1);
+  mesh.normals.reserve(3 * mesh.vertex_count);
+  const double dx = kTerrainSize / static_cast<double>(nx),
+               dz = kTerrainSize / static_cast<double>(nz);
+  const double eps = 0.5 * std::min(dx, dz);
+  for (size_t j = 0; j <= nz; ++j) {
+    for (size_t i = 0; i <= nx; ++i) {
+      const double x = -0.5 * kTerrainSize + static_cast<double>(i) * dx;
+      const double z = -0.5 * kTerrainSize + static_cast<double>(j) * dz;
+      push(mesh.positions, {x, terrain_height(x, z), z});
+      const double hx = (terrain_height(x + eps, z) - terrain_height(x - eps, z)) / (2.0 * eps);
+      const double hz = (terrain_height(x, z + eps) - terrain_height(x, z - eps)) / (2.0 * eps);
+      push(mesh.normals, normalize(Vec3{-hx, 1.0, -hz}));
+    }
+  }
+  mesh.positions.push_back(0.0f);
+  mesh.indices.reserve(6 * nx * nz);
+  for (size_t j = 0; j < nz; ++j) {
+    for (size_t i = 0; i < nx; ++i) {
+      const auto v = [&](size_t a, size_t b) { return static_cast<uint32_t>(b * (nx + 1) + a); };
+      const uint32_t a = v(i, j), b = v(i + 1, j), c = v(i, j + 1), d = v(i + 1, j + 1);
+      mesh.indices.insert(mesh.indices.end(), {a, c, b, b, c, d});  // both face +y
+    }
+  }
+  return mesh;
+}
+
+GeneratedKind parse_generated_kind(std::string_view name) {
+  if (name == "spheres") return GeneratedKind::SphereField;
+  if (name == "terrain") return GeneratedKind::Terrain;
+  throw UsageError("unknown generated scene kind '" + std::string(name) +
+                   "' (expected 'spheres' or 'terrain')");
+}
+
+std::string_view generated_kind_name(GeneratedKind kind) {
+  return kind == GeneratedKind::SphereField ? "spheres" : "terrain";
+}
+
+TriangleMesh generate_mesh(GeneratedKind kind, size_t target_triangles) {
+  return kind == GeneratedKind::SphereField ? generate_sphere_field(target_triangles)
+                                            : generate_terrain(target_triangles);
+}
+
+JsonValue mesh_scene_json(const MeshSceneSpec& spec) {
+  if (spec.light_count < 1)
+    throw UsageError("a generated scene needs at least one light, found " +
+                     std::to_string(spec.light_count));
+  const SourceLocation where{"<generated " + spec.name + ">", 0, 0};
+  // People read these files: positions are rounded to a millionth of the scene's size rather than
+  // written with 17 digits.
+  const double extent = spec.bounds.extent() > 0.0 ? spec.bounds.extent() : 1.0;
+  const int decimals = std::max(0, 6 - static_cast<int>(std::ceil(std::log10(extent))));
+  auto number = [&](double v) { return tidy_number(v, decimals, where); };
+  auto vec3 = [&](const Vec3& v) {
+    JsonValue a = JsonValue::make_array(where);
+    for (int i = 0; i < 3; ++i) a.append(number(v[i]));
+    return a;
+  };
+
+  const Camera camera = frame_bounds(spec.bounds);
+  const PointLight key = key_light(camera, spec.bounds, 1.0 / spec.light_count);
+  const Vec3 centre = spec.bounds.centre();
+  const Vec3 offset = key.position - centre;
+  const double horizontal = std::hypot(offset.x, offset.z);
+
+  JsonValue root = JsonValue::make_object(where);
+  root.set("format", number(1), where);
+  root.set("name", JsonValue::make_string(spec.name, where), where);
+  JsonValue cam = JsonValue::make_object(where);
+  cam.set("eye", vec3(camera.eye), where);
+  cam.set("look_at", vec3(camera.look_at), where);
+  cam.set("up", vec3(camera.up), where);
+  cam.set("fov", number(camera.vertical_fov_degrees), where);
+  JsonValue resolution = JsonValue::make_array(where);
+  resolution.append(number(camera.width));
+  resolution.append(number(camera.height));
+  cam.set("resolution", std::move(resolution), where);
+  root.set("camera", std::move(cam), where);
+
+  // The key light's position turned about the vertical axis through the centre, so every light
+  // is as far from the scene as the key light and they share its intensity.
+  JsonValue lights = JsonValue::make_array(where);
+  const double start = std::atan2(offset.z, offset.x);
+  for (int i = 0; i < spec.light_count; ++i) {
+    const double angle = start + 2.0 * kPi * i / spec.light_count;
+    const Vec3 p =
+        centre + Vec3{horizontal * std::cos(angle), offset.y, horizontal * std::sin(angle)};
+    JsonValue light = JsonValue::make_object(where);
+    light.set("position", vec3(p), where);
+    light.set("intensity", number(key.intensity.r), where);
+    lights.append(std::move(light));
+  }
+  root.set("lights", std::move(lights), where);
+
+  const Material& m = spec.material;
+  auto exact = [&](double v) { return JsonValue::make_number(v, where); };
+  JsonValue material = JsonValue::make_object(where);
+  material.set("colour", JsonValue::make_vec3({m.colour.r, m.colour.g, m.colour.b}, where), where);
+  material.set("kd", exact(m.kd), where);
+  material.set("ks", exact(m.ks), where);
+  material.set("exponent", exact(m.exponent), where);
+  material.set("kr", exact(m.kr), where);
+  material.set("kt", exact(m.kt), where);
+  material.set("eta", exact(m.eta), where);
+  JsonValue materials = JsonValue::make_object(where);
+  materials.set(m.name, std::move(material), where);
+  root.set("materials", std::move(materials), where);
+
+  JsonValue shape = JsonValue::make_object(where);
+  shape.set("type", JsonValue::make_string("mesh", where), where);
+  shape.set("file", JsonValue::make_string(spec.mesh_file, where), where);
+  shape.set("material", JsonValue::make_string(m.name, where), where);
+  JsonValue shapes = JsonValue::make_array(where);
+  shapes.append(std::move(shape));
+  root.set("shapes", std::move(shapes), where);
+
+  JsonValue light_mesh = JsonValue::make_object(where);
+  const double step = spec.bounds.extent() / 100.0;
+  light_mesh.set("step", number(step > 0.0 ? step : 0.15), where);
+  light_mesh.set("radius_factor", JsonValue::make_number(1.5, where), where);
+  root.set("light_mesh", std::move(light_mesh), where);
+  return root;
+}
+
+void write_json_file(const std::string& path, const JsonValue& root) {
+  std::ofstream out(path, std::ios::binary);
+  out << root.dump(2) << '\n';
+  out.close();
+  if (!out) throw IoError("cannot write '" + path + "'");
+}
+
+GeneratedScene write_generated_scene(const std::string& directory, GeneratedKind kind,
+                                     size_t target_triangles, int light_count, std::string name) {
+  if (name.empty())
+    name = std::string(generated_kind_name(kind)) + "_" + std::to_string(target_triangles);
+  TriangleMesh mesh = generate_mesh(kind, target_triangles);
+  std::error_code ec;
+  fs::create_directories(directory, ec);
+  if (ec) throw IoError("cannot create directory '" + directory + "': " + ec.message());
+
+  GeneratedScene out;
+  out.mesh_path = (fs::path(directory) / (name + ".ply")).string();
+  out.scene_path = (fs::path(directory) / (name + ".json")).string();
+  out.triangles = mesh.triangle_count();
+  write_ply_binary(out.mesh_path, mesh);
+
+  MeshSceneSpec spec;
+  spec.name = name;
+  spec.mesh_file = name + ".ply";
+  for (uint32_t i = 0; i < mesh.vertex_count; ++i) spec.bounds.extend(mesh.vertex(i));
+  spec.light_count = light_count;
+  spec.material.name = "white";
+  write_json_file(out.scene_path, mesh_scene_json(spec));
+  return out;
+}
+
+}  // namespace lmm

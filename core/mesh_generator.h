@@ -1,0 +1,67 @@
+#pragma once
+// Procedural meshes for benchmark scenes, hitting a target triangle count (about 1e3 .. 1e7), and
+// the scene files that render them (`lmm generate`). Output depends only on the arguments.
+
+#include <string>
+#include <string_view>
+
+#include "core/json.h"
+#include "core/mesh_io.h"
+#include "core/scene.h"
+
+namespace lmm {
+
+inline constexpr size_t kMinGeneratedTriangles = 100;
+inline constexpr size_t kMaxGeneratedTriangles = 100'000'000;
+
+// A UV sphere of `slices` (>= 3) around the y axis and `stacks` (>= 2) from pole to pole:
+// 2 * slices * (stacks - 1) triangles, counter-clockwise from outside, with smooth unit normals.
+TriangleMesh make_uv_sphere(const Vec3& centre, double radius, int slices, int stacks);
+
+// An n x n grid of UV spheres (radius 1, centres 3 apart, 0.25 above the floor) standing on a
+// floor quad at y = 0, all in one mesh with smooth normals (the floor's point up). n is chosen
+// so that each sphere has about a thousand triangles. The triangle count is within a few percent
+// of the target. Throws UsageError outside [kMinGeneratedTriangles, kMaxGeneratedTriangles].
+TriangleMesh generate_sphere_field(size_t target_triangles);
+
+// A 100 x 100 heightfield centred on the origin in the xz plane, heights from a deterministic
+// smooth value noise (amplitude about 8), with smooth normals. Same limits as above.
+TriangleMesh generate_terrain(size_t target_triangles);
+
+enum class GeneratedKind { SphereField, Terrain };
+
+// "spheres" or "terrain"; anything else is a UsageError listing both.
+GeneratedKind parse_generated_kind(std::string_view name);
+std::string_view generated_kind_name(GeneratedKind kind);
+TriangleMesh generate_mesh(GeneratedKind kind, size_t target_triangles);
+
+// A complete scene around one mesh file.
+struct MeshSceneSpec {
+  std::string name;
+  std::string mesh_file;  // as written into the scene: relative to the scene file
+  Bounds3 bounds;         // of the mesh: frames the camera and places the lights
+  int light_count = 1;    // >= 1
+  Material material;      // used by the mesh; material.name is its key
+};
+
+// The scene JSON for `spec`: the camera of frame_bounds(), light_count lights on a circle above
+// the scene (the first towards the camera) whose intensities sum to one key_light(), the
+// material, the mesh, and a light-mesh step of 1/100 of the bounds' diagonal.
+JsonValue mesh_scene_json(const MeshSceneSpec& spec);
+
+// Writes a JSON tree, indented, with a final newline. Throws IoError.
+void write_json_file(const std::string& path, const JsonValue& root);
+
+struct GeneratedScene {
+  std::string scene_path;
+  std::string mesh_path;
+  size_t triangles = 0;
+};
+
+// Generates a mesh and writes DIRECTORY/NAME.ply and DIRECTORY/NAME.json (creating the
+// directory). An empty name becomes "<kind>_<target>", e.g. "terrain_1000000".
+GeneratedScene write_generated_scene(const std::string& directory, GeneratedKind kind,
+                                     size_t target_triangles, int light_count,
+                                     std::string name = {});
+
+}  // namespace lmm

@@ -1,0 +1,492 @@
+// PLY reader. The whole file is read in one block and parsed in memory: binary bodies are decoded
+// with memcpy per value, ascii bodies with std::from_chars, both without per-value allocation.
+
+#include <bit>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "core/json.h"
+#include "core/mesh_io.h"
+
+namespace lmm {
+
+namespace {
+
+enum class PlyType : uint8_t { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
+enum class PlyFormat { Ascii, BinaryLittleEndian, BinaryBigEndian };
+
+size_t size_of(PlyType t) {
+  switch (t) {
+    case PlyType::Int8:
+    case PlyType::UInt8:
+      return 1;
+    case PlyType::Int16:
+    case PlyType::UInt16:
+      return 2;
+    case PlyType::Int32:
+    case PlyType::UInt32:
+    case PlyType::Float32:
+      return 4;
+    case PlyType::Float64:
+      return 8;
+  }
+  return 0;
+}
+
+bool is_integer(PlyType t) { return t != PlyType::Float32 && t != PlyType::Float64; }
+
+bool parse_type(std::string_view name, PlyType& type) {
+  static constexpr struct {
+    std::string_view name;
+    PlyType type;
+  } kTypes[] = {
+      {"char", PlyType::Int8},      {"int8", PlyType::Int8},       {"uchar", PlyType::UInt8},
+      {"uint8", PlyType::UInt8},    {"short", PlyType::Int16},     {"int16", PlyType::Int16},
+      {"ushort", PlyType::UInt16},  {"uint16", PlyType::UInt16},   {"int", PlyType::Int32},
+      {"int32", PlyType::Int32},    {"uint", PlyType::UInt32},     {"uint32", PlyType::UInt32},
+      {"float", PlyType::Float32},  {"float32", PlyType::Float32}, {"double", PlyType::Float64},
+      {"float64", PlyType::Float64}};
+  for (const auto& t : kTypes)
+    if (t.name == name) {
+      type = t.type;
+      return true;
+    }
+  return false;
+}
+
+// What a scalar property feeds.
+enum Slot : int8_t { kSkip = -1, kX, kY, kZ, kNx, kNy, kNz };
+
+struct PlyProperty {
+  std::string name;
+  PlyType type = PlyType::Float32;
+  bool is_list = false;
+  PlyType count_type = PlyType::UInt8;
+  Slot slot = kSkip;
+  bool face_indices = false;
+};
+
+struct PlyElement {
+  std::string name;
+  size_t count = 0;
+  std::vector<PlyProperty> properties;
+  int line = 0;
+};
+
+struct Token {
+  std::string_view text;
+  int column = 0;
+};
+
+std::vector<Token> split_line(std::string_view line) {
+  std::vector<Token> tokens;
+  size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
+    const size_t start = i;
+    while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
+    if (i > start) tokens.push_back({line.substr(start, i - start), static_cast<int>(start) + 1});
+  }
+  return tokens;
+}
+
+class PlyReader {
+ public:
+  PlyReader(std::string path, std::string data) : path_(std::move(path)), data_(std::move(data)) {}
+
+  TriangleMesh read() {
+    parse_header();
+    mesh_.name = std::filesystem::path(path_).stem().string();
+    mesh_.where = {path_, 0, 0};
+    mesh_.vertex_count = vertex_count_;
+    mesh_.positions.assign(3 * vertex_count_ + 1, 0.0f);  // + Embree's padding float
+    if (has_normals_) mesh_.normals.assign(3 * vertex_count_, 0.0f);
+    mesh_.indices.reserve(3 * face_count_);
+    for (const PlyElement& element : elements_) {
+      if (format_ == PlyFormat::Ascii)
+        read_ascii(element);
+      else
+        read_binary(element);
+    }
+    return std::move(mesh_);
+  }
+
+ private:
+  [[noreturn]] void fail(int line, int column, const std::string& message) const {
+    throw SceneError({path_, line, column}, message);
+  }
+
+  void parse_header() {
+    size_t pos = 0;
+    int line = 0;
+    bool seen_format = false;
+    for (;;) {
+      if (pos >= data_.size()) fail(line, 0, "PLY header has no 'end_header' line");
+      const size_t nl = data_.find('\n', pos);
+      const size_t end = nl == std::string::npos ? data_.size() : nl;
+      const std::string_view text = std::string_view(data_).substr(pos, end - pos);
+      pos = nl == std::string::npos ? data_.size() : nl + 1;
+      ++line;
+      const std::vector<Token> tokens = split_line(text);
+      if (line == 1) {
+        if (tokens.size() != 1 || tokens[0].text != "ply")
+          fail(1, 1, "not a PLY file: the first line must be 'ply'");
+        continue;
+      }
+      if (tokens.empty()) continue;
+      const std::string_view keyword = tokens[0].text;
+      auto need = [&](size_t n, const char* form) {
+        if (tokens.size() != n)
+          fail(line, tokens[0].column, std::string("expected '") + form + "' in PLY header");
+      };
+      if (keyword == "comment" || keyword == "obj_info") continue;
+      if (keyword == "end_header") {
+        if (!seen_format) fail(line, 1, "PLY header has no 'format' line");
+        body_ = pos;
+        body_line_ = line + 1;
+        break;
+      }
+      if (keyword == "format") {
+        need(3, "format ascii|binary_little_endian|binary_big_endian 1.0");
+        if (tokens[1].text == "ascii")
+          format_ = PlyFormat::Ascii;
+        else if (tokens[1].text == "binary_little_endian")
+          format_ = PlyFormat::BinaryLittleEndian;
+        else if (tokens[1].text == "binary_big_endian")
+          format_ = PlyFormat::BinaryBigEndian;
+        else
+          fail(line, tokens[1].column, "unknown PLY format '" + std::string(tokens[1].text) + "'");
+        if (tokens[2].text != "1.0")
+          fail(line, tokens[2].column,
+               "unsupported PLY version '" + std::string(tokens[2].text) + "'");
+        seen_format = true;
+      } else if (keyword == "element") {
+        need(3, "element NAME COUNT");
+        PlyElement element;
+        element.name = std::string(tokens[1].text);
+        element.line = line;
+        const auto r = std::from_chars(
+            tokens[2].text.data(), tokens[2].text.data() + tokens[2].text.size(), element.count);
+        if (r.ec != std::errc() || r.ptr != tokens[2].text.data() + tokens[2].text.size())
+          fail(line, tokens[2].column,
+               "element count must be a non-negative integer, found '" +
+                   std::string(tokens[2].text) + "'");
+        elements_.push_back(std::move(element));
+      } else if (keyword == "property") {
+        if (elements_.empty()) fail(line, 1, "PLY 'property' before any 'element'");
+        PlyProperty p;
+        size_t type_at = 1;
+        if (tokens.size() > 1 && tokens[1].text == "list") {
+          need(5, "property list COUNT_TYPE ITEM_TYPE NAME");
+          p.is_list = true;
+          if (!parse_type(tokens[2].text, p.count_type) || !is_integer(p.count_type))
+            fail(line, tokens[2].column,
+                 "invalid PLY list count type '" + std::string(tokens[2].text) + "'");
+          type_at = 3;
+        } else {
+          need(3, "property TYPE NAME");
+        }
+        if (!parse_type(tokens[type_at].text, p.type))
+          fail(line, tokens[type_at].column,
+               "unknown PLY property type '" + std::string(tokens[type_at].text) + "'");
+        p.name = std::string(tokens[type_at + 1].text);
+        add_property(elements_.back(), std::move(p), line, tokens[type_at].column);
+      } else {
+        // Some exporters (Blender 2.4x) write free text without "comment". Ignore such lines, but
+        // not a misspelt keyword, which would otherwise fail later in a confusing way.
+        static constexpr std::string_view kKeywords[] = {"format",  "element",  "property",
+                                                         "comment", "obj_info", "end_header"};
+        const std::string suggestion = closest_match(keyword, kKeywords);
+        if (!suggestion.empty())
+          fail(line, tokens[0].column,
+               "unknown '" + std::string(keyword) + "' in PLY header (did you mean '" + suggestion +
+                   "'?)");
+      }
+    }
+    finish_header();
+  }
+
+  void add_property(PlyElement& element, PlyProperty p, int line, int column) {
+    if (element.name == "vertex" && !p.is_list) {
+      static constexpr std::string_view kNames[] = {"x", "y", "z", "nx", "ny", "nz"};
+      for (int8_t s = 0; s < 6; ++s)
+        if (p.name == kNames[s]) p.slot = static_cast<Slot>(s);
+    }
+    if (element.name == "face" && p.is_list &&
+        (p.name == "vertex_indices" || p.name == "vertex_index")) {
+      if (!is_integer(p.type))
+        fail(line, column,
+             "face indices must have an integer type, found '" + p.name + "' of a float type");
+      p.face_indices = true;
+    }
+    element.properties.push_back(std::move(p));
+  }
+
+  void finish_header() {
+    const PlyElement* vertices = nullptr;
+    const PlyElement* faces = nullptr;
+    for (const PlyElement& e : elements_) {
+      if (e.name == "vertex" && !vertices) vertices = &e;
+      if (e.name == "face" && !faces) faces = &e;
+    }
+    if (!vertices) fail(0, 0, "PLY file has no 'vertex' element");
+    if (!faces) fail(0, 0, "PLY file has no 'face' element (a point cloud cannot be rendered)");
+    bool slots[6] = {};
+    for (const PlyProperty& p : vertices->properties)
+      if (p.slot != kSkip) slots[p.slot] = true;
+    for (int s = 0; s < 3; ++s)
+      if (!slots[s])
+        fail(vertices->line, 1,
+             std::string("PLY vertex element has no '") + "xyz"[s] + "' property");
+    has_normals_ = slots[kNx] && slots[kNy] && slots[kNz];
+    bool indices = false;
+    for (const PlyProperty& p : faces->properties) indices = indices || p.face_indices;
+    if (!indices) fail(faces->line, 1, "PLY face element has no 'vertex_indices' list property");
+    if (vertices->count > 0xFFFFFFFFull)
+      fail(vertices->line, 1, "too many vertices for 32-bit indices");
+    vertex_count_ = vertices->count;
+    face_count_ = faces->count;
+  }
+
+  // One vertex property value arrived.
+  void store(Slot slot, size_t vertex, double value) {
+    if (slot <= kZ)
+      mesh_.positions[3 * vertex + static_cast<size_t>(slot)] = static_cast<float>(value);
+    else if (has_normals_)
+      mesh_.normals[3 * vertex + static_cast<size_t>(slot - kNx)] = static_cast<float>(value);
+  }
+
+  // One polygon arrived; `where` describes it for errors.
+  template <typename Fail>
+  void add_polygon(const int64_t* corners, size_t n, size_t face, const Fail& fail_at) {
+    for (size_t i = 0; i < n; ++i)
+      if (corners[i] < 0 || static_cast<uint64_t>(corners[i]) >= vertex_count_)
+        fail_at("face " + std::to_string(face) + " refers to vertex " + std::to_string(corners[i]) +
+                ", but the file has " + std::to_string(vertex_count_) + " vertices");
+    for (size_t i = 1; i + 1 < n; ++i) {
+      mesh_.indices.push_back(static_cast<uint32_t>(corners[0]));
+      mesh_.indices.push_back(static_cast<uint32_t>(corners[i]));
+      mesh_.indices.push_back(static_cast<uint32_t>(corners[i + 1]));
+    }
+  }
+
+  // ---------------------------------------------------------------------------------- binary
+
+  template <typename T>
+  T load(const char* p) const {
+    T v;
+    std::memcpy(&v, p, sizeof v);
+    if (swap_) {
+      using U = std::conditional_t<
+          sizeof(T) == 1, uint8_t,
+          std::conditional_t<sizeof(T) == 2, uint16_t,
+                             std::conditional_t<sizeof(T) == 4, uint32_t, uint64_t>>>;
+      U u;
+      std::memcpy(&u, &v, sizeof u);
+      if constexpr (sizeof(T) == 2) u = static_cast<U>(__builtin_bswap16(u));
+      if constexpr (sizeof(T) == 4) u = __builtin_bswap32(u);
+      if constexpr (sizeof(T) == 8) u = __builtin_bswap64(u);
+      std::memcpy(&v, &u, sizeof v);
+    }
+    return v;
+  }
+
+  double load_double(const char* p, PlyType t) const {
+    switch (t) {
+      case PlyType::Int8:
+        return load<int8_t>(p);
+      case PlyType::UInt8:
+        return load<uint8_t>(p);
+      case PlyType::Int16:
+        return load<int16_t>(p);
+      case PlyType::UInt16:
+        return load<uint16_t>(p);
+      case PlyType::Int32:
+        return load<int32_t>(p);
+      case PlyType::UInt32:
+        return load<uint32_t>(p);
+      case PlyType::Float32:
+        return load<float>(p);
+      case PlyType::Float64:
+        return load<double>(p);
+    }
+    return 0.0;
+  }
+
+  int64_t load_int(const char* p, PlyType t) const {
+    switch (t) {
+      case PlyType::Int8:
+        return load<int8_t>(p);
+      case PlyType::UInt8:
+        return load<uint8_t>(p);
+      case PlyType::Int16:
+        return load<int16_t>(p);
+      case PlyType::UInt16:
+        return load<uint16_t>(p);
+      case PlyType::Int32:
+        return load<int32_t>(p);
+      case PlyType::UInt32:
+        return load<uint32_t>(p);
+      default:
+        return 0;
+    }
+  }
+
+  void read_binary(const PlyElement& element) {
+    swap_ = (format_ == PlyFormat::BinaryBigEndian) != (std::endian::native == std::endian::big);
+    const char* const end = data_.data() + data_.size();
+    const char* p = data_.data() + body_;
+    const bool is_vertex = element.name == "vertex" && !vertices_read_;
+    const bool is_face = element.name == "face" && !faces_read_;
+    auto truncated = [&](size_t item) {
+      fail(0, 0,
+           "PLY file ends inside element '" + element.name + "' (item " + std::to_string(item) +
+               " of " + std::to_string(element.count) + ")");
+    };
+    std::vector<int64_t> corners;
+    for (size_t item = 0; item < element.count; ++item) {
+      for (const PlyProperty& prop : element.properties) {
+        if (!prop.is_list) {
+          const size_t size = size_of(prop.type);
+          if (static_cast<size_t>(end - p) < size) truncated(item);
+          if (is_vertex && prop.slot != kSkip) store(prop.slot, item, load_double(p, prop.type));
+          p += size;
+          continue;
+        }
+        const size_t count_size = size_of(prop.count_type);
+        if (static_cast<size_t>(end - p) < count_size) truncated(item);
+        const int64_t n = load_int(p, prop.count_type);
+        p += count_size;
+        const size_t item_size = size_of(prop.type);
+        if (n < 0 || static_cast<uint64_t>(end - p) / item_size < static_cast<uint64_t>(n))
+          truncated(item);
+        if (is_face && prop.face_indices) {
+          corners.resize(static_cast<size_t>(n));
+          for (int64_t i = 0; i < n; ++i)
+            corners[static_cast<size_t>(i)] = load_int(p + i * item_size, prop.type);
+          add_polygon(corners.data(), corners.size(), item,
+                      [&](const std::string& m) { fail(0, 0, m); });
+        }
+        p += static_cast<size_t>(n) * item_size;
+      }
+    }
+    body_ = static_cast<size_t>(p - data_.data());
+    vertices_read_ = vertices_read_ || is_vertex;
+    faces_read_ = faces_read_ || is_face;
+  }
+
+  // ----------------------------------------------------------------------------------- ascii
+
+  // The next whitespace-separated token of the body, tracking lines for messages.
+  Token next_token(const PlyElement& element, size_t item) {
+    const char* const end = data_.data() + data_.size();
+    const char* p = data_.data() + body_;
+    while (p < end && (*p == ' ' || *p == '\t' || *p == '\r' || *p == '\n')) {
+      if (*p == '\n') {
+        ++body_line_;
+        line_start_ = static_cast<size_t>(p + 1 - data_.data());
+      }
+      ++p;
+    }
+    if (p == end)
+      fail(body_line_, 0,
+           "PLY file ends inside element '" + element.name + "' (item " + std::to_string(item) +
+               " of " + std::to_string(element.count) + ")");
+    const char* start = p;
+    while (p < end && *p != ' ' && *p != '\t' && *p != '\r' && *p != '\n') ++p;
+    body_ = static_cast<size_t>(p - data_.data());
+    return {std::string_view(start, static_cast<size_t>(p - start)),
+            static_cast<int>(static_cast<size_t>(start - data_.data()) - line_start_) + 1};
+  }
+
+  double ascii_double(const Token& t, const PlyProperty& prop, const PlyElement& element,
+                      size_t item) {
+    double v = 0.0;
+    const auto r = std::from_chars(t.text.data(), t.text.data() + t.text.size(), v);
+    if (r.ec != std::errc() || r.ptr != t.text.data() + t.text.size())
+      fail(body_line_, t.column,
+           "expected a number for property '" + prop.name + "' of " + element.name + " " +
+               std::to_string(item) + ", found '" + std::string(t.text) + "'");
+    return v;
+  }
+
+  int64_t ascii_int(const Token& t, const std::string& what, const PlyElement& element,
+                    size_t item) {
+    int64_t v = 0;
+    const auto r = std::from_chars(t.text.data(), t.text.data() + t.text.size(), v);
+    if (r.ec != std::errc() || r.ptr != t.text.data() + t.text.size())
+      fail(body_line_, t.column,
+           "expected an integer for " + what + " of " + element.name + " " + std::to_string(item) +
+               ", found '" + std::string(t.text) + "'");
+    return v;
+  }
+
+  void read_ascii(const PlyElement& element) {
+    if (line_start_ == 0) line_start_ = body_;
+    const bool is_vertex = element.name == "vertex" && !vertices_read_;
+    const bool is_face = element.name == "face" && !faces_read_;
+    std::vector<int64_t> corners;
+    for (size_t item = 0; item < element.count; ++item) {
+      for (const PlyProperty& prop : element.properties) {
+        if (!prop.is_list) {
+          const Token t = next_token(element, item);
+          if (is_vertex && prop.slot != kSkip)
+            store(prop.slot, item, ascii_double(t, prop, element, item));
+          continue;
+        }
+        const Token count_token = next_token(element, item);
+        const int64_t n =
+            ascii_int(count_token, "the length of list '" + prop.name + "'", element, item);
+        if (n < 0)
+          fail(body_line_, count_token.column, "negative list length " + std::to_string(n));
+        const bool wanted = is_face && prop.face_indices;
+        corners.clear();
+        int line = body_line_, column = count_token.column;
+        for (int64_t i = 0; i < n; ++i) {
+          const Token t = next_token(element, item);
+          if (wanted) corners.push_back(ascii_int(t, "'" + prop.name + "'", element, item));
+        }
+        if (wanted)
+          add_polygon(corners.data(), corners.size(), item,
+                      [&](const std::string& m) { fail(line, column, m); });
+      }
+    }
+    vertices_read_ = vertices_read_ || is_vertex;
+    faces_read_ = faces_read_ || is_face;
+  }
+
+  std::string path_;
+  std::string data_;
+  PlyFormat format_ = PlyFormat::Ascii;
+  std::vector<PlyElement> elements_;
+  size_t body_ = 0;        // read position in data_
+  int body_line_ = 0;      // ascii: line of the read position
+  size_t line_start_ = 0;  // ascii: offset where that line starts
+  bool swap_ = false;
+  bool has_normals_ = false;
+  bool vertices_read_ = false, faces_read_ = false;
+  size_t vertex_count_ = 0, face_count_ = 0;
+  TriangleMesh mesh_;
+};
+
+std::string read_whole_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SceneError({path, 0, 0}, "cannot open mesh file");
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(0, std::ios::beg);
+  std::string data(static_cast<size_t>(size), '\0');
+  if (!in.read(data.data(), size)) throw SceneError({path, 0, 0}, "cannot read mesh file");
+  return data;
+}
+
+}  // namespace
+
+TriangleMesh load_ply(const std::string& path) {
+  return PlyReader(path, read_whole_file(path)).read();
+}
+
+}  // namespace lmm

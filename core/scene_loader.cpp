@@ -1,0 +1,251 @@
+#include "core/scene_loader.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/mesh_io.h"
+#include "core/obj_scene.h"
+#include "core/shapes.h"
+
+namespace lmm {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kFormatVersion = 1;
+
+[[noreturn]] void fail(const JsonValue& at, const std::string& message) {
+  throw SceneError(at.where(), message);
+}
+
+std::string quote_name(std::string_view name) { return "'" + std::string(name) + "'"; }
+
+// A number with a range check; `rule` reads like "must be > 0".
+template <typename Valid>
+double checked_number(const JsonValue& value, std::string_view name, const Valid& valid,
+                      const char* rule) {
+  const double v = json_number(value, name);
+  if (!valid(v)) fail(value, quote_name(name) + " " + rule + ", found " + value.number_text());
+  return v;
+}
+
+template <typename Valid>
+double optional_number(const JsonObjectReader& reader, std::string_view key, double fallback,
+                       const Valid& valid, const char* rule) {
+  const JsonValue* v = reader.find(key);
+  return v ? checked_number(*v, key, valid, rule) : fallback;
+}
+
+template <typename Valid>
+int optional_int(const JsonObjectReader& reader, std::string_view key, int fallback,
+                 const Valid& valid, const char* rule) {
+  const JsonValue* v = reader.find(key);
+  if (!v) return fallback;
+  const int i = json_int(*v, key);
+  if (!valid(i)) fail(*v, quote_name(key) + " " + rule + ", found " + v->number_text());
+  return i;
+}
+
+const auto kNonNegative = [](double v) { return v >= 0.0; };
+const auto kPositive = [](double v) { return v > 0.0; };
+
+// [r, g, b] with every component >= 0.
+Rgb non_negative_rgb(const JsonValue& value, std::string_view name) {
+  const Rgb c = json_rgb(value, name);
+  for (size_t i = 0; i < 3; ++i) {
+    const JsonValue& component = value.items()[i];
+    if (component.as_number() < 0.0)
+      fail(component, quote_name(std::string(name) + "[" + std::to_string(i) + "]") +
+                          " must be >= 0, found " + component.number_text());
+  }
+  return c;
+}
+
+Rgb optional_rgb(const JsonObjectReader& reader, std::string_view key, Rgb fallback) {
+  const JsonValue* v = reader.find(key);
+  return v ? non_negative_rgb(*v, key) : fallback;
+}
+
+void read_format(const JsonValue& root) {
+  const JsonValue* format = root.find("format");
+  if (!format) fail(root, "missing key 'format' in the scene (add \"format\": 1)");
+  const int version = json_int(*format, "format");
+  if (version != kFormatVersion)
+    fail(*format, "unsupported scene format " + format->number_text() + " (this lmm reads format " +
+                      std::to_string(kFormatVersion) + ")");
+}
+
+Camera read_camera(const JsonValue& value) {
+  const JsonObjectReader reader(value, "camera", {"eye", "look_at", "up", "fov", "resolution"});
+  Camera camera;
+  const JsonValue& eye = reader.require("eye");
+  const JsonValue& look_at = reader.require("look_at");
+  camera.eye = json_vec3(eye, "eye");
+  camera.look_at = json_vec3(look_at, "look_at");
+  const JsonValue* up = reader.find("up");
+  if (up) camera.up = json_vec3(*up, "up");
+  camera.vertical_fov_degrees = optional_number(
+      reader, "fov", camera.vertical_fov_degrees, [](double v) { return v > 0.0 && v < 180.0; },
+      "must be in (0, 180) degrees");
+  if (const JsonValue* resolution = reader.find("resolution")) {
+    if (!resolution->is_array() || resolution->size() != 2)
+      fail(*resolution,
+           "expected [width, height] for 'resolution', found " + resolution->describe());
+    int size[2];
+    for (size_t i = 0; i < 2; ++i) {
+      const JsonValue& v = resolution->items()[i];
+      size[i] = json_int(v, i == 0 ? "resolution[0]" : "resolution[1]");
+      if (size[i] <= 0)
+        fail(v, std::string(i == 0 ? "the width" : "the height") +
+                    " in 'resolution' must be > 0, found " + resolution->dump());
+    }
+    camera.width = size[0];
+    camera.height = size[1];
+  }
+  const Vec3 view = camera.look_at - camera.eye;
+  if (length(view) == 0.0)
+    fail(look_at, "'look_at' equals 'eye' " + eye.dump() + ": the view direction is undefined");
+  if (!(length(cross(view, camera.up)) > 1e-9 * length(view) * length(camera.up))) {
+    if (up) fail(*up, "'up' " + up->dump() + " is parallel to the view direction (look_at - eye)");
+    fail(value,
+         "the default 'up' [0, 1, 0] is parallel to the view direction (look_at - eye); "
+         "give the camera an 'up'");
+  }
+  return camera;
+}
+
+PointLight read_light(const JsonValue& value) {
+  const JsonObjectReader reader(value, "light", {"position", "intensity", "falloff"});
+  PointLight light;
+  light.position = json_vec3(reader.require("position"), "position");
+  if (const JsonValue* intensity = reader.find("intensity")) {
+    if (intensity->is_number())
+      light.intensity = Rgb(checked_number(*intensity, "intensity", kNonNegative, "must be >= 0"));
+    else if (intensity->is_array())
+      light.intensity = non_negative_rgb(*intensity, "intensity");
+    else
+      fail(*intensity,
+           "expected a number or [r, g, b] for 'intensity', found " + intensity->describe());
+  }
+  if (const JsonValue* falloff = reader.find("falloff")) {
+    const std::string& f = json_string(*falloff, "falloff");
+    if (f == "inverse_square")
+      light.falloff = Falloff::InverseSquare;
+    else if (f == "none")
+      light.falloff = Falloff::None;
+    else
+      fail(*falloff,
+           "unknown falloff " + json_quote(f) + " (expected \"inverse_square\" or \"none\")");
+  }
+  return light;
+}
+
+Material read_material(const JsonMember& member) {
+  if (member.key.empty()) throw SceneError(member.key_where, "a material name must not be empty");
+  const JsonObjectReader reader(member.value, "material " + json_quote(member.key),
+                                {"colour", "kd", "ks", "exponent", "kr", "kt", "eta"});
+  Material m;
+  m.name = member.key;
+  m.colour = optional_rgb(reader, "colour", m.colour);
+  m.kd = optional_number(reader, "kd", m.kd, kNonNegative, "must be >= 0");
+  m.ks = optional_number(reader, "ks", m.ks, kNonNegative, "must be >= 0");
+  m.exponent = optional_number(reader, "exponent", m.exponent, kPositive, "must be > 0");
+  m.kr = optional_number(reader, "kr", m.kr, kNonNegative, "must be >= 0");
+  m.kt = optional_number(
+      reader, "kt", m.kt, [](double v) { return v >= 0.0 && v <= 1.0; }, "must be in [0, 1]");
+  m.eta = optional_number(reader, "eta", m.eta, kPositive, "must be > 0");
+  return m;
+}
+
+RenderSettings read_render(const JsonValue& value) {
+  const JsonObjectReader reader(value, "render",
+                                {"max_depth", "min_weight", "spp", "background", "ambient"});
+  RenderSettings r;
+  r.max_depth = optional_int(
+      reader, "max_depth", r.max_depth, [](int v) { return v >= 1; }, "must be >= 1");
+  r.min_weight = optional_number(
+      reader, "min_weight", r.min_weight, [](double v) { return v >= 0.0 && v < 1.0; },
+      "must be in [0, 1)");
+  r.samples_per_pixel = optional_int(
+      reader, "spp", r.samples_per_pixel, [](int v) { return v >= 1; }, "must be >= 1");
+  r.background = optional_rgb(reader, "background", r.background);
+  r.ambient = optional_rgb(reader, "ambient", r.ambient);
+  return r;
+}
+
+LightMeshSettings read_light_mesh(const JsonValue& value) {
+  const JsonObjectReader reader(value, "light_mesh", {"step", "radius_factor"});
+  LightMeshSettings s;
+  s.step = optional_number(reader, "step", s.step, kPositive, "must be > 0");
+  s.radius_factor = optional_number(
+      reader, "radius_factor", s.radius_factor, [](double v) { return v >= kMinRadiusFactor; },
+      "must be >= sqrt(3)/2 = 0.866 (a sphere of radius kl*h can then contain no lattice point)");
+  return s;
+}
+
+}  // namespace
+
+Scene interpret_scene(const JsonValue& root, const std::string& file_name,
+                      const std::string& base_dir, const SceneLoadOptions& options,
+                      std::map<std::string, ObjModel>* preloaded) {
+  if (!root.is_object()) fail(root, "expected an object for the scene, found " + root.describe());
+  read_format(root);
+  const JsonObjectReader reader(
+      root, "the scene",
+      {"format", "name", "camera", "lights", "materials", "shapes", "render", "light_mesh"});
+  Scene scene;
+  scene.source_path = file_name;
+  scene.name = fs::path(file_name).stem().string();
+  if (const JsonValue* name = reader.find("name")) scene.name = json_string(*name, "name");
+  scene.camera = read_camera(reader.require("camera"));
+  if (const JsonValue* lights = reader.find("lights"))
+    for (const JsonValue& light : json_array(*lights, "lights").items())
+      scene.lights.push_back(read_light(light));
+
+  ShapeContext context;
+  context.base_dir = base_dir;
+  context.preloaded = preloaded;
+  context.warn = options.on_warning;
+  if (const JsonValue* materials = reader.find("materials")) {
+    if (!materials->is_object())
+      fail(*materials,
+           "expected an object (name -> material) for 'materials', found " + materials->describe());
+    for (const JsonMember& member : materials->members()) {
+      if (member.key == "comment" && member.value.is_string()) continue;
+      scene.materials.push_back(read_material(member));
+      context.material_names.push_back(member.key);
+    }
+  }
+  if (const JsonValue* shapes = reader.find("shapes"))
+    for (const JsonValue& shape : json_array(*shapes, "shapes").items())
+      read_shape(shape, context, scene);
+  if (const JsonValue* render = reader.find("render")) scene.render = read_render(*render);
+  if (const JsonValue* light_mesh = reader.find("light_mesh"))
+    scene.light_mesh = read_light_mesh(*light_mesh);
+  return scene;
+}
+
+Scene parse_scene(const std::string& json_text, const std::string& file_name,
+                  const std::string& base_dir, const SceneLoadOptions& options) {
+  JsonValue root = parse_json(json_text, file_name);
+  for (const std::string& assignment : options.overrides) apply_json_override(root, assignment);
+  return interpret_scene(root, file_name, base_dir, options);
+}
+
+Scene load_scene(const std::string& path, const SceneLoadOptions& options) {
+  std::string ext = fs::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".obj") return load_obj_scene(path, options);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError("cannot open scene file '" + path + "'");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw IoError("cannot read scene file '" + path + "'");
+  const std::string dir = fs::path(path).parent_path().string();
+  return parse_scene(text.str(), path, dir.empty() ? "." : dir, options);
+}
+
+}  // namespace lmm

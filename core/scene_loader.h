@@ -1,0 +1,45 @@
+#pragma once
+// Reading scene files (docs/scene-format.md) into a Scene. Every problem in the input is a
+// SceneError whose location names the offending value ("scene.json:12:7") and whose message
+// quotes it; a file that cannot be opened is an IoError.
+
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/json.h"
+#include "core/scene.h"
+
+namespace lmm {
+
+struct ObjModel;
+
+struct SceneLoadOptions {
+  // "dotted.path=value" assignments from -D, applied in order to the JSON tree before it is
+  // interpreted (see apply_json_override).
+  std::vector<std::string> overrides;
+  // Called for input that was read but deserves a look (zero-area triangles dropped, OBJ
+  // warnings). Nothing is reported when empty.
+  std::function<void(const SourceLocation& where, const std::string& message)> on_warning;
+};
+
+// Reads a .json scene, or an .obj model rendered directly (see obj_scene.h).
+Scene load_scene(const std::string& path, const SceneLoadOptions& options = {});
+
+// Reads scene JSON text. file_name is used in locations and for the default scene name (its
+// stem); relative mesh paths are resolved against base_dir.
+Scene parse_scene(const std::string& json_text, const std::string& file_name,
+                  const std::string& base_dir, const SceneLoadOptions& options = {});
+
+// Interprets a parsed scene tree whose overrides are already applied. `preloaded` holds OBJ
+// models already read, by resolved path; an entry is taken by the first mesh shape naming it.
+Scene interpret_scene(const JsonValue& root, const std::string& file_name,
+                      const std::string& base_dir, const SceneLoadOptions& options = {},
+                      std::map<std::string, ObjModel>* preloaded = nullptr);
+
+// The smallest light_mesh.radius_factor: below it, a point at the centre of a lattice cell has
+// no lattice point within radius_factor * step.
+inline constexpr double kMinRadiusFactor = 0.86602540378443864676;  // sqrt(3) / 2
+
+}  // namespace lmm

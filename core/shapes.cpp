@@ -1,0 +1,318 @@
+#include "core/shapes.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+
+namespace lmm {
+
+namespace fs = std::filesystem;
+
+// ------------------------------------------------------------------------------ mesh building
+
+TriangleMesh make_box(const Vec3& lo, const Vec3& hi) {
+  TriangleMesh mesh;
+  mesh.name = "box";
+  // Vertex i has hi.x if bit 0 is set, hi.y for bit 1, hi.z for bit 2.
+  for (int i = 0; i < 8; ++i) {
+    mesh.positions.push_back(static_cast<float>(i & 1 ? hi.x : lo.x));
+    mesh.positions.push_back(static_cast<float>(i & 2 ? hi.y : lo.y));
+    mesh.positions.push_back(static_cast<float>(i & 4 ? hi.z : lo.z));
+  }
+  mesh.positions.push_back(0.0f);  // Embree's padding float
+  mesh.vertex_count = 8;
+  // Each face as a quad a,b,c,d counter-clockwise from outside: -x, +x, -y, +y, -z, +z.
+  static constexpr uint32_t kFaces[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4},
+                                            {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
+  for (const auto& f : kFaces)
+    mesh.indices.insert(mesh.indices.end(), {f[0], f[1], f[2], f[0], f[2], f[3]});
+  return mesh;
+}
+
+TriangleMesh make_quad(const Vec3& corner, const Vec3& edge1, const Vec3& edge2) {
+  TriangleMesh mesh;
+  mesh.name = "quad";
+  for (const Vec3& p : {corner, corner + edge1, corner + edge1 + edge2, corner + edge2}) {
+    mesh.positions.push_back(static_cast<float>(p.x));
+    mesh.positions.push_back(static_cast<float>(p.y));
+    mesh.positions.push_back(static_cast<float>(p.z));
+  }
+  mesh.positions.push_back(0.0f);
+  mesh.vertex_count = 4;
+  mesh.indices = {0, 1, 2, 0, 2, 3};
+  return mesh;
+}
+
+void transform_mesh(TriangleMesh& mesh, const Transform& transform) {
+  if (transform.is_identity()) return;
+  for (size_t i = 0; i < mesh.vertex_count; ++i) {
+    const Vec3 p = transform.point(mesh.vertex(static_cast<uint32_t>(i)));
+    for (int k = 0; k < 3; ++k) mesh.positions[3 * i + k] = static_cast<float>(p[k]);
+  }
+  for (size_t i = 0; i + 2 < mesh.normals.size(); i += 3) {
+    const Vec3 n = transform.normal({mesh.normals[i], mesh.normals[i + 1], mesh.normals[i + 2]});
+    const double len = length(n);
+    // A zero normal stays zero: the renderer then falls back to the facet normal.
+    const Vec3 unit = len > 0.0 && std::isfinite(len) ? n / len : Vec3{};
+    for (int k = 0; k < 3; ++k) mesh.normals[i + k] = static_cast<float>(unit[k]);
+  }
+  if (transform.flips_orientation())
+    for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3)
+      std::swap(mesh.indices[t + 1], mesh.indices[t + 2]);
+}
+
+size_t remove_degenerate_triangles(TriangleMesh& mesh) {
+  size_t kept = 0;
+  const size_t count = mesh.triangle_count();
+  for (size_t t = 0; t < count; ++t) {
+    const uint32_t* tri = &mesh.indices[3 * t];
+    const Vec3 p0 = mesh.vertex(tri[0]);
+    const Vec3 n = cross(mesh.vertex(tri[1]) - p0, mesh.vertex(tri[2]) - p0);
+    if (!(length_squared(n) > 0.0)) continue;  // zero, or NaN from a non-finite vertex
+    if (kept != t) std::copy(tri, tri + 3, &mesh.indices[3 * kept]);
+    ++kept;
+  }
+  mesh.indices.resize(3 * kept);
+  return count - kept;
+}
+
+std::string resolve_scene_path(const std::string& base_dir, const std::string& file) {
+  const fs::path p(file);
+  const fs::path full = p.is_absolute() ? p : fs::path(base_dir) / p;
+  return full.lexically_normal().string();
+}
+
+// ---------------------------------------------------------------------------- shape reading
+
+namespace {
+
+constexpr std::string_view kShapeTypes[] = {"sphere", "box", "quad", "mesh"};
+
+[[noreturn]] void fail(const JsonValue& at, const std::string& message) {
+  throw SceneError(at.where(), message);
+}
+
+uint32_t material_index(const JsonValue& value, const ShapeContext& context) {
+  const std::string& name = json_string(value, "material");
+  const auto& names = context.material_names;
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it != names.end()) return static_cast<uint32_t>(it - names.begin());
+  std::string message = "unknown material " + json_quote(name);
+  const std::string suggestion = closest_match(name, std::span<const std::string>(names));
+  if (!suggestion.empty()) {
+    message += " (did you mean " + json_quote(suggestion) + "?)";
+  } else if (names.empty()) {
+    message += " (the scene defines no materials)";
+  } else {
+    message += " (the scene defines";
+    for (const std::string& n : names) message += " " + json_quote(n);
+    message += ")";
+  }
+  fail(value, message);
+}
+
+Transform optional_transform(const JsonObjectReader& reader) {
+  const JsonValue* steps = reader.find("transform");
+  return steps ? parse_transform(*steps) : Transform();
+}
+
+void check_finite(const TriangleMesh& mesh, const JsonValue& at, const std::string& what) {
+  for (size_t i = 0; i < 3 * mesh.vertex_count; ++i)
+    if (!std::isfinite(mesh.positions[i]))
+      fail(at, what + " has a non-finite vertex position (vertex " + std::to_string(i / 3) +
+                   "; check the transform)");
+}
+
+void read_sphere(const JsonObjectReader& reader, ShapeContext& context, Scene& scene) {
+  Sphere sphere;
+  sphere.centre = json_vec3(reader.require("centre"), "centre");
+  const JsonValue& radius = reader.require("radius");
+  sphere.radius = json_number(radius, "radius");
+  if (!(sphere.radius > 0.0)) fail(radius, "'radius' must be > 0, found " + radius.number_text());
+  sphere.material = material_index(reader.require("material"), context);
+  sphere.where = reader.object().where();
+  if (const JsonValue* steps = reader.find("transform")) {
+    const Transform t = parse_transform(*steps);
+    const std::optional<double> scale = t.similarity_scale();
+    if (!scale)
+      fail(*steps,
+           "the transform of a sphere must be a similarity (rotation, uniform scale, "
+           "translation): " +
+               steps->dump() + " would make an ellipsoid");
+    sphere.centre = t.point(sphere.centre);
+    sphere.radius *= *scale;
+    if (!is_finite(sphere.centre) || !std::isfinite(sphere.radius))
+      fail(*steps, "the transformed sphere is not finite");
+  }
+  scene.spheres.push_back(sphere);
+}
+
+void read_box(const JsonObjectReader& reader, ShapeContext& context, Scene& scene) {
+  const JsonValue& lo_value = reader.require("min");
+  const JsonValue& hi_value = reader.require("max");
+  const Vec3 lo = json_vec3(lo_value, "min"), hi = json_vec3(hi_value, "max");
+  for (size_t axis = 0; axis < 3; ++axis) {
+    if (lo[static_cast<int>(axis)] < hi[static_cast<int>(axis)]) continue;
+    const std::string name(1, "xyz"[axis]);
+    fail(hi_value.items()[axis],
+         "degenerate box: max." + name + " = " + hi_value.items()[axis].number_text() +
+             " is not greater than min." + name + " = " + lo_value.items()[axis].number_text());
+  }
+  TriangleMesh mesh = make_box(lo, hi);
+  mesh.material = material_index(reader.require("material"), context);
+  transform_mesh(mesh, optional_transform(reader));
+  check_finite(mesh, reader.object(), "the box");
+  mesh.where = reader.object().where();
+  scene.meshes.push_back(std::move(mesh));
+}
+
+void read_quad(const JsonObjectReader& reader, ShapeContext& context, Scene& scene) {
+  const Vec3 corner = json_vec3(reader.require("corner"), "corner");
+  const JsonValue& e1_value = reader.require("edge1");
+  const JsonValue& e2_value = reader.require("edge2");
+  const Vec3 e1 = json_vec3(e1_value, "edge1"), e2 = json_vec3(e2_value, "edge2");
+  if (length(e1) == 0.0) fail(e1_value, "degenerate quad: 'edge1' has zero length");
+  if (length(e2) == 0.0) fail(e2_value, "degenerate quad: 'edge2' has zero length");
+  // Relative test: the sine of the angle between the edges.
+  if (length(cross(e1, e2)) <= 1e-12 * length(e1) * length(e2))
+    fail(e2_value, "degenerate quad: 'edge1' " + e1_value.dump() + " and 'edge2' " +
+                       e2_value.dump() + " are parallel");
+  TriangleMesh mesh = make_quad(corner, e1, e2);
+  mesh.material = material_index(reader.require("material"), context);
+  transform_mesh(mesh, optional_transform(reader));
+  check_finite(mesh, reader.object(), "the quad");
+  mesh.where = reader.object().where();
+  scene.meshes.push_back(std::move(mesh));
+}
+
+std::string lowercase_extension(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+void read_mesh(const JsonObjectReader& reader, ShapeContext& context, Scene& scene) {
+  const JsonValue& file_value = reader.require("file");
+  const std::string& file = json_string(file_value, "file");
+  const std::string path = resolve_scene_path(context.base_dir, file);
+  const std::string ext = lowercase_extension(file);
+  if (ext != ".ply" && ext != ".obj")
+    fail(file_value, "unsupported mesh file type '" + ext + "' in " + json_quote(file) +
+                         " (expected .obj or .ply)");
+  const JsonValue* material_value = reader.find("material");
+  if (ext == ".ply" && !material_value)
+    fail(reader.object(),
+         "missing key 'material' in mesh (only OBJ files carry their own materials)");
+  const bool smooth = reader.find("smooth") ? json_bool(*reader.find("smooth"), "smooth") : true;
+  const Transform transform = optional_transform(reader);
+  const bool has_material = material_value != nullptr;
+  const uint32_t material = has_material ? material_index(*material_value, context) : 0;
+
+  // A preloaded model is taken, not copied: a second shape naming the file reads it again.
+  std::optional<ObjModel> preloaded;
+  if (context.preloaded) {
+    const auto it = context.preloaded->find(path);
+    if (it != context.preloaded->end()) {
+      preloaded = std::move(it->second);
+      context.preloaded->erase(it);
+    }
+  }
+  std::error_code ec;
+  if (!preloaded && !fs::is_regular_file(path, ec))
+    fail(file_value, "mesh file " + json_quote(file) + " not found (looked for " + path + ")");
+
+  ObjModel model;
+  try {
+    if (ext == ".ply") {
+      model.meshes.push_back(load_ply(path));
+    } else if (preloaded) {
+      model = std::move(*preloaded);
+    } else {
+      model = load_obj(path);
+    }
+  } catch (const SceneError& e) {
+    throw SceneError(e.where(), e.message() + "\n" + file_value.where().to_string() +
+                                    ": note: mesh file named here");
+  }
+  for (const std::string& w : model.warnings)
+    if (context.warn) context.warn({path, 0, 0}, w);
+
+  // MTL materials join the scene's list once per shape, in the order the meshes use them.
+  std::map<uint32_t, uint32_t> scene_material_of;
+  if (!has_material && !model.missing_material_libraries.empty())
+    fail(file_value, "material library " + json_quote(model.missing_material_libraries.front()) +
+                         " of " + json_quote(file) + " not found; give the mesh a 'material'");
+
+  size_t triangles = 0, dropped = 0;
+  for (TriangleMesh& mesh : model.meshes) {
+    if (has_material) {
+      mesh.material = material;
+    } else {
+      const auto [it, inserted] = scene_material_of.try_emplace(mesh.material, 0);
+      if (inserted) {
+        it->second = static_cast<uint32_t>(scene.materials.size());
+        scene.materials.push_back(model.materials[mesh.material]);
+      }
+      mesh.material = it->second;
+    }
+    if (!smooth) mesh.normals.clear();
+    transform_mesh(mesh, transform);
+    check_finite(mesh, file_value, "mesh " + json_quote(file));
+    triangles += mesh.triangle_count();
+    dropped += remove_degenerate_triangles(mesh);
+    mesh.where = reader.object().where();
+  }
+  if (triangles == dropped)
+    fail(file_value,
+         "mesh " + json_quote(file) + " has no triangles of non-zero area" +
+             (dropped ? " (" + std::to_string(dropped) + " degenerate triangles dropped)"
+                      : std::string(" (the file has no faces)")));
+  if (dropped && context.warn)
+    context.warn(file_value.where(), "dropped " + std::to_string(dropped) +
+                                         " zero-area triangles of " + std::to_string(triangles) +
+                                         " in mesh " + json_quote(file));
+  for (TriangleMesh& mesh : model.meshes)
+    if (mesh.triangle_count() > 0) scene.meshes.push_back(std::move(mesh));
+}
+
+}  // namespace
+
+void read_shape(const JsonValue& shape, ShapeContext& context, Scene& scene) {
+  if (!shape.is_object()) fail(shape, "expected an object for a shape, found " + shape.describe());
+  const JsonValue* type_value = shape.find("type");
+  if (!type_value) fail(shape, "missing key 'type' in shape (sphere, box, quad or mesh)");
+  const std::string& type = json_string(*type_value, "type");
+  const size_t first_mesh = scene.meshes.size();
+  if (type == "sphere") {
+    read_sphere(
+        JsonObjectReader(shape, "sphere", {"type", "material", "transform", "centre", "radius"}),
+        context, scene);
+  } else if (type == "box") {
+    read_box(
+        JsonObjectReader(shape, "box", {"type", "name", "material", "transform", "min", "max"}),
+        context, scene);
+  } else if (type == "quad") {
+    read_quad(
+        JsonObjectReader(shape, "quad",
+                         {"type", "name", "material", "transform", "corner", "edge1", "edge2"}),
+        context, scene);
+  } else if (type == "mesh") {
+    read_mesh(JsonObjectReader(shape, "mesh",
+                               {"type", "name", "material", "transform", "file", "smooth"}),
+              context, scene);
+  } else {
+    const std::string suggestion =
+        closest_match(type, std::span<const std::string_view>(kShapeTypes));
+    fail(*type_value, "unknown shape type " + json_quote(type) +
+                          (suggestion.empty() ? " (expected sphere, box, quad or mesh)"
+                                              : " (did you mean " + json_quote(suggestion) + "?)"));
+  }
+  if (const JsonValue* name = shape.find("name")) {
+    const std::string& n = json_string(*name, "name");
+    for (size_t i = first_mesh; i < scene.meshes.size(); ++i) scene.meshes[i].name = n;
+  }
+}
+
+}  // namespace lmm

@@ -1,0 +1,8 @@
+# integrators: one per file pair over a shared Whitted tree walker and tile renderer.
+add_library(lmm_integrators STATIC
+  whitted_walker.cpp
+  shading.cpp
+  tile_renderer.cpp
+  rrta.cpp
+  integrator_registry.cpp)
+target_link_libraries(lmm_integrators PUBLIC lmm_lightmesh TBB::tbb)

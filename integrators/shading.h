@@ -1,0 +1,31 @@
+#pragma once
+// The local illumination term Q(i,P) of formula (1) and the shading frame it is evaluated in.
+
+#include "core/colour.h"
+#include "core/math.h"
+#include "core/scene.h"
+
+namespace lmm {
+
+// Everything about a shading point that a direct-lighting rule needs.
+struct ShadingPoint {
+  SurfacePoint surface;
+  const Material* material = nullptr;
+  Vec3 normal;            // shading normal turned towards the side the ray arrived from
+  Vec3 geometric_normal;  // geometric normal turned the same way
+  Vec3 to_viewer;         // unit, from the point back along the arriving ray
+};
+
+// Builds the shading frame for a hit of `ray`.
+ShadingPoint make_shading_point(const Scene& scene, const Ray& ray, const SurfaceHit& hit);
+
+// I * falloff(distance): the irradiance scale of a point light at `distance`.
+double light_falloff(const PointLight& light, double distance);
+
+// Q(i,P) for a light seen in unit direction `to_light` at `distance` (the path length in refracted
+// modes): I * falloff(d) * (kd * colour * max(0, n.l) + ks * max(0, r.v)^exponent).
+// Zero when the light is behind the shaded side (n.l <= 0).
+Rgb local_illumination(const ShadingPoint& sp, const PointLight& light, const Vec3& to_light,
+                       double distance);
+
+}  // namespace lmm

@@ -1,0 +1,87 @@
+#include "integrators/tile_renderer.h"
+
+#include <tbb/blocked_range2d.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include "core/camera.h"
+#include "core/progress.h"
+#include "integrators/whitted_walker.h"
+
+namespace lmm {
+
+namespace {
+constexpr int kTileSize = 16;
+}
+
+void RenderCounters::add(const RenderCounters& o) {
+  primary_rays += o.primary_rays;
+  reflection_rays += o.reflection_rays;
+  refraction_rays += o.refraction_rays;
+  shadow_rays += o.shadow_rays;
+  segment_tests += o.segment_tests;
+  shading_points += o.shading_points;
+  lattice_fallbacks += o.lattice_fallbacks;
+  interpolation_points += o.interpolation_points;
+}
+
+TileRenderResult render_tiles(const Scene& scene, const RayTracer& tracer,
+                              const DirectLighting& lighting, const TileRenderOptions& options) {
+  const PinholeCamera camera(scene.camera);
+  const int width = camera.width(), height = camera.height();
+  const int spp = scene.render.samples_per_pixel;
+  const WhittedWalker walker(scene, tracer, lighting);
+
+  TileRenderResult result{Image(width, height), {}, 0.0};
+  Image& image = result.image;
+  ImagePlane* depth = options.aov_depth ? &image.add_plane("depth", 1) : nullptr;
+  ImagePlane* normal = options.aov_normal ? &image.add_plane("normal", 3) : nullptr;
+  ImagePlane* traced = options.aov_shadow_rays ? &image.add_plane("shadow_rays", 1) : nullptr;
+
+  const int tiles_x = (width + kTileSize - 1) / kTileSize;
+  const int tiles_y = (height + kTileSize - 1) / kTileSize;
+  ProgressReporter progress("render", uint64_t(tiles_x) * tiles_y, options.progress);
+  tbb::enumerable_thread_specific<RenderCounters> thread_counters;
+  const Timer timer;
+
+  tbb::parallel_for(
+      tbb::blocked_range2d<int>(0, tiles_y, 1, 0, tiles_x, 1),
+      [&](const tbb::blocked_range2d<int>& tiles) {
+        RenderCounters& counters = thread_counters.local();
+        for (int ty = tiles.rows().begin(); ty != tiles.rows().end(); ++ty) {
+          for (int tx = tiles.cols().begin(); tx != tiles.cols().end(); ++tx) {
+            const int y_end = std::min(height, (ty + 1) * kTileSize);
+            const int x_end = std::min(width, (tx + 1) * kTileSize);
+            for (int y = ty * kTileSize; y < y_end; ++y) {
+              for (int x = tx * kTileSize; x < x_end; ++x) {
+                const uint64_t traced_before = counters.shadow_rays + counters.segment_tests;
+                Rgb sum;
+                PrimaryHitInfo first;
+                for (int k = 0; k < spp; ++k) {
+                  double dx, dy;
+                  stratified_sample_offset(k, spp, dx, dy);
+                  sum += walker.trace_camera_ray(camera.ray(x + dx, y + dy), counters,
+                                                 k == 0 ? &first : nullptr);
+                }
+                image.set_rgb(x, y, sum / double(spp));
+                if (depth) depth->set(x, y, float(first.distance));
+                if (normal) {
+                  for (int c = 0; c < 3; ++c) normal->at(x, y, c) = float(first.normal[c]);
+                }
+                if (traced) {
+                  const uint64_t after = counters.shadow_rays + counters.segment_tests;
+                  traced->set(x, y, float(after - traced_before));
+                }
+              }
+            }
+            progress.update(1);
+          }
+        }
+      });
+  progress.done();
+  result.seconds = timer.seconds();
+  for (const RenderCounters& c : thread_counters) result.counters.add(c);
+  return result;
+}
+
+}  // namespace lmm

@@ -1,0 +1,57 @@
+#include "integrators/whitted_walker.h"
+
+namespace lmm {
+
+WhittedWalker::WhittedWalker(const Scene& scene, const RayTracer& tracer,
+                             const DirectLighting& lighting)
+    : scene_(scene), tracer_(tracer), lighting_(lighting) {}
+
+Rgb WhittedWalker::trace_camera_ray(const Ray& ray, RenderCounters& counters,
+                                    PrimaryHitInfo* info) const {
+  ++counters.primary_rays;
+  return trace(ray, 1, 1.0, counters, info);
+}
+
+Rgb WhittedWalker::trace(const Ray& ray, int depth, double weight, RenderCounters& counters,
+                         PrimaryHitInfo* info) const {
+  const SurfaceHit hit = tracer_.intersect(ray);
+  if (!hit.hit) return scene_.render.background;
+
+  const ShadingPoint sp = make_shading_point(scene_, ray, hit);
+  const Material& m = *sp.material;
+  if (info) {
+    info->hit = true;
+    info->distance = hit.t * length(ray.direction);
+    info->normal = sp.normal;
+  }
+  ++counters.shading_points;
+  Rgb radiance = scene_.render.ambient * m.colour * m.kd + lighting_.shade(sp, counters);
+  if (depth >= scene_.render.max_depth) return radiance;
+
+  const Vec3 d = normalize(ray.direction);
+  double reflect_weight = m.kr;
+  if (m.kt > 0.0) {
+    // Entering when the ray meets the outward normal head-on; eta is inside over outside.
+    const bool entering = dot(d, sp.surface.geometric_normal) < 0.0;
+    const double eta = entering ? 1.0 / m.eta : m.eta;
+    Vec3 refracted;
+    if (refract(d, sp.normal, eta, refracted)) {
+      if (weight * m.kt >= scene_.render.min_weight) {
+        ++counters.refraction_rays;
+        Ray next{sp.surface.spawn_point(refracted), refracted};
+        radiance += m.kt * trace(next, depth + 1, weight * m.kt, counters, nullptr);
+      }
+    } else {
+      reflect_weight += m.kt;  // total internal reflection: the transmitted share is reflected
+    }
+  }
+  if (reflect_weight > 0.0 && weight * reflect_weight >= scene_.render.min_weight) {
+    const Vec3 reflected = reflect(d, sp.normal);
+    ++counters.reflection_rays;
+    Ray next{sp.surface.spawn_point(reflected), reflected};
+    radiance += reflect_weight * trace(next, depth + 1, weight * reflect_weight, counters, nullptr);
+  }
+  return radiance;
+}
+
+}  // namespace lmm

@@ -1,0 +1,34 @@
+#pragma once
+// Whitted's recursive ray tree, shared by every method: at each hit the method's direct lighting
+// plus ambient, then the mirror-reflected (weight kr) and refracted (weight kt) branches.
+
+#include "accel/ray_tracer.h"
+#include "core/scene.h"
+#include "integrators/integrator.h"
+
+namespace lmm {
+
+// What the primary hit of a camera ray looked like (for AOVs).
+struct PrimaryHitInfo {
+  bool hit = false;
+  double distance = 0.0;
+  Vec3 normal;
+};
+
+class WhittedWalker {
+ public:
+  WhittedWalker(const Scene& scene, const RayTracer& tracer, const DirectLighting& lighting);
+
+  // Radiance along a camera ray (unit direction).
+  Rgb trace_camera_ray(const Ray& ray, RenderCounters& counters, PrimaryHitInfo* info) const;
+
+ private:
+  Rgb trace(const Ray& ray, int depth, double weight, RenderCounters& counters,
+            PrimaryHitInfo* info) const;
+
+  const Scene& scene_;
+  const RayTracer& tracer_;
+  const DirectLighting& lighting_;
+};
+
+}  // namespace lmm

@@ -1,0 +1,11 @@
+# lightmesh: lattice, sparse storage, preprocessing, interpolation (algorithm Psi).
+# It knows no integrator.
+add_library(lmm_lightmesh STATIC
+  lattice.cpp
+  distance.cpp
+  needed_points.cpp
+  sparse_lattice.cpp
+  light_mesh.cpp
+  interpolation.cpp
+  light_mesh_cache.cpp)
+target_link_libraries(lmm_lightmesh PUBLIC lmm_accel TBB::tbb)

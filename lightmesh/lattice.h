@@ -1,0 +1,124 @@
+#pragma once
+// The light-mesh lattice x = origin + h*(a,b,c) with integer a,b,c (section 3 of the method
+// document), and the packed 64-bit key the sparse storage sorts and looks points up by.
+
+#include <algorithm>
+#include <cmath>
+#include <compare>
+#include <cstdint>
+
+#include "core/math.h"
+#include "core/scene.h"
+
+namespace lmm {
+
+struct LatticeCoord {
+  int32_t a = 0, b = 0, c = 0;
+
+  constexpr int32_t operator[](int axis) const { return axis == 0 ? a : (axis == 1 ? b : c); }
+  constexpr auto operator<=>(const LatticeCoord&) const = default;
+};
+
+// Smallest accepted kl. A cube cell's centre is h*sqrt(3)/2 from its corners, so with a smaller
+// radius some shading points would have no lattice point at all in their sphere and LMM would
+// silently fall back to shadow rays there.
+inline constexpr double kMinRadiusFactor = 0.86602540378443864676;  // sqrt(3)/2
+
+// Lattice coordinates must lie in [-kMaxLatticeIndex, kMaxLatticeIndex): the packed key gives
+// each axis 21 bits. That is 2^21 points per axis, far beyond any mesh that fits in memory.
+inline constexpr int64_t kMaxLatticeIndex = int64_t(1) << 20;
+
+class Lattice {
+ public:
+  // The origin is a fixed point, not derived from the scene bounds, so a mesh with the same step
+  // is the same set of points whatever the scene's extent (reproducible meshes and caches).
+  // Throws UsageError unless step > 0 (finite) and radius_factor >= sqrt(3)/2 (finite).
+  explicit Lattice(double step, double radius_factor, const Vec3& origin = Vec3{0, 0, 0});
+  static Lattice from_settings(const LightMeshSettings& settings) {
+    return Lattice(settings.step, settings.radius_factor);
+  }
+
+  double step() const { return step_; }
+  double radius_factor() const { return radius_factor_; }
+  double radius() const { return radius_; }  // r = kl * h
+  const Vec3& origin() const { return origin_; }
+
+  // Every module computes a point's position with this one expression, so the distance test
+  // that decides whether a point is stored and the interpolation query agree bit for bit.
+  Vec3 point(const LatticeCoord& k) const {
+    return {origin_.x + step_ * k.a, origin_.y + step_ * k.b, origin_.z + step_ * k.c};
+  }
+
+  // Smallest / largest lattice index whose coordinate on `axis` is >= lo / <= hi. The results
+  // may be one step off from rounding; callers filter with an exact distance test. Clamped
+  // before the conversion, which is undefined for out-of-range doubles.
+  int64_t index_at_or_above(int axis, double lo) const {
+    return int64_t(std::clamp(std::ceil((lo - origin_[axis]) / step_), -9.0e18, 9.0e18));
+  }
+  int64_t index_at_or_below(int axis, double hi) const {
+    return int64_t(std::clamp(std::floor((hi - origin_[axis]) / step_), -9.0e18, 9.0e18));
+  }
+
+  // Number of lattice points in the closed box (the "dense grid" a full 3D array would store).
+  uint64_t dense_point_count(const Bounds3& box) const;
+
+ private:
+  double step_;
+  double radius_factor_;
+  double radius_;
+  Vec3 origin_;
+};
+
+// ---- Packed keys -------------------------------------------------------------------------------
+// Storage groups points into 4x4x4 bricks. A key is [brick x | brick y | brick z | local index]
+// with 19 biased bits per brick coordinate and 6 bits for the point within the brick, so sorting
+// keys sorts bricks and keeps each brick's points together.
+
+using PointKey = uint64_t;
+using BrickKey = uint64_t;
+
+inline constexpr int kBrickShift = 2;  // 4 points per brick edge
+inline constexpr int kBrickEdge = 1 << kBrickShift;
+inline constexpr int kBrickBits = 19;
+inline constexpr int64_t kBrickBias = int64_t(1) << (kBrickBits - 1);
+
+// True if every coordinate lies in the packable range.
+inline bool packable(int64_t a, int64_t b, int64_t c) {
+  auto ok = [](int64_t v) { return v >= -kMaxLatticeIndex && v < kMaxLatticeIndex; };
+  return ok(a) && ok(b) && ok(c);
+}
+
+inline BrickKey brick_key_of(const LatticeCoord& k) {
+  // Arithmetic shift: floor division by the brick edge, also for negative coordinates.
+  const uint64_t bx = uint64_t((k.a >> kBrickShift) + kBrickBias);
+  const uint64_t by = uint64_t((k.b >> kBrickShift) + kBrickBias);
+  const uint64_t bz = uint64_t((k.c >> kBrickShift) + kBrickBias);
+  return (bx << (2 * kBrickBits)) | (by << kBrickBits) | bz;
+}
+
+inline unsigned local_index_of(const LatticeCoord& k) {
+  const unsigned m = kBrickEdge - 1;
+  return (unsigned(k.a) & m) | ((unsigned(k.b) & m) << kBrickShift) |
+         ((unsigned(k.c) & m) << (2 * kBrickShift));
+}
+
+inline PointKey point_key_of(const LatticeCoord& k) {
+  return (brick_key_of(k) << (3 * kBrickShift)) | local_index_of(k);
+}
+
+inline LatticeCoord coord_of(BrickKey brick, unsigned local) {
+  const uint64_t field = (uint64_t(1) << kBrickBits) - 1;
+  const int32_t bx = int32_t(int64_t((brick >> (2 * kBrickBits)) & field) - kBrickBias);
+  const int32_t by = int32_t(int64_t((brick >> kBrickBits) & field) - kBrickBias);
+  const int32_t bz = int32_t(int64_t(brick & field) - kBrickBias);
+  const unsigned m = kBrickEdge - 1;
+  return {bx * kBrickEdge + int32_t(local & m),
+          by * kBrickEdge + int32_t((local >> kBrickShift) & m),
+          bz * kBrickEdge + int32_t((local >> (2 * kBrickShift)) & m)};
+}
+
+inline LatticeCoord coord_of(PointKey key) {
+  return coord_of(key >> (3 * kBrickShift), unsigned(key & 63u));
+}
+
+}  // namespace lmm

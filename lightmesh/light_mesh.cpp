@@ -1,0 +1,154 @@
+#include "lightmesh/light_mesh.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace lmm {
+namespace {
+
+// Segments per value-source call: large enough for the tracer's stream batches to pay off,
+// small enough for the buffers to stay in L1/L2.
+constexpr size_t kBatchPoints = 256;
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void check_value(float v, double bound) {
+  if (std::isfinite(v) && v >= 0.0f && double(v) <= bound) return;
+  std::ostringstream os;
+  os << "light mesh value source returned " << v << " (values must be finite, >= 0";
+  if (std::isfinite(bound)) os << " and <= its max_value() " << bound;
+  os << ")";
+  throw Error(os.str());
+}
+
+}  // namespace
+
+uint64_t StraightTransmittanceSource::evaluate(std::span<const Vec3> points, size_t light,
+                                               std::span<float> out) const {
+  const Vec3 l = scene_.lights.at(light).position;
+  std::vector<Segment> segments(points.size());
+  // From the light to the lattice point: a segment's end point does not count as a crossing, so
+  // a lattice point lying exactly on a surface (a floor at y = 0 and the lattice origin at 0)
+  // gets the value of the light's side instead of a coin toss of self-intersection.
+  for (size_t k = 0; k < points.size(); ++k) segments[k] = {l, points[k]};
+  tracer_.transmittance(segments, out);
+  return points.size();
+}
+
+void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& source) {
+  const auto start = std::chrono::steady_clock::now();
+  const size_t lights = mesh.light_count;
+  const size_t n = mesh.points.point_count();
+  const std::optional<double> bound = source.max_value();
+  if (bound && !(std::isfinite(*bound) && *bound > 0.0))
+    throw Error("light mesh value source has a max_value() that is not a positive number");
+
+  mesh.values.assign(n * lights, 0);
+  mesh.scale.assign(lights, bound ? *bound : 1.0);
+  // Without a known bound the scale needs every value first: keep floats until then.
+  std::vector<float> raw(bound ? 0 : n * lights);
+  // A tiny slack for a source whose float results round up past its own bound (1.0f is exact).
+  const double limit = bound ? *bound * (1.0 + 1e-6) : INFINITY;
+
+  std::span<const Brick> bricks = mesh.points.bricks();
+  const size_t per_brick = bricks.empty() ? 1 : std::max<size_t>(1, n / bricks.size());
+  const size_t grain = std::max<size_t>(1, 2 * kBatchPoints / per_brick);
+  std::atomic<uint64_t> segments{0};
+
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, bricks.size(), grain),
+                    [&](const tbb::blocked_range<size_t>& range) {
+    std::vector<Vec3> positions;
+    const uint32_t first = bricks[range.begin()].first;
+    for (size_t b = range.begin(); b != range.end(); ++b)
+      SparseLattice::for_each_point_in(bricks[b], [&](uint32_t, const LatticeCoord& k) {
+        positions.push_back(mesh.lattice.point(k));
+      });
+    std::vector<float> out(kBatchPoints);
+    uint64_t traced = 0;
+    for (size_t light = 0; light < lights; ++light) {
+      for (size_t begin = 0; begin < positions.size(); begin += kBatchPoints) {
+        const size_t count = std::min(kBatchPoints, positions.size() - begin);
+        std::span<float> batch(out.data(), count);
+        traced += source.evaluate(std::span<const Vec3>(positions).subspan(begin, count), light,
+                                  batch);
+        for (size_t k = 0; k < count; ++k) {
+          check_value(batch[k], limit);
+          const size_t slot = (first + begin + k) * lights + light;
+          if (bound)
+            mesh.values[slot] = quantise(std::min(double(batch[k]), *bound), *bound);
+          else
+            raw[slot] = batch[k];
+        }
+      }
+    }
+    segments += traced;
+  });
+
+  if (!bound) {
+    // Scale at least 1, so that a mode whose values happen to stay <= 1 stores 0 and 1 exactly,
+    // as the straight mode does.
+    for (size_t light = 0; light < lights; ++light) {
+      double m = 1.0;
+      for (size_t p = 0; p < n; ++p) m = std::max(m, double(raw[p * lights + light]));
+      mesh.scale[light] = m;
+    }
+    tbb::parallel_for(size_t(0), n, [&](size_t p) {
+      for (size_t light = 0; light < lights; ++light)
+        mesh.values[p * lights + light] = quantise(raw[p * lights + light], mesh.scale[light]);
+    });
+  }
+  mesh.stats.preprocessing_segments = segments.load();
+  mesh.stats.preprocessing_seconds = seconds_since(start);
+}
+
+LightMesh::LightMesh(LightMeshData data) : d_(std::move(data)) {
+  const size_t n = d_.points.point_count();
+  if (d_.values.size() != n * d_.light_count || d_.scale.size() != d_.light_count ||
+      d_.sole.size() != n)
+    throw Error("light mesh data sizes disagree (points, lights, values, surface ids)");
+  for (double s : d_.scale)
+    if (!(std::isfinite(s) && s > 0.0)) throw Error("light mesh value scale is not positive");
+  uint64_t sole_points = 0;
+  for (uint16_t p : d_.sole) {
+    if (p == kNoSoleSurface) continue;
+    if (p >= d_.surfaces.size()) throw Error("light mesh surface id out of range");
+    ++sole_points;
+  }
+  if (!(d_.near_distance >= d_.lattice.radius()))
+    throw Error("light mesh near distance is smaller than the interpolation radius");
+  d_.stats.needed_points = n;
+  d_.stats.bricks = d_.points.brick_count();
+  d_.stats.sole_surface_points = sole_points;
+  // Sizes rather than capacities, so a mesh read from a cache reports the same number.
+  d_.stats.bytes = d_.points.bytes() + d_.values.size() * sizeof(uint16_t) +
+                   d_.sole.size() * sizeof(uint16_t) + d_.surfaces.size() * sizeof(SoleSurface) +
+                   d_.scale.size() * sizeof(double) + sizeof(LightMesh);
+}
+
+LightMesh LightMesh::build(const Scene& scene, const Lattice& lattice,
+                           const LatticeValueSource& source) {
+  NeededPoints needed = find_needed_points(scene, lattice);
+  LightMeshData d{lattice};
+  d.points = SparseLattice(needed.keys);
+  std::vector<PointKey>().swap(needed.keys);  // the bricks hold the same information
+  d.sole = std::move(needed.sole);
+  d.surfaces = std::move(needed.surfaces);
+  d.light_count = scene.lights.size();
+  d.near_distance = near_distance(scene, lattice);
+  d.stats.dense_points = lattice.dense_point_count(scene.bounds());
+  d.stats.search_seconds = needed.seconds;
+  compute_light_mesh_values(d, source);
+  return LightMesh(std::move(d));
+}
+
+}  // namespace lmm

@@ -1,0 +1,127 @@
+#pragma once
+// The light mesh of the light meshes method: the needed lattice points of a scene with one
+// quantised value per (point, light) (formula 4), and algorithm Psi, the interpolation query
+// that turns them into the per-light means of formula 5 at a shaded point.
+//
+// Use:
+//   Lattice lattice = Lattice::from_settings(scene.light_mesh);
+//   StraightTransmittanceSource source(scene, tracer);
+//   LightMesh mesh = LightMesh::build(scene, lattice, source);
+//   ...per shaded point, from any thread:
+//   InterpolationResult r = mesh.interpolate(surface_point, side_normal, tracer, means);
+//   if (r.m == 0) -> shadow rays (formula 1), else sum_i means[i] * Q(i, P) (formula 5).
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "accel/ray_tracer.h"
+#include "core/scene.h"
+#include "lightmesh/lattice.h"
+#include "lightmesh/needed_points.h"
+#include "lightmesh/quantisation.h"
+#include "lightmesh/sparse_lattice.h"
+#include "lightmesh/value_source.h"
+
+namespace lmm {
+
+struct LightMeshStats {
+  uint64_t needed_points = 0;  // stored lattice points
+  uint64_t dense_points = 0;   // lattice points of the scene's bounding box (a dense 3D array)
+  uint64_t bricks = 0;         // occupied 4x4x4 bricks
+  uint64_t sole_surface_points = 0;  // points near one plane or sphere only (Psi may skip tests)
+  uint64_t bytes = 0;          // memory of the mesh: bricks, hash table, values, surface ids
+  double search_seconds = 0.0;          // finding the needed points
+  double preprocessing_seconds = 0.0;   // computing the values
+  uint64_t preprocessing_segments = 0;  // segments traced by the value source
+};
+
+// Everything a light mesh holds; what the cache file stores.
+struct LightMeshData {
+  explicit LightMeshData(const Lattice& l) : lattice(l) {}
+
+  Lattice lattice;
+  SparseLattice points;
+  size_t light_count = 0;
+  std::vector<double> scale;       // per light: quantisation scale s_i (see quantisation.h)
+  std::vector<uint16_t> values;    // row per point, light_count entries per row
+  std::vector<uint16_t> sole;      // per point, see NeededPoints::sole
+  std::vector<SoleSurface> surfaces;
+  double near_distance = 0.0;      // see lmm::near_distance(); bounds Psi's skipping
+  LightMeshStats stats;
+};
+
+struct InterpolationResult {
+  uint32_t candidates = 0;     // |D(P)|: stored points with |x - P| < r
+  uint32_t front = 0;          // of those, on the shaded side: dot(n, x - P) >= 0
+  uint32_t segment_tests = 0;  // segments traced to test the visibility of front points
+  uint32_t skipped_tests = 0;  // front points proven visible without a segment (see below)
+  uint32_t m = 0;              // survivors: front points visible from P
+  // Lattice points within r of P missing from the mesh. Zero whenever P lies on a surface of
+  // the scene the mesh was built for; otherwise those points are ignored.
+  uint32_t unstored = 0;
+};
+
+struct InterpolationOptions {
+  // Skip the segment test of a front point when only its sole surface could block the segment
+  // and provably does not: the point and the segment origin lie on one side of that plane, or
+  // the segment stays outside (or inside) that sphere. Off: every front point is tested (for
+  // measurement and tests).
+  bool skip_provably_visible = true;
+  // If set, receives the survivors' lattice coordinates (tests, debugging).
+  std::vector<LatticeCoord>* survivors = nullptr;
+};
+
+class LightMesh {
+ public:
+  // Validates sizes and throws Error if they disagree.
+  explicit LightMesh(LightMeshData data);
+
+  // The needed points of `scene`, their values from `source` (in parallel), and statistics.
+  static LightMesh build(const Scene& scene, const Lattice& lattice,
+                         const LatticeValueSource& source);
+
+  const Lattice& lattice() const { return d_.lattice; }
+  size_t light_count() const { return d_.light_count; }
+  size_t point_count() const { return d_.points.point_count(); }
+  const SparseLattice& points() const { return d_.points; }
+  const LightMeshStats& stats() const { return d_.stats; }
+  const LightMeshData& data() const { return d_; }
+
+  // v(light, point) as stored (dequantised) and the raw fixed-point value.
+  double value(uint32_t point, size_t light) const {
+    return dequantise(raw_value(point, light), d_.scale[light]);
+  }
+  uint16_t raw_value(uint32_t point, size_t light) const {
+    return d_.values[size_t(point) * d_.light_count + light];
+  }
+  double value_scale(size_t light) const { return d_.scale[light]; }
+
+  // Algorithm Psi at a shaded point. `side_normal` is the unit normal turned towards the side
+  // being shaded; segments start at sp.spawn_point(side_normal). Writes into mean_values (size
+  // light_count) the mean over the survivors of each light's value, the bracket of formula 5,
+  // or zeros when m == 0 (then the caller falls back to shadow rays).
+  // Thread-safe (const, no shared mutable state); allocation-free for kl up to about 4.
+  InterpolationResult interpolate(const SurfacePoint& sp, const Vec3& side_normal,
+                                  const RayTracer& tracer, std::span<double> mean_values,
+                                  const InterpolationOptions& options = {}) const;
+
+  // The same with an explicit segment origin (P moved off its surface, e.g. by spawn_point).
+  InterpolationResult interpolate(const Vec3& position, const Vec3& side_normal,
+                                  const Vec3& spawn_origin, const RayTracer& tracer,
+                                  std::span<double> mean_values,
+                                  const InterpolationOptions& options = {}) const;
+
+ private:
+  bool provably_visible(uint32_t point, const Vec3& x, const Vec3& origin) const;
+
+  LightMeshData d_;
+};
+
+// The values of `mesh` (points and light_count set) from `source`, in parallel over blocks of
+// bricks; fills scale, values and the preprocessing statistics. The result does not depend on
+// the thread count. Throws Error if the source returns a negative or non-finite value, or one
+// above its own max_value().
+void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& source);
+
+}  // namespace lmm

@@ -1,0 +1,282 @@
+#include "lightmesh/light_mesh_cache.h"
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <type_traits>
+#include <vector>
+
+#include "core/error.h"
+#include "lightmesh/hash.h"
+
+namespace lmm {
+namespace {
+
+constexpr char kMagic[8] = {'L', 'M', 'M', 'L', 'M', 'E', 'S', 'H'};
+
+struct Header {
+  char magic[8];
+  uint32_t version;
+  uint32_t reserved;
+  uint64_t key;
+  uint64_t payload_size;
+  uint64_t payload_checksum;
+};
+static_assert(sizeof(Header) == 40 && std::is_trivially_copyable_v<Header>);
+
+class Writer {
+ public:
+  template <class T>
+  void put(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    const auto* p = reinterpret_cast<const unsigned char*>(&v);
+    bytes_.insert(bytes_.end(), p, p + sizeof(T));
+  }
+  template <class T>
+  void put_array(const T* data, size_t count) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    const auto* p = reinterpret_cast<const unsigned char*>(data);
+    bytes_.insert(bytes_.end(), p, p + count * sizeof(T));
+  }
+  const std::vector<unsigned char>& bytes() const { return bytes_; }
+
+ private:
+  std::vector<unsigned char> bytes_;
+};
+
+// Reads fields from the payload; any read past its end means inconsistent counts.
+class Reader {
+ public:
+  explicit Reader(const std::vector<unsigned char>& bytes) : bytes_(bytes) {}
+
+  template <class T>
+  T get() {
+    T v;
+    get_array(&v, 1);
+    return v;
+  }
+  template <class T>
+  void get_array(T* out, uint64_t count) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    if (count > (bytes_.size() - pos_) / sizeof(T)) throw Error("contents inconsistent with size");
+    std::memcpy(out, bytes_.data() + pos_, count * sizeof(T));
+    pos_ += count * sizeof(T);
+  }
+  // A count is checked against the bytes left before anything is allocated for it, so a
+  // corrupted count cannot make the reader allocate gigabytes.
+  uint64_t get_count(size_t element_size) {
+    const uint64_t n = get<uint64_t>();
+    if (n > (bytes_.size() - pos_) / element_size) throw Error("contents inconsistent with size");
+    return n;
+  }
+  bool at_end() const { return pos_ == bytes_.size(); }
+
+ private:
+  const std::vector<unsigned char>& bytes_;
+  size_t pos_ = 0;
+};
+
+struct BrickRecord {
+  BrickKey key;
+  uint64_t occupancy;
+};
+
+struct SurfaceRecord {
+  uint64_t kind;
+  double normal[3];
+  double offset;
+  double tolerance;
+  double centre[3];
+  double radius;
+};
+
+uint64_t checksum(const std::vector<unsigned char>& bytes) {
+  Hasher64 h;
+  h.bytes(bytes.data(), bytes.size());
+  return h.digest();
+}
+
+std::vector<unsigned char> encode_payload(const LightMesh& mesh) {
+  const LightMeshData& d = mesh.data();
+  Writer w;
+  w.put(d.lattice.step());
+  w.put(d.lattice.radius_factor());
+  w.put(d.lattice.origin());
+  w.put(d.near_distance);
+  w.put(uint64_t(d.light_count));
+  w.put_array(d.scale.data(), d.scale.size());
+  w.put(uint64_t(d.points.brick_count()));
+  for (const Brick& b : d.points.bricks()) w.put(BrickRecord{b.key, b.occupancy});
+  w.put(uint64_t(d.values.size()));
+  w.put_array(d.values.data(), d.values.size());
+  w.put(uint64_t(d.sole.size()));
+  w.put_array(d.sole.data(), d.sole.size());
+  w.put(uint64_t(d.surfaces.size()));
+  for (const SoleSurface& p : d.surfaces)
+    w.put(SurfaceRecord{uint64_t(p.kind), {p.normal.x, p.normal.y, p.normal.z}, p.offset,
+                        p.tolerance, {p.centre.x, p.centre.y, p.centre.z}, p.radius});
+  w.put(d.stats.dense_points);
+  w.put(d.stats.search_seconds);
+  w.put(d.stats.preprocessing_seconds);
+  w.put(d.stats.preprocessing_segments);
+  return w.bytes();
+}
+
+LightMesh decode_payload(const std::vector<unsigned char>& payload) {
+  Reader r(payload);
+  const double step = r.get<double>();
+  const double radius_factor = r.get<double>();
+  const Vec3 origin = r.get<Vec3>();
+  LightMeshData d{Lattice(step, radius_factor, origin)};
+  d.near_distance = r.get<double>();
+  d.light_count = r.get_count(sizeof(double));
+  d.scale.resize(d.light_count);
+  r.get_array(d.scale.data(), d.light_count);
+
+  std::vector<Brick> bricks(r.get_count(sizeof(BrickRecord)));
+  for (Brick& b : bricks) {
+    const BrickRecord rec = r.get<BrickRecord>();
+    b.key = rec.key;
+    b.occupancy = rec.occupancy;
+  }
+  d.points = SparseLattice(std::move(bricks));
+  d.values.resize(r.get_count(sizeof(uint16_t)));
+  r.get_array(d.values.data(), d.values.size());
+  d.sole.resize(r.get_count(sizeof(uint16_t)));
+  r.get_array(d.sole.data(), d.sole.size());
+  d.surfaces.resize(r.get_count(sizeof(SurfaceRecord)));
+  for (SoleSurface& p : d.surfaces) {
+    const SurfaceRecord rec = r.get<SurfaceRecord>();
+    if (rec.kind > uint64_t(SoleSurface::Kind::Sphere)) throw Error("unknown surface kind");
+    p.kind = SoleSurface::Kind(rec.kind);
+    p.normal = {rec.normal[0], rec.normal[1], rec.normal[2]};
+    p.offset = rec.offset;
+    p.tolerance = rec.tolerance;
+    p.centre = {rec.centre[0], rec.centre[1], rec.centre[2]};
+    p.radius = rec.radius;
+  }
+  d.stats.dense_points = r.get<uint64_t>();
+  d.stats.search_seconds = r.get<double>();
+  d.stats.preprocessing_seconds = r.get<double>();
+  d.stats.preprocessing_segments = r.get<uint64_t>();
+  if (!r.at_end()) throw Error("trailing bytes after the payload");
+  return LightMesh(std::move(d));  // validates the sizes against each other
+}
+
+}  // namespace
+
+uint64_t light_mesh_key(const Scene& scene, const Lattice& lattice, std::string_view mode) {
+  Hasher64 h;
+  h.string("lmm light mesh key v1");
+  h.string(mode);
+  h.value(lattice.step());
+  h.value(lattice.radius_factor());
+  h.value(lattice.origin());
+  const bool with_eta = mode != "straight";
+  auto material = [&](uint32_t index) {
+    // An out-of-range index is the scene loader's error to report; hash it rather than crash.
+    if (index >= scene.materials.size()) {
+      h.value(index);
+      return;
+    }
+    h.value(scene.materials[index].kt);
+    if (with_eta) h.value(scene.materials[index].eta);
+  };
+  h.value(uint64_t(scene.lights.size()));
+  for (const PointLight& l : scene.lights) h.value(l.position);
+  h.value(uint64_t(scene.meshes.size()));
+  for (const TriangleMesh& m : scene.meshes) {
+    h.value(uint64_t(m.vertex_count));
+    h.bytes(m.positions.data(), std::min(m.positions.size(), 3 * m.vertex_count) * sizeof(float));
+    h.value(uint64_t(m.indices.size()));
+    h.bytes(m.indices.data(), m.indices.size() * sizeof(uint32_t));
+    material(m.material);
+  }
+  h.value(uint64_t(scene.spheres.size()));
+  for (const Sphere& s : scene.spheres) {
+    h.value(s.centre);
+    h.value(s.radius);
+    material(s.material);
+  }
+  return h.digest();
+}
+
+uint64_t light_mesh_key(const Scene& scene, const LightMeshSettings& settings,
+                        std::string_view mode) {
+  return light_mesh_key(scene, Lattice::from_settings(settings), mode);
+}
+
+void write_light_mesh_cache(const std::string& path, const LightMesh& mesh, uint64_t key) {
+  const std::vector<unsigned char> payload = encode_payload(mesh);
+  Header header{};
+  std::memcpy(header.magic, kMagic, sizeof(kMagic));
+  header.version = kLightMeshCacheVersion;
+  header.key = key;
+  header.payload_size = payload.size();
+  header.payload_checksum = checksum(payload);
+
+  const std::string temporary = path + ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) throw IoError("cannot write light mesh cache " + temporary);
+    out.write(reinterpret_cast<const char*>(&header), sizeof(header));
+    out.write(reinterpret_cast<const char*>(payload.data()), std::streamsize(payload.size()));
+    out.close();
+    if (!out) throw IoError("error writing light mesh cache " + temporary);
+  }
+  std::error_code ec;
+  std::filesystem::rename(temporary, path, ec);
+  if (ec) {
+    std::filesystem::remove(temporary, ec);
+    throw IoError("cannot move light mesh cache into place at " + path);
+  }
+}
+
+std::optional<LightMesh> read_light_mesh_cache(const std::string& path, uint64_t expected_key,
+                                               std::string* reason) {
+  auto reject = [&](const std::string& why) -> std::optional<LightMesh> {
+    if (reason) *reason = "light mesh cache " + path + " not used: " + why;
+    return std::nullopt;
+  };
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return reject("cannot open the file");
+  in.seekg(0, std::ios::end);
+  const std::streamoff file_size = in.tellg();
+  in.seekg(0, std::ios::beg);
+
+  Header header{};
+  if (file_size < std::streamoff(sizeof(header)) ||
+      !in.read(reinterpret_cast<char*>(&header), sizeof(header)))
+    return reject("truncated (shorter than the header)");
+  if (std::memcmp(header.magic, kMagic, sizeof(kMagic)) != 0)
+    return reject("not a light mesh cache file (bad magic)");
+  if (header.reserved != 0) return reject("damaged header (reserved field not zero)");
+  if (header.version != kLightMeshCacheVersion) {
+    std::ostringstream os;
+    os << "format version " << header.version << ", this build reads version "
+       << kLightMeshCacheVersion;
+    return reject(os.str());
+  }
+  if (header.key != expected_key)
+    return reject("key mismatch: it was computed for different geometry, materials, lights, "
+                  "step, radius or shadow mode");
+  if (uint64_t(file_size) - sizeof(header) != header.payload_size) {
+    std::ostringstream os;
+    os << "size mismatch: " << (uint64_t(file_size) - sizeof(header))
+       << " payload bytes, header says " << header.payload_size << " (truncated or damaged)";
+    return reject(os.str());
+  }
+  std::vector<unsigned char> payload(header.payload_size);
+  if (!in.read(reinterpret_cast<char*>(payload.data()), std::streamsize(payload.size())))
+    return reject("read error");
+  if (checksum(payload) != header.payload_checksum)
+    return reject("checksum mismatch (corrupt file)");
+  try {
+    return decode_payload(payload);
+  } catch (const Error& e) {
+    return reject(std::string("inconsistent contents: ") + e.what());
+  }
+}
+
+}  // namespace lmm

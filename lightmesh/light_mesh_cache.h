@@ -1,0 +1,45 @@
+#pragma once
+// A light mesh on disk, so that re-rendering a scene (other camera, other image size, other
+// light intensities) skips preprocessing. A cache file is only ever used for the exact inputs
+// it was computed from: its key hashes everything the values depend on, and anything that does
+// not verify (key, version, size, checksum) is rejected with a reason so the caller recomputes.
+//
+// File layout (native byte order; version 1):
+//   header:  char[8] magic "LMMLMESH", uint32 version, uint32 0, uint64 key,
+//            uint64 payload size, uint64 payload checksum (Hasher64 of the payload)
+//   payload: lattice (h, kl, origin), near distance, counts (lights, bricks, points, surfaces),
+//            per-light scales, bricks (key, occupancy), values (uint16, row per point),
+//            sole-surface ids (uint16 per point), surfaces, statistics of the original build.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "core/scene.h"
+#include "lightmesh/lattice.h"
+#include "lightmesh/light_mesh.h"
+
+namespace lmm {
+
+inline constexpr uint32_t kLightMeshCacheVersion = 1;
+
+// Hash of everything the lattice values depend on: all geometry (vertex positions, indices,
+// sphere centres and radii), each primitive's kt (and eta, for any mode but "straight", since
+// refracted paths depend on it), light positions, h, kl, the lattice origin and the shadow mode
+// (LatticeValueSource::mode()). Light intensities, kd, ks, the camera and the image are not in
+// it: they do not change the values.
+uint64_t light_mesh_key(const Scene& scene, const Lattice& lattice, std::string_view mode);
+uint64_t light_mesh_key(const Scene& scene, const LightMeshSettings& settings,
+                        std::string_view mode);
+
+// Writes atomically (a temporary file renamed over `path`). Throws IoError on failure.
+void write_light_mesh_cache(const std::string& path, const LightMesh& mesh, uint64_t key);
+
+// The cached mesh if `path` holds a complete, uncorrupted version-1 cache whose key equals
+// expected_key; otherwise nullopt and, if `reason` is given, why (missing file, not a cache,
+// other version, key mismatch, truncated, checksum mismatch, inconsistent contents).
+std::optional<LightMesh> read_light_mesh_cache(const std::string& path, uint64_t expected_key,
+                                               std::string* reason = nullptr);
+
+}  // namespace lmm

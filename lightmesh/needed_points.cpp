@@ -1,0 +1,419 @@
+#include "lightmesh/needed_points.h"
+
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <tuple>
+
+#include "core/error.h"
+#include "lightmesh/distance.h"
+
+namespace lmm {
+namespace {
+
+// A lattice point some primitive lies near, before the per-point reduction.
+struct Emit {
+  PointKey key;
+  uint16_t sole;
+  uint8_t needed;
+};
+
+// Reduces a key-sorted run of emits to one entry per key: needed if any primitive needs it; a
+// sole surface only if every near primitive belongs to that same surface.
+void reduce_sorted(std::vector<Emit>& items) {
+  size_t out = 0;
+  for (size_t i = 0; i < items.size();) {
+    Emit merged = items[i];
+    size_t j = i + 1;
+    for (; j < items.size() && items[j].key == merged.key; ++j) {
+      merged.needed |= items[j].needed;
+      if (items[j].sole != merged.sole) merged.sole = kNoSoleSurface;
+    }
+    items[out++] = merged;
+    i = j;
+  }
+  items.resize(out);
+}
+
+double coordinate_scale(const Scene& scene) {
+  const Bounds3 b = scene.bounds();
+  if (b.empty()) return 1.0;
+  return std::max(max_abs_component(b.lo), max_abs_component(b.hi)) + b.extent();
+}
+
+struct TrianglePlane {
+  bool valid = false;
+  Vec3 normal;  // unit, sign chosen so that the largest-magnitude component is positive
+  double offset = 0.0;
+  double area = 0.0;
+};
+
+TrianglePlane plane_of(const Vec3& a, const Vec3& b, const Vec3& c) {
+  TrianglePlane p;
+  const Vec3 n = cross(b - a, c - a);
+  const double len = length(n);
+  if (!(len > 0.0) || !std::isfinite(len)) return p;
+  p.normal = n / len;
+  int axis = 0;
+  for (int i = 1; i < 3; ++i)
+    if (std::abs(p.normal[i]) > std::abs(p.normal[axis])) axis = i;
+  if (p.normal[axis] < 0.0) p.normal = -p.normal;
+  p.offset = dot(p.normal, a);
+  p.area = 0.5 * len;
+  p.valid = true;
+  return p;
+}
+
+// Groups coplanar triangles into planes. Triangles are bucketed by their plane rounded to
+// 2^-16, then join the first group of their bucket whose plane all three vertices lie within
+// 2^-20 of the scene's coordinate scale (the float rounding of vertex positions is 2^-24 of
+// it). Nearly equal planes that land in different buckets simply stay separate: that only
+// costs skipped work, never correctness. Planes and spheres are then numbered by decreasing
+// area (large floors, walls and spheres first), so that if a scene has more than 65535 of them
+// the 16-bit ids go where they save most; the rest get kNoSoleSurface.
+void number_surfaces(const Scene& scene, std::vector<uint16_t>& triangle_sole,
+                     std::vector<uint16_t>& sphere_sole, std::vector<SoleSurface>& surfaces) {
+  const double scale = coordinate_scale(scene);
+  const double max_deviation = scale * std::ldexp(1.0, -20);
+  const double q = std::ldexp(1.0, 16);
+
+  struct Group {
+    SoleSurface surface;
+    double area = 0.0;
+    size_t first = 0;  // first triangle (or triangle count + sphere index): the tie-break
+  };
+  std::vector<Group> groups;
+  std::vector<uint32_t> group_of;  // per global triangle; UINT32_MAX if degenerate
+  std::map<std::tuple<int64_t, int64_t, int64_t, int64_t>, std::vector<uint32_t>> buckets;
+
+  size_t t = 0;
+  for (const TriangleMesh& mesh : scene.meshes) {
+    for (size_t i = 0; i < mesh.triangle_count(); ++i, ++t) {
+      const uint32_t* idx = &mesh.indices[3 * i];
+      const Vec3 v[3] = {mesh.vertex(idx[0]), mesh.vertex(idx[1]), mesh.vertex(idx[2])};
+      const TrianglePlane p = plane_of(v[0], v[1], v[2]);
+      group_of.push_back(UINT32_MAX);
+      if (!p.valid) continue;
+      auto key = std::make_tuple(std::llround(p.normal.x * q), std::llround(p.normal.y * q),
+                                 std::llround(p.normal.z * q), std::llround(p.offset / scale * q));
+      std::vector<uint32_t>& bucket = buckets[key];
+      for (uint32_t g : bucket) {
+        SoleSurface& gp = groups[g].surface;
+        double dev = 0.0;
+        for (const Vec3& x : v) dev = std::max(dev, std::abs(dot(gp.normal, x) - gp.offset));
+        if (dev <= max_deviation && dot(gp.normal, p.normal) > 0.0) {
+          gp.tolerance = std::max(gp.tolerance, dev);
+          groups[g].area += p.area;
+          group_of.back() = g;
+          break;
+        }
+      }
+      if (group_of.back() == UINT32_MAX) {
+        Group g;
+        g.surface.kind = SoleSurface::Kind::Plane;
+        g.surface.normal = p.normal;
+        g.surface.offset = p.offset;
+        for (const Vec3& x : v)
+          g.surface.tolerance = std::max(g.surface.tolerance, std::abs(dot(p.normal, x) - p.offset));
+        g.area = p.area;
+        g.first = t;
+        group_of.back() = uint32_t(groups.size());
+        bucket.push_back(group_of.back());
+        groups.push_back(g);
+      }
+    }
+  }
+  const size_t plane_groups = groups.size();
+  for (size_t i = 0; i < scene.spheres.size(); ++i) {
+    Group g;
+    g.surface.kind = SoleSurface::Kind::Sphere;
+    g.surface.centre = scene.spheres[i].centre;
+    g.surface.radius = scene.spheres[i].radius;
+    g.area = 4.0 * kPi * g.surface.radius * g.surface.radius;
+    g.first = t + i;
+    groups.push_back(g);
+  }
+
+  std::vector<uint32_t> order(groups.size());
+  for (uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](uint32_t x, uint32_t y) {
+    return groups[x].area != groups[y].area ? groups[x].area > groups[y].area
+                                            : groups[x].first < groups[y].first;
+  });
+  std::vector<uint16_t> id_of_group(groups.size(), kNoSoleSurface);
+  for (size_t rank = 0; rank < order.size() && rank < kNoSoleSurface; ++rank) {
+    id_of_group[order[rank]] = uint16_t(rank);
+    surfaces.push_back(groups[order[rank]].surface);
+  }
+  triangle_sole.resize(group_of.size());
+  for (size_t i = 0; i < group_of.size(); ++i)
+    triangle_sole[i] = group_of[i] == UINT32_MAX ? kNoSoleSurface : id_of_group[group_of[i]];
+  sphere_sole.resize(scene.spheres.size());
+  for (size_t i = 0; i < scene.spheres.size(); ++i)
+    sphere_sole[i] = id_of_group[plane_groups + i];
+}
+
+// One primitive's share of the search: the lattice columns [slab_lo, slab_hi] along its slab
+// axis. Small primitives are searched whole, large ones in several slabs so that two huge floor
+// triangles do not serialise the search.
+struct WorkItem {
+  uint32_t first, last;  // primitive range [first, last)
+  int64_t slab_lo, slab_hi;
+};
+
+class Searcher {
+ public:
+  Searcher(const Scene& scene, const Lattice& lattice)
+      : scene_(scene), lattice_(lattice), need2_(sq(needed_distance(lattice))),
+        near_(near_distance(scene, lattice)), near2_(sq(near_)) {
+    for (const TriangleMesh& mesh : scene.meshes) {
+      mesh_first_.push_back(triangle_count_);
+      triangle_count_ += uint32_t(mesh.triangle_count());
+    }
+    number_surfaces(scene, triangle_sole_, sphere_sole_, surfaces_);
+  }
+
+  uint32_t primitive_count() const { return triangle_count_ + uint32_t(scene_.spheres.size()); }
+  std::vector<SoleSurface> take_surfaces() { return std::move(surfaces_); }
+
+  // Lattice index ranges of the primitive's bounds grown by the near distance; slab_axis is the
+  // first column axis (the one work is split along).
+  void ranges(uint32_t prim, int64_t lo[3], int64_t hi[3], int& slab_axis) const {
+    Bounds3 box;
+    slab_axis = 0;
+    if (prim < triangle_count_) {
+      Vec3 v[3];
+      triangle(prim, v);
+      for (const Vec3& x : v) box.extend(x);
+      const Vec3 n = cross(v[1] - v[0], v[2] - v[0]);
+      int w = 0;
+      for (int i = 1; i < 3; ++i)
+        if (std::abs(n[i]) > std::abs(n[w])) w = i;
+      slab_axis = (w + 1) % 3;
+    } else {
+      const Sphere& s = scene_.spheres[prim - triangle_count_];
+      const Vec3 rr{s.radius, s.radius, s.radius};
+      box.extend(s.centre - rr);
+      box.extend(s.centre + rr);
+    }
+    for (int axis = 0; axis < 3; ++axis) {
+      lo[axis] = lattice_.index_at_or_above(axis, box.lo[axis] - near_);
+      hi[axis] = lattice_.index_at_or_below(axis, box.hi[axis] + near_);
+      if (!packable(lo[axis], hi[axis], 0)) {
+        std::ostringstream os;
+        os << "light mesh step h = " << lattice_.step()
+           << " is too small for the scene's extent: lattice coordinates exceed +-2^20";
+        throw UsageError(os.str());
+      }
+    }
+  }
+
+  void search(const WorkItem& item, std::vector<Emit>& out) const {
+    for (uint32_t prim = item.first; prim < item.last; ++prim) {
+      if (prim < triangle_count_)
+        search_triangle(prim, item.slab_lo, item.slab_hi, out);
+      else
+        search_sphere(prim - triangle_count_, item.slab_lo, item.slab_hi, out);
+    }
+  }
+
+ private:
+  static double sq(double x) { return x * x; }
+
+  void triangle(uint32_t global, Vec3 v[3]) const {
+    const size_t m = size_t(std::upper_bound(mesh_first_.begin(), mesh_first_.end(), global) -
+                            mesh_first_.begin()) - 1;
+    const TriangleMesh& mesh = scene_.meshes[m];
+    const uint32_t* idx = &mesh.indices[3 * size_t(global - mesh_first_[m])];
+    for (int i = 0; i < 3; ++i) v[i] = mesh.vertex(idx[i]);
+  }
+
+  void emit(const LatticeCoord& k, double d2, uint16_t sole, std::vector<Emit>& out) const {
+    if (d2 < near2_) out.push_back({point_key_of(k), sole, uint8_t(d2 < need2_ ? 1 : 0)});
+  }
+
+  static LatticeCoord coord(int u, int64_t iu, int v, int64_t iv, int w, int64_t iw) {
+    int32_t c[3];
+    c[u] = int32_t(iu);
+    c[v] = int32_t(iv);
+    c[w] = int32_t(iw);
+    return {c[0], c[1], c[2]};
+  }
+
+  // Walks the columns along the dominant normal axis w; in each column only the few lattice
+  // points of the slab |distance to the plane| < near can qualify, so a large tilted triangle
+  // costs its area / h^2, not its bounding volume / h^3.
+  void search_triangle(uint32_t prim, int64_t slab_lo, int64_t slab_hi,
+                       std::vector<Emit>& out) const {
+    Vec3 v[3];
+    triangle(prim, v);
+    int64_t lo[3], hi[3];
+    int u;
+    ranges(prim, lo, hi, u);
+    const uint16_t sole = triangle_sole_[prim];
+    const Vec3 n = cross(v[1] - v[0], v[2] - v[0]);
+    const int w = (u + 2) % 3, vv = (u + 1) % 3;
+    const int64_t u_lo = std::max(lo[u], slab_lo), u_hi = std::min(hi[u], slab_hi);
+    const double nlen = length(n);
+    const bool flat = nlen > 0.0 && std::isfinite(nlen);
+    const Vec3 nn = flat ? n / nlen : Vec3{};
+    const double d = dot(nn, v[0]);
+    const double half = flat ? near_ / std::abs(nn[w]) : 0.0;
+    const double h = lattice_.step();
+    const Vec3& o = lattice_.origin();
+    for (int64_t iu = u_lo; iu <= u_hi; ++iu) {
+      const double xu = o[u] + h * double(iu);
+      for (int64_t iv = lo[vv]; iv <= hi[vv]; ++iv) {
+        const double xv = o[vv] + h * double(iv);
+        int64_t w_lo = lo[w], w_hi = hi[w];
+        if (flat) {  // degenerate triangles scan their (thin) box
+          const double xw = (d - nn[u] * xu - nn[vv] * xv) / nn[w];
+          w_lo = std::max(w_lo, lattice_.index_at_or_above(w, xw - half) - 1);
+          w_hi = std::min(w_hi, lattice_.index_at_or_below(w, xw + half) + 1);
+        }
+        for (int64_t iw = w_lo; iw <= w_hi; ++iw) {
+          const LatticeCoord k = coord(u, iu, vv, iv, w, iw);
+          emit(k, squared_distance_to_triangle(lattice_.point(k), v[0], v[1], v[2]), sole, out);
+        }
+      }
+    }
+  }
+
+  // Walks the (x, y) columns; in each, the points within `near` of the sphere's surface form
+  // at most two z intervals (through the shell above and below the centre).
+  void search_sphere(size_t index, int64_t slab_lo, int64_t slab_hi,
+                     std::vector<Emit>& out) const {
+    const Sphere& s = scene_.spheres[index];
+    const uint16_t sole = sphere_sole_[index];
+    int64_t lo[3], hi[3];
+    int axis;
+    ranges(triangle_count_ + uint32_t(index), lo, hi, axis);
+    const double outer2 = sq(s.radius + near_);
+    const double h = lattice_.step();
+    const Vec3& o = lattice_.origin();
+    auto scan = [&](int64_t a, int64_t b, int64_t c_lo, int64_t c_hi) {
+      for (int64_t c = std::max(c_lo, lo[2]); c <= std::min(c_hi, hi[2]); ++c) {
+        const LatticeCoord k{int32_t(a), int32_t(b), int32_t(c)};
+        emit(k, sq(distance_to_sphere_surface(lattice_.point(k), s.centre, s.radius)), sole, out);
+      }
+    };
+    for (int64_t a = std::max(lo[0], slab_lo); a <= std::min(hi[0], slab_hi); ++a) {
+      const double dx = o.x + h * double(a) - s.centre.x;
+      for (int64_t b = lo[1]; b <= hi[1]; ++b) {
+        const double dy = o.y + h * double(b) - s.centre.y;
+        const double q = dx * dx + dy * dy;
+        if (q >= outer2) continue;
+        const double outer = std::sqrt(outer2 - q);
+        const double inner2 = s.radius > near_ ? sq(s.radius - near_) - q : 0.0;
+        const double inner = inner2 > 0.0 ? std::sqrt(inner2) : 0.0;
+        const int64_t top_lo = lattice_.index_at_or_above(2, s.centre.z + inner) - 1;
+        const int64_t top_hi = lattice_.index_at_or_below(2, s.centre.z + outer) + 1;
+        const int64_t bottom_lo = lattice_.index_at_or_above(2, s.centre.z - outer) - 1;
+        const int64_t bottom_hi = lattice_.index_at_or_below(2, s.centre.z - inner) + 1;
+        if (bottom_hi >= top_lo) {
+          scan(a, b, bottom_lo, top_hi);
+        } else {
+          scan(a, b, bottom_lo, bottom_hi);
+          scan(a, b, top_lo, top_hi);
+        }
+      }
+    }
+  }
+
+  const Scene& scene_;
+  const Lattice& lattice_;
+  double need2_, near_, near2_;
+  uint32_t triangle_count_ = 0;
+  std::vector<uint32_t> mesh_first_;
+  std::vector<uint16_t> triangle_sole_, sphere_sole_;
+  std::vector<SoleSurface> surfaces_;
+};
+
+// Splits the primitives into work items of roughly kColumnsPerItem lattice columns each.
+std::vector<WorkItem> plan_work(const Searcher& searcher) {
+  constexpr int64_t kColumnsPerItem = 1 << 14;
+  std::vector<WorkItem> items;
+  int64_t pending = 0;  // columns of the open item of small primitives
+  for (uint32_t prim = 0; prim < searcher.primitive_count(); ++prim) {
+    int64_t lo[3], hi[3];
+    int s;
+    searcher.ranges(prim, lo, hi, s);
+    const int t = (s + 1) % 3;  // the second column axis
+    const int64_t width = std::max<int64_t>(hi[s] - lo[s] + 1, 1);
+    const int64_t columns = width * std::max<int64_t>(hi[t] - lo[t] + 1, 1);
+    if (columns > kColumnsPerItem) {
+      const int64_t per_slab = std::max<int64_t>(1, kColumnsPerItem / (columns / width));
+      for (int64_t a = lo[s]; a <= hi[s]; a += per_slab)
+        items.push_back({prim, prim + 1, a, std::min(hi[s], a + per_slab - 1)});
+      pending = 0;
+      continue;
+    }
+    if (pending > 0 && pending + columns <= kColumnsPerItem && items.back().last == prim) {
+      items.back().last = prim + 1;
+      pending += columns;
+    } else {
+      items.push_back({prim, prim + 1, INT64_MIN, INT64_MAX});
+      pending = columns;
+    }
+  }
+  return items;
+}
+
+}  // namespace
+
+double near_distance(const Scene& scene, const Lattice& lattice) {
+  const double spawn_offset = kRelativeSpawnOffset * coordinate_scale(scene);
+  return lattice.radius() * (1.0 + 1.0 / 1024.0) + 2.0 * spawn_offset;
+}
+
+NeededPoints find_needed_points(const Scene& scene, const Lattice& lattice) {
+  const auto start = std::chrono::steady_clock::now();
+  Searcher searcher(scene, lattice);
+  const std::vector<WorkItem> items = plan_work(searcher);
+
+  // One output per work item, reduced within the item, so the result is the same whatever
+  // thread ran which item.
+  std::vector<std::vector<Emit>> partial(items.size());
+  tbb::parallel_for(size_t(0), items.size(), [&](size_t i) {
+    searcher.search(items[i], partial[i]);
+    std::sort(partial[i].begin(), partial[i].end(),
+              [](const Emit& x, const Emit& y) { return x.key < y.key; });
+    reduce_sorted(partial[i]);
+  });
+
+  size_t total = 0;
+  for (const auto& p : partial) total += p.size();
+  std::vector<Emit> all;
+  all.reserve(total);
+  for (auto& p : partial) {
+    all.insert(all.end(), p.begin(), p.end());
+    std::vector<Emit>().swap(p);
+  }
+  // The merge is commutative (OR of needed, intersection of planes), so the unstable parallel
+  // sort still yields one deterministic result.
+  tbb::parallel_sort(all.begin(), all.end(),
+                     [](const Emit& x, const Emit& y) { return x.key < y.key; });
+  reduce_sorted(all);
+
+  NeededPoints result;
+  size_t needed = 0;
+  for (const Emit& e : all) needed += e.needed;
+  result.keys.reserve(needed);
+  result.sole.reserve(needed);
+  for (const Emit& e : all) {
+    if (!e.needed) continue;
+    result.keys.push_back(e.key);
+    result.sole.push_back(e.sole);
+  }
+  result.surfaces = searcher.take_surfaces();
+  result.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace lmm

@@ -1,0 +1,55 @@
+#pragma once
+// Which lattice points the light mesh stores: the "needed" points, those closer than r to some
+// surface. Only they can fall inside the interpolation sphere of a shaded surface point, so the
+// mesh grows with surface area / h^2 rather than with the volume of the scene / h^3.
+
+#include <cstdint>
+#include <vector>
+
+#include "core/scene.h"
+#include "lightmesh/lattice.h"
+
+namespace lmm {
+
+// Id of the "sole surface" of a stored point: the one plane (a group of coplanar triangles) or
+// sphere that holds every primitive within near_distance() of the point. A segment ending at the
+// point and shorter than that can only be blocked by that surface, which algorithm Psi then
+// decides without tracing (a plane cannot block a segment with both ends on one side; a sphere
+// cannot block one that stays outside it or inside it).
+inline constexpr uint16_t kNoSoleSurface = 0xFFFF;  // several surfaces, or a degenerate triangle
+
+struct SoleSurface {
+  enum class Kind : uint8_t { Plane, Sphere };
+  Kind kind = Kind::Plane;
+  // Plane: dot(normal, x) == offset, normal unit; tolerance = the largest distance of a vertex
+  // of the plane's triangles from it (their float rounding).
+  Vec3 normal;
+  double offset = 0.0;
+  double tolerance = 0.0;
+  // Sphere.
+  Vec3 centre;
+  double radius = 0.0;
+};
+
+struct NeededPoints {
+  std::vector<PointKey> keys;    // sorted, unique
+  std::vector<uint16_t> sole;    // per key: index into surfaces, or kNoSoleSurface
+  std::vector<SoleSurface> surfaces;
+  double seconds = 0.0;  // wall time of the search
+};
+
+// A point is needed if its exact distance to a surface is below this: r plus a relative 1e-9,
+// so the rounding of a shaded point's coordinates cannot make a point inside its sphere missing.
+inline double needed_distance(const Lattice& lattice) { return lattice.radius() * (1.0 + 1e-9); }
+
+// The distance within which a primitive counts as "near" a point for its sole surface.
+// It exceeds r by twice the largest spawn offset a SurfacePoint of this scene can have (a
+// segment tested by Psi starts at the spawn origin, not at the surface point) plus r/1024.
+double near_distance(const Scene& scene, const Lattice& lattice);
+
+// Finds the needed points of every triangle and sphere of the scene, in parallel over
+// primitives (large primitives are split into slabs); the result does not depend on the thread
+// count. Throws UsageError if the lattice coordinates of the scene overflow the packed key.
+NeededPoints find_needed_points(const Scene& scene, const Lattice& lattice);
+
+}  // namespace lmm

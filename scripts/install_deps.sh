@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Installs what lmm needs to build, test and render on Debian 12 (bookworm). Run as root.
+set -euo pipefail
+packages=(
+  cmake g++ make pkg-config
+  libembree-dev libtbb-dev libopenimageio-dev libopenexr-dev openimageio-tools
+  nlohmann-json3-dev libcli11-dev libfmt-dev libtinyobjloader-dev
+  libgtest-dev libbenchmark-dev
+  assimp-testmodels
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ "${#missing[@]}" -gt 0 ]; then
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -q
+  apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi

@@ -1,0 +1,6 @@
+lmm_test(accel_tests SOURCES
+  test_scenes.cpp
+  tracer_agreement_test.cpp
+  transmittance_test.cpp
+  raw_throughput_test.cpp
+  LIBS lmm_accel)

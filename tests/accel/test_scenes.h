@@ -1,0 +1,53 @@
+#pragma once
+// Scenes for the accel tests, built by filling lmm::Scene directly (no loader involved), and the
+// random rays and segments fired at them.
+
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "accel/ray_tracer.h"
+#include "core/scene.h"
+
+namespace lmm::test {
+
+uint32_t add_material(Scene& scene, double kt, const std::string& name = "");
+
+// Appends a mesh; positions get the padding float Embree needs.
+uint32_t add_mesh(Scene& scene, const std::vector<Vec3>& vertices,
+                  const std::vector<uint32_t>& indices, uint32_t material,
+                  const std::string& name = "");
+
+// The parallelogram corner, corner+u, corner+u+v, corner+v as two triangles sharing the diagonal
+// from corner+u to corner+v.
+uint32_t add_quad(Scene& scene, const Vec3& corner, const Vec3& u, const Vec3& v, uint32_t material);
+
+// Closed axis-aligned box, 12 triangles, outward winding.
+uint32_t add_box(Scene& scene, const Vec3& lo, const Vec3& hi, uint32_t material);
+
+uint32_t add_sphere(Scene& scene, const Vec3& centre, double radius, uint32_t material);
+
+// Random triangles (edge ~0.05-0.4) and spheres (radius 0.05-0.3) in [-1, 1]^3. A fraction of
+// the shapes is semitransparent with kt in [0.2, 0.9].
+Scene random_scene(uint64_t seed, int triangles, int spheres, double semitransparent_fraction);
+
+// Every coordinate and radius multiplied by s.
+Scene scaled(const Scene& scene, double s);
+
+// A large scene for throughput measurements: a tessellated heightfield terrain plus a grid of
+// tessellated spheres and a few analytic ones, about `triangles` triangles in all, with a camera
+// and two lights. `semitransparent_fraction` of the sphere meshes get kt = 0.5.
+Scene large_scene(size_t triangles, double semitransparent_fraction);
+
+Vec3 random_unit(std::mt19937_64& rng);
+Vec3 random_in_box(std::mt19937_64& rng, const Vec3& lo, const Vec3& hi);
+
+// Random rays from [-1.5, 1.5]^3 with non-unit directions (t must stay in units of |direction|).
+std::vector<Ray> random_rays(uint64_t seed, int count, double scale = 1.0);
+
+// Random segments inside `bounds`, of length in [min_length, max_length].
+std::vector<Segment> random_segments(uint64_t seed, int count, const Bounds3& bounds,
+                                     double min_length, double max_length);
+
+}  // namespace lmm::test

@@ -1,0 +1,5 @@
+# End-to-end: run the built binary on scene files and check exit codes and messages.
+add_test(NAME cli_end_to_end
+  COMMAND ${CMAKE_COMMAND} -E env LMM=$<TARGET_FILE:lmm> LMM_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+          bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh)
+set_tests_properties(cli_end_to_end PROPERTIES TIMEOUT 300)

@@ -1,0 +1,102 @@
+#!/usr/bin/env bash
+# End-to-end checks of the lmm binary: outputs, exit codes and error messages.
+# Env: LMM (the binary), LMM_SOURCE_DIR (the repository).
+set -u
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+passed=0
+failed=0
+ok() { passed=$((passed + 1)); echo "ok - $1"; }
+fail() { failed=$((failed + 1)); echo "FAIL - $1"; }
+
+scenes="$LMM_SOURCE_DIR/scenes"
+
+# expect_error NAME PATTERN -- command...: non-zero exit, a single-line message matching PATTERN.
+expect_error() {
+  local name=$1 pattern=$2
+  shift 3
+  local out rc
+  out=$("$@" 2>&1 >/dev/null)
+  rc=$?
+  if [ "$rc" -ne 0 ] && [ "$(printf '%s\n' "$out" | wc -l)" -eq 1 ] && printf '%s' "$out" | grep -Eq -- "$pattern"; then
+    ok "$name"
+  else
+    fail "$name (rc=$rc, message: $out)"
+  fi
+}
+
+bad_scene() {  # bad_scene NAME JSON: writes bad_NAME.json
+  printf '%s\n' "$2" > "bad_$1.json"
+}
+
+# 1. Renders the paper scene to EXR + PNG.
+if "$LMM" render "$scenes/paper/spheres.json" -o out/a.exr --res 160x120 -q --stats-json a.json &&
+   [ -s out/a.exr ] && [ -s out/a.png ] && grep -q '"render_s"' a.json; then
+  ok "render writes EXR, PNG preview and stats JSON"
+else
+  fail "render writes EXR, PNG preview and stats JSON"
+fi
+
+# 2. --threads 1 and the default give the same pixels.
+"$LMM" render "$scenes/paper/spheres.json" -o out/b.exr --res 160x120 -q --threads 1
+if "$LMM" compare out/a.exr out/b.exr --json | grep -Eq '"rmse": *0(\.0)?[,}]'; then
+  ok "threads 1 == default (compare rmse 0)"
+else
+  fail "threads 1 == default: $("$LMM" compare out/a.exr out/b.exr)"
+fi
+
+# 3. compare exits 1 on a size mismatch.
+"$LMM" render "$scenes/paper/spheres.json" -o out/c.exr --res 80x60 -q
+"$LMM" compare out/a.exr out/c.exr >/dev/null 2>&1
+[ $? -eq 1 ] && ok "compare exits 1 on size mismatch" || fail "compare exits 1 on size mismatch"
+
+# 4. -D overrides a scene value by its dotted path.
+"$LMM" render "$scenes/paper/spheres.json" -o out/d.exr -q -D 'camera.resolution=[40,30]'
+if oiiotool --info out/d.exr 2>/dev/null | grep -q "40 x   30\|40 x 30"; then
+  ok "-D override applies"
+else
+  fail "-D override applies: $(oiiotool --info out/d.exr 2>&1)"
+fi
+
+# 5. An OBJ model renders directly.
+obj=/usr/share/assimp/models/OBJ/WusonOBJ.obj
+if [ -f "$obj" ]; then
+  "$LMM" render "$obj" -o out/w.exr --res 64x48 -q && [ -s out/w.png ] && ok "OBJ renders directly" || fail "OBJ renders directly"
+fi
+
+# 6. Bad inputs: one line naming file:line:col, non-zero exit.
+bad_scene unknown_key '{"format": 1, "camera": {"eye": [0,0,-5], "look_at": [0,0,0], "fvo": 40}}'
+expect_error "unknown key" 'bad_unknown_key\.json:1:[0-9]+: .*fvo' -- "$LMM" render bad_unknown_key.json -q
+bad_scene negative_radius '{"format": 1,
+ "camera": {"eye": [0,0,-5], "look_at": [0,0,0]},
+ "materials": {"m": {}},
+ "shapes": [{"type": "sphere", "centre": [0,0,0], "radius": -1, "material": "m"}]}'
+expect_error "negative radius" 'bad_negative_radius\.json:4:[0-9]+: .*radius' -- "$LMM" render bad_negative_radius.json -q
+bad_scene syntax '{"format": 1, "camera": {"eye": [0,0,-5] "look_at": [0,0,0]}}'
+expect_error "syntax error" 'bad_syntax\.json:1:[0-9]+: ' -- "$LMM" render bad_syntax.json -q
+bad_scene missing_mesh '{"format": 1,
+ "camera": {"eye": [0,0,-5], "look_at": [0,0,0]},
+ "materials": {"m": {}},
+ "shapes": [{"type": "mesh", "file": "nowhere.ply", "material": "m"}]}'
+expect_error "missing mesh file" 'bad_missing_mesh\.json:4:[0-9]+: .*nowhere\.ply' -- "$LMM" render bad_missing_mesh.json -q
+bad_scene wrong_type '{"format": 1, "camera": {"eye": [0,0,-5], "look_at": [0,0,0], "fov": "wide"}}'
+expect_error "wrong type" 'bad_wrong_type\.json:1:[0-9]+: .*fov' -- "$LMM" render bad_wrong_type.json -q
+bad_scene overflow '{"format": 1, "camera": {"eye": [0,0,1e999], "look_at": [0,0,0]}}'
+expect_error "infinite number" 'bad_overflow\.json:1:[0-9]+: ' -- "$LMM" render bad_overflow.json -q
+bad_scene degenerate_quad '{"format": 1,
+ "camera": {"eye": [0,0,-5], "look_at": [0,0,0]},
+ "materials": {"m": {}},
+ "shapes": [{"type": "quad", "corner": [0,0,0], "edge1": [1,0,0], "edge2": [2,0,0], "material": "m"}]}'
+expect_error "degenerate quad" 'bad_degenerate_quad\.json:4:[0-9]+: .*' -- "$LMM" render bad_degenerate_quad.json -q
+expect_error "missing scene file" 'nowhere\.json' -- "$LMM" render nowhere.json -q
+expect_error "unknown method" "unknown method 'magic'" -- "$LMM" render "$scenes/paper/spheres.json" --method magic -q
+expect_error "bad --res" "--res" -- "$LMM" render "$scenes/paper/spheres.json" --res 10by10 -q
+
+# 7. Every command has a --help.
+for cmd in render compare generate embree-limit; do
+  "$LMM" "$cmd" --help | grep -q "Usage" && ok "$cmd --help" || fail "$cmd --help"
+done
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]

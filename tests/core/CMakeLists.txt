@@ -1,0 +1,14 @@
+lmm_test(core_scene_tests SOURCES
+  json_test.cpp
+  scene_loader_test.cpp
+  mesh_loader_test.cpp
+  LIBS lmm_core)
+lmm_test(core_image_tests SOURCES
+  image_io_test.cpp
+  image_compare_test.cpp
+  stats_test.cpp
+  progress_test.cpp
+  LIBS lmm_core)
+lmm_test(core_math_tests SOURCES
+  math_test.cpp
+  LIBS lmm_core)

@@ -1,0 +1,127 @@
+// The progress line: silence when disabled, exact totals under threads, and its text.
+
+#include "core/progress.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace lmm {
+namespace {
+
+std::string read_all(std::FILE* f) {
+  std::fflush(f);
+  std::rewind(f);
+  std::string text;
+  char buffer[4096];
+  std::size_t n;
+  while ((n = std::fread(buffer, 1, sizeof buffer, f)) > 0) text.append(buffer, n);
+  return text;
+}
+
+TEST(ProgressTest, DisabledPrintsNothing) {
+  std::FILE* f = std::tmpfile();
+  ASSERT_NE(f, nullptr);
+  ::testing::internal::CaptureStderr();
+  {
+    ProgressReporter to_stderr("render", 100, false);
+    ProgressReporter to_file("render", 100, false, f);
+    for (int i = 0; i < 100; ++i) {
+      to_stderr.update();
+      to_file.update();
+    }
+    to_stderr.done();
+    to_file.done();
+    EXPECT_EQ(to_file.work_done(), 100u);
+  }
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+  EXPECT_EQ(read_all(f), "");
+  std::fclose(f);
+}
+
+TEST(ProgressTest, EnabledDrawsOneLineAndFinishesIt) {
+  std::FILE* f = std::tmpfile();
+  ASSERT_NE(f, nullptr);
+  {
+    ProgressReporter progress("render", 10, true, f);
+    progress.update(3);  // The first update always draws.
+    for (int i = 0; i < 7; ++i) progress.update();
+    progress.done();
+    progress.done();    // Idempotent.
+    progress.update();  // Ignored after done().
+  }
+  const std::string text = read_all(f);
+  ASSERT_FALSE(text.empty());
+  EXPECT_EQ(text.front(), '\r');
+  EXPECT_EQ(text.find("render [=========>"), 1u) << text;  // 30% of a 30-wide bar.
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << text;
+  EXPECT_EQ(text.back(), '\n');
+  const std::string last = text.substr(text.rfind('\r') + 1);
+  EXPECT_EQ(last.find("render [==============================] 100% "), 0u) << last;
+  EXPECT_EQ(last.find("left"), std::string::npos) << last;
+  std::fclose(f);
+}
+
+TEST(ProgressTest, UnfinishedLineIsTerminatedOnDestruction) {
+  std::FILE* f = std::tmpfile();
+  ASSERT_NE(f, nullptr);
+  { ProgressReporter("load", 4, true, f).update(1); }
+  const std::string text = read_all(f);
+  EXPECT_NE(text.find(" 25% "), std::string::npos) << text;
+  EXPECT_EQ(text.back(), '\n');
+  std::fclose(f);
+}
+
+TEST(ProgressTest, ConcurrentUpdatesAreCountedExactlyAndRedrawsAreRateLimited) {
+  std::FILE* f = std::tmpfile();
+  ASSERT_NE(f, nullptr);
+  constexpr int kThreads = 8;
+  constexpr int kPerThread = 20000;
+  {
+    ProgressReporter progress("render", kThreads * kPerThread, true, f);
+    std::vector<std::thread> threads;
+    for (int t = 0; t < kThreads; ++t) {
+      threads.emplace_back([&] {
+        for (int i = 0; i < kPerThread; ++i) progress.update();
+      });
+    }
+    for (auto& t : threads) t.join();
+    EXPECT_EQ(progress.work_done(), static_cast<std::uint64_t>(kThreads * kPerThread));
+    const double seconds = progress.elapsed_seconds();
+    progress.done();
+    const std::string text = read_all(f);
+    const auto draws = std::count(text.begin(), text.end(), '\r');
+    // One draw per 100 ms, plus the first and the final one.
+    EXPECT_LE(draws, static_cast<long>(seconds * 10) + 2) << draws << " draws in " << seconds;
+  }
+  std::fclose(f);
+}
+
+TEST(ProgressTest, LineFormat) {
+  EXPECT_EQ(format_progress_line("render", 52, 100, 1.2, false),
+            "render [===============>              ]  52% 1.2s elapsed, 1.1s left");
+  EXPECT_EQ(format_progress_line("render", 0, 100, 0.0, false),
+            "render [>                             ]   0% 0.0s elapsed, ? left");
+  EXPECT_EQ(format_progress_line("bvh", 7, 7, 61.0, true),
+            "bvh [==============================] 100% 1m01s elapsed");
+  // More work reported than announced, and no work at all, both read as complete.
+  EXPECT_EQ(format_progress_line("x", 9, 7, 1.0, true).find("100%"), 35u);
+  EXPECT_EQ(format_progress_line("x", 0, 0, 1.0, true).find("100%"), 35u);
+  // 999/1000 must not round up to 100%.
+  EXPECT_NE(format_progress_line("x", 999, 1000, 1.0, false).find(" 99%"), std::string::npos);
+}
+
+TEST(ProgressTest, DurationFormat) {
+  EXPECT_EQ(format_duration(0.04), "0.0s");
+  EXPECT_EQ(format_duration(12.34), "12.3s");
+  EXPECT_EQ(format_duration(187.0), "3m07s");
+  EXPECT_EQ(format_duration(7500.0), "2h05m");
+  EXPECT_EQ(format_duration(-1.0), "?");
+}
+
+}  // namespace
+}  // namespace lmm

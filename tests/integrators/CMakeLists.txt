@@ -1,0 +1,4 @@
+lmm_test(integrators_tests SOURCES
+  analytic_test.cpp
+  render_invariants_test.cpp
+  LIBS lmm_integrators)

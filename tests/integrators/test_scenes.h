@@ -1,0 +1,80 @@
+#pragma once
+// Small scenes built in code, so integrator tests do not depend on the scene loader.
+
+#include <string>
+
+#include "core/scene.h"
+
+namespace lmm::test {
+
+inline uint32_t add_material(Scene& scene, Material m) {
+  scene.materials.push_back(std::move(m));
+  return uint32_t(scene.materials.size() - 1);
+}
+
+// A quad corner + s*e1 + t*e2 as two triangles with normal e1 x e2.
+inline void add_quad(Scene& scene, Vec3 corner, Vec3 e1, Vec3 e2, uint32_t material) {
+  TriangleMesh mesh;
+  mesh.name = "quad";
+  mesh.material = material;
+  const Vec3 p[4] = {corner, corner + e1, corner + e1 + e2, corner + e2};
+  for (const Vec3& v : p) {
+    mesh.positions.push_back(float(v.x));
+    mesh.positions.push_back(float(v.y));
+    mesh.positions.push_back(float(v.z));
+  }
+  mesh.positions.push_back(0.0f);
+  mesh.vertex_count = 4;
+  mesh.indices = {0, 1, 2, 0, 2, 3};
+  scene.meshes.push_back(std::move(mesh));
+}
+
+// An axis-aligned box, 12 triangles with outward normals.
+inline void add_box(Scene& scene, Vec3 lo, Vec3 hi, uint32_t material) {
+  TriangleMesh mesh;
+  mesh.name = "box";
+  mesh.material = material;
+  for (int i = 0; i < 8; ++i) {
+    mesh.positions.push_back(float((i & 1) ? hi.x : lo.x));
+    mesh.positions.push_back(float((i & 2) ? hi.y : lo.y));
+    mesh.positions.push_back(float((i & 4) ? hi.z : lo.z));
+  }
+  mesh.positions.push_back(0.0f);
+  mesh.vertex_count = 8;
+  // Faces wound counter-clockwise seen from outside.
+  mesh.indices = {0, 2, 3, 0, 3, 1,  4, 5, 7, 4, 7, 6,  0, 1, 5, 0, 5, 4,
+                  2, 6, 7, 2, 7, 3,  0, 4, 6, 0, 6, 2,  1, 3, 7, 1, 7, 5};
+  scene.meshes.push_back(std::move(mesh));
+}
+
+inline void add_sphere(Scene& scene, Vec3 centre, double radius, uint32_t material) {
+  Sphere s;
+  s.centre = centre;
+  s.radius = radius;
+  s.material = material;
+  scene.spheres.push_back(s);
+}
+
+// The paper's figure 1-4 scene (scenes/paper/spheres.json), built in code, optionally scaled.
+inline Scene paper_scene(double scale = 1.0, int width = 160, int height = 120) {
+  Scene scene;
+  scene.name = "paper";
+  scene.camera.eye = Vec3{0, 6, -12} * scale;
+  scene.camera.look_at = Vec3{0, 1, 0} * scale;
+  scene.camera.vertical_fov_degrees = 40;
+  scene.camera.width = width;
+  scene.camera.height = height;
+  scene.lights.push_back({Vec3{0, 10, 4} * scale, Rgb(120.0 * scale * scale), Falloff::InverseSquare});
+  Material floor{"floor", Rgb(1.0), 0.8};
+  Material opaque{"opaque", Rgb(0.9, 0.25, 0.2), 0.7, 0.3, 40};
+  Material glass{"glass", Rgb(0.85, 0.9, 1.0), 0.1, 0.4, 80, 0.1, 0.6, 1.5};
+  const uint32_t f = add_material(scene, floor);
+  const uint32_t o = add_material(scene, opaque);
+  const uint32_t g = add_material(scene, glass);
+  add_box(scene, Vec3{-6, -0.5, -6} * scale, Vec3{6, 0, 6} * scale, f);
+  add_sphere(scene, Vec3{-2, 1, 0} * scale, 1.0 * scale, o);
+  add_sphere(scene, Vec3{2, 2, 0} * scale, 2.0 * scale, g);
+  return scene;
+}
+
+}  // namespace lmm::test

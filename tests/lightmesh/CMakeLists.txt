@@ -1,0 +1,7 @@
+lmm_test(lightmesh_tests SOURCES
+  lattice_test.cpp
+  needed_points_test.cpp
+  preprocessing_test.cpp
+  interpolation_test.cpp
+  cache_test.cpp
+  LIBS lmm_lightmesh)

@@ -1,0 +1,210 @@
+#include "lightmesh/light_mesh_cache.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include "accel/ray_tracer.h"
+#include "tests/lightmesh/test_scenes.h"
+
+namespace lmm {
+namespace {
+
+namespace fs = std::filesystem;
+
+class Cache : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir = fs::path(LMM_BINARY_DIR) / "lightmesh_cache_test" /
+          ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    path = (dir / "mesh.lmc").string();
+  }
+  void TearDown() override { fs::remove_all(dir); }
+
+  LightMesh build() const {
+    StraightTransmittanceSource source(scene, *tracer);
+    return LightMesh::build(scene, Lattice::from_settings(settings), source);
+  }
+  uint64_t key() const { return light_mesh_key(scene, settings, "straight"); }
+
+  std::vector<char> file_bytes() const {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  }
+  void write_bytes(const std::vector<char>& bytes) const {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out.write(bytes.data(), std::streamsize(bytes.size()));
+  }
+
+  fs::path dir;
+  std::string path;
+  Scene scene = lmtest::floor_and_two_spheres(2);
+  LightMeshSettings settings{0.2, 1.5};
+  std::unique_ptr<RayTracer> tracer = make_brute_force_tracer(scene);
+};
+
+TEST_F(Cache, RoundTripIsIdentical) {
+  const LightMesh mesh = build();
+  write_light_mesh_cache(path, mesh, key());
+  std::string why;
+  const std::optional<LightMesh> back = read_light_mesh_cache(path, key(), &why);
+  ASSERT_TRUE(back) << why;
+  const LightMeshData& a = mesh.data();
+  const LightMeshData& b = back->data();
+  EXPECT_EQ(a.lattice.step(), b.lattice.step());
+  EXPECT_EQ(a.lattice.radius_factor(), b.lattice.radius_factor());
+  EXPECT_EQ(a.lattice.origin(), b.lattice.origin());
+  EXPECT_EQ(a.light_count, b.light_count);
+  EXPECT_EQ(a.near_distance, b.near_distance);
+  EXPECT_TRUE(a.scale == b.scale);
+  EXPECT_TRUE(a.values == b.values);
+  EXPECT_TRUE(a.sole == b.sole);
+  ASSERT_EQ(a.surfaces.size(), b.surfaces.size());
+  for (size_t i = 0; i < a.surfaces.size(); ++i) {
+    EXPECT_EQ(a.surfaces[i].kind, b.surfaces[i].kind);
+    EXPECT_EQ(a.surfaces[i].normal, b.surfaces[i].normal);
+    EXPECT_EQ(a.surfaces[i].offset, b.surfaces[i].offset);
+    EXPECT_EQ(a.surfaces[i].tolerance, b.surfaces[i].tolerance);
+    EXPECT_EQ(a.surfaces[i].centre, b.surfaces[i].centre);
+    EXPECT_EQ(a.surfaces[i].radius, b.surfaces[i].radius);
+  }
+  ASSERT_EQ(a.points.brick_count(), b.points.brick_count());
+  for (size_t i = 0; i < a.points.brick_count(); ++i) {
+    EXPECT_EQ(a.points.bricks()[i].key, b.points.bricks()[i].key);
+    EXPECT_EQ(a.points.bricks()[i].occupancy, b.points.bricks()[i].occupancy);
+    EXPECT_EQ(a.points.bricks()[i].first, b.points.bricks()[i].first);
+  }
+  EXPECT_EQ(a.stats.needed_points, b.stats.needed_points);
+  EXPECT_EQ(a.stats.dense_points, b.stats.dense_points);
+  EXPECT_EQ(a.stats.bytes, b.stats.bytes);
+  EXPECT_EQ(a.stats.preprocessing_segments, b.stats.preprocessing_segments);
+  EXPECT_EQ(a.stats.preprocessing_seconds, b.stats.preprocessing_seconds);
+  // And it answers queries identically.
+  SurfacePoint sp;
+  sp.position = {2.0, 1.0, 0.0};
+  sp.geometric_normal = sp.shading_normal = {0, 0, 1};
+  sp.error_scale = 4.0;
+  std::vector<double> ma(2), mb(2);
+  EXPECT_EQ(mesh.interpolate(sp, {0, 0, 1}, *tracer, ma).m,
+            back->interpolate(sp, {0, 0, 1}, *tracer, mb).m);
+  EXPECT_TRUE(ma == mb);
+}
+
+TEST_F(Cache, KeyCoversEverythingTheValuesDependOn) {
+  const uint64_t base = key();
+  EXPECT_EQ(base, key());  // deterministic
+  auto changed = [&](auto&& edit) {
+    Scene saved = scene;
+    LightMeshSettings saved_settings = settings;
+    edit();
+    const uint64_t k = key();
+    scene = saved;
+    settings = saved_settings;
+    return k != base;
+  };
+  EXPECT_TRUE(changed([&] { settings.step = 0.21; }));
+  EXPECT_TRUE(changed([&] { settings.radius_factor = 1.6; }));
+  EXPECT_TRUE(changed([&] { scene.lights[1].position.z += 1e-9; }));
+  EXPECT_TRUE(changed([&] { scene.lights.pop_back(); }));
+  EXPECT_TRUE(changed([&] { scene.meshes[0].positions[4] += 1e-3f; }));
+  EXPECT_TRUE(changed([&] { std::swap(scene.meshes[0].indices[0], scene.meshes[0].indices[1]); }));
+  EXPECT_TRUE(changed([&] { scene.spheres[0].radius *= 1.01; }));
+  EXPECT_TRUE(changed([&] { scene.spheres[1].centre.x += 0.1; }));
+  EXPECT_TRUE(changed([&] { scene.materials[1].kt = 0.55; }));
+  EXPECT_TRUE(changed([&] { scene.spheres[0].material = 1; }));
+  EXPECT_NE(light_mesh_key(scene, settings, "refracted"), base);
+  // Things the values do not depend on leave the key (and a valid cache) alone.
+  EXPECT_FALSE(changed([&] { scene.lights[0].intensity = Rgb(5.0); }));
+  EXPECT_FALSE(changed([&] { scene.materials[0].kd = 0.1; }));
+  EXPECT_FALSE(changed([&] { scene.camera.width = 17; }));
+  // eta matters only where refraction does.
+  EXPECT_FALSE(changed([&] { scene.materials[1].eta = 1.33; }));
+  const uint64_t refracted = light_mesh_key(scene, settings, "refracted");
+  scene.materials[1].eta = 1.33;
+  EXPECT_NE(light_mesh_key(scene, settings, "refracted"), refracted);
+}
+
+TEST_F(Cache, RejectedWhenStepLightOrGeometryChanged) {
+  write_light_mesh_cache(path, build(), key());
+  std::string why;
+  ASSERT_TRUE(read_light_mesh_cache(path, key(), &why)) << why;
+
+  settings.step = 0.25;
+  EXPECT_FALSE(read_light_mesh_cache(path, key(), &why));
+  EXPECT_NE(why.find("key mismatch"), std::string::npos) << why;
+  settings.step = 0.2;
+
+  scene.lights[0].position.x += 0.5;
+  EXPECT_FALSE(read_light_mesh_cache(path, key(), &why));
+  EXPECT_NE(why.find("key mismatch"), std::string::npos) << why;
+  scene.lights[0].position.x -= 0.5;
+
+  scene.spheres[0].centre.y += 0.01;
+  EXPECT_FALSE(read_light_mesh_cache(path, key(), &why));
+  EXPECT_NE(why.find("key mismatch"), std::string::npos) << why;
+  scene.spheres[0].centre.y -= 0.01;
+
+  EXPECT_TRUE(read_light_mesh_cache(path, key(), &why)) << why;
+}
+
+TEST_F(Cache, RejectedWhenTruncated) {
+  write_light_mesh_cache(path, build(), key());
+  const std::vector<char> bytes = file_bytes();
+  std::string why;
+  for (size_t size : {size_t(0), size_t(10), size_t(40), bytes.size() / 2, bytes.size() - 1}) {
+    write_bytes(std::vector<char>(bytes.begin(), bytes.begin() + std::ptrdiff_t(size)));
+    EXPECT_FALSE(read_light_mesh_cache(path, key(), &why)) << size;
+    EXPECT_TRUE(why.find("truncated") != std::string::npos) << why;
+  }
+  std::vector<char> longer = bytes;
+  longer.push_back(0);
+  write_bytes(longer);
+  EXPECT_FALSE(read_light_mesh_cache(path, key(), &why));
+  EXPECT_NE(why.find("size mismatch"), std::string::npos) << why;
+}
+
+TEST_F(Cache, RejectedWhenAnyByteIsFlipped) {
+  write_light_mesh_cache(path, build(), key());
+  const std::vector<char> bytes = file_bytes();
+  ASSERT_GT(bytes.size(), 1000u);
+  std::string why;
+  // Every header byte (magic, version, key, size, checksum) and a spread of payload bytes.
+  std::vector<size_t> positions;
+  for (size_t i = 0; i < 40; ++i) positions.push_back(i);
+  for (size_t i = 40; i < bytes.size(); i += bytes.size() / 97) positions.push_back(i);
+  positions.push_back(bytes.size() - 1);
+  for (size_t pos : positions) {
+    std::vector<char> damaged = bytes;
+    damaged[pos] = char(damaged[pos] ^ 0x10);
+    write_bytes(damaged);
+    EXPECT_FALSE(read_light_mesh_cache(path, key(), &why)) << "byte " << pos;
+    EXPECT_FALSE(why.empty());
+  }
+  write_bytes(bytes);
+  EXPECT_TRUE(read_light_mesh_cache(path, key(), &why)) << why;
+  // The payload's damage is reported as such.
+  std::vector<char> damaged = bytes;
+  damaged[bytes.size() / 2] ^= 1;
+  write_bytes(damaged);
+  EXPECT_FALSE(read_light_mesh_cache(path, key(), &why));
+  EXPECT_NE(why.find("checksum"), std::string::npos) << why;
+}
+
+TEST_F(Cache, MissingOrForeignFileIsRejectedWithAReason) {
+  std::string why;
+  EXPECT_FALSE(read_light_mesh_cache((dir / "absent.lmc").string(), key(), &why));
+  EXPECT_NE(why.find("cannot open"), std::string::npos) << why;
+  write_bytes(std::vector<char>(100, 'x'));
+  EXPECT_FALSE(read_light_mesh_cache(path, key(), &why));
+  EXPECT_NE(why.find("magic"), std::string::npos) << why;
+  EXPECT_FALSE(read_light_mesh_cache(path, key()));  // the reason is optional
+  EXPECT_THROW(write_light_mesh_cache((dir / "no" / "such" / "dir.lmc").string(), build(), key()),
+               IoError);
+}
+
+}  // namespace
+}  // namespace lmm

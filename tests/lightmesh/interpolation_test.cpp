@@ -1,0 +1,280 @@
+// Algorithm Psi: the interpolation set and the means of formula 5.
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <ctime>
+#include <cmath>
+#include <random>
+
+#include "accel/ray_tracer.h"
+#include "lightmesh/light_mesh.h"
+#include "tests/lightmesh/test_scenes.h"
+
+namespace lmm {
+namespace {
+
+using lmtest::add_light;
+using lmtest::add_material;
+using lmtest::add_quad;
+
+struct ShadingPoint {
+  SurfacePoint sp;
+  Vec3 side_normal;  // the geometric normal turned towards the ray that found the point
+};
+
+// Surface points as an integrator finds them: hits of rays from random eyes.
+std::vector<ShadingPoint> shading_points(const Scene& scene, const RayTracer& tracer, int count,
+                                         uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<ShadingPoint> out;
+  while (int(out.size()) < count) {
+    Ray ray;
+    ray.origin = lmtest::random_in_box(rng, {-5, -5, 0.5}, {5, 5, 7});
+    ray.direction = normalize(lmtest::random_in_box(rng, {-3, -3, -0.5}, {3, 3, 3}) - ray.origin);
+    const SurfaceHit hit = tracer.intersect(ray);
+    if (!hit.hit) continue;
+    ShadingPoint p;
+    p.sp = scene.surface_at(ray, hit);
+    p.side_normal = p.sp.geometric_normal;
+    if (dot(p.side_normal, ray.direction) > 0.0) p.side_normal = -p.side_normal;
+    out.push_back(p);
+  }
+  return out;
+}
+
+// Algorithm Psi written out over all stored points, with a segment test for every front point.
+std::vector<LatticeCoord> brute_force_set(const LightMesh& mesh, const RayTracer& tracer,
+                                          const ShadingPoint& p) {
+  const Vec3 origin = p.sp.spawn_point(p.side_normal);
+  const double r = mesh.lattice().radius();
+  std::vector<LatticeCoord> set;
+  mesh.points().for_each_point([&](uint32_t, const LatticeCoord& k) {
+    const Vec3 x = mesh.lattice().point(k);
+    if (length(x - p.sp.position) >= r) return;
+    if (dot(p.side_normal, x - p.sp.position) < 0.0) return;
+    if (tracer.occluded(Segment{origin, x})) return;
+    set.push_back(k);
+  });
+  std::sort(set.begin(), set.end());
+  return set;
+}
+
+// The reference scene with a wall and a box added, for creases and occluders inside the sphere.
+Scene reference_scene() {
+  Scene scene = lmtest::floor_and_two_spheres(2);
+  add_quad(scene, {-4, 3.2, 0}, {8, 0, 0}, {0, 0.3, 3}, 0);  // a leaning wall
+  lmtest::add_box(scene, {2.4, 1.6, 0}, {3.0, 2.2, 0.5}, 0);
+  return scene;
+}
+
+class Psi : public ::testing::TestWithParam<double> {};
+
+TEST_P(Psi, InterpolationSetEqualsBruteForceFilter) {
+  const Scene scene = reference_scene();
+  const auto tracer = make_brute_force_tracer(scene);
+  const Lattice lattice(0.15, GetParam());
+  const LightMesh mesh = LightMesh::build(scene, lattice, StraightTransmittanceSource(scene, *tracer));
+  std::vector<double> means(scene.lights.size());
+  uint64_t tests = 0, skipped = 0;
+  size_t nonempty = 0;
+  for (const ShadingPoint& p : shading_points(scene, *tracer, 400, 5)) {
+    const std::vector<LatticeCoord> expected = brute_force_set(mesh, *tracer, p);
+    for (bool skip : {true, false}) {
+      std::vector<LatticeCoord> got;
+      InterpolationOptions options;
+      options.skip_provably_visible = skip;
+      options.survivors = &got;
+      const InterpolationResult r = mesh.interpolate(p.sp, p.side_normal, *tracer, means, options);
+      std::sort(got.begin(), got.end());
+      ASSERT_TRUE(got == expected) << "P = " << p.sp.position.x << " " << p.sp.position.y << " "
+                                   << p.sp.position.z << " skip " << skip;
+      ASSERT_EQ(r.m, expected.size());
+      ASSERT_EQ(r.unstored, 0u);  // P is on a surface: every point within r is stored
+      ASSERT_EQ(r.segment_tests + r.skipped_tests, r.front);
+      ASSERT_LE(r.front, r.candidates);
+      if (!skip) {
+        ASSERT_EQ(r.skipped_tests, 0u);
+      }
+      if (skip) {
+        tests += r.segment_tests;
+        skipped += r.skipped_tests;
+      }
+    }
+    nonempty += !expected.empty();
+  }
+  // With kl = sqrt(3)/2 a few points on curved surfaces or in creases keep no point (m = 0).
+  EXPECT_GT(nonempty, 350u);
+  // The shading points lie on the spheres, the floor, the wall and the box; those on open floor
+  // or wall need no test at all.
+  EXPECT_GT(skipped, (tests + skipped) / 4);
+  std::printf("kl %.2f: %llu segment tests traced, %llu skipped (%.0f %%)\n", GetParam(),
+              (unsigned long long)tests, (unsigned long long)skipped,
+              100.0 * double(skipped) / double(tests + skipped));
+}
+
+INSTANTIATE_TEST_SUITE_P(RadiusFactors, Psi, ::testing::Values(std::sqrt(3.0) / 2.0, 1.5, 2.5));
+
+TEST(PsiMeans, EqualTheMeanOfTheSurvivorsValues) {
+  const Scene scene = reference_scene();
+  const auto tracer = make_brute_force_tracer(scene);
+  const LightMesh mesh =
+      LightMesh::build(scene, Lattice(0.15, 1.5), StraightTransmittanceSource(scene, *tracer));
+  std::vector<double> means(2);
+  size_t fractional = 0;
+  for (const ShadingPoint& p : shading_points(scene, *tracer, 300, 9)) {
+    std::vector<LatticeCoord> set;
+    InterpolationOptions options;
+    options.survivors = &set;
+    const InterpolationResult r = mesh.interpolate(p.sp, p.side_normal, *tracer, means, options);
+    for (size_t light = 0; light < 2; ++light) {
+      double sum = 0.0;
+      for (const LatticeCoord& k : set) sum += mesh.value(mesh.points().find(k), light);
+      const double expected = set.empty() ? 0.0 : sum / double(set.size());
+      ASSERT_NEAR(means[light], expected, 1e-12);
+      fractional += means[light] > 0.0 && means[light] < 1.0;
+    }
+    ASSERT_EQ(r.m, set.size());
+  }
+  EXPECT_GT(fractional, 10u);  // some points lie in penumbrae
+}
+
+// A light straight above the edge x = h/2 of an opaque half-plane: lattice points with x < h/2
+// are in its shadow, those with x > h/2 are lit, and no lattice point is on the boundary.
+TEST(PsiMeans, HandComputedHalfShadow) {
+  const double h = 0.15, e = h / 2;
+  Scene scene;
+  const uint32_t m = add_material(scene, 0.0);
+  add_quad(scene, {-3, -3, 0}, {6, 0, 0}, {0, 6, 0}, m);
+  add_quad(scene, {-3, -3, 2}, {3 + e, 0, 0}, {0, 6, 0}, m);
+  add_light(scene, {e, 0, 4});
+  const auto tracer = make_brute_force_tracer(scene);
+  const Lattice lattice(h, 1.5);
+  const LightMesh mesh = LightMesh::build(scene, lattice, StraightTransmittanceSource(scene, *tracer));
+
+  for (double offset : {0.0, 0.05, -0.11}) {
+    const Vec3 p{e + offset, 0.0371, 0.0};
+    // By hand: the lattice points with z >= 0 (front side of the floor) within r of P; all of
+    // them are visible from P, and a point is lit iff its x > h/2 (index a >= 1).
+    int all = 0, lit = 0;
+    for (int a = -3; a <= 3; ++a)
+      for (int b = -3; b <= 3; ++b)
+        for (int c = 0; c <= 3; ++c) {
+          const Vec3 x{a * h, b * h, c * h};
+          if (length(x - p) < lattice.radius()) {
+            ++all;
+            lit += a >= 1;
+          }
+        }
+    SurfacePoint sp;
+    sp.position = p;
+    sp.geometric_normal = sp.shading_normal = {0, 0, 1};
+    sp.error_scale = 3.0;
+    double mean = -1.0;
+    const InterpolationResult r = mesh.interpolate(sp, {0, 0, 1}, *tracer, {&mean, 1});
+    EXPECT_EQ(r.m, uint32_t(all));
+    EXPECT_EQ(r.segment_tests, 0u);  // nothing but the floor near P: every test skipped
+    EXPECT_DOUBLE_EQ(mean, double(lit) / all) << offset;
+    if (offset == 0.0) {
+      EXPECT_DOUBLE_EQ(mean, 0.5);  // symmetric about the shadow boundary
+    }
+  }
+}
+
+TEST(PsiMeans, NoLatticePointsNearPGivesMZero) {
+  Scene scene;
+  add_quad(scene, {-1, -1, 0}, {2, 0, 0}, {0, 2, 0}, add_material(scene, 0.0));
+  add_light(scene, {0, 0, 3});
+  const auto tracer = make_brute_force_tracer(scene);
+  const LightMesh mesh =
+      LightMesh::build(scene, Lattice(0.1, 1.5), StraightTransmittanceSource(scene, *tracer));
+  double mean = 7.0;
+  SurfacePoint sp;
+  sp.position = {5.0, 5.0, 5.0};
+  sp.geometric_normal = sp.shading_normal = {0, 0, 1};
+  sp.error_scale = 5.0;
+  const InterpolationResult r = mesh.interpolate(sp, {0, 0, 1}, *tracer, {&mean, 1});
+  EXPECT_EQ(r.m, 0u);
+  EXPECT_EQ(r.candidates, 0u);
+  EXPECT_EQ(r.segment_tests, 0u);
+  EXPECT_GT(r.unstored, 0u);  // lattice points are there, but no surface is near them
+  EXPECT_EQ(mean, 0.0);
+  // Far outside the packable lattice range.
+  sp.position = {1e9, 0, 0};
+  EXPECT_EQ(mesh.interpolate(sp, {0, 0, 1}, *tracer, {&mean, 1}).m, 0u);
+  // The wrong number of outputs is a usage error.
+  std::vector<double> two(2);
+  EXPECT_THROW(mesh.interpolate(sp, {0, 0, 1}, *tracer, two), UsageError);
+}
+
+TEST(PsiMeans, SameResultsWithOneThreadOrMany) {
+  const Scene scene = reference_scene();
+  const auto tracer = make_brute_force_tracer(scene);
+  const std::vector<ShadingPoint> points = shading_points(scene, *tracer, 2000, 21);
+  auto run = [&] {
+    const LightMesh mesh =
+        LightMesh::build(scene, Lattice(0.15, 1.5), StraightTransmittanceSource(scene, *tracer));
+    std::vector<double> out(points.size() * 2);
+    std::vector<uint32_t> m(points.size());
+    tbb::parallel_for(size_t(0), points.size(), [&](size_t i) {
+      m[i] = mesh.interpolate(points[i].sp, points[i].side_normal, *tracer,
+                              std::span<double>(&out[2 * i], 2)).m;
+    });
+    return std::make_pair(out, m);
+  };
+  const auto many = run();
+  const auto one = [&] {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+    return run();
+  }();
+  EXPECT_TRUE(one.first == many.first);  // bitwise
+  EXPECT_TRUE(one.second == many.second);
+}
+
+// Reports the query cost of the lookup part of Psi (no segment is traced on a bare floor) and
+// the size of the reference scene's mesh.
+TEST(PsiCost, ReferenceSceneMeasurements) {
+  const Scene scene = lmtest::floor_and_two_spheres();
+  const auto tracer = make_brute_force_tracer(scene);
+  const LightMesh mesh =
+      LightMesh::build(scene, Lattice(0.15, 1.5), StraightTransmittanceSource(scene, *tracer));
+  const LightMeshStats& s = mesh.stats();
+  std::printf("floor + 2 spheres, h 0.15, kl 1.5: %llu needed points of %llu dense (%.1f %%), "
+              "%llu bricks, %llu bytes (%.2f per point), %llu near one surface only\n",
+              (unsigned long long)s.needed_points, (unsigned long long)s.dense_points,
+              100.0 * double(s.needed_points) / double(s.dense_points),
+              (unsigned long long)s.bricks, (unsigned long long)s.bytes,
+              double(s.bytes) / double(s.needed_points), (unsigned long long)s.sole_surface_points);
+  EXPECT_LT(s.needed_points, s.dense_points / 4);
+
+  std::mt19937_64 rng(1);
+  std::vector<SurfacePoint> floor;
+  for (int i = 0; i < 200000; ++i) {
+    SurfacePoint sp;
+    sp.position = lmtest::random_in_box(rng, {3.0, -3.5, 0}, {3.5, 3.5, 0});
+    sp.geometric_normal = sp.shading_normal = {0, 0, 1};
+    sp.error_scale = 8.0;
+    floor.push_back(sp);
+  }
+  double mean = 0.0, sum = 0.0;
+  uint64_t tests = 0;
+  // Thread CPU time: the machines running the tests are shared and busy.
+  auto cpu_ns = [] {
+    timespec t;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return double(t.tv_sec) * 1e9 + double(t.tv_nsec);
+  };
+  const double start = cpu_ns();
+  for (const SurfacePoint& sp : floor) {
+    tests += mesh.interpolate(sp, {0, 0, 1}, *tracer, {&mean, 1}).segment_tests;
+    sum += mean;
+  }
+  const double ns = (cpu_ns() - start) / double(floor.size());
+  std::printf("Psi lookup on open floor: %.0f ns per query (one thread), sum %.3f\n", ns, sum);
+  EXPECT_EQ(tests, 0u);
+}
+
+}  // namespace
+}  // namespace lmm

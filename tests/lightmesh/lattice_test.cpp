@@ -1,0 +1,153 @@
+#include "lightmesh/lattice.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "core/error.h"
+#include "lightmesh/distance.h"
+#include "lightmesh/sparse_lattice.h"
+#include "tests/lightmesh/test_scenes.h"
+
+namespace lmm {
+namespace {
+
+TEST(Lattice, RejectsRadiusFactorBelowHalfCellDiagonal) {
+  EXPECT_THROW(Lattice(0.1, 0.866), UsageError);
+  EXPECT_THROW(Lattice(0.1, 0.5), UsageError);
+  EXPECT_THROW(Lattice(0.1, std::nan("")), UsageError);
+  try {
+    Lattice(0.1, 0.8);
+    FAIL() << "kl = 0.8 accepted";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("sqrt(3)/2"), std::string::npos) << e.what();
+  }
+  // sqrt(3)/2 itself is the smallest radius with a lattice point in every sphere: accepted.
+  EXPECT_NO_THROW(Lattice(0.1, std::sqrt(3.0) / 2.0));
+  EXPECT_NO_THROW(Lattice(0.1, 1.5));
+}
+
+TEST(Lattice, RejectsNonPositiveStep) {
+  EXPECT_THROW(Lattice(0.0, 1.5), UsageError);
+  EXPECT_THROW(Lattice(-0.1, 1.5), UsageError);
+  EXPECT_THROW(Lattice(std::numeric_limits<double>::infinity(), 1.5), UsageError);
+  EXPECT_THROW(Lattice(std::nan(""), 1.5), UsageError);
+  LightMeshSettings s;
+  s.step = -1;
+  EXPECT_THROW(Lattice::from_settings(s), UsageError);
+}
+
+TEST(Lattice, PointsAreIntegerMultiplesOfTheStep) {
+  const Lattice lattice(0.15, 1.5);
+  EXPECT_EQ(lattice.radius(), 0.15 * 1.5);
+  EXPECT_EQ(lattice.point({0, 0, 0}), Vec3(0, 0, 0));
+  EXPECT_EQ(lattice.point({2, -3, 7}), Vec3(0.15 * 2, 0.15 * -3, 0.15 * 7));
+  EXPECT_EQ(lattice.index_at_or_above(0, 0.0), 0);
+  EXPECT_EQ(lattice.index_at_or_above(0, 0.01), 1);
+  EXPECT_EQ(lattice.index_at_or_below(1, -0.01), -1);
+  // [0,1]^3 at h = 0.25 holds 5 x 5 x 5 lattice points.
+  Bounds3 box;
+  box.extend({0, 0, 0});
+  box.extend({1, 1, 1});
+  EXPECT_EQ(Lattice(0.25, 1.0).dense_point_count(box), 125u);
+  EXPECT_EQ(Lattice(0.25, 1.0).dense_point_count(Bounds3{}), 0u);
+}
+
+TEST(LatticeKeys, RoundTripAndBrickOrder) {
+  std::mt19937_64 rng(7);
+  std::uniform_int_distribution<int32_t> coord(-int32_t(kMaxLatticeIndex),
+                                               int32_t(kMaxLatticeIndex) - 1);
+  std::vector<PointKey> keys;
+  for (int i = 0; i < 20000; ++i) {
+    const LatticeCoord k{coord(rng), coord(rng), i % 3 == 0 ? coord(rng) % 9 : coord(rng)};
+    ASSERT_TRUE(packable(k.a, k.b, k.c));
+    const PointKey key = point_key_of(k);
+    ASSERT_EQ(coord_of(key), k);
+    ASSERT_EQ(coord_of(brick_key_of(k), local_index_of(k)), k);
+    keys.push_back(key);
+  }
+  EXPECT_FALSE(packable(kMaxLatticeIndex, 0, 0));
+  EXPECT_FALSE(packable(0, -kMaxLatticeIndex - 1, 0));
+  // Sorted keys keep each 4x4x4 brick contiguous: a brick key never reappears after another.
+  std::sort(keys.begin(), keys.end());
+  for (size_t i = 2; i < keys.size(); ++i) {
+    const BrickKey b0 = keys[i - 2] >> 6, b1 = keys[i - 1] >> 6, b2 = keys[i] >> 6;
+    ASSERT_FALSE(b0 == b2 && b1 != b0);
+  }
+  // Negative coordinates floor-divide into bricks: -1 and -4 share a brick, -5 does not.
+  EXPECT_EQ(brick_key_of({-1, 0, 0}), brick_key_of({-4, 0, 0}));
+  EXPECT_NE(brick_key_of({-1, 0, 0}), brick_key_of({0, 0, 0}));
+  EXPECT_NE(brick_key_of({-4, 0, 0}), brick_key_of({-5, 0, 0}));
+}
+
+TEST(SparseLattice, FindsExactlyTheStoredPoints) {
+  std::mt19937_64 rng(3);
+  std::uniform_int_distribution<int32_t> coord(-40, 40);
+  std::vector<LatticeCoord> stored;
+  for (int i = 0; i < 5000; ++i) stored.push_back({coord(rng), coord(rng), coord(rng)});
+  std::vector<PointKey> keys;
+  for (const auto& k : stored) keys.push_back(point_key_of(k));
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+
+  const SparseLattice s(keys);
+  ASSERT_EQ(s.point_count(), keys.size());
+  EXPECT_GT(s.bytes(), 0u);
+  // Every stored point is found at its rank in key order, and coord() inverts it.
+  for (uint32_t i = 0; i < keys.size(); ++i) {
+    const LatticeCoord k = coord_of(keys[i]);
+    ASSERT_EQ(s.find(k), i);
+    ASSERT_EQ(s.coord(i), k);
+  }
+  // Points not stored are absent.
+  int absent = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const LatticeCoord k{coord(rng), coord(rng), coord(rng)};
+    const bool is_stored = std::binary_search(keys.begin(), keys.end(), point_key_of(k));
+    ASSERT_EQ(s.find(k) != SparseLattice::kAbsent, is_stored);
+    absent += !is_stored;
+  }
+  EXPECT_GT(absent, 0);
+  // Rebuilding from its bricks (the cache path) gives the same numbering.
+  const SparseLattice t(std::vector<Brick>(s.bricks().begin(), s.bricks().end()));
+  for (uint32_t i = 0; i < keys.size(); i += 17) ASSERT_EQ(t.find(coord_of(keys[i])), i);
+  std::vector<Brick> unsorted(s.bricks().begin(), s.bricks().end());
+  std::swap(unsorted[0], unsorted[1]);
+  EXPECT_THROW(SparseLattice{std::move(unsorted)}, Error);
+}
+
+// The exact distance against a dense sampling of the triangle: never larger than any sample's
+// distance, and within the sampling resolution of the closest one.
+TEST(Distance, PointTriangleMatchesDenseSampling) {
+  std::mt19937_64 rng(11);
+  for (int trial = 0; trial < 60; ++trial) {
+    const Vec3 a = lmtest::random_in_box(rng, {-1, -1, -1}, {1, 1, 1});
+    const Vec3 b = lmtest::random_in_box(rng, {-1, -1, -1}, {1, 1, 1});
+    const Vec3 c = trial % 10 == 0 ? a + (b - a) * 0.3 : lmtest::random_in_box(rng, {-1, -1, -1}, {1, 1, 1});
+    for (int q = 0; q < 20; ++q) {
+      const Vec3 p = lmtest::random_in_box(rng, {-2, -2, -2}, {2, 2, 2});
+      const double exact = std::sqrt(squared_distance_to_triangle(p, a, b, c));
+      double sampled = INFINITY;
+      const int n = 200;
+      for (int i = 0; i <= n; ++i)
+        for (int j = 0; i + j <= n; ++j) {
+          const Vec3 s = a + (b - a) * (double(i) / n) + (c - a) * (double(j) / n);
+          sampled = std::min(sampled, length(p - s));
+        }
+      const double resolution = 2.0 * std::max({length(b - a), length(c - a)}) / n;
+      ASSERT_LE(exact, sampled + 1e-12) << "trial " << trial;
+      ASSERT_GE(exact, sampled - resolution) << "trial " << trial;
+    }
+  }
+  // A point straight above the interior: the plane distance.
+  EXPECT_NEAR(squared_distance_to_triangle({0.2, 0.2, 0.7}, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}),
+              0.49, 1e-15);
+  EXPECT_DOUBLE_EQ(distance_to_sphere_surface({0, 0, 3}, {0, 0, 0}, 2.0), 1.0);
+  EXPECT_DOUBLE_EQ(distance_to_sphere_surface({0, 0.5, 0}, {0, 0, 0}, 2.0), 1.5);
+}
+
+}  // namespace
+}  // namespace lmm

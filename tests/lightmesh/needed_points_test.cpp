@@ -1,0 +1,187 @@
+#include "lightmesh/needed_points.h"
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+#include "lightmesh/distance.h"
+#include "tests/lightmesh/test_scenes.h"
+
+namespace lmm {
+namespace {
+
+using lmtest::add_box;
+using lmtest::add_material;
+using lmtest::add_quad;
+using lmtest::add_sphere;
+
+// Distance from a point to the nearest surface of the scene, by looking at every primitive.
+double distance_to_scene(const Scene& scene, const Vec3& p) {
+  double best = INFINITY;
+  for (const TriangleMesh& m : scene.meshes)
+    for (size_t t = 0; t < m.triangle_count(); ++t) {
+      const uint32_t* i = &m.indices[3 * t];
+      best = std::min(best, std::sqrt(squared_distance_to_triangle(p, m.vertex(i[0]),
+                                                                   m.vertex(i[1]), m.vertex(i[2]))));
+    }
+  for (const Sphere& s : scene.spheres)
+    best = std::min(best, distance_to_sphere_surface(p, s.centre, s.radius));
+  return best;
+}
+
+// Every lattice point of the scene's bounds grown by r, kept if closer than r to a surface.
+std::vector<PointKey> dense_scan(const Scene& scene, const Lattice& lattice) {
+  Bounds3 b = scene.bounds();
+  const double r = lattice.radius();
+  std::vector<PointKey> keys;
+  for (int64_t a = lattice.index_at_or_above(0, b.lo.x - r); a <= lattice.index_at_or_below(0, b.hi.x + r); ++a)
+    for (int64_t bb = lattice.index_at_or_above(1, b.lo.y - r); bb <= lattice.index_at_or_below(1, b.hi.y + r); ++bb)
+      for (int64_t c = lattice.index_at_or_above(2, b.lo.z - r); c <= lattice.index_at_or_below(2, b.hi.z + r); ++c) {
+        const LatticeCoord k{int32_t(a), int32_t(bb), int32_t(c)};
+        if (distance_to_scene(scene, lattice.point(k)) < needed_distance(lattice))
+          keys.push_back(point_key_of(k));
+      }
+  std::sort(keys.begin(), keys.end());
+  return keys;
+}
+
+Scene small_mixed_scene() {
+  Scene scene;
+  const uint32_t m = add_material(scene, 0.0);
+  // A tilted quad, an odd sliver triangle, a large sphere, and a sphere smaller than r.
+  add_quad(scene, {-1.0, -0.8, 0.1}, {1.7, 0.3, 0.4}, {-0.2, 1.4, 0.9}, m);
+  lmtest::add_mesh(scene, {{0.5, -0.5, -0.3}, {1.3, 0.9, 0.2}, {0.52, -0.47, -0.29}}, {0, 1, 2}, m);
+  add_sphere(scene, {0.3, 0.2, -0.4}, 0.55, m);
+  add_sphere(scene, {-0.6, 0.7, 0.8}, 0.05, m);
+  return scene;
+}
+
+TEST(NeededPoints, EqualDenseScanWithExactDistances) {
+  const Scene scene = small_mixed_scene();
+  for (const Lattice& lattice : {Lattice(0.1, 1.5), Lattice(0.07, std::sqrt(3.0) / 2.0),
+                                 Lattice(0.13, 3.2)}) {
+    const NeededPoints needed = find_needed_points(scene, lattice);
+    const std::vector<PointKey> expected = dense_scan(scene, lattice);
+    ASSERT_GT(expected.size(), 100u);
+    ASSERT_EQ(needed.keys.size(), expected.size()) << "h = " << lattice.step();
+    EXPECT_TRUE(needed.keys == expected) << "h = " << lattice.step();
+    EXPECT_EQ(needed.sole.size(), needed.keys.size());
+  }
+}
+
+TEST(NeededPoints, DoublingFloorAreaDoublesThePoints) {
+  auto count = [](double width) {
+    Scene scene;
+    add_quad(scene, {-2, -2, 0.013}, {width, 0, 0}, {0, 4, 0}, add_material(scene, 0.0));
+    return double(find_needed_points(scene, Lattice(0.1, 1.5)).keys.size());
+  };
+  const double ratio = count(8.0) / count(4.0);
+  EXPECT_NEAR(ratio, 2.0, 0.1) << ratio;  // within 5 %
+  // A tilted floor too (the column walk along a non-axis normal).
+  auto tilted = [](double width) {
+    Scene scene;
+    add_quad(scene, {-2, -2, 0}, {width, 0, width * 0.5}, {0.3, 4, -0.2}, add_material(scene, 0.0));
+    return double(find_needed_points(scene, Lattice(0.1, 1.5)).keys.size());
+  };
+  EXPECT_NEAR(tilted(8.0) / tilted(4.0), 2.0, 0.1);
+}
+
+TEST(NeededPoints, EmptyClosedBoxNeedsNoInteriorPoints) {
+  Scene scene;
+  add_box(scene, {-1, -1, -1}, {1, 1, 1}, add_material(scene, 0.0));
+  const Lattice lattice(0.1, 1.5);
+  const NeededPoints needed = find_needed_points(scene, lattice);
+  size_t far_inside = 0, stored_inside = 0;
+  for (PointKey key : needed.keys) {
+    const Vec3 x = lattice.point(coord_of(key));
+    const double to_walls = distance_to_scene(scene, x);
+    ASSERT_LT(to_walls, lattice.radius() * (1 + 1e-9));
+    const bool inside = std::abs(x.x) < 1 && std::abs(x.y) < 1 && std::abs(x.z) < 1;
+    stored_inside += inside;
+    if (inside && to_walls >= lattice.radius()) ++far_inside;
+  }
+  EXPECT_EQ(far_inside, 0u);
+  // Of the 19^3 lattice points strictly inside, the 17^3 with |coordinate| <= 0.8 are farther
+  // than r = 0.15 from every wall: only the shell of the others is stored.
+  EXPECT_EQ(stored_inside, 19u * 19u * 19u - 17u * 17u * 17u);
+  EXPECT_EQ(lattice.dense_point_count(scene.bounds()), 21u * 21u * 21u);
+}
+
+TEST(NeededPoints, SameResultWithOneThreadOrMany) {
+  Scene scene = lmtest::floor_and_two_spheres();
+  add_box(scene, {2, 2, 0}, {3, 3, 1}, 0);
+  const Lattice lattice(0.05, 1.5);  // large enough for the floor to be split into slabs
+  NeededPoints many = find_needed_points(scene, lattice);
+  NeededPoints one = [&] {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+    return find_needed_points(scene, lattice);
+  }();
+  EXPECT_GT(many.keys.size(), 100000u);
+  EXPECT_TRUE(one.keys == many.keys);
+  EXPECT_TRUE(one.sole == many.sole);
+  ASSERT_EQ(one.surfaces.size(), many.surfaces.size());
+}
+
+TEST(NeededPoints, StepTooSmallForTheSceneIsAUsageError) {
+  Scene scene;
+  add_quad(scene, {-1, -1, 0}, {2, 0, 0}, {0, 2, 0}, add_material(scene, 0.0));
+  EXPECT_THROW(find_needed_points(scene, Lattice(1e-7, 1.5)), UsageError);
+}
+
+// A point's sole surface is the one plane or sphere near it; points near two planes (a box's
+// edge), or a plane and a sphere, have none.
+TEST(NeededPoints, SoleSurfaceClassification) {
+  Scene scene;
+  const uint32_t m = add_material(scene, 0.0);
+  add_quad(scene, {-4, -4, 0}, {8, 0, 0}, {0, 8, 0}, m);
+  add_box(scene, {1, 1, 0}, {2, 2, 1}, m);
+  add_sphere(scene, {-2, -2, 0.6}, 0.5, m);  // 0.1 above the floor: some points near both
+  const Lattice lattice(0.1, 1.5);
+  const NeededPoints needed = find_needed_points(scene, lattice);
+  const double near = near_distance(scene, lattice);
+  // The floor (merged with the box bottom), 5 box faces, the sphere; by decreasing area.
+  ASSERT_EQ(needed.surfaces.size(), 7u);
+  EXPECT_EQ(needed.surfaces[0].kind, SoleSurface::Kind::Plane);
+  EXPECT_EQ(needed.surfaces[0].normal, Vec3(0, 0, 1));
+  EXPECT_EQ(needed.surfaces[0].offset, 0.0);
+  EXPECT_EQ(needed.surfaces[0].tolerance, 0.0);
+  EXPECT_EQ(needed.surfaces[1].kind, SoleSurface::Kind::Sphere);  // area pi beats 1
+  EXPECT_EQ(needed.surfaces[1].centre, Vec3(-2, -2, 0.6));
+  // Distance from x to the face of the axis-aligned box [lo, hi] at hi or lo of `axis`.
+  auto face_distance = [](const Vec3& x, const Vec3& lo, const Vec3& hi, int axis, bool high) {
+    Vec3 c;
+    for (int o = 0; o < 3; ++o) c[o] = std::clamp(x[o], lo[o], hi[o]);
+    c[axis] = high ? hi[axis] : lo[axis];
+    return length(x - c);
+  };
+  size_t with_plane = 0, with_sphere = 0, with_none = 0;
+  for (size_t i = 0; i < needed.keys.size(); ++i) {
+    const Vec3 x = lattice.point(coord_of(needed.keys[i]));
+    const bool sphere_near = distance_to_sphere_surface(x, {-2, -2, 0.6}, 0.5) < near;
+    // The floor and the box bottom share the plane z = 0.
+    const bool z0_near = face_distance(x, {-4, -4, 0}, {4, 4, 0}, 2, false) < near ||
+                         face_distance(x, {1, 1, 0}, {2, 2, 1}, 2, false) < near;
+    int near_count = (z0_near ? 1 : 0) + (sphere_near ? 1 : 0);
+    for (int axis = 0; axis < 3; ++axis)
+      for (bool high : {false, true})
+        if (!(axis == 2 && !high) && face_distance(x, {1, 1, 0}, {2, 2, 1}, axis, high) < near)
+          ++near_count;
+    const uint16_t sole = needed.sole[i];
+    ASSERT_EQ(sole != kNoSoleSurface, near_count == 1) << x.x << " " << x.y << " " << x.z;
+    if (near_count == 1) {
+      ASSERT_EQ(sole, z0_near ? 0 : (sphere_near ? 1 : sole));
+    }
+    with_plane += near_count == 1 && !sphere_near;
+    with_sphere += near_count == 1 && sphere_near;
+    with_none += near_count != 1;
+  }
+  EXPECT_GT(with_plane, needed.keys.size() / 2);
+  EXPECT_GT(with_sphere, 100u);
+  EXPECT_GT(with_none, 100u);
+}
+
+}  // namespace
+}  // namespace lmm

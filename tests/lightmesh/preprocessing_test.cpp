@@ -1,0 +1,192 @@
+// Lattice values (formula 4 in straight mode), their quantisation and the pluggable source.
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <cmath>
+#include <random>
+
+#include "accel/ray_tracer.h"
+#include "core/error.h"
+#include "lightmesh/light_mesh.h"
+#include "lightmesh/quantisation.h"
+#include "tests/lightmesh/test_scenes.h"
+
+namespace lmm {
+namespace {
+
+using lmtest::add_light;
+using lmtest::add_material;
+using lmtest::add_quad;
+using lmtest::add_sphere;
+
+// A floor under a light at (0, 0, 5), with three things at height ~2 between them: a
+// semitransparent quad (kt 0.6) over x < 0, an opaque quad over x > 0.5 and a sphere of kt 0.7
+// on the line from the light to (0, -3.3, 0).
+Scene shadow_casters_scene() {
+  Scene scene;
+  const uint32_t opaque = add_material(scene, 0.0);
+  const uint32_t film = add_material(scene, 0.6);
+  const uint32_t glass = add_material(scene, 0.7, 1.5);
+  add_quad(scene, {-4, -4, 0}, {8, 0, 0}, {0, 8, 0}, opaque);
+  add_quad(scene, {-2.5, -1.5, 2}, {2.2, 0, 0}, {0, 3, 0}, film);
+  add_quad(scene, {0.5, -1.5, 2}, {2, 0, 0}, {0, 3, 0}, opaque);
+  add_sphere(scene, {0, -2, 2}, 0.5, glass);
+  add_light(scene, {0, 0, 5});
+  return scene;
+}
+
+class Preprocessing : public ::testing::Test {
+ protected:
+  Scene scene = shadow_casters_scene();
+  std::unique_ptr<RayTracer> tracer = make_brute_force_tracer(scene);
+  Lattice lattice{0.1, 1.5};
+
+  LightMesh build() const {
+    StraightTransmittanceSource source(scene, *tracer);
+    return LightMesh::build(scene, lattice, source);
+  }
+  static double stored_value(const LightMesh& mesh, LatticeCoord k) {
+    const uint32_t i = mesh.points().find(k);
+    EXPECT_NE(i, SparseLattice::kAbsent) << k.a << " " << k.b << " " << k.c;
+    return i == SparseLattice::kAbsent ? NAN : mesh.value(i, 0);
+  }
+};
+
+TEST_F(Preprocessing, ValuesAreStraightSegmentTransmittance) {
+  const LightMesh mesh = build();
+  const double eps = quantisation_error_bound(1.0);
+  // (-2, 0, 0.1): the light's segment crosses the kt 0.6 quad once.
+  EXPECT_NEAR(stored_value(mesh, {-20, 0, 1}), 0.6, eps);
+  // (2, 0, 0.1): behind the opaque quad.
+  EXPECT_EQ(stored_value(mesh, {20, 0, 1}), 0.0);
+  // (0, -3.3, 0.1): through the kt 0.7 sphere, two crossings.
+  EXPECT_NEAR(stored_value(mesh, {0, -33, 1}), 0.7 * 0.7, eps);
+  // (0, 3, 0.1): free, stored as exactly 1.
+  EXPECT_EQ(stored_value(mesh, {0, 30, 1}), 1.0);
+  EXPECT_EQ(mesh.raw_value(mesh.points().find({0, 30, 1}), 0), 65535);
+  // (0, 3, 0) lies on the floor: the floor at the segment's end does not count.
+  EXPECT_EQ(stored_value(mesh, {0, 30, 0}), 1.0);
+  // (0, 3, -0.1) is under the floor.
+  EXPECT_EQ(stored_value(mesh, {0, 30, -1}), 0.0);
+
+  const LightMeshStats& s = mesh.stats();
+  EXPECT_EQ(s.needed_points, mesh.point_count());
+  EXPECT_EQ(s.preprocessing_segments, mesh.point_count() * scene.lights.size());
+  EXPECT_GT(s.dense_points, s.needed_points);
+  EXPECT_GE(s.bytes, mesh.point_count() * scene.lights.size() * sizeof(uint16_t));
+  EXPECT_GE(s.preprocessing_seconds, 0.0);
+}
+
+// Every stored value equals the tracer's transmittance within the quantisation bound.
+TEST_F(Preprocessing, EveryValueMatchesTheTracer) {
+  const LightMesh mesh = build();
+  const Vec3 light = scene.lights[0].position;
+  size_t partial = 0;
+  mesh.points().for_each_point([&](uint32_t i, const LatticeCoord& k) {
+    const double t = tracer->transmittance(Segment{light, lattice.point(k)});
+    ASSERT_NEAR(mesh.value(i, 0), t, quantisation_error_bound(1.0) + 1e-7);
+    partial += t > 0.0 && t < 1.0;
+  });
+  EXPECT_GT(partial, 1000u);
+  EXPECT_EQ(mesh.value_scale(0), 1.0);
+}
+
+TEST_F(Preprocessing, SameValuesWithOneThreadOrMany) {
+  const LightMesh many = build();
+  const LightMesh one = [&] {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+    return build();
+  }();
+  EXPECT_TRUE(one.data().values == many.data().values);
+  EXPECT_TRUE(one.data().sole == many.data().sole);
+}
+
+TEST(Quantisation, ExactForZeroAndOneAndBoundedOtherwise) {
+  EXPECT_EQ(quantise(0.0, 1.0), 0);
+  EXPECT_EQ(quantise(1.0, 1.0), 65535);
+  EXPECT_EQ(dequantise(0, 1.0), 0.0);
+  EXPECT_EQ(dequantise(65535, 1.0), 1.0);
+  const double bound = quantisation_error_bound(1.0);
+  EXPECT_LE(bound, 7.63e-6);
+  double worst = 0.0;
+  // Products of kt as the straight mode produces them, and a fine sweep of [0, 1].
+  for (double kt = 0.05; kt < 1.0; kt += 0.05)
+    for (int n = 1; n <= 6; ++n) {
+      const double v = std::pow(kt, n);
+      worst = std::max(worst, std::abs(dequantise(quantise(v, 1.0), 1.0) - v));
+    }
+  for (int i = 0; i <= 1000000; ++i) {
+    const double v = i / 1e6;
+    worst = std::max(worst, std::abs(dequantise(quantise(v, 1.0), 1.0) - v));
+  }
+  EXPECT_LE(worst, bound * (1 + 1e-9));
+  EXPECT_GT(worst, bound * 0.99);  // the bound is tight: the sweep gets close to it
+  // With a scale (values > 1, refracted mode) the bound scales with it.
+  const double s = 3.25;
+  for (int i = 0; i <= 100000; ++i) {
+    const double v = s * i / 1e5;
+    ASSERT_LE(std::abs(dequantise(quantise(v, s), s) - v), quantisation_error_bound(s) * (1 + 1e-9));
+  }
+}
+
+// A source without a known bound, with values above 1 like the refracted mode's sums.
+class SyntheticSource final : public LatticeValueSource {
+ public:
+  explicit SyntheticSource(float poison = 0.0f) : poison_(poison) {}
+  std::string mode() const override { return "synthetic"; }
+  std::optional<double> max_value() const override { return std::nullopt; }
+  uint64_t evaluate(std::span<const Vec3> points, size_t light,
+                    std::span<float> out) const override {
+    for (size_t k = 0; k < points.size(); ++k) out[k] = float(expected(points[k], light));
+    if (poison_ != 0.0f && !points.empty()) out[0] = poison_;
+    return 2 * points.size();
+  }
+  static double expected(const Vec3& p, size_t light) {
+    return (light + 1) * (1.0 + std::sin(3.0 * p.x + p.y) * std::cos(2.0 * p.z));
+  }
+
+ private:
+  float poison_;
+};
+
+TEST(PluggableSource, ValuesAboveOneUseAPerLightScale) {
+  Scene scene = lmtest::floor_and_two_spheres(2);
+  const Lattice lattice(0.2, 1.5);
+  const LightMesh mesh = LightMesh::build(scene, lattice, SyntheticSource());
+  ASSERT_EQ(mesh.light_count(), 2u);
+  double max0 = 0.0, max1 = 0.0;
+  mesh.points().for_each_point([&](uint32_t, const LatticeCoord& k) {
+    max0 = std::max(max0, double(float(SyntheticSource::expected(lattice.point(k), 0))));
+    max1 = std::max(max1, double(float(SyntheticSource::expected(lattice.point(k), 1))));
+  });
+  EXPECT_EQ(mesh.value_scale(0), max0);
+  EXPECT_EQ(mesh.value_scale(1), max1);
+  EXPECT_GT(max1, 3.0);
+  mesh.points().for_each_point([&](uint32_t i, const LatticeCoord& k) {
+    for (size_t light = 0; light < 2; ++light)
+      ASSERT_NEAR(mesh.value(i, light), SyntheticSource::expected(lattice.point(k), light),
+                  quantisation_error_bound(mesh.value_scale(light)) + 1e-6);
+  });
+  EXPECT_EQ(mesh.stats().preprocessing_segments, 2 * 2 * mesh.point_count());
+}
+
+TEST(PluggableSource, InvalidValuesAreErrors) {
+  Scene scene = lmtest::floor_and_two_spheres();
+  const Lattice lattice(0.3, 1.5);
+  EXPECT_THROW(LightMesh::build(scene, lattice, SyntheticSource(NAN)), Error);
+  EXPECT_THROW(LightMesh::build(scene, lattice, SyntheticSource(-0.5f)), Error);
+  // A straight source must not return more than its bound of 1.
+  class Liar final : public LatticeValueSource {
+    std::string mode() const override { return "liar"; }
+    std::optional<double> max_value() const override { return 1.0; }
+    uint64_t evaluate(std::span<const Vec3>, size_t, std::span<float> out) const override {
+      for (float& v : out) v = 1.5f;
+      return 0;
+    }
+  };
+  EXPECT_THROW(LightMesh::build(scene, lattice, Liar()), Error);
+}
+
+}  // namespace
+}  // namespace lmm

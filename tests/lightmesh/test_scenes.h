@@ -1,0 +1,102 @@
+#pragma once
+// Scenes for the light-mesh tests, filled in directly (no scene files, no loader).
+
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/scene.h"
+
+namespace lmm::lmtest {
+
+inline uint32_t add_material(Scene& scene, double kt, double eta = 1.0) {
+  Material m;
+  // Appended rather than "m" + to_string(): g++ 12 -O3 warns falsely (-Wrestrict) on that.
+  m.name = "m";
+  m.name += std::to_string(scene.materials.size());
+  m.kt = kt;
+  m.eta = eta;
+  scene.materials.push_back(m);
+  return uint32_t(scene.materials.size() - 1);
+}
+
+inline uint32_t add_mesh(Scene& scene, const std::vector<Vec3>& vertices,
+                         const std::vector<uint32_t>& indices, uint32_t material) {
+  TriangleMesh mesh;
+  mesh.name = "mesh";
+  mesh.name += std::to_string(scene.meshes.size());
+  mesh.material = material;
+  mesh.vertex_count = vertices.size();
+  for (const Vec3& p : vertices) {
+    mesh.positions.push_back(float(p.x));
+    mesh.positions.push_back(float(p.y));
+    mesh.positions.push_back(float(p.z));
+  }
+  mesh.positions.push_back(0.0f);  // the padding float Embree's 16-byte loads read
+  mesh.indices = indices;
+  scene.meshes.push_back(std::move(mesh));
+  return uint32_t(scene.meshes.size() - 1);
+}
+
+// Parallelogram corner, corner+u, corner+u+v, corner+v; normal along cross(u, v).
+inline uint32_t add_quad(Scene& scene, const Vec3& corner, const Vec3& u, const Vec3& v,
+                         uint32_t material) {
+  return add_mesh(scene, {corner, corner + u, corner + u + v, corner + v}, {0, 1, 2, 0, 2, 3},
+                  material);
+}
+
+// Closed axis-aligned box, outward winding, one mesh of 12 triangles.
+inline uint32_t add_box(Scene& scene, const Vec3& lo, const Vec3& hi, uint32_t material) {
+  std::vector<Vec3> v;
+  for (int i = 0; i < 8; ++i)
+    v.push_back({i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z});
+  return add_mesh(scene, v,
+                  {0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4,
+                   2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5},
+                  material);
+}
+
+inline void add_sphere(Scene& scene, const Vec3& centre, double radius, uint32_t material) {
+  Sphere s;
+  s.centre = centre;
+  s.radius = radius;
+  s.material = material;
+  scene.spheres.push_back(s);
+}
+
+inline void add_light(Scene& scene, const Vec3& position) {
+  PointLight l;
+  l.position = position;
+  scene.lights.push_back(l);
+}
+
+// The project's reference scene shape: a floor (z = 0, 8 x 8), an opaque sphere and a
+// semitransparent one, one or two point lights above.
+inline Scene floor_and_two_spheres(int lights = 1) {
+  Scene scene;
+  const uint32_t opaque = add_material(scene, 0.0);
+  const uint32_t glass = add_material(scene, 0.5, 1.5);
+  add_quad(scene, {-4, -4, 0}, {8, 0, 0}, {0, 8, 0}, opaque);
+  add_sphere(scene, {-1.2, 0.3, 1.0}, 1.0, opaque);
+  add_sphere(scene, {1.5, -0.4, 2.0}, 1.7, glass);
+  add_light(scene, {0.7, 0.9, 8.0});
+  if (lights > 1) add_light(scene, {-3.0, 2.0, 6.0});
+  return scene;
+}
+
+inline Vec3 random_in_box(std::mt19937_64& rng, const Vec3& lo, const Vec3& hi) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  return {lo.x + u(rng) * (hi.x - lo.x), lo.y + u(rng) * (hi.y - lo.y),
+          lo.z + u(rng) * (hi.z - lo.z)};
+}
+
+inline Vec3 random_unit(std::mt19937_64& rng) {
+  std::normal_distribution<double> n;
+  for (;;) {
+    const Vec3 v{n(rng), n(rng), n(rng)};
+    if (length(v) > 1e-6) return normalize(v);
+  }
+}
+
+}  // namespace lmm::lmtest

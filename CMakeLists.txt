@@ -17,6 +17,8 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 add_library(lmm_flags INTERFACE)
 target_compile_options(lmm_flags INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter
+  # GCC 12 reports false -Wrestrict positives on "literal" + std::string.
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
   $<$<CONFIG:Release>:-O3>
   $<$<BOOL:${LMM_NATIVE}>:-march=native>)
 target_include_directories(lmm_flags INTERFACE ${PROJECT_SOURCE_DIR})

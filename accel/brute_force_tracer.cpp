@@ -68,7 +68,8 @@ class BruteForceTracer final : public RayTracer {
       for (uint32_t i = 0; i < mesh.triangle_count(); ++i) {
         const uint32_t* idx = &mesh.indices[3 * size_t(i)];
         for (int k = 0; k < 3; ++k)
-          if (idx[k] >= mesh.vertex_count) throw SceneError(mesh.where, "vertex index out of range");
+          if (idx[k] >= mesh.vertex_count)
+            throw SceneError(mesh.where, "vertex index out of range");
         const Vec3 p0 = mesh.vertex(idx[0]), p1 = mesh.vertex(idx[1]), p2 = mesh.vertex(idx[2]);
         triangles_.push_back({p0, p1 - p0, p2 - p0, m, i});
       }

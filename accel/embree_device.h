@@ -52,10 +52,11 @@ struct Crossing {
 // Transmittance accumulated along one segment, reached from the filter through ray.id (streams
 // re-pack rays, so the ray's address says nothing about which segment it is).
 struct RayState {
-  // Filter calls for one (geometry, primitive) can repeat (see docs/embree-notes.md); the last few
-  // crossings are remembered to count each once. Crossings of distinct triangles arrive in no
-  // particular order, but the duplicates seen in practice arrive from the same BVH leaf, so a short
-  // ring suffices.
+  // Embree may call the filter twice for one (geometry, primitive) (spatial splits, coherent
+  // packets), and a ray through a shared edge hits both triangles. The last kRing crossings are
+  // remembered to count each once. A repeat comes from the same neighbourhood of the BVH, so it
+  // follows its original closely; one separated from it by more than kRing other crossings would
+  // be counted twice.
   static constexpr uint32_t kRing = 8;
 
   double transmittance = 1.0;
@@ -74,8 +75,12 @@ struct RayState {
   void record(uint32_t geometry, uint32_t primitive, float t);
 };
 
+// occluded() runs on the same scene as transmittance(), the kt filter seeing AnyHit and accepting
+// at once. A second, filter-free scene was measured no faster (short segments 10.5 vs 10.8 M/s,
+// shadow segments 5.5 vs 6.0 M/s on the benchmark scene of ray_tracer.h) for twice the memory and
+// build time.
 enum class QueryMode : uint32_t {
-  AnyHit,         // occluded(): every surface stops the ray; the kt filter accepts at once
+  AnyHit,         // occluded(): every surface stops the ray
   Transmittance,  // transmittance(): semitransparent crossings multiply kt into RayState
 };
 
@@ -119,7 +124,8 @@ struct SphereRoots {
 // Both roots of |o + t d - c| = r, or false when the line misses. The discriminant is formed from
 // the distance between the centre and the ray's line (Ray Tracing Gems, ch. 7), which stays exact
 // for small spheres far from the ray origin, where b^2 - 4ac cancels catastrophically.
-inline bool sphere_roots(const SphereData::Entry& s, const Vec3& o, const Vec3& d, SphereRoots& out) {
+inline bool sphere_roots(const SphereData::Entry& s, const Vec3& o, const Vec3& d,
+                         SphereRoots& out) {
   const Vec3 f = o - Vec3{s.cx, s.cy, s.cz};
   const double a = dot(d, d);
   if (!(a > 0.0)) return false;
@@ -184,7 +190,9 @@ void sphere_bounds(const RTCBoundsFunctionArguments* args);
 void sphere_intersect(const RTCIntersectFunctionNArguments* args);
 void sphere_occluded(const RTCOccludedFunctionNArguments* args);
 
-// A ray for the open segment: direction to - from, so t is the fraction of the segment.
+// A ray for the open segment: direction to - from, so t is the fraction of the segment. A segment
+// whose float direction vanishes gets an empty interval: Embree skips it, and it reads as
+// unoccluded (tfar stays >= 0).
 inline RTCRay segment_ray(const Segment& s, uint32_t id) {
   RTCRay r;
   r.org_x = float(s.from.x);
@@ -199,6 +207,10 @@ inline RTCRay segment_ray(const Segment& s, uint32_t id) {
   r.mask = std::numeric_limits<uint32_t>::max();
   r.id = id;
   r.flags = 0;
+  if (r.dir_x == 0.0f && r.dir_y == 0.0f && r.dir_z == 0.0f) {
+    r.tnear = 1.0f;
+    r.tfar = 0.0f;
+  }
   return r;
 }
 

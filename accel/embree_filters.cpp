@@ -60,7 +60,8 @@ void mesh_transmittance_filter(const RTCFilterFunctionNArguments* args) {
 namespace {
 
 // The float ray of lane i, widened: the test itself runs in double.
-bool lane_roots(const SphereData::Entry& s, RTCRayN* ray, unsigned n, unsigned i, SphereRoots& out) {
+bool lane_roots(const SphereData::Entry& s, RTCRayN* ray, unsigned n, unsigned i,
+                SphereRoots& out) {
   const Vec3 o{RTCRayN_org_x(ray, n, i), RTCRayN_org_y(ray, n, i), RTCRayN_org_z(ray, n, i)};
   const Vec3 d{RTCRayN_dir_x(ray, n, i), RTCRayN_dir_y(ray, n, i), RTCRayN_dir_z(ray, n, i)};
   return sphere_roots(s, o, d, out);
@@ -75,8 +76,12 @@ void sphere_bounds(const RTCBoundsFunctionArguments* args) {
   const auto* data = static_cast<const SphereData*>(args->geometryUserPtr);
   const SphereData::Entry& s = data->spheres[args->primID];
   // Rounded outwards so float rays near the silhouette still reach the double test.
-  auto down = [](double v) { return std::nextafter(float(v), -std::numeric_limits<float>::infinity()); };
-  auto up = [](double v) { return std::nextafter(float(v), std::numeric_limits<float>::infinity()); };
+  auto down = [](double v) {
+    return std::nextafter(float(v), -std::numeric_limits<float>::infinity());
+  };
+  auto up = [](double v) {
+    return std::nextafter(float(v), std::numeric_limits<float>::infinity());
+  };
   RTCBounds* b = args->bounds_o;
   b->lower_x = down(s.cx - s.radius);
   b->lower_y = down(s.cy - s.radius);

@@ -16,13 +16,20 @@ namespace {
 
 const char* error_name(RTCError code) {
   switch (code) {
-    case RTC_ERROR_NONE: return "no error";
-    case RTC_ERROR_UNKNOWN: return "unknown error";
-    case RTC_ERROR_INVALID_ARGUMENT: return "invalid argument";
-    case RTC_ERROR_INVALID_OPERATION: return "invalid operation";
-    case RTC_ERROR_OUT_OF_MEMORY: return "out of memory";
-    case RTC_ERROR_UNSUPPORTED_CPU: return "unsupported CPU";
-    case RTC_ERROR_CANCELLED: return "cancelled";
+    case RTC_ERROR_NONE:
+      return "no error";
+    case RTC_ERROR_UNKNOWN:
+      return "unknown error";
+    case RTC_ERROR_INVALID_ARGUMENT:
+      return "invalid argument";
+    case RTC_ERROR_INVALID_OPERATION:
+      return "invalid operation";
+    case RTC_ERROR_OUT_OF_MEMORY:
+      return "out of memory";
+    case RTC_ERROR_UNSUPPORTED_CPU:
+      return "unsupported CPU";
+    case RTC_ERROR_CANCELLED:
+      return "cancelled";
   }
   return "unrecognised error";
 }
@@ -90,7 +97,8 @@ void validate(const Scene& scene) {
   const size_t materials = scene.materials.size();
   for (const TriangleMesh& mesh : scene.meshes) {
     const std::string name = "mesh \"" + mesh.name + "\": ";
-    if (mesh.material >= materials) throw SceneError(mesh.where, name + "material index out of range");
+    if (mesh.material >= materials)
+      throw SceneError(mesh.where, name + "material index out of range");
     if (mesh.indices.size() % 3 != 0)
       throw SceneError(mesh.where, name + "index count is not a multiple of 3");
     if (mesh.vertex_count > std::numeric_limits<uint32_t>::max() ||
@@ -100,7 +108,8 @@ void validate(const Scene& scene) {
       throw SceneError(mesh.where, name + "fewer positions than vertex_count");
     // Embree reads whatever an index points at: check here rather than crash in traversal.
     for (uint32_t index : mesh.indices)
-      if (index >= mesh.vertex_count) throw SceneError(mesh.where, name + "vertex index out of range");
+      if (index >= mesh.vertex_count)
+        throw SceneError(mesh.where, name + "vertex index out of range");
   }
   for (const Sphere& s : scene.spheres) {
     if (s.material >= materials) throw SceneError(s.where, "sphere: material index out of range");
@@ -127,7 +136,8 @@ SceneBvh::SceneBvh(const Scene& scene, const Device& device, FilterPolicy policy
   Owned<RTCScene, rtcReleaseScene> owned_scene{rtcNewScene(dev)};
   device.check("rtcNewScene");
   RTCScene rtc_scene = owned_scene.handle;
-  rtcSetSceneBuildQuality(rtc_scene, RTC_BUILD_QUALITY_MEDIUM);  // HIGH: 3.5x the build, <6 % faster
+  rtcSetSceneBuildQuality(rtc_scene,
+                          RTC_BUILD_QUALITY_MEDIUM);  // HIGH: 3.5x the build, <6 % faster
 
   auto attach = [&](RTCGeometry geometry, GeometryRef ref) {
     rtcCommitGeometry(geometry);
@@ -154,7 +164,8 @@ SceneBvh::SceneBvh(const Scene& scene, const Device& device, FilterPolicy policy
     const double kt = policy == FilterPolicy::AllMeshes && !(material_kt > 0.0) ? 0.5 : material_kt;
     MeshData& data = mesh_data_.emplace_back(MeshData{m, kt});
 
-    Owned<RTCGeometry, rtcReleaseGeometry> geometry{rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE)};
+    Owned<RTCGeometry, rtcReleaseGeometry> geometry{
+        rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE)};
     device.check("rtcNewGeometry");
     rtcSetSharedGeometryBuffer(geometry.handle, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                positions, 0, 3 * sizeof(float), mesh.vertex_count);
@@ -210,17 +221,6 @@ float float_above(double x) {
   return f;
 }
 
-// Segments whose float direction vanishes get an empty interval: Embree skips them, and they
-// read as unoccluded (tfar stays >= 0).
-RTCRay query_ray(const Segment& s, uint32_t id) {
-  RTCRay r = segment_ray(s, id);
-  if (r.dir_x == 0.0f && r.dir_y == 0.0f && r.dir_z == 0.0f) {
-    r.tnear = 1.0f;
-    r.tfar = 0.0f;
-  }
-  return r;
-}
-
 // Embree found the sphere with the float ray and returns a float t; the root of the double ray
 // next to it gives the hit to double precision. A root farther than float rounding explains is a
 // different crossing (the entry behind a ray starting inside): then the float hit stands.
@@ -255,8 +255,8 @@ void set_lane(RTCRay16& p, unsigned j, const RTCRay& r) {
   p.flags[j] = r.flags;
 }
 
-// Streams re-pack rays internally; 256 per call measured fastest (128 within 2 %, 32 about 10 %
-// slower), and the states of a chunk (28 KiB) stay on the stack.
+// Rays per rtcOccluded1M call. Measured on the 1M-triangle scene: 16 is about 20 % slower than
+// 64-1024, which agree within noise; 256 keeps a chunk's ray states (28 KiB) on the stack.
 constexpr size_t kStreamChunk = 256;
 
 class EmbreeTracer final : public RayTracer {
@@ -268,7 +268,8 @@ class EmbreeTracer final : public RayTracer {
 
   SurfaceHit intersect(const Ray& ray) const override {
     SurfaceHit result;
-    if (!is_finite(ray.origin) || !is_finite(ray.direction) || ray.direction == Vec3{}) return result;
+    if (!is_finite(ray.origin) || !is_finite(ray.direction) || ray.direction == Vec3{})
+      return result;
     RTCRayHit rh;
     rh.ray.org_x = float(ray.origin.x);
     rh.ray.org_y = float(ray.origin.y);
@@ -306,14 +307,14 @@ class EmbreeTracer final : public RayTracer {
   }
 
   bool occluded(const Segment& segment) const override {
-    RTCRay ray = query_ray(segment, 0);
+    RTCRay ray = segment_ray(segment, 0);
     QueryContext context(QueryMode::AnyHit, nullptr, RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT);
     rtcOccluded1(bvh_.handle(), &context, &ray);
     return was_occluded(ray.tfar);
   }
 
   double transmittance(const Segment& segment) const override {
-    RTCRay ray = query_ray(segment, 0);
+    RTCRay ray = segment_ray(segment, 0);
     RayState state;
     QueryContext context(QueryMode::Transmittance, &state, RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT);
     rtcOccluded1(bvh_.handle(), &context, &ray);
@@ -322,9 +323,8 @@ class EmbreeTracer final : public RayTracer {
 
   void occluded(std::span<const Segment> segments, std::span<uint8_t> out) const override {
     if (segments.size() != out.size()) throw Error("RayTracer::occluded: span sizes differ");
-    run_batch(QueryMode::AnyHit, segments, [&](size_t i, bool hit, const RayState&) {
-      out[i] = hit ? 1 : 0;
-    });
+    run_batch(QueryMode::AnyHit, segments,
+              [&](size_t i, bool hit, const RayState&) { out[i] = hit ? 1 : 0; });
   }
 
   void transmittance(std::span<const Segment> segments, std::span<float> out) const override {
@@ -350,10 +350,10 @@ class EmbreeTracer final : public RayTracer {
         for (size_t base = 0; base < segments.size(); base += kStreamChunk) {
           const size_t m = std::min(kStreamChunk, segments.size() - base);
           for (size_t j = 0; j < m; ++j) {
-            rays[j] = query_ray(segments[base + j], uint32_t(j));
+            rays[j] = segment_ray(segments[base + j], uint32_t(j));
             if (need_state) states[j].reset();
           }
-          // Filtered rays must be INCOHERENT: coherent streams repeat filter calls (embree-notes).
+          // Filtered rays must be INCOHERENT: coherent streams repeat filter calls.
           QueryContext context(mode, need_state ? states : nullptr,
                                RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT);
           rtcOccluded1M(bvh_.handle(), &context, rays, unsigned(m), sizeof(RTCRay));
@@ -369,7 +369,7 @@ class EmbreeTracer final : public RayTracer {
           const size_t m = std::min<size_t>(16, segments.size() - base);
           for (unsigned j = 0; j < 16; ++j) {
             valid[j] = j < m ? -1 : 0;
-            if (j < m) set_lane(packet, j, query_ray(segments[base + j], j));
+            if (j < m) set_lane(packet, j, segment_ray(segments[base + j], j));
             if (need_state) states[j].reset();
           }
           QueryContext context(mode, need_state ? states : nullptr,
@@ -382,7 +382,7 @@ class EmbreeTracer final : public RayTracer {
       case BatchMethod::Single: {
         RayState state;
         for (size_t i = 0; i < segments.size(); ++i) {
-          RTCRay ray = query_ray(segments[i], 0);
+          RTCRay ray = segment_ray(segments[i], 0);
           state.reset();
           QueryContext context(mode, need_state ? &state : nullptr,
                                RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT);

@@ -12,6 +12,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <functional>
 #include <random>
 
@@ -89,12 +90,14 @@ RawThroughputResult measure(const std::string& kind, const std::string& method, 
   RawThroughputResult r{kind, method};
   uint64_t hits = 0;
   const auto start = Clock::now();
+  const std::clock_t cpu_start = std::clock();
   do {
     const auto [rays, hit] = pass();
     r.rays += rays;
     hits += hit;
     r.seconds = seconds_since(start);
   } while (r.seconds < budget);
+  r.cpu_seconds = double(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   r.hit_fraction = r.rays ? double(hits) / double(r.rays) : 0.0;
   return r;
 }
@@ -114,8 +117,9 @@ class Harness {
         options_(options),
         report_(report),
         device_(options.threads, 0, ""),
-        filtered_(scene, device_,
-                  options.filter_all_meshes ? FilterPolicy::AllMeshes : FilterPolicy::Semitransparent),
+        filtered_(
+            scene, device_,
+            options.filter_all_meshes ? FilterPolicy::AllMeshes : FilterPolicy::Semitransparent),
         plain_(scene, device_, FilterPolicy::None),
         camera_(scene.camera) {
     report_.build_seconds = filtered_.build_seconds();
@@ -134,10 +138,12 @@ class Harness {
                                 [&] { return single(plain_, QueryMode::AnyHit, shadow_); }));
       results.push_back(measure("shadow", stream_name(), budget,
                                 [&] { return stream(plain_, QueryMode::AnyHit, shadow_); }));
-      results.push_back(measure("shadow+kt", "rtcOccluded1, kt filter", budget,
-                                [&] { return single(filtered_, QueryMode::Transmittance, shadow_); }));
-      results.push_back(measure("shadow+kt", stream_name() + ", kt filter", budget,
-                                [&] { return stream(filtered_, QueryMode::Transmittance, shadow_); }));
+      results.push_back(measure("shadow+kt", "rtcOccluded1, kt filter", budget, [&] {
+        return single(filtered_, QueryMode::Transmittance, shadow_);
+      }));
+      results.push_back(measure("shadow+kt", stream_name() + ", kt filter", budget, [&] {
+        return stream(filtered_, QueryMode::Transmittance, shadow_);
+      }));
     }
     results.push_back(measure("segment", "rtcOccluded1", budget,
                               [&] { return single(plain_, QueryMode::AnyHit, segments_); }));
@@ -167,8 +173,10 @@ class Harness {
           if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
           const embree::GeometryRef& g = plain_.geometry(rh.hit.geomID);
           SurfaceHit& s = hits[size_t(y) * w + x];
-          s = {true, rh.ray.tfar, g.kind, g.kind == ShapeKind::Mesh ? g.shape : rh.hit.primID,
-               rh.hit.primID, rh.hit.u, rh.hit.v};
+          s = {true,          rh.ray.tfar,
+               g.kind,        g.kind == ShapeKind::Mesh ? g.shape : rh.hit.primID,
+               rh.hit.primID, rh.hit.u,
+               rh.hit.v};
         }
     });
     device_.check("tracing primary rays");
@@ -186,8 +194,10 @@ class Harness {
         const Ray ray{eye, {d[0], d[1], d[2]}};
         const SurfacePoint p = scene_.surface_at(ray, hit);
         for (const PointLight& light : scene_.lights)
-          shadow_.push_back(embree::segment_ray({p.spawn_point(light.position - p.position), light.position}, 0));
-        const Vec3 seen = dot(p.geometric_normal, ray.direction) < 0.0 ? p.geometric_normal : -p.geometric_normal;
+          shadow_.push_back(
+              embree::segment_ray({p.spawn_point(light.position - p.position), light.position}, 0));
+        const Vec3 seen =
+            dot(p.geometric_normal, ray.direction) < 0.0 ? p.geometric_normal : -p.geometric_normal;
         Vec3 dir{normal(rng), normal(rng), normal(rng)};
         if (dot(dir, seen) < 0.0) dir = -dir;
         dir = normalize(dir) * length;
@@ -201,12 +211,14 @@ class Harness {
   std::pair<uint64_t, uint64_t> primary(bool packets) {
     Counter counter;
     const int w = camera_.width, h = camera_.height;
-    const tbb::blocked_range2d<int> tiles(0, (h + kTile - 1) / kTile, 1, 0, (w + kTile - 1) / kTile, 1);
+    const tbb::blocked_range2d<int> tiles(0, (h + kTile - 1) / kTile, 1, 0, (w + kTile - 1) / kTile,
+                                          1);
     tbb::parallel_for(tiles, [&](const tbb::blocked_range2d<int>& r) {
       uint64_t rays = 0, hits = 0;
       RTCIntersectContext context;
       rtcInitIntersectContext(&context);
-      context.flags = packets ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+      context.flags =
+          packets ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
       for (int ty = r.rows().begin(); ty < r.rows().end(); ++ty)
         for (int tx = r.cols().begin(); tx < r.cols().end(); ++tx)
           for (int by = ty * kTile; by < std::min(h, (ty + 1) * kTile); by += packets ? 4 : 1)
@@ -254,19 +266,20 @@ class Harness {
   std::pair<uint64_t, uint64_t> single(const SceneBvh& bvh, QueryMode mode,
                                        const std::vector<RTCRay>& rays) {
     Counter counter;
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, rays.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
-      uint64_t hits = 0;
-      RayState state;
-      QueryContext context(mode, &state, RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT);
-      for (size_t i = r.begin(); i < r.end(); ++i) {
-        RTCRay ray = rays[i];
-        state.reset();
-        rtcOccluded1(bvh.handle(), &context, &ray);
-        hits += embree::was_occluded(ray.tfar);
-      }
-      counter.rays.local() += r.size();
-      counter.hits.local() += hits;
-    });
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, rays.size(), 256),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                        uint64_t hits = 0;
+                        RayState state;
+                        QueryContext context(mode, &state, RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT);
+                        for (size_t i = r.begin(); i < r.end(); ++i) {
+                          RTCRay ray = rays[i];
+                          state.reset();
+                          rtcOccluded1(bvh.handle(), &context, &ray);
+                          hits += embree::was_occluded(ray.tfar);
+                        }
+                        counter.rays.local() += r.size();
+                        counter.hits.local() += hits;
+                      });
     return counter.total();
   }
 
@@ -274,59 +287,62 @@ class Harness {
                                        const std::vector<RTCRay>& rays) {
     Counter counter;
     const size_t m = size_t(std::max(1, options_.stream_size));
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, rays.size(), m), [&](const tbb::blocked_range<size_t>& r) {
-      thread_local std::vector<RTCRay> buffer;
-      thread_local std::vector<RayState> states;
-      uint64_t hits = 0;
-      for (size_t base = r.begin(); base < r.end(); base += m) {
-        const size_t n = std::min(m, r.end() - base);
-        buffer.assign(rays.begin() + ptrdiff_t(base), rays.begin() + ptrdiff_t(base + n));
-        states.resize(n);
-        for (size_t j = 0; j < n; ++j) {
-          buffer[j].id = unsigned(j);
-          states[j].reset();
-        }
-        QueryContext context(mode, states.data(), RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT);
-        rtcOccluded1M(bvh.handle(), &context, buffer.data(), unsigned(n), sizeof(RTCRay));
-        for (size_t j = 0; j < n; ++j) hits += embree::was_occluded(buffer[j].tfar);
-      }
-      counter.rays.local() += r.size();
-      counter.hits.local() += hits;
-    });
+    tbb::parallel_for(
+        tbb::blocked_range<size_t>(0, rays.size(), m), [&](const tbb::blocked_range<size_t>& r) {
+          thread_local std::vector<RTCRay> buffer;
+          thread_local std::vector<RayState> states;
+          uint64_t hits = 0;
+          for (size_t base = r.begin(); base < r.end(); base += m) {
+            const size_t n = std::min(m, r.end() - base);
+            buffer.assign(rays.begin() + ptrdiff_t(base), rays.begin() + ptrdiff_t(base + n));
+            states.resize(n);
+            for (size_t j = 0; j < n; ++j) {
+              buffer[j].id = unsigned(j);
+              states[j].reset();
+            }
+            QueryContext context(mode, states.data(), RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT);
+            rtcOccluded1M(bvh.handle(), &context, buffer.data(), unsigned(n), sizeof(RTCRay));
+            for (size_t j = 0; j < n; ++j) hits += embree::was_occluded(buffer[j].tfar);
+          }
+          counter.rays.local() += r.size();
+          counter.hits.local() += hits;
+        });
     return counter.total();
   }
 
   std::pair<uint64_t, uint64_t> packet16(const SceneBvh& bvh, const std::vector<RTCRay>& rays) {
     Counter counter;
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, rays.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
-      uint64_t hits = 0;
-      QueryContext context(QueryMode::AnyHit, nullptr, RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT);
-      for (size_t base = r.begin(); base < r.end(); base += 16) {
-        alignas(64) RTCRay16 p;
-        alignas(64) int valid[16];
-        for (size_t j = 0; j < 16; ++j) {
-          const bool active = base + j < r.end();
-          valid[j] = active ? -1 : 0;
-          const RTCRay& one = rays[active ? base + j : r.begin()];
-          p.org_x[j] = one.org_x;
-          p.org_y[j] = one.org_y;
-          p.org_z[j] = one.org_z;
-          p.dir_x[j] = one.dir_x;
-          p.dir_y[j] = one.dir_y;
-          p.dir_z[j] = one.dir_z;
-          p.tnear[j] = one.tnear;
-          p.tfar[j] = one.tfar;
-          p.time[j] = 0.0f;
-          p.mask[j] = one.mask;
-          p.id[j] = unsigned(j);
-          p.flags[j] = 0;
-        }
-        rtcOccluded16(valid, bvh.handle(), &context, &p);
-        for (size_t j = 0; j < 16; ++j) hits += valid[j] != 0 && embree::was_occluded(p.tfar[j]);
-      }
-      counter.rays.local() += r.size();
-      counter.hits.local() += hits;
-    });
+    tbb::parallel_for(
+        tbb::blocked_range<size_t>(0, rays.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
+          uint64_t hits = 0;
+          QueryContext context(QueryMode::AnyHit, nullptr, RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT);
+          for (size_t base = r.begin(); base < r.end(); base += 16) {
+            alignas(64) RTCRay16 p;
+            alignas(64) int valid[16];
+            for (size_t j = 0; j < 16; ++j) {
+              const bool active = base + j < r.end();
+              valid[j] = active ? -1 : 0;
+              const RTCRay& one = rays[active ? base + j : r.begin()];
+              p.org_x[j] = one.org_x;
+              p.org_y[j] = one.org_y;
+              p.org_z[j] = one.org_z;
+              p.dir_x[j] = one.dir_x;
+              p.dir_y[j] = one.dir_y;
+              p.dir_z[j] = one.dir_z;
+              p.tnear[j] = one.tnear;
+              p.tfar[j] = one.tfar;
+              p.time[j] = 0.0f;
+              p.mask[j] = one.mask;
+              p.id[j] = unsigned(j);
+              p.flags[j] = 0;
+            }
+            rtcOccluded16(valid, bvh.handle(), &context, &p);
+            for (size_t j = 0; j < 16; ++j)
+              hits += valid[j] != 0 && embree::was_occluded(p.tfar[j]);
+          }
+          counter.rays.local() += r.size();
+          counter.hits.local() += hits;
+        });
     return counter.total();
   }
 
@@ -343,7 +359,8 @@ class Harness {
 
 }  // namespace
 
-RawThroughputReport measure_raw_throughput(const Scene& scene, const RawThroughputOptions& options) {
+RawThroughputReport measure_raw_throughput(const Scene& scene,
+                                           const RawThroughputOptions& options) {
   if (scene.camera.width <= 0 || scene.camera.height <= 0)
     throw Error("embree-limit: the camera resolution must be positive");
   const auto start = Clock::now();

@@ -29,8 +29,14 @@ struct RawThroughputResult {
   std::string method;  // the Embree call and its flags
   uint64_t rays = 0;   // rays traced in the timed passes
   double seconds = 0.0;
+  // Process CPU time over the same passes. On a shared machine wall-clock rates fall with other
+  // load; rays per CPU-second times the thread count estimates the rate on idle cores.
+  double cpu_seconds = 0.0;
   double hit_fraction = 0.0;  // rays that hit or were occluded: a sanity check on the workload
   double mrays_per_second() const { return seconds > 0.0 ? double(rays) / seconds * 1e-6 : 0.0; }
+  double mrays_per_cpu_second() const {
+    return cpu_seconds > 0.0 ? double(rays) / cpu_seconds * 1e-6 : 0.0;
+  }
 };
 
 struct RawThroughputReport {
@@ -38,12 +44,12 @@ struct RawThroughputReport {
   size_t triangles = 0;
   size_t spheres = 0;
   size_t lights = 0;
-  int width = 0, height = 0;     // camera resolution: one primary ray per pixel
+  int width = 0, height = 0;  // camera resolution: one primary ray per pixel
   int threads = 0;
-  size_t filtered_meshes = 0;    // meshes carrying the kt filter in the "shadow+kt" measurements
-  double build_seconds = 0.0;    // BVH build (rtcCommitScene, quality MEDIUM) of the scene
-  size_t primary_hits = 0;       // shadow rays and segments start at these hit points
-  double segment_length = 0.0;   // absolute length of the short segments
+  size_t filtered_meshes = 0;   // meshes carrying the kt filter in the "shadow+kt" measurements
+  double build_seconds = 0.0;   // BVH build (rtcCommitScene, quality MEDIUM) of the scene
+  size_t primary_hits = 0;      // shadow rays and segments start at these hit points
+  double segment_length = 0.0;  // absolute length of the short segments
   std::vector<RawThroughputResult> results;
   double total_seconds = 0.0;
 };

@@ -26,7 +26,9 @@ class RayTracer {
  public:
   virtual ~RayTracer() = default;
 
-  // Closest hit of the ray with t in (tmin, tmax]. t is in units of |direction|.
+  // Closest hit of the ray with t in (tmin, tmax]. t is in units of |direction|. Embree traces in
+  // float: triangle hits are exact to float rounding of the coordinates involved; sphere hits are
+  // refined to double.
   virtual SurfaceHit intersect(const Ray& ray) const = 0;
 
   // Is any surface, opaque or semitransparent, on the segment?
@@ -47,7 +49,8 @@ class RayTracer {
 
   // How the tracer mapped the scene; for tests and diagnostics.
   struct Stats {
-    size_t geometries = 0;  // backend geometries (Embree: one per non-empty mesh, one for all spheres)
+    size_t geometries =
+        0;  // backend geometries (Embree: one per non-empty mesh, one for all spheres)
     // Meshes carrying the kt occlusion filter. Only semitransparent meshes may: a filter slows the
     // packet kernels of the whole scene. Spheres handle kt in their own callbacks.
     std::vector<uint32_t> filtered_meshes;
@@ -55,15 +58,25 @@ class RayTracer {
   virtual Stats stats() const { return {}; }
 };
 
+// How the batch queries reach Embree. Measured (tracer batch calls of 1024 segments from TBB tasks,
+// 2 threads, scene of 0.99M triangles: 500k-triangle terrain + 400 tessellated spheres, 10 % of
+// them semitransparent, + 16 analytic spheres; M segments/s per CPU-second x 2, best of 15 rounds
+// on a loaded machine), transmittance / occluded:
+//   short random segments (0.05 x scene extent): Stream 10.1 / 10.8, Packet16 9.5 / 9.7,
+//                                                Single 8.2 / 8.4
+//   long shadow segments (to the lights):        Stream 5.4 / 6.0, Packet16 4.8 / 5.3,
+//                                                Single 4.1 / 4.4
 enum class BatchMethod {
-  Stream,    // rtcOccluded1M, incoherent (fastest measured for short segments in Embree 3)
-  Packet16,  // rtcOccluded16, incoherent (what a port to Embree 4 would use)
+  Stream,    // rtcOccluded1M, incoherent, 256 rays per call: the fastest, the default
+  Packet16,  // rtcOccluded16, incoherent (what a port to Embree 4, which has no streams, would use)
   Single,    // one rtcOccluded1 per segment
 };
 
 struct AccelOptions {
   BatchMethod batch = BatchMethod::Stream;
-  int threads = 0;  // Embree's internal build threads; 0 = all
+  // Embree's build threads; 0 = all. Embree (TBB tasking) applies N > 0 as a process-wide
+  // tbb::global_control limit for as long as the tracer lives, so it caps the renderer too.
+  int threads = 0;
   // The BVH build fails with lmm::Error instead of allocating more than this; 0 = no limit.
   size_t memory_limit_bytes = 0;
   // Extra rtcNewDevice configuration ("key=value,..."), appended after lmm's own settings.

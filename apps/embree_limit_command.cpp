@@ -36,10 +36,13 @@ void print_report(const RawThroughputReport& r) {
              r.filtered_meshes);
   fmt::print("shadow rays and segments start at {} primary hits; segments are {:.4g} long\n\n",
              r.primary_hits, r.segment_length);
-  fmt::print("{:<10} {:<46} {:>9} {:>12} {:>6}\n", "rays", "Embree call", "Mrays/s", "rays", "hit");
+  // "idle est." scales the per-CPU-second rate to all threads: the wall-clock rate this machine
+  // would give without other load (the two agree on an idle machine).
+  fmt::print("{:<10} {:<46} {:>9} {:>10} {:>12} {:>6}\n", "rays", "Embree call", "Mrays/s",
+             "idle est.", "rays", "hit");
   for (const RawThroughputResult& x : r.results)
-    fmt::print("{:<10} {:<46} {:>9.2f} {:>12} {:>6.3f}\n", x.kind, x.method, x.mrays_per_second(),
-               x.rays, x.hit_fraction);
+    fmt::print("{:<10} {:<46} {:>9.2f} {:>10.2f} {:>12} {:>6.3f}\n", x.kind, x.method,
+               x.mrays_per_second(), x.mrays_per_cpu_second() * r.threads, x.rays, x.hit_fraction);
   fmt::print("\ntotal {:.1f} s\n", r.total_seconds);
 }
 
@@ -51,6 +54,8 @@ void write_json(const RawThroughputReport& r, const std::string& path) {
                        {"rays", x.rays},
                        {"seconds", x.seconds},
                        {"mrays_per_second", x.mrays_per_second()},
+                       {"cpu_seconds", x.cpu_seconds},
+                       {"mrays_per_cpu_second", x.mrays_per_cpu_second()},
                        {"hit_fraction", x.hit_fraction}});
   const nlohmann::json j = {{"scene", r.scene},
                             {"triangles", r.triangles},
@@ -80,7 +85,8 @@ void run_embree_limit(const EmbreeLimitArgs& args) {
     if (std::sscanf(args.resolution.c_str(), "%dx%d%c", &w, &h, &extra) != 2 || w <= 0 || h <= 0)
       throw UsageError("--res expects WIDTHxHEIGHT with positive integers, e.g. 1280x720; got '" +
                        args.resolution + "'");
-    load.overrides.push_back("camera.resolution=[" + std::to_string(w) + "," + std::to_string(h) + "]");
+    load.overrides.push_back("camera.resolution=[" + std::to_string(w) + "," + std::to_string(h) +
+                             "]");
   }
   const Scene scene = load_scene(args.scene_path, load);
 
@@ -88,7 +94,8 @@ void run_embree_limit(const EmbreeLimitArgs& args) {
   options.threads = args.threads;
   options.seconds_per_kind = args.seconds;
   options.filter_all_meshes = args.filter_all;
-  std::fprintf(stderr, "embree-limit: measuring, about %.0f s per ray kind...\n", 2 * args.seconds);
+  std::fprintf(stderr, "embree-limit: measuring each ray kind for at least %.2g s...\n",
+               args.seconds);
   const RawThroughputReport report = measure_raw_throughput(scene, options);
   print_report(report);
   if (!args.json_path.empty()) write_json(report, args.json_path);
@@ -102,8 +109,7 @@ CLI::App* add_embree_limit_command(CLI::App& root) {
       "embree-limit",
       "Measure raw Embree ray rates (primary rays, shadow rays with and without the kt filter, "
       "short segments) on a scene: the limit a renderer can reach on this machine");
-  cmd->add_option("scene", args->scene_path, "Scene file (.json) or OBJ model (.obj)")
-      ->required();
+  cmd->add_option("scene", args->scene_path, "Scene file (.json) or OBJ model (.obj)")->required();
   cmd->add_option("--threads", args->threads, "Worker threads (default: all cores)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--json", args->json_path, "Also write the report as JSON to this file");

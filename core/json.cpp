@@ -64,7 +64,7 @@ class Parser {
     if (is_word_char(c)) {
       size_t end = pos_;
       while (end < text_.size() && is_word_char(text_[end]) && end - pos_ < 24) ++end;
-      return "'" + std::string(text_.substr(pos_, end - pos_)) + "'";
+      return std::string("'").append(text_.substr(pos_, end - pos_)).append("'");
     }
     switch (c) {
       case '\n':

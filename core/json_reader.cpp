@@ -12,7 +12,7 @@ namespace lmm {
 
 namespace {
 
-std::string quote_name(std::string_view name) { return "'" + std::string(name) + "'"; }
+std::string quote_name(std::string_view name) { return std::string("'").append(name).append("'"); }
 
 [[noreturn]] void expected(const JsonValue& value, std::string_view what, std::string_view name) {
   throw SceneError(value.where(), "expected " + std::string(what) + " for " + quote_name(name) +
@@ -136,7 +136,7 @@ JsonObjectReader::JsonObjectReader(const JsonValue& object, std::string context,
       message += " (did you mean " + quote_name(suggestion) + "?)";
     } else {
       message += " (known keys:";
-      for (std::string_view k : known_keys) message += " " + std::string(k);
+      for (std::string_view k : known_keys) message.append(" ").append(k);
       message += ")";
     }
     throw SceneError(member.key_where, message);
@@ -251,7 +251,8 @@ void apply_json_override(JsonValue& root, std::string_view assignment) {
       throw SceneError(part.where, "cannot set '" + std::string(path) + "': " + container + " is " +
                                        type_name(*node) + ", not an object or array");
     }
-    walked += (walked.empty() ? "" : ".") + std::string(part.name);
+    if (!walked.empty()) walked += '.';
+    walked += part.name;
   }
 }
 

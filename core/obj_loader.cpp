@@ -8,7 +8,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <unordered_map>
 
 #include "core/mesh_io.h"
@@ -43,14 +42,10 @@ class MtlReader : public tinyobj::MaterialReader {
 Material to_material(const tinyobj::material_t& m) {
   Material out;
   out.name = m.name;
-  const double kd = std::max({m.diffuse[0], m.diffuse[1], m.diffuse[2]});
-  if (kd > 0.0) {
-    out.kd = kd;
-    out.colour = Rgb(m.diffuse[0], m.diffuse[1], m.diffuse[2]) / kd;
-  } else {
-    out.kd = 0.0;
-    out.colour = Rgb(1.0);
-  }
+  const Rgb diffuse(std::max(0.0f, m.diffuse[0]), std::max(0.0f, m.diffuse[1]),
+                    std::max(0.0f, m.diffuse[2]));
+  out.kd = diffuse.max_component();
+  out.colour = out.kd > 0.0 ? diffuse / out.kd : Rgb(1.0);
   out.ks = std::max({0.0f, m.specular[0], m.specular[1], m.specular[2]});
   if (m.shininess > 0.0f) out.exponent = m.shininess;
   if (m.ior > 0.0f) out.eta = m.ior;
@@ -73,11 +68,17 @@ std::string trimmed(std::string s) {
   return s;
 }
 
-// tinyobjloader reports some errors as "... line 12.)"; recover the line for the location.
+// tinyobjloader reports some errors as "... line 12.)" or "line: 12"; recover the line for the
+// location.
 int line_in_message(const std::string& message) {
-  static const std::regex kLine(R"(line:? (\d+))");
-  std::smatch match;
-  if (std::regex_search(message, match, kLine)) return std::stoi(match[1].str());
+  for (size_t at = message.find("line"); at != std::string::npos;
+       at = message.find("line", at + 4)) {
+    size_t i = at + 4;
+    while (i < message.size() && (message[i] == ':' || message[i] == ' ')) ++i;
+    int line = 0;
+    const auto r = std::from_chars(message.data() + i, message.data() + message.size(), line);
+    if (r.ec == std::errc() && line > 0) return line;
+  }
   return 0;
 }
 

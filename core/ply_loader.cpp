@@ -19,21 +19,8 @@ enum class PlyType : uint8_t { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float3
 enum class PlyFormat { Ascii, BinaryLittleEndian, BinaryBigEndian };
 
 size_t size_of(PlyType t) {
-  switch (t) {
-    case PlyType::Int8:
-    case PlyType::UInt8:
-      return 1;
-    case PlyType::Int16:
-    case PlyType::UInt16:
-      return 2;
-    case PlyType::Int32:
-    case PlyType::UInt32:
-    case PlyType::Float32:
-      return 4;
-    case PlyType::Float64:
-      return 8;
-  }
-  return 0;
+  static constexpr size_t kSizes[] = {1, 1, 2, 2, 4, 4, 4, 8};  // in PlyType order
+  return kSizes[static_cast<size_t>(t)];
 }
 
 bool is_integer(PlyType t) { return t != PlyType::Float32 && t != PlyType::Float64; }
@@ -278,61 +265,38 @@ class PlyReader {
   template <typename T>
   T load(const char* p) const {
     T v;
-    std::memcpy(&v, p, sizeof v);
-    if (swap_) {
-      using U = std::conditional_t<
-          sizeof(T) == 1, uint8_t,
-          std::conditional_t<sizeof(T) == 2, uint16_t,
-                             std::conditional_t<sizeof(T) == 4, uint32_t, uint64_t>>>;
-      U u;
-      std::memcpy(&u, &v, sizeof u);
-      if constexpr (sizeof(T) == 2) u = static_cast<U>(__builtin_bswap16(u));
-      if constexpr (sizeof(T) == 4) u = __builtin_bswap32(u);
-      if constexpr (sizeof(T) == 8) u = __builtin_bswap64(u);
-      std::memcpy(&v, &u, sizeof v);
+    if (!swap_) {
+      std::memcpy(&v, p, sizeof v);
+      return v;
     }
+    char bytes[sizeof(T)];
+    for (size_t i = 0; i < sizeof(T); ++i) bytes[i] = p[sizeof(T) - 1 - i];
+    std::memcpy(&v, bytes, sizeof v);
     return v;
   }
 
-  double load_double(const char* p, PlyType t) const {
+  // A value of file type t converted to R (double for coordinates, int64_t for indices).
+  template <typename R>
+  R load_as(const char* p, PlyType t) const {
     switch (t) {
       case PlyType::Int8:
-        return load<int8_t>(p);
+        return static_cast<R>(load<int8_t>(p));
       case PlyType::UInt8:
-        return load<uint8_t>(p);
+        return static_cast<R>(load<uint8_t>(p));
       case PlyType::Int16:
-        return load<int16_t>(p);
+        return static_cast<R>(load<int16_t>(p));
       case PlyType::UInt16:
-        return load<uint16_t>(p);
+        return static_cast<R>(load<uint16_t>(p));
       case PlyType::Int32:
-        return load<int32_t>(p);
+        return static_cast<R>(load<int32_t>(p));
       case PlyType::UInt32:
-        return load<uint32_t>(p);
+        return static_cast<R>(load<uint32_t>(p));
       case PlyType::Float32:
-        return load<float>(p);
+        return static_cast<R>(load<float>(p));
       case PlyType::Float64:
-        return load<double>(p);
+        return static_cast<R>(load<double>(p));
     }
-    return 0.0;
-  }
-
-  int64_t load_int(const char* p, PlyType t) const {
-    switch (t) {
-      case PlyType::Int8:
-        return load<int8_t>(p);
-      case PlyType::UInt8:
-        return load<uint8_t>(p);
-      case PlyType::Int16:
-        return load<int16_t>(p);
-      case PlyType::UInt16:
-        return load<uint16_t>(p);
-      case PlyType::Int32:
-        return load<int32_t>(p);
-      case PlyType::UInt32:
-        return load<uint32_t>(p);
-      default:
-        return 0;
-    }
+    return R{};
   }
 
   void read_binary(const PlyElement& element) {
@@ -352,13 +316,14 @@ class PlyReader {
         if (!prop.is_list) {
           const size_t size = size_of(prop.type);
           if (static_cast<size_t>(end - p) < size) truncated(item);
-          if (is_vertex && prop.slot != kSkip) store(prop.slot, item, load_double(p, prop.type));
+          if (is_vertex && prop.slot != kSkip)
+            store(prop.slot, item, load_as<double>(p, prop.type));
           p += size;
           continue;
         }
         const size_t count_size = size_of(prop.count_type);
         if (static_cast<size_t>(end - p) < count_size) truncated(item);
-        const int64_t n = load_int(p, prop.count_type);
+        const int64_t n = load_as<int64_t>(p, prop.count_type);
         p += count_size;
         const size_t item_size = size_of(prop.type);
         if (n < 0 || static_cast<uint64_t>(end - p) / item_size < static_cast<uint64_t>(n))
@@ -366,7 +331,7 @@ class PlyReader {
         if (is_face && prop.face_indices) {
           corners.resize(static_cast<size_t>(n));
           for (int64_t i = 0; i < n; ++i)
-            corners[static_cast<size_t>(i)] = load_int(p + i * item_size, prop.type);
+            corners[static_cast<size_t>(i)] = load_as<int64_t>(p + i * item_size, prop.type);
           add_polygon(corners.data(), corners.size(), item,
                       [&](const std::string& m) { fail(0, 0, m); });
         }

@@ -21,7 +21,7 @@ constexpr int kFormatVersion = 1;
   throw SceneError(at.where(), message);
 }
 
-std::string quote_name(std::string_view name) { return "'" + std::string(name) + "'"; }
+std::string quote_name(std::string_view name) { return std::string("'").append(name).append("'"); }
 
 // A number with a range check; `rule` reads like "must be > 0".
 template <typename Valid>

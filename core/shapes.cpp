@@ -4,6 +4,8 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <map>
+#include <optional>
 
 namespace lmm {
 
@@ -106,7 +108,7 @@ uint32_t material_index(const JsonValue& value, const ShapeContext& context) {
     message += " (the scene defines no materials)";
   } else {
     message += " (the scene defines";
-    for (const std::string& n : names) message += " " + json_quote(n);
+    for (const std::string& n : names) message.append(" ").append(json_quote(n));
     message += ")";
   }
   fail(value, message);
@@ -239,11 +241,12 @@ void read_mesh(const JsonObjectReader& reader, ShapeContext& context, Scene& sce
   for (const std::string& w : model.warnings)
     if (context.warn) context.warn({path, 0, 0}, w);
 
-  // MTL materials join the scene's list once per shape, in the order the meshes use them.
-  std::map<uint32_t, uint32_t> scene_material_of;
   if (!has_material && !model.missing_material_libraries.empty())
     fail(file_value, "material library " + json_quote(model.missing_material_libraries.front()) +
                          " of " + json_quote(file) + " not found; give the mesh a 'material'");
+
+  // MTL materials join the scene's list once per shape, in the order the meshes use them.
+  std::map<uint32_t, uint32_t> scene_material_of;
 
   size_t triangles = 0, dropped = 0;
   for (TriangleMesh& mesh : model.meshes) {

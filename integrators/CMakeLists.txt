@@ -4,5 +4,7 @@ add_library(lmm_integrators STATIC
   shading.cpp
   tile_renderer.cpp
   rrta.cpp
-  integrator_registry.cpp)
+  lmm.cpp
+  integrator_registry.cpp
+  render_job.cpp)
 target_link_libraries(lmm_integrators PUBLIC lmm_lightmesh TBB::tbb)

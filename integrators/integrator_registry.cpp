@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "integrators/integrator.h"
+#include "integrators/lmm.h"
 #include "integrators/rrta.h"
 
 namespace lmm {
@@ -12,6 +13,7 @@ namespace {
 const std::map<std::string, IntegratorFactory, std::less<>>& registry() {
   static const std::map<std::string, IntegratorFactory, std::less<>> table{
       {"rrta", make_rrta_integrator},
+      {"lmm", make_lmm_integrator},
   };
   return table;
 }

@@ -5,6 +5,7 @@ add_library(lmm_lightmesh STATIC
   distance.cpp
   needed_points.cpp
   sparse_lattice.cpp
+  value_source.cpp
   light_mesh.cpp
   interpolation.cpp
   light_mesh_cache.cpp)

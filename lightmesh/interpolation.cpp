@@ -120,10 +120,26 @@ InterpolationResult LightMesh::interpolate(const Vec3& position, const Vec3& sid
   InlineBuffer<uint32_t, kInlineCandidates> tested;   // points whose segment is traced
   InlineBuffer<Segment, kInlineCandidates> segments;
 
+  // The bricks the cube [lo, hi] touches, looked up once: at most 2 per axis for kl <= 1.5,
+  // 3 for kl <= 4 (plus one for an unaligned cube); a null entry is a brick with no points.
+  int64_t brick_lo[3], brick_count[3];
+  for (int axis = 0; axis < 3; ++axis) {
+    brick_lo[axis] = lo[axis] >> kBrickShift;
+    brick_count[axis] = (hi[axis] >> kBrickShift) - brick_lo[axis] + 1;
+  }
+  InlineBuffer<const Brick*, 64> bricks;
+  for (int64_t i = 0; i < brick_count[0]; ++i)
+    for (int64_t j = 0; j < brick_count[1]; ++j)
+      for (int64_t k = 0; k < brick_count[2]; ++k) {
+        const LatticeCoord corner{int32_t((brick_lo[0] + i) << kBrickShift),
+                                  int32_t((brick_lo[1] + j) << kBrickShift),
+                                  int32_t((brick_lo[2] + k) << kBrickShift)};
+        bricks.push_back(d_.points.find_brick(brick_key_of(corner)));
+      }
+
   // Steps 1-2 of Psi: D(P) = stored points with |x - P| < r, then drop dot(n, x - P) < 0. Rows
   // are clipped to the sphere before the exact test, which leaves about half the cube's points
-  // to look at; the innermost axis crosses a brick boundary every 4 points, so the last brick
-  // is remembered.
+  // to look at.
   const double h = lattice.step();
   const Vec3& o = lattice.origin();
   const double inv_h = 1.0 / h;
@@ -131,8 +147,6 @@ InterpolationResult LightMesh::interpolate(const Vec3& position, const Vec3& sid
   // [lo[2], hi[2]], well inside int64.
   const double z_shift = double(lo[2]) - 2.0;
   const double z_rel = (position.z - o.z) * inv_h - z_shift;
-  BrickKey last_key = ~BrickKey(0);
-  const Brick* last_brick = nullptr;
   for (int64_t a = lo[0]; a <= hi[0]; ++a) {
     const double dx = o.x + h * double(a) - position.x;
     const double rest_a = r2 - dx * dx;
@@ -147,18 +161,17 @@ InterpolationResult LightMesh::interpolate(const Vec3& position, const Vec3& sid
       const double dz = std::sqrt(rest_b) * inv_h;
       const int64_t c_lo = std::max(lo[2], int64_t(z_rel - dz) + int64_t(z_shift) - 1);
       const int64_t c_hi = std::min(hi[2], int64_t(z_rel + dz) + int64_t(z_shift) + 1);
+      const size_t row = size_t((((a >> kBrickShift) - brick_lo[0]) * brick_count[1] +
+                                 ((b >> kBrickShift) - brick_lo[1])) *
+                                brick_count[2]);
       for (int64_t c = c_lo; c <= c_hi; ++c) {
         const LatticeCoord k{int32_t(a), int32_t(b), int32_t(c)};
         const Vec3 x = lattice.point(k);
         const Vec3 d = x - position;
         if (length_squared(d) >= r2) continue;
-        const BrickKey key = brick_key_of(k);
-        if (key != last_key) {
-          last_key = key;
-          last_brick = d_.points.find_brick(key);
-        }
-        const uint32_t index = last_brick ? SparseLattice::index_in(*last_brick, local_index_of(k))
-                                          : SparseLattice::kAbsent;
+        const Brick* brick = bricks[row + size_t((c >> kBrickShift) - brick_lo[2])];
+        const uint32_t index =
+            brick ? SparseLattice::index_in(*brick, local_index_of(k)) : SparseLattice::kAbsent;
         if (index == SparseLattice::kAbsent) {
           ++result.unstored;
           continue;
@@ -191,13 +204,14 @@ InterpolationResult LightMesh::interpolate(const Vec3& position, const Vec3& sid
   // exact (sums stay far below 2^53), so the result does not depend on the order of survivors.
   const size_t lights = d_.light_count;
   result.m = uint32_t(visible.size());
-  for (size_t j = 0; j < visible.size(); ++j) {
-    const uint16_t* row = &d_.values[size_t(visible[j]) * lights];
-    for (size_t i = 0; i < lights; ++i) mean_values[i] += double(row[i]);
-  }
   if (result.m > 0) {
-    for (size_t i = 0; i < lights; ++i)
-      mean_values[i] *= d_.scale[i] / (kQuantisationLevels * double(result.m));
+    const uint16_t* values = d_.values.data();
+    for (size_t i = 0; i < lights; ++i) {
+      double sum = 0.0;
+      for (size_t j = 0; j < visible.size(); ++j)
+        sum += double(values[size_t(visible[j]) * lights + i]);
+      mean_values[i] = sum * (d_.scale[i] / (kQuantisationLevels * double(result.m)));
+    }
   }
   if (options.survivors) {
     for (size_t j = 0; j < visible.size(); ++j)

@@ -28,12 +28,30 @@ inline constexpr double kMinRadiusFactor = 0.86602540378443864676;  // sqrt(3)/2
 // each axis 21 bits. That is 2^21 points per axis, far beyond any mesh that fits in memory.
 inline constexpr int64_t kMaxLatticeIndex = int64_t(1) << 20;
 
+// The default lattice origin in units of h: h * (sqrt(2) - 1, sqrt(3) - 1, (sqrt(5) - 1) / 2).
+//
+// Why not the origin (0, 0, 0): scenes put floors, walls and boxes at round coordinates (0, 1,
+// 2.5, ...) and steps are round too (0.05, 0.1, 0.15), so with lattice points at integer
+// multiples of h whole layers of points lie exactly on surfaces. A point on a surface has no
+// well-defined value: the segment to the light ends on the surface, so it reads as lit, and the
+// side test keeps it for both sides of the surface. Light then leaks through every such
+// surface: the outside of a closed box lit from inside gets a mean visibility of 0.64 with the
+// origin at 0 (h = 0.1, kl = 1.5), 0 with this origin (test LatticeOrigin.NoLeakThroughWalls).
+// These fractions (from three different quadratic fields) keep every lattice point at least
+// 0.006 h off any plane at a multiple of h/8 on an axis, and satisfy no small integer relation,
+// so diagonal planes at round coordinates miss the lattice too. The origin is still a fixed
+// function of h alone, not of the scene: the mesh and its cache stay reproducible.
+inline constexpr Vec3 kDefaultOriginInSteps{0.41421356237309505, 0.73205080756887729,
+                                            0.61803398874989485};
+
 class Lattice {
  public:
-  // The origin is a fixed point, not derived from the scene bounds, so a mesh with the same step
-  // is the same set of points whatever the scene's extent (reproducible meshes and caches).
-  // Throws UsageError unless step > 0 (finite) and radius_factor >= sqrt(3)/2 (finite).
-  explicit Lattice(double step, double radius_factor, const Vec3& origin = Vec3{0, 0, 0});
+  // The origin is fixed, not derived from the scene bounds, so a mesh with the same step is the
+  // same set of points whatever the scene's extent (reproducible meshes and caches). Throws
+  // UsageError unless step > 0 (finite) and radius_factor >= sqrt(3)/2 (finite).
+  Lattice(double step, double radius_factor)
+      : Lattice(step, radius_factor, kDefaultOriginInSteps * step) {}
+  Lattice(double step, double radius_factor, const Vec3& origin);
   static Lattice from_settings(const LightMeshSettings& settings) {
     return Lattice(settings.step, settings.radius_factor);
   }

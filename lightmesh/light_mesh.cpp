@@ -33,18 +33,6 @@ void check_value(float v, double bound) {
 
 }  // namespace
 
-uint64_t StraightTransmittanceSource::evaluate(std::span<const Vec3> points, size_t light,
-                                               std::span<float> out) const {
-  const Vec3 l = scene_.lights.at(light).position;
-  std::vector<Segment> segments(points.size());
-  // From the light to the lattice point: a segment's end point does not count as a crossing, so
-  // a lattice point lying exactly on a surface (a floor at y = 0 and the lattice origin at 0)
-  // gets the value of the light's side instead of a coin toss of self-intersection.
-  for (size_t k = 0; k < points.size(); ++k) segments[k] = {l, points[k]};
-  tracer_.transmittance(segments, out);
-  return points.size();
-}
-
 void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& source) {
   const auto start = std::chrono::steady_clock::now();
   const size_t lights = mesh.light_count;
@@ -65,34 +53,35 @@ void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& so
   const size_t grain = std::max<size_t>(1, 2 * kBatchPoints / per_brick);
   std::atomic<uint64_t> segments{0};
 
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, bricks.size(), grain),
-                    [&](const tbb::blocked_range<size_t>& range) {
-    std::vector<Vec3> positions;
-    const uint32_t first = bricks[range.begin()].first;
-    for (size_t b = range.begin(); b != range.end(); ++b)
-      SparseLattice::for_each_point_in(bricks[b], [&](uint32_t, const LatticeCoord& k) {
-        positions.push_back(mesh.lattice.point(k));
-      });
-    std::vector<float> out(kBatchPoints);
-    uint64_t traced = 0;
-    for (size_t light = 0; light < lights; ++light) {
-      for (size_t begin = 0; begin < positions.size(); begin += kBatchPoints) {
-        const size_t count = std::min(kBatchPoints, positions.size() - begin);
-        std::span<float> batch(out.data(), count);
-        traced += source.evaluate(std::span<const Vec3>(positions).subspan(begin, count), light,
-                                  batch);
-        for (size_t k = 0; k < count; ++k) {
-          check_value(batch[k], limit);
-          const size_t slot = (first + begin + k) * lights + light;
-          if (bound)
-            mesh.values[slot] = quantise(std::min(double(batch[k]), *bound), *bound);
-          else
-            raw[slot] = batch[k];
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, bricks.size(), grain),
+      [&](const tbb::blocked_range<size_t>& range) {
+        std::vector<Vec3> positions;
+        const uint32_t first = bricks[range.begin()].first;
+        for (size_t b = range.begin(); b != range.end(); ++b)
+          SparseLattice::for_each_point_in(bricks[b], [&](uint32_t, const LatticeCoord& k) {
+            positions.push_back(mesh.lattice.point(k));
+          });
+        std::vector<float> out(kBatchPoints);
+        uint64_t traced = 0;
+        for (size_t light = 0; light < lights; ++light) {
+          for (size_t begin = 0; begin < positions.size(); begin += kBatchPoints) {
+            const size_t count = std::min(kBatchPoints, positions.size() - begin);
+            std::span<float> batch(out.data(), count);
+            traced += source.evaluate(std::span<const Vec3>(positions).subspan(begin, count), light,
+                                      batch);
+            for (size_t k = 0; k < count; ++k) {
+              check_value(batch[k], limit);
+              const size_t slot = (first + begin + k) * lights + light;
+              if (bound)
+                mesh.values[slot] = quantise(std::min(double(batch[k]), *bound), *bound);
+              else
+                raw[slot] = batch[k];
+            }
+          }
         }
-      }
-    }
-    segments += traced;
-  });
+        segments += traced;
+      });
 
   if (!bound) {
     // Scale at least 1, so that a mode whose values happen to stay <= 1 stores 0 and 1 exactly,

@@ -30,8 +30,8 @@ struct LightMeshStats {
   uint64_t dense_points = 0;   // lattice points of the scene's bounding box (a dense 3D array)
   uint64_t bricks = 0;         // occupied 4x4x4 bricks
   uint64_t sole_surface_points = 0;  // points near one plane or sphere only (Psi may skip tests)
-  uint64_t bytes = 0;          // memory of the mesh: bricks, hash table, values, surface ids
-  double search_seconds = 0.0;          // finding the needed points
+  uint64_t bytes = 0;                // memory of the mesh: bricks, hash table, values, surface ids
+  double search_seconds = 0.0;       // finding the needed points
   double preprocessing_seconds = 0.0;   // computing the values
   uint64_t preprocessing_segments = 0;  // segments traced by the value source
 };
@@ -43,11 +43,11 @@ struct LightMeshData {
   Lattice lattice;
   SparseLattice points;
   size_t light_count = 0;
-  std::vector<double> scale;       // per light: quantisation scale s_i (see quantisation.h)
-  std::vector<uint16_t> values;    // row per point, light_count entries per row
-  std::vector<uint16_t> sole;      // per point, see NeededPoints::sole
+  std::vector<double> scale;     // per light: quantisation scale s_i (see quantisation.h)
+  std::vector<uint16_t> values;  // row per point, light_count entries per row
+  std::vector<uint16_t> sole;    // per point, see NeededPoints::sole
   std::vector<SoleSurface> surfaces;
-  double near_distance = 0.0;      // see lmm::near_distance(); bounds Psi's skipping
+  double near_distance = 0.0;  // see lmm::near_distance(); bounds Psi's skipping
   LightMeshStats stats;
 };
 

@@ -114,8 +114,12 @@ std::vector<unsigned char> encode_payload(const LightMesh& mesh) {
   w.put_array(d.sole.data(), d.sole.size());
   w.put(uint64_t(d.surfaces.size()));
   for (const SoleSurface& p : d.surfaces)
-    w.put(SurfaceRecord{uint64_t(p.kind), {p.normal.x, p.normal.y, p.normal.z}, p.offset,
-                        p.tolerance, {p.centre.x, p.centre.y, p.centre.z}, p.radius});
+    w.put(SurfaceRecord{uint64_t(p.kind),
+                        {p.normal.x, p.normal.y, p.normal.z},
+                        p.offset,
+                        p.tolerance,
+                        {p.centre.x, p.centre.y, p.centre.z},
+                        p.radius});
   w.put(d.stats.dense_points);
   w.put(d.stats.search_seconds);
   w.put(d.stats.preprocessing_seconds);
@@ -259,8 +263,9 @@ std::optional<LightMesh> read_light_mesh_cache(const std::string& path, uint64_t
     return reject(os.str());
   }
   if (header.key != expected_key)
-    return reject("key mismatch: it was computed for different geometry, materials, lights, "
-                  "step, radius or shadow mode");
+    return reject(
+        "key mismatch: it was computed for different geometry, materials, lights, "
+        "step, radius or shadow mode");
   if (uint64_t(file_size) - sizeof(header) != header.payload_size) {
     std::ostringstream os;
     os << "size mismatch: " << (uint64_t(file_size) - sizeof(header))

@@ -119,7 +119,8 @@ void number_surfaces(const Scene& scene, std::vector<uint16_t>& triangle_sole,
         g.surface.normal = p.normal;
         g.surface.offset = p.offset;
         for (const Vec3& x : v)
-          g.surface.tolerance = std::max(g.surface.tolerance, std::abs(dot(p.normal, x) - p.offset));
+          g.surface.tolerance =
+              std::max(g.surface.tolerance, std::abs(dot(p.normal, x) - p.offset));
         g.area = p.area;
         g.first = t;
         group_of.back() = uint32_t(groups.size());
@@ -154,8 +155,7 @@ void number_surfaces(const Scene& scene, std::vector<uint16_t>& triangle_sole,
   for (size_t i = 0; i < group_of.size(); ++i)
     triangle_sole[i] = group_of[i] == UINT32_MAX ? kNoSoleSurface : id_of_group[group_of[i]];
   sphere_sole.resize(scene.spheres.size());
-  for (size_t i = 0; i < scene.spheres.size(); ++i)
-    sphere_sole[i] = id_of_group[plane_groups + i];
+  for (size_t i = 0; i < scene.spheres.size(); ++i) sphere_sole[i] = id_of_group[plane_groups + i];
 }
 
 // One primitive's share of the search: the lattice columns [slab_lo, slab_hi] along its slab
@@ -169,8 +169,11 @@ struct WorkItem {
 class Searcher {
  public:
   Searcher(const Scene& scene, const Lattice& lattice)
-      : scene_(scene), lattice_(lattice), need2_(sq(needed_distance(lattice))),
-        near_(near_distance(scene, lattice)), near2_(sq(near_)) {
+      : scene_(scene),
+        lattice_(lattice),
+        need2_(sq(needed_distance(lattice))),
+        near_(near_distance(scene, lattice)),
+        near2_(sq(near_)) {
     for (const TriangleMesh& mesh : scene.meshes) {
       mesh_first_.push_back(triangle_count_);
       triangle_count_ += uint32_t(mesh.triangle_count());
@@ -227,7 +230,8 @@ class Searcher {
 
   void triangle(uint32_t global, Vec3 v[3]) const {
     const size_t m = size_t(std::upper_bound(mesh_first_.begin(), mesh_first_.end(), global) -
-                            mesh_first_.begin()) - 1;
+                            mesh_first_.begin()) -
+                     1;
     const TriangleMesh& mesh = scene_.meshes[m];
     const uint32_t* idx = &mesh.indices[3 * size_t(global - mesh_first_[m])];
     for (int i = 0; i < 3; ++i) v[i] = mesh.vertex(idx[i]);
@@ -286,8 +290,7 @@ class Searcher {
 
   // Walks the (x, y) columns; in each, the points within `near` of the sphere's surface form
   // at most two z intervals (through the shell above and below the centre).
-  void search_sphere(size_t index, int64_t slab_lo, int64_t slab_hi,
-                     std::vector<Emit>& out) const {
+  void search_sphere(size_t index, int64_t slab_lo, int64_t slab_hi, std::vector<Emit>& out) const {
     const Sphere& s = scene_.spheres[index];
     const uint16_t sole = sphere_sole_[index];
     int64_t lo[3], hi[3];
@@ -411,8 +414,7 @@ NeededPoints find_needed_points(const Scene& scene, const Lattice& lattice) {
     result.sole.push_back(e.sole);
   }
   result.surfaces = searcher.take_surfaces();
-  result.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
 

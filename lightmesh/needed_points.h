@@ -32,8 +32,8 @@ struct SoleSurface {
 };
 
 struct NeededPoints {
-  std::vector<PointKey> keys;    // sorted, unique
-  std::vector<uint16_t> sole;    // per key: index into surfaces, or kNoSoleSurface
+  std::vector<PointKey> keys;  // sorted, unique
+  std::vector<uint16_t> sole;  // per key: index into surfaces, or kNoSoleSurface
   std::vector<SoleSurface> surfaces;
   double seconds = 0.0;  // wall time of the search
 };

@@ -25,7 +25,9 @@ inline uint16_t quantise(double value, double scale) {
   return uint16_t(std::clamp(q, 0.0, kQuantisationLevels));
 }
 
-inline double dequantise(uint16_t q, double scale) { return double(q) * (scale / kQuantisationLevels); }
+inline double dequantise(uint16_t q, double scale) {
+  return double(q) * (scale / kQuantisationLevels);
+}
 
 // Largest |dequantise(quantise(v, s), s) - v| for 0 <= v <= s.
 inline constexpr double quantisation_error_bound(double scale) {

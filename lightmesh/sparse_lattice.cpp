@@ -21,8 +21,7 @@ SparseLattice::SparseLattice(std::span<const PointKey> sorted_keys) {
   const int local_bits = 3 * kBrickShift;
   for (size_t i = 0; i < sorted_keys.size(); ++i) {
     const BrickKey key = sorted_keys[i] >> local_bits;
-    if (bricks_.empty() || bricks_.back().key != key)
-      bricks_.push_back({key, 0, uint32_t(i)});
+    if (bricks_.empty() || bricks_.back().key != key) bricks_.push_back({key, 0, uint32_t(i)});
     bricks_.back().occupancy |= uint64_t(1) << (sorted_keys[i] & 63u);
   }
   bricks_.shrink_to_fit();

@@ -88,12 +88,11 @@ class SparseLattice {
   template <class F>
   static void for_each_point_in(const Brick& b, F&& f) {
     uint32_t index = b.first;
-    for (uint64_t m = b.occupancy; m; m &= m - 1) f(index++, coord_of(b.key, unsigned(std::countr_zero(m))));
+    for (uint64_t m = b.occupancy; m; m &= m - 1)
+      f(index++, coord_of(b.key, unsigned(std::countr_zero(m))));
   }
 
-  size_t bytes() const {
-    return bricks_.size() * sizeof(Brick) + slots_.size() * sizeof(uint32_t);
-  }
+  size_t bytes() const { return bricks_.size() * sizeof(Brick) + slots_.size() * sizeof(uint32_t); }
 
  private:
   // splitmix64's finaliser: brick keys of a surface are highly regular, so the low bits need

@@ -26,7 +26,8 @@ TEST(RawThroughput, MeasuresEveryRayKind) {
     EXPECT_GE(r.seconds, options.seconds_per_kind);
     if (r.kind == "primary") {
       EXPECT_EQ(r.rays % (64 * 48), 0u);  // whole passes over the image
-      EXPECT_EQ(r.hit_fraction, report.results[0].hit_fraction);  // packets hit what single rays hit
+      EXPECT_EQ(r.hit_fraction,
+                report.results[0].hit_fraction);  // packets hit what single rays hit
     }
   }
   // The same workload through different APIs finds the same occluders.

@@ -5,18 +5,31 @@
 
 namespace lmm::test {
 
+namespace {
+
+// "prefix<n>", appended rather than built with operator+(const char*, string), which trips a GCC 12
+// -Wrestrict false positive at -O3.
+std::string numbered(const char* prefix, size_t n) {
+  std::string s = prefix;
+  s += std::to_string(n);
+  return s;
+}
+
+}  // namespace
+
 uint32_t add_material(Scene& scene, double kt, const std::string& name) {
   Material m;
-  m.name = name.empty() ? "m" + std::to_string(scene.materials.size()) : name;
+  m.name = name.empty() ? numbered("material", scene.materials.size()) : name;
   m.kt = kt;
   scene.materials.push_back(m);
   return uint32_t(scene.materials.size() - 1);
 }
 
 uint32_t add_mesh(Scene& scene, const std::vector<Vec3>& vertices,
-                  const std::vector<uint32_t>& indices, uint32_t material, const std::string& name) {
+                  const std::vector<uint32_t>& indices, uint32_t material,
+                  const std::string& name) {
   TriangleMesh mesh;
-  mesh.name = name.empty() ? "mesh" + std::to_string(scene.meshes.size()) : name;
+  mesh.name = name.empty() ? numbered("mesh", scene.meshes.size()) : name;
   mesh.material = material;
   mesh.vertex_count = vertices.size();
   mesh.positions.reserve(3 * vertices.size() + 1);
@@ -31,9 +44,10 @@ uint32_t add_mesh(Scene& scene, const std::vector<Vec3>& vertices,
   return uint32_t(scene.meshes.size() - 1);
 }
 
-uint32_t add_quad(Scene& scene, const Vec3& corner, const Vec3& u, const Vec3& v, uint32_t material) {
+uint32_t add_quad(Scene& scene, const Vec3& corner, const Vec3& u, const Vec3& v,
+                  uint32_t material) {
   return add_mesh(scene, {corner, corner + u, corner + u + v, corner + v}, {0, 1, 3, 1, 2, 3},
-                  material, "quad" + std::to_string(scene.meshes.size()));
+                  material, numbered("quad", scene.meshes.size()));
 }
 
 uint32_t add_box(Scene& scene, const Vec3& lo, const Vec3& hi, uint32_t material) {
@@ -47,7 +61,7 @@ uint32_t add_box(Scene& scene, const Vec3& lo, const Vec3& hi, uint32_t material
                                      2, 6, 3, 3, 6, 7,   // y = hi
                                      0, 4, 2, 2, 4, 6,   // x = lo
                                      1, 3, 5, 3, 7, 5};  // x = hi
-  return add_mesh(scene, v, idx, material, "box" + std::to_string(scene.meshes.size()));
+  return add_mesh(scene, v, idx, material, numbered("box", scene.meshes.size()));
 }
 
 uint32_t add_sphere(Scene& scene, const Vec3& centre, double radius, uint32_t material) {
@@ -70,7 +84,8 @@ Vec3 random_unit(std::mt19937_64& rng) {
 
 Vec3 random_in_box(std::mt19937_64& rng, const Vec3& lo, const Vec3& hi) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  return {lo.x + u(rng) * (hi.x - lo.x), lo.y + u(rng) * (hi.y - lo.y), lo.z + u(rng) * (hi.z - lo.z)};
+  return {lo.x + u(rng) * (hi.x - lo.x), lo.y + u(rng) * (hi.y - lo.y),
+          lo.z + u(rng) * (hi.z - lo.z)};
 }
 
 Scene random_scene(uint64_t seed, int triangles, int spheres, double semitransparent_fraction) {
@@ -109,7 +124,8 @@ Scene random_scene(uint64_t seed, int triangles, int spheres, double semitranspa
 Scene scaled(const Scene& scene, double s) {
   Scene out = scene;
   for (TriangleMesh& mesh : out.meshes)
-    for (size_t i = 0; i < 3 * mesh.vertex_count; ++i) mesh.positions[i] = float(mesh.positions[i] * s);
+    for (size_t i = 0; i < 3 * mesh.vertex_count; ++i)
+      mesh.positions[i] = float(mesh.positions[i] * s);
   for (Sphere& sphere : out.spheres) {
     sphere.centre *= s;
     sphere.radius *= s;
@@ -130,7 +146,8 @@ void add_uv_sphere(std::vector<Vec3>& v, std::vector<uint32_t>& idx, const Vec3&
     for (int j = 0; j < segments; ++j) {
       const double phi = 2 * kPi * j / segments;
       v.push_back(c + Vec3{std::sin(theta) * std::cos(phi), std::cos(theta),
-                           std::sin(theta) * std::sin(phi)} * r);
+                           std::sin(theta) * std::sin(phi)} *
+                          r);
     }
   }
   for (int i = 0; i < rings; ++i)
@@ -158,7 +175,8 @@ Scene large_scene(size_t triangles, double semitransparent_fraction) {
   for (int i = 0; i <= n; ++i)
     for (int j = 0; j <= n; ++j) {
       const double x = -5.0 + 10.0 * i / n, z = -5.0 + 10.0 * j / n;
-      v.push_back({x, 0.3 * std::sin(1.7 * x) * std::cos(1.3 * z) + 0.05 * std::sin(9 * x + 7 * z), z});
+      v.push_back(
+          {x, 0.3 * std::sin(1.7 * x) * std::cos(1.3 * z) + 0.05 * std::sin(9 * x + 7 * z), z});
     }
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) {
@@ -176,12 +194,14 @@ Scene large_scene(size_t triangles, double semitransparent_fraction) {
   for (int k = 0; k < grid * grid; ++k) {
     v.clear();
     idx.clear();
-    const Vec3 c{-4.5 + 9.0 * (k % grid) / (grid - 1), 0.6 + 0.8 * u(rng), -4.5 + 9.0 * (k / grid) / (grid - 1)};
+    const Vec3 c{-4.5 + 9.0 * (k % grid) / (grid - 1), 0.6 + 0.8 * u(rng),
+                 -4.5 + 9.0 * (k / grid) / (grid - 1)};
     add_uv_sphere(v, idx, c, 0.15 + 0.1 * u(rng), rings, segments);
     add_mesh(scene, v, idx, u(rng) < semitransparent_fraction ? glass : opaque);
   }
   for (int k = 0; k < 16; ++k)
-    add_sphere(scene, {-4 + 8 * u(rng), 1.8 + 0.5 * u(rng), -4 + 8 * u(rng)}, 0.3, k % 2 ? glass : opaque);
+    add_sphere(scene, {-4 + 8 * u(rng), 1.8 + 0.5 * u(rng), -4 + 8 * u(rng)}, 0.3,
+               k % 2 ? glass : opaque);
 
   scene.camera.eye = {0, 4, -9};
   scene.camera.look_at = {0, 0.5, 0};

@@ -21,7 +21,8 @@ uint32_t add_mesh(Scene& scene, const std::vector<Vec3>& vertices,
 
 // The parallelogram corner, corner+u, corner+u+v, corner+v as two triangles sharing the diagonal
 // from corner+u to corner+v.
-uint32_t add_quad(Scene& scene, const Vec3& corner, const Vec3& u, const Vec3& v, uint32_t material);
+uint32_t add_quad(Scene& scene, const Vec3& corner, const Vec3& u, const Vec3& v,
+                  uint32_t material);
 
 // Closed axis-aligned box, 12 triangles, outward winding.
 uint32_t add_box(Scene& scene, const Vec3& lo, const Vec3& hi, uint32_t material);

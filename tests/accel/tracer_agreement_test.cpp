@@ -15,13 +15,16 @@ using test::add_material;
 using test::add_quad;
 using test::add_sphere;
 
-double relative_error(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
+double relative_error(double a, double b) {
+  return std::abs(a - b) / std::max(std::abs(b), 1e-300);
+}
 
 // Embree traces the ray in float, so a triangle hit is exact to float rounding of the coordinates
 // involved, not of t itself (a ray starting next to a surface has a tiny t with a large relative
 // error). Distances along the ray are compared relative to those coordinates.
 bool same_distance(const Ray& ray, double a, double b, double tolerance = 1e-5) {
-  const double scale = length(ray.origin) + std::max(std::abs(a), std::abs(b)) * length(ray.direction);
+  const double scale =
+      length(ray.origin) + std::max(std::abs(a), std::abs(b)) * length(ray.direction);
   return std::abs(a - b) * length(ray.direction) <= tolerance * scale;
 }
 
@@ -197,8 +200,7 @@ TEST(TracerAgreement, ScaledScenesGiveTheSameHits) {
       const SurfaceHit b = tracer->intersect({r.origin * s, r.direction * s});
       hits += a.hit;
       if (a.hit != b.hit || (a.hit && (a.shape != b.shape || a.kind != b.kind ||
-                                       a.primitive != b.primitive ||
-                                       !same_distance(r, a.t, b.t))))
+                                       a.primitive != b.primitive || !same_distance(r, a.t, b.t))))
         ++differ;
     }
     EXPECT_GT(hits, 2000);
@@ -222,7 +224,8 @@ TEST(TracerAgreement, ConcurrentQueriesGiveSequentialResults) {
   // Batches from many tasks at once, in small pieces so that they interleave.
   std::vector<float> batch(segments.size());
   tbb::parallel_for(size_t(0), segments.size() / 100, [&](size_t k) {
-    tracer->transmittance(std::span(segments).subspan(100 * k, 100), std::span(batch).subspan(100 * k, 100));
+    tracer->transmittance(std::span(segments).subspan(100 * k, 100),
+                          std::span(batch).subspan(100 * k, 100));
   });
   for (size_t i = 0; i < rays.size(); ++i) {
     const SurfaceHit h = tracer->intersect(rays[i]);

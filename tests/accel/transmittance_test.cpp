@@ -26,7 +26,8 @@ const Segment kAxis{{0.13, 0.21, 0.0}, {0.13, 0.21, 10.0}};
 
 TEST(Transmittance, IsTheProductOfKtOverOneTwoThreeSurfaces) {
   Scene scene;
-  const uint32_t a = add_material(scene, 0.5), b = add_material(scene, 0.6), c = add_material(scene, 0.7);
+  const uint32_t a = add_material(scene, 0.5), b = add_material(scene, 0.6),
+                 c = add_material(scene, 0.7);
   wall(scene, 1, a);
   wall(scene, 2, b);
   wall(scene, 3, c);
@@ -46,8 +47,8 @@ TEST(Transmittance, SphereCrossedThroughCountsTwice) {
   add_sphere(scene, {0, 0, 5}, 1.0, glass);
   const auto tracer = make_embree_tracer(scene);
   EXPECT_DOUBLE_EQ(tracer->transmittance(kAxis), 0.4 * 0.4);
-  EXPECT_DOUBLE_EQ(tracer->transmittance(Segment{{0, 0, 0}, {0, 0, 5}}), 0.4);   // ends inside
-  EXPECT_DOUBLE_EQ(tracer->transmittance(Segment{{0, 0, 5.5}, {0, 0, 9}}), 0.4); // starts inside
+  EXPECT_DOUBLE_EQ(tracer->transmittance(Segment{{0, 0, 0}, {0, 0, 5}}), 0.4);      // ends inside
+  EXPECT_DOUBLE_EQ(tracer->transmittance(Segment{{0, 0, 5.5}, {0, 0, 9}}), 0.4);    // starts inside
   EXPECT_DOUBLE_EQ(tracer->transmittance(Segment{{0, 0, 4.5}, {0, 0, 5.5}}), 1.0);  // inside only
   EXPECT_DOUBLE_EQ(tracer->transmittance(Segment{{0, 2, 0}, {0, 2, 10}}), 1.0);     // passes by
 }
@@ -60,7 +61,7 @@ TEST(Transmittance, OpaqueSurfacesBlock) {
   add_sphere(scene, {0, 3, 5}, 0.5, stone);
   const auto tracer = make_embree_tracer(scene);
   EXPECT_EQ(tracer->transmittance(kAxis), 0.0);
-  EXPECT_EQ(tracer->transmittance(Segment{{0, 3, 3}, {0, 3, 9}}), 0.0);     // opaque sphere
+  EXPECT_EQ(tracer->transmittance(Segment{{0, 3, 3}, {0, 3, 9}}), 0.0);  // opaque sphere
   EXPECT_DOUBLE_EQ(tracer->transmittance(Segment{{0, 0, 0}, {0, 0, 1.5}}), 0.5);
   EXPECT_TRUE(tracer->occluded(kAxis));
 }
@@ -192,9 +193,22 @@ TEST_P(BatchMethods, BatchEqualsSingleQueries) {
   }
 }
 
+std::string method_name(const ::testing::TestParamInfo<BatchMethod>& param) {
+  switch (param.param) {
+    case BatchMethod::Stream:
+      return "Stream";
+    case BatchMethod::Packet16:
+      return "Packet16";
+    case BatchMethod::Single:
+      return "Single";
+  }
+  return "Unknown";
+}
+
 INSTANTIATE_TEST_SUITE_P(AllMethods, BatchMethods,
                          ::testing::Values(BatchMethod::Stream, BatchMethod::Packet16,
-                                           BatchMethod::Single));
+                                           BatchMethod::Single),
+                         method_name);
 
 TEST(Transmittance, BatchSizeMismatchThrows) {
   Scene scene;

@@ -1,40 +1,18 @@
+// PLY and OBJ loading, the PLY writer, and the procedural mesh generator.
+
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <chrono>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
 
 #include "core/mesh_generator.h"
 #include "core/mesh_io.h"
 #include "core/scene_loader.h"
+#include "tests/core/scene_test_support.h"
 
 namespace lmm {
 namespace {
 
-namespace fs = std::filesystem;
-
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() / ("lmm_mesh_" + std::string(info->test_suite_name()) + "_" +
-                                         info->name() + "_" + std::to_string(::getpid()));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  std::string dir() const { return path_.string(); }
-  std::string path(const std::string& name) const { return (path_ / name).string(); }
-  std::string write(const std::string& name, const std::string& data) const {
-    std::ofstream(path_ / name, std::ios::binary) << data;
-    return path(name);
-  }
-
- private:
-  fs::path path_;
-};
+using namespace lmm::test;
 
 void expect_load_error(const std::string& path, const std::string& message, int line, int column) {
   try {

@@ -1,4 +1,5 @@
 lmm_test(integrators_tests SOURCES
   analytic_test.cpp
   render_invariants_test.cpp
+  lmm_test.cpp
   LIBS lmm_integrators)

@@ -1,5 +1,3 @@
-#include "lightmesh/light_mesh_cache.h"
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -7,6 +5,7 @@
 #include <iterator>
 
 #include "accel/ray_tracer.h"
+#include "lightmesh/light_mesh_cache.h"
 #include "tests/lightmesh/test_scenes.h"
 
 namespace lmm {

@@ -5,8 +5,8 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <ctime>
 #include <cmath>
+#include <ctime>
 #include <random>
 
 #include "accel/ray_tracer.h"
@@ -76,7 +76,8 @@ TEST_P(Psi, InterpolationSetEqualsBruteForceFilter) {
   const Scene scene = reference_scene();
   const auto tracer = make_brute_force_tracer(scene);
   const Lattice lattice(0.15, GetParam());
-  const LightMesh mesh = LightMesh::build(scene, lattice, StraightTransmittanceSource(scene, *tracer));
+  const LightMesh mesh =
+      LightMesh::build(scene, lattice, StraightTransmittanceSource(scene, *tracer));
   std::vector<double> means(scene.lights.size());
   uint64_t tests = 0, skipped = 0;
   size_t nonempty = 0;
@@ -141,33 +142,36 @@ TEST(PsiMeans, EqualTheMeanOfTheSurvivorsValues) {
   EXPECT_GT(fractional, 10u);  // some points lie in penumbrae
 }
 
-// A light straight above the edge x = h/2 of an opaque half-plane: lattice points with x < h/2
-// are in its shadow, those with x > h/2 are lit, and no lattice point is on the boundary.
+// A light straight above the edge x = e of an opaque half-plane, e midway between two lattice
+// columns: lattice points with x < e are in its shadow, those with x > e are lit, and no lattice
+// point is on the boundary.
 TEST(PsiMeans, HandComputedHalfShadow) {
-  const double h = 0.15, e = h / 2;
+  const Lattice lattice(0.15, 1.5);
+  const double h = lattice.step(), e = lattice.origin().x + h / 2;  // between a = 0 and a = 1
   Scene scene;
   const uint32_t m = add_material(scene, 0.0);
   add_quad(scene, {-3, -3, 0}, {6, 0, 0}, {0, 6, 0}, m);
   add_quad(scene, {-3, -3, 2}, {3 + e, 0, 0}, {0, 6, 0}, m);
   add_light(scene, {e, 0, 4});
   const auto tracer = make_brute_force_tracer(scene);
-  const Lattice lattice(h, 1.5);
-  const LightMesh mesh = LightMesh::build(scene, lattice, StraightTransmittanceSource(scene, *tracer));
+  const LightMesh mesh =
+      LightMesh::build(scene, lattice, StraightTransmittanceSource(scene, *tracer));
 
   for (double offset : {0.0, 0.05, -0.11}) {
     const Vec3 p{e + offset, 0.0371, 0.0};
-    // By hand: the lattice points with z >= 0 (front side of the floor) within r of P; all of
-    // them are visible from P, and a point is lit iff its x > h/2 (index a >= 1).
+    // By hand: the lattice points within r of P with z >= 0 (the front side of the floor); all
+    // of them are visible from P, and a point is lit iff a >= 1 (x > e).
     int all = 0, lit = 0;
-    for (int a = -3; a <= 3; ++a)
-      for (int b = -3; b <= 3; ++b)
-        for (int c = 0; c <= 3; ++c) {
-          const Vec3 x{a * h, b * h, c * h};
-          if (length(x - p) < lattice.radius()) {
+    for (int a = -4; a <= 4; ++a)
+      for (int b = -4; b <= 4; ++b)
+        for (int c = -4; c <= 4; ++c) {
+          const Vec3 x = lattice.point({a, b, c});
+          if (length(x - p) < lattice.radius() && x.z >= 0.0) {
             ++all;
             lit += a >= 1;
           }
         }
+    ASSERT_GT(all, 3);
     SurfacePoint sp;
     sp.position = p;
     sp.geometric_normal = sp.shading_normal = {0, 0, 1};
@@ -180,6 +184,35 @@ TEST(PsiMeans, HandComputedHalfShadow) {
     if (offset == 0.0) {
       EXPECT_DOUBLE_EQ(mean, 0.5);  // symmetric about the shadow boundary
     }
+  }
+}
+
+// A closed box lit from inside: its outside stays dark and its inside lit. With the lattice
+// origin at 0 the walls at +-2 would hold whole layers of lattice points (valued lit, kept for
+// both sides) and the outside would read a mean visibility of about 0.64.
+TEST(LatticeOrigin, NoLeakThroughWalls) {
+  Scene scene;
+  lmtest::add_box(scene, {-2, -2, -2}, {2, 2, 2}, add_material(scene, 0.0));
+  add_light(scene, {0.3, 0.2, 1.0});
+  const auto tracer = make_brute_force_tracer(scene);
+  for (double h : {0.1, 0.2, 0.25}) {
+    const LightMesh mesh =
+        LightMesh::build(scene, Lattice(h, 1.5), StraightTransmittanceSource(scene, *tracer));
+    std::mt19937_64 rng(4);
+    double outside = 0.0, inside = 0.0;
+    for (int i = 0; i < 500; ++i) {
+      SurfacePoint sp;
+      sp.position = lmtest::random_in_box(rng, {-1.9, -1.9, 2}, {1.9, 1.9, 2});
+      sp.geometric_normal = sp.shading_normal = {0, 0, 1};
+      sp.error_scale = 4.0;
+      double v = 0.0;
+      mesh.interpolate(sp, {0, 0, 1}, *tracer, {&v, 1});
+      outside = std::max(outside, v);
+      mesh.interpolate(sp, {0, 0, -1}, *tracer, {&v, 1});
+      inside += v;
+    }
+    EXPECT_EQ(outside, 0.0) << h;
+    EXPECT_EQ(inside, 500.0) << h;
   }
 }
 
@@ -220,7 +253,8 @@ TEST(PsiMeans, SameResultsWithOneThreadOrMany) {
     std::vector<uint32_t> m(points.size());
     tbb::parallel_for(size_t(0), points.size(), [&](size_t i) {
       m[i] = mesh.interpolate(points[i].sp, points[i].side_normal, *tracer,
-                              std::span<double>(&out[2 * i], 2)).m;
+                              std::span<double>(&out[2 * i], 2))
+                 .m;
     });
     return std::make_pair(out, m);
   };
@@ -233,6 +267,46 @@ TEST(PsiMeans, SameResultsWithOneThreadOrMany) {
   EXPECT_TRUE(one.second == many.second);
 }
 
+// The production path: Embree builds the values and tests the segments. It must agree with the
+// double-precision oracle except for ties, segments that graze an edge or a silhouette, which
+// float rounding decides either way.
+TEST(PsiWithEmbree, AgreesWithTheBruteForceTracer) {
+  const Scene scene = reference_scene();
+  const auto oracle = make_brute_force_tracer(scene);
+  const auto embree = make_embree_tracer(scene);
+  const Lattice lattice(0.1, 1.5);
+  const LightMesh exact =
+      LightMesh::build(scene, lattice, StraightTransmittanceSource(scene, *oracle));
+  const LightMesh fast =
+      LightMesh::build(scene, lattice, StraightTransmittanceSource(scene, *embree));
+  ASSERT_TRUE(exact.data().sole == fast.data().sole);  // geometry only, no tracer involved
+  size_t values_differ = 0;
+  for (size_t i = 0; i < exact.data().values.size(); ++i)
+    values_differ += exact.data().values[i] != fast.data().values[i];
+  EXPECT_LT(values_differ, exact.data().values.size() / 5000);
+
+  size_t sets_differ = 0, points = 0;
+  std::vector<double> a(2), b(2);
+  for (const ShadingPoint& p : shading_points(scene, *embree, 1000, 33)) {
+    for (bool skip : {true, false}) {
+      std::vector<LatticeCoord> sa, sb;
+      InterpolationOptions oa, ob;
+      oa.skip_provably_visible = ob.skip_provably_visible = skip;
+      oa.survivors = &sa;
+      ob.survivors = &sb;
+      exact.interpolate(p.sp, p.side_normal, *oracle, a, oa);
+      fast.interpolate(p.sp, p.side_normal, *embree, b, ob);
+      std::sort(sa.begin(), sa.end());
+      std::sort(sb.begin(), sb.end());
+      sets_differ += sa != sb;
+      ++points;
+    }
+  }
+  std::printf("Embree vs brute force: %zu of %zu values, %zu of %zu interpolation sets differ\n",
+              values_differ, exact.data().values.size(), sets_differ, points);
+  EXPECT_LE(sets_differ, points / 200);
+}
+
 // Reports the query cost of the lookup part of Psi (no segment is traced on a bare floor) and
 // the size of the reference scene's mesh.
 TEST(PsiCost, ReferenceSceneMeasurements) {
@@ -241,12 +315,13 @@ TEST(PsiCost, ReferenceSceneMeasurements) {
   const LightMesh mesh =
       LightMesh::build(scene, Lattice(0.15, 1.5), StraightTransmittanceSource(scene, *tracer));
   const LightMeshStats& s = mesh.stats();
-  std::printf("floor + 2 spheres, h 0.15, kl 1.5: %llu needed points of %llu dense (%.1f %%), "
-              "%llu bricks, %llu bytes (%.2f per point), %llu near one surface only\n",
-              (unsigned long long)s.needed_points, (unsigned long long)s.dense_points,
-              100.0 * double(s.needed_points) / double(s.dense_points),
-              (unsigned long long)s.bricks, (unsigned long long)s.bytes,
-              double(s.bytes) / double(s.needed_points), (unsigned long long)s.sole_surface_points);
+  std::printf(
+      "floor + 2 spheres, h 0.15, kl 1.5: %llu needed points of %llu dense (%.1f %%), "
+      "%llu bricks, %llu bytes (%.2f per point), %llu near one surface only\n",
+      (unsigned long long)s.needed_points, (unsigned long long)s.dense_points,
+      100.0 * double(s.needed_points) / double(s.dense_points), (unsigned long long)s.bricks,
+      (unsigned long long)s.bytes, double(s.bytes) / double(s.needed_points),
+      (unsigned long long)s.sole_surface_points);
   EXPECT_LT(s.needed_points, s.dense_points / 4);
 
   std::mt19937_64 rng(1);

@@ -40,20 +40,42 @@ TEST(Lattice, RejectsNonPositiveStep) {
   EXPECT_THROW(Lattice::from_settings(s), UsageError);
 }
 
-TEST(Lattice, PointsAreIntegerMultiplesOfTheStep) {
+TEST(Lattice, PointsAreTheOriginPlusMultiplesOfTheStep) {
   const Lattice lattice(0.15, 1.5);
   EXPECT_EQ(lattice.radius(), 0.15 * 1.5);
-  EXPECT_EQ(lattice.point({0, 0, 0}), Vec3(0, 0, 0));
-  EXPECT_EQ(lattice.point({2, -3, 7}), Vec3(0.15 * 2, 0.15 * -3, 0.15 * 7));
-  EXPECT_EQ(lattice.index_at_or_above(0, 0.0), 0);
-  EXPECT_EQ(lattice.index_at_or_above(0, 0.01), 1);
-  EXPECT_EQ(lattice.index_at_or_below(1, -0.01), -1);
-  // [0,1]^3 at h = 0.25 holds 5 x 5 x 5 lattice points.
+  // The default origin is a fixed fraction of h, not derived from any scene.
+  EXPECT_EQ(lattice.origin(), kDefaultOriginInSteps * 0.15);
+  EXPECT_EQ(lattice.point({0, 0, 0}), lattice.origin());
+  EXPECT_EQ(lattice.point({2, -3, 7}), lattice.origin() + Vec3(0.15 * 2, 0.15 * -3, 0.15 * 7));
+  const Lattice at_zero(0.15, 1.5, {0, 0, 0});
+  EXPECT_EQ(at_zero.point({2, -3, 7}), Vec3(0.15 * 2, 0.15 * -3, 0.15 * 7));
+  EXPECT_EQ(at_zero.index_at_or_above(0, 0.0), 0);
+  EXPECT_EQ(at_zero.index_at_or_above(0, 0.01), 1);
+  EXPECT_EQ(at_zero.index_at_or_below(1, -0.01), -1);
+  EXPECT_EQ(lattice.index_at_or_above(0, lattice.origin().x + 0.01), 1);
+  EXPECT_THROW(Lattice(0.1, 1.5, {0, NAN, 0}), UsageError);
+  // [0,1]^3 at h = 0.25 holds 5 x 5 x 5 lattice points with the origin at 0, 4 x 4 x 4 with the
+  // default (offset) origin.
   Bounds3 box;
   box.extend({0, 0, 0});
   box.extend({1, 1, 1});
-  EXPECT_EQ(Lattice(0.25, 1.0).dense_point_count(box), 125u);
+  EXPECT_EQ(Lattice(0.25, 1.0, {0, 0, 0}).dense_point_count(box), 125u);
+  EXPECT_EQ(Lattice(0.25, 1.0).dense_point_count(box), 64u);
   EXPECT_EQ(Lattice(0.25, 1.0).dense_point_count(Bounds3{}), 0u);
+}
+
+// The default origin keeps lattice points off planes at round coordinates: at least 0.006 h
+// from any axis plane at a multiple of h/8, for these steps and offsets of up to 50 steps.
+TEST(Lattice, DefaultOriginMissesRoundPlanes) {
+  for (double h : {0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.5, 1.0}) {
+    const Lattice lattice(h, 1.5);
+    for (int axis = 0; axis < 3; ++axis)
+      for (int eighths = -400; eighths <= 400; ++eighths) {
+        const double plane = eighths * h / 8.0;
+        const double t = (plane - lattice.origin()[axis]) / h;
+        ASSERT_GT(std::abs(t - std::round(t)), 0.006) << h << " " << axis << " " << plane;
+      }
+  }
 }
 
 TEST(LatticeKeys, RoundTripAndBrickOrder) {
@@ -126,7 +148,8 @@ TEST(Distance, PointTriangleMatchesDenseSampling) {
   for (int trial = 0; trial < 60; ++trial) {
     const Vec3 a = lmtest::random_in_box(rng, {-1, -1, -1}, {1, 1, 1});
     const Vec3 b = lmtest::random_in_box(rng, {-1, -1, -1}, {1, 1, 1});
-    const Vec3 c = trial % 10 == 0 ? a + (b - a) * 0.3 : lmtest::random_in_box(rng, {-1, -1, -1}, {1, 1, 1});
+    const Vec3 c =
+        trial % 10 == 0 ? a + (b - a) * 0.3 : lmtest::random_in_box(rng, {-1, -1, -1}, {1, 1, 1});
     for (int q = 0; q < 20; ++q) {
       const Vec3 p = lmtest::random_in_box(rng, {-2, -2, -2}, {2, 2, 2});
       const double exact = std::sqrt(squared_distance_to_triangle(p, a, b, c));
@@ -143,8 +166,8 @@ TEST(Distance, PointTriangleMatchesDenseSampling) {
     }
   }
   // A point straight above the interior: the plane distance.
-  EXPECT_NEAR(squared_distance_to_triangle({0.2, 0.2, 0.7}, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}),
-              0.49, 1e-15);
+  EXPECT_NEAR(squared_distance_to_triangle({0.2, 0.2, 0.7}, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}), 0.49,
+              1e-15);
   EXPECT_DOUBLE_EQ(distance_to_sphere_surface({0, 0, 3}, {0, 0, 0}, 2.0), 1.0);
   EXPECT_DOUBLE_EQ(distance_to_sphere_surface({0, 0.5, 0}, {0, 0, 0}, 2.0), 1.5);
 }

@@ -24,8 +24,8 @@ double distance_to_scene(const Scene& scene, const Vec3& p) {
   for (const TriangleMesh& m : scene.meshes)
     for (size_t t = 0; t < m.triangle_count(); ++t) {
       const uint32_t* i = &m.indices[3 * t];
-      best = std::min(best, std::sqrt(squared_distance_to_triangle(p, m.vertex(i[0]),
-                                                                   m.vertex(i[1]), m.vertex(i[2]))));
+      best = std::min(best, std::sqrt(squared_distance_to_triangle(
+                                p, m.vertex(i[0]), m.vertex(i[1]), m.vertex(i[2]))));
     }
   for (const Sphere& s : scene.spheres)
     best = std::min(best, distance_to_sphere_surface(p, s.centre, s.radius));
@@ -37,9 +37,12 @@ std::vector<PointKey> dense_scan(const Scene& scene, const Lattice& lattice) {
   Bounds3 b = scene.bounds();
   const double r = lattice.radius();
   std::vector<PointKey> keys;
-  for (int64_t a = lattice.index_at_or_above(0, b.lo.x - r); a <= lattice.index_at_or_below(0, b.hi.x + r); ++a)
-    for (int64_t bb = lattice.index_at_or_above(1, b.lo.y - r); bb <= lattice.index_at_or_below(1, b.hi.y + r); ++bb)
-      for (int64_t c = lattice.index_at_or_above(2, b.lo.z - r); c <= lattice.index_at_or_below(2, b.hi.z + r); ++c) {
+  for (int64_t a = lattice.index_at_or_above(0, b.lo.x - r);
+       a <= lattice.index_at_or_below(0, b.hi.x + r); ++a)
+    for (int64_t bb = lattice.index_at_or_above(1, b.lo.y - r);
+         bb <= lattice.index_at_or_below(1, b.hi.y + r); ++bb)
+      for (int64_t c = lattice.index_at_or_above(2, b.lo.z - r);
+           c <= lattice.index_at_or_below(2, b.hi.z + r); ++c) {
         const LatticeCoord k{int32_t(a), int32_t(bb), int32_t(c)};
         if (distance_to_scene(scene, lattice.point(k)) < needed_distance(lattice))
           keys.push_back(point_key_of(k));
@@ -61,8 +64,8 @@ Scene small_mixed_scene() {
 
 TEST(NeededPoints, EqualDenseScanWithExactDistances) {
   const Scene scene = small_mixed_scene();
-  for (const Lattice& lattice : {Lattice(0.1, 1.5), Lattice(0.07, std::sqrt(3.0) / 2.0),
-                                 Lattice(0.13, 3.2)}) {
+  for (const Lattice& lattice :
+       {Lattice(0.1, 1.5), Lattice(0.07, std::sqrt(3.0) / 2.0), Lattice(0.13, 3.2)}) {
     const NeededPoints needed = find_needed_points(scene, lattice);
     const std::vector<PointKey> expected = dense_scan(scene, lattice);
     ASSERT_GT(expected.size(), 100u);
@@ -92,7 +95,8 @@ TEST(NeededPoints, DoublingFloorAreaDoublesThePoints) {
 TEST(NeededPoints, EmptyClosedBoxNeedsNoInteriorPoints) {
   Scene scene;
   add_box(scene, {-1, -1, -1}, {1, 1, 1}, add_material(scene, 0.0));
-  const Lattice lattice(0.1, 1.5);
+  // Origin 0 makes the counts below simple integers; the rule does not depend on it.
+  const Lattice lattice(0.1, 1.5, {0, 0, 0});
   const NeededPoints needed = find_needed_points(scene, lattice);
   size_t far_inside = 0, stored_inside = 0;
   for (PointKey key : needed.keys) {

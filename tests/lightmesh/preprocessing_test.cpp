@@ -46,9 +46,14 @@ class Preprocessing : public ::testing::Test {
     StraightTransmittanceSource source(scene, *tracer);
     return LightMesh::build(scene, lattice, source);
   }
-  static double stored_value(const LightMesh& mesh, LatticeCoord k) {
+  // The value of the stored lattice point nearest to `near`.
+  static double stored_value(const LightMesh& mesh, const Vec3& near) {
+    const Lattice& l = mesh.lattice();
+    const Vec3 t = (near - l.origin()) / l.step();
+    const LatticeCoord k{int32_t(std::lround(t.x)), int32_t(std::lround(t.y)),
+                         int32_t(std::lround(t.z))};
     const uint32_t i = mesh.points().find(k);
-    EXPECT_NE(i, SparseLattice::kAbsent) << k.a << " " << k.b << " " << k.c;
+    EXPECT_NE(i, SparseLattice::kAbsent) << near.x << " " << near.y << " " << near.z;
     return i == SparseLattice::kAbsent ? NAN : mesh.value(i, 0);
   }
 };
@@ -56,19 +61,23 @@ class Preprocessing : public ::testing::Test {
 TEST_F(Preprocessing, ValuesAreStraightSegmentTransmittance) {
   const LightMesh mesh = build();
   const double eps = quantisation_error_bound(1.0);
-  // (-2, 0, 0.1): the light's segment crosses the kt 0.6 quad once.
-  EXPECT_NEAR(stored_value(mesh, {-20, 0, 1}), 0.6, eps);
-  // (2, 0, 0.1): behind the opaque quad.
-  EXPECT_EQ(stored_value(mesh, {20, 0, 1}), 0.0);
-  // (0, -3.3, 0.1): through the kt 0.7 sphere, two crossings.
-  EXPECT_NEAR(stored_value(mesh, {0, -33, 1}), 0.7 * 0.7, eps);
-  // (0, 3, 0.1): free, stored as exactly 1.
-  EXPECT_EQ(stored_value(mesh, {0, 30, 1}), 1.0);
-  EXPECT_EQ(mesh.raw_value(mesh.points().find({0, 30, 1}), 0), 65535);
-  // (0, 3, 0) lies on the floor: the floor at the segment's end does not count.
-  EXPECT_EQ(stored_value(mesh, {0, 30, 0}), 1.0);
-  // (0, 3, -0.1) is under the floor.
-  EXPECT_EQ(stored_value(mesh, {0, 30, -1}), 0.0);
+  // Near (-2, 0, 0.1): the light's segment crosses the kt 0.6 quad once.
+  EXPECT_NEAR(stored_value(mesh, {-2, 0, 0.1}), 0.6, eps);
+  // Near (2, 0, 0.1): behind the opaque quad.
+  EXPECT_EQ(stored_value(mesh, {2, 0, 0.1}), 0.0);
+  // Near (0, -3.3, 0.1): through the kt 0.7 sphere, two crossings.
+  EXPECT_NEAR(stored_value(mesh, {0, -3.3, 0.1}), 0.7 * 0.7, eps);
+  // Near (0, 3, 0.1): free, stored as exactly 1.
+  EXPECT_EQ(stored_value(mesh, {0, 3, 0.1}), 1.0);
+  // Near (0, 3, -0.05): under the floor.
+  EXPECT_EQ(stored_value(mesh, {0, 3, -0.05}), 0.0);
+  // Every value of a point above the floor and away from the casters' shadows is exactly 1.
+  mesh.points().for_each_point([&](uint32_t i, const LatticeCoord& k) {
+    const Vec3 x = lattice.point(k);
+    if (x.z > 0 && x.y > 2.5) {
+      ASSERT_EQ(mesh.raw_value(i, 0), 65535) << x.x << " " << x.y;
+    }
+  });
 
   const LightMeshStats& s = mesh.stats();
   EXPECT_EQ(s.needed_points, mesh.point_count());
@@ -126,7 +135,8 @@ TEST(Quantisation, ExactForZeroAndOneAndBoundedOtherwise) {
   const double s = 3.25;
   for (int i = 0; i <= 100000; ++i) {
     const double v = s * i / 1e5;
-    ASSERT_LE(std::abs(dequantise(quantise(v, s), s) - v), quantisation_error_bound(s) * (1 + 1e-9));
+    ASSERT_LE(std::abs(dequantise(quantise(v, s), s) - v),
+              quantisation_error_bound(s) * (1 + 1e-9));
   }
 }
 

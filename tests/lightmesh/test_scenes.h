@@ -51,9 +51,8 @@ inline uint32_t add_box(Scene& scene, const Vec3& lo, const Vec3& hi, uint32_t m
   std::vector<Vec3> v;
   for (int i = 0; i < 8; ++i)
     v.push_back({i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z});
-  return add_mesh(scene, v,
-                  {0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4,
-                   2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5},
+  return add_mesh(scene, v, {0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4,
+                             2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5},
                   material);
 }
 

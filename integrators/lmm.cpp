@@ -1,0 +1,113 @@
+#include "integrators/lmm.h"
+
+#include <cstdio>
+#include <vector>
+
+#include "core/error.h"
+#include "core/stats.h"
+#include "lightmesh/light_mesh_cache.h"
+#include "lightmesh/value_source.h"
+
+namespace lmm {
+
+namespace {
+
+class LmmIntegrator final : public Integrator {
+ public:
+  LmmIntegrator(const Scene& scene, const RayTracer& tracer, const IntegratorSettings& settings)
+      : scene_(scene), tracer_(tracer), settings_(settings),
+        lattice_(Lattice::from_settings(settings.light_mesh)) {}
+
+  std::string name() const override { return "lmm"; }
+
+  void prepare(Stats& stats) override {
+    const Timer timer;
+    const StraightTransmittanceSource source(scene_, tracer_);
+    const uint64_t key = light_mesh_key(scene_, lattice_, source.mode());
+    std::string cache_state = "off";
+    if (!settings_.light_mesh_cache.empty()) {
+      std::string reason;
+      mesh_ = read_light_mesh_cache(settings_.light_mesh_cache, key, &reason);
+      if (mesh_) {
+        cache_state = "hit";
+      } else {
+        cache_state = "recomputed (" + reason + ")";
+        if (settings_.progress || !reason.starts_with("missing"))
+          std::fprintf(stderr, "lmm: light-mesh cache %s not used: %s; recomputing\n",
+                       settings_.light_mesh_cache.c_str(), reason.c_str());
+      }
+    }
+    const bool computed = !mesh_;
+    if (computed) mesh_ = LightMesh::build(scene_, lattice_, source);
+    if (computed && !settings_.light_mesh_cache.empty())
+      write_light_mesh_cache(settings_.light_mesh_cache, *mesh_, key);
+    lighting_ = std::make_unique<LightMeshLighting>(scene_, tracer_, *mesh_);
+
+    const LightMeshStats& s = mesh_->stats();
+    Stats& section = stats.section("light_mesh");
+    section.set("step", lattice_.step());
+    section.set("radius_factor", lattice_.radius_factor());
+    section.set("radius", lattice_.radius());
+    section.set("cache", cache_state);
+    section.set("needed_points", s.needed_points);
+    section.set("dense_points", s.dense_points);
+    section.set("bytes", s.bytes);
+    section.set("search_s", computed ? s.search_seconds : 0.0);
+    section.set("values_s", computed ? s.preprocessing_seconds : 0.0);
+    section.set("segments", computed ? s.preprocessing_segments : uint64_t(0));
+    section.set("prepare_s", timer.seconds());
+  }
+
+  const DirectLighting& direct_lighting() const override {
+    if (!lighting_) throw Error("internal: the LMM integrator was used before prepare()");
+    return *lighting_;
+  }
+
+ private:
+  const Scene& scene_;
+  const RayTracer& tracer_;
+  IntegratorSettings settings_;
+  Lattice lattice_;
+  std::optional<LightMesh> mesh_;
+  std::unique_ptr<LightMeshLighting> lighting_;
+};
+
+}  // namespace
+
+LightMeshLighting::LightMeshLighting(const Scene& scene, const RayTracer& tracer,
+                                     const LightMesh& mesh)
+    : scene_(scene), tracer_(tracer), mesh_(mesh), fallback_(scene, tracer) {}
+
+Rgb LightMeshLighting::shade(const ShadingPoint& sp, RenderCounters& counters) const {
+  thread_local std::vector<double> means;
+  means.resize(scene_.lights.size());
+  // The geometric normal decides the visible half-space (step 2 of Psi): an interpolated normal
+  // may lean across the surface and admit lattice points behind it.
+  const InterpolationResult r = mesh_.interpolate(sp.surface, sp.geometric_normal, tracer_, means);
+  counters.segment_tests += r.segment_tests;
+  if (r.m == 0) {
+    ++counters.lattice_fallbacks;
+    return fallback_.shade(sp, counters);
+  }
+  counters.interpolation_points += r.m;
+  Rgb sum;
+  for (size_t i = 0; i < scene_.lights.size(); ++i) {
+    if (means[i] <= 0.0) continue;
+    const PointLight& light = scene_.lights[i];
+    const Vec3 to_light = light.position - sp.surface.position;
+    const double distance = length(to_light);
+    sum += local_illumination(sp, light, to_light / distance, distance) * means[i];
+  }
+  return sum;
+}
+
+std::unique_ptr<Integrator> make_lmm_integrator(const Scene& scene, const RayTracer& tracer,
+                                                const IntegratorSettings& settings) {
+  if (settings.shadows == ShadowMode::Refracted)
+    throw UsageError(
+        "--shadows refracted is not implemented yet: LMM computes lattice values in 'straight' "
+        "mode only (refracted light paths are tracked as issue 4)");
+  return std::make_unique<LmmIntegrator>(scene, tracer, settings);
+}
+
+}  // namespace lmm

@@ -1,0 +1,32 @@
+#pragma once
+// LMM: the light meshes method (sections 3 and 5 of the method document). Point-light
+// visibility is precomputed on the lattice points near surfaces (formula 4) and interpolated at
+// every shading point of the Whitted tree by algorithm Psi (formula 5), with RRTA's shadow rays
+// as the fallback where the interpolation set is empty.
+
+#include <memory>
+#include <optional>
+
+#include "integrators/integrator.h"
+#include "integrators/rrta.h"
+#include "lightmesh/light_mesh.h"
+
+namespace lmm {
+
+class LightMeshLighting final : public DirectLighting {
+ public:
+  // All three must outlive this object.
+  LightMeshLighting(const Scene& scene, const RayTracer& tracer, const LightMesh& mesh);
+  Rgb shade(const ShadingPoint& point, RenderCounters& counters) const override;
+
+ private:
+  const Scene& scene_;
+  const RayTracer& tracer_;
+  const LightMesh& mesh_;
+  ShadowRayLighting fallback_;
+};
+
+std::unique_ptr<Integrator> make_lmm_integrator(const Scene& scene, const RayTracer& tracer,
+                                                const IntegratorSettings& settings);
+
+}  // namespace lmm

@@ -1,0 +1,218 @@
+// The paper's properties of the light meshes method (section 3 of the method document), each
+// checked against RRTA on the paper's scene: P1 identity away from shadow boundaries, P2 soft
+// monotone penumbrae that widen with kl*h, P3 convergence as h decreases; plus the fallback.
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "accel/ray_tracer.h"
+#include "core/camera.h"
+#include "integrators/integrator.h"
+#include "integrators/lmm.h"
+#include "integrators/rrta.h"
+#include "integrators/tile_renderer.h"
+#include "test_scenes.h"
+
+namespace lmm {
+namespace {
+
+struct Rendered {
+  Image image;
+  RenderCounters counters;
+};
+
+Rendered render(const Scene& scene, const std::string& method, double step, double kl = 1.5,
+                TileRenderOptions options = {}) {
+  const auto tracer = make_embree_tracer(scene);
+  IntegratorSettings settings;
+  settings.light_mesh = {step, kl};
+  const auto integrator = make_integrator(method, scene, *tracer, settings);
+  Stats stats;
+  integrator->prepare(stats);
+  TileRenderResult r = render_tiles(scene, *tracer, integrator->direct_lighting(), options);
+  return {std::move(r.image), r.counters};
+}
+
+double rmse(const Image& a, const Image& b) {
+  double sum = 0;
+  for (int y = 0; y < a.height(); ++y)
+    for (int x = 0; x < a.width(); ++x) {
+      const Rgb d = a.rgb(x, y) - b.rgb(x, y);
+      sum += d.r * d.r + d.g * d.g + d.b * d.b;
+    }
+  return std::sqrt(sum / (3.0 * a.width() * a.height()));
+}
+
+// P1: where the straight-segment visibility of the light is the same over the whole ball of
+// radius r around a pixel's shading point (so no RRTA shadow boundary is within r), LMM and RRTA
+// give the same pixel. Primary hits only, so that each pixel has one shading point.
+TEST(LightMeshProperties, P1IdenticalFarFromShadowBoundaries) {
+  Scene scene = test::paper_scene(1.0, 200, 150);
+  scene.render.max_depth = 1;
+  const double step = 0.15, kl = 1.5, r = step * kl;
+  TileRenderOptions options;
+  options.aov_depth = true;
+  const Rendered rrta = render(scene, "rrta", step, kl, options);
+  const Rendered lmm = render(scene, "lmm", step, kl);
+  const auto tracer = make_embree_tracer(scene);
+  const PinholeCamera camera(scene.camera);
+  const Vec3 light = scene.lights[0].position;
+  int far = 0, near = 0;
+  for (int y = 0; y < 150; y += 2) {
+    for (int x = 0; x < 200; x += 2) {
+      const float depth = rrta.image.plane("depth").at(x, y);
+      if (depth <= 0) continue;
+      const Ray ray = camera.ray(x + 0.5, y + 0.5);
+      const SurfaceHit hit = tracer->intersect(ray);
+      const SurfacePoint sp = scene.surface_at(ray, hit);
+      const double v0 = tracer->transmittance({sp.spawn_point(light - sp.position), light});
+      const Vec3 n_front =
+          dot(sp.geometric_normal, ray.direction) < 0 ? sp.geometric_normal : -sp.geometric_normal;
+      bool uniform = true;
+      const int n = 6;
+      for (int i = -n; i <= n && uniform; ++i)
+        for (int j = -n; j <= n && uniform; ++j)
+          for (int k = -n; k <= n && uniform; ++k) {
+            const Vec3 offset = Vec3{double(i), double(j), double(k)} * (r * 1.05 / n);
+            // The front half-ball: Psi never uses lattice points behind the surface.
+            if (length(offset) > r * 1.05 || dot(offset, n_front) < 0) continue;
+            const Vec3 q = sp.spawn_point(n_front) + offset;
+            uniform = tracer->transmittance({q, light}) == v0;
+          }
+      if (!uniform) {
+        ++near;
+        continue;
+      }
+      ++far;
+      const Rgb a = lmm.image.rgb(x, y), b = rrta.image.rgb(x, y);
+      for (int c = 0; c < 3; ++c) {
+        const double va = c == 0 ? a.r : (c == 1 ? a.g : a.b);
+        const double vb = c == 0 ? b.r : (c == 1 ? b.g : b.b);
+        ASSERT_LE(std::abs(va - vb), 1e-5 * std::max(std::abs(vb), 1e-3))
+            << "pixel " << x << "," << y << " channel " << c << " visibility " << v0;
+      }
+    }
+  }
+  EXPECT_GT(far, 2000);
+  EXPECT_GT(near, 100);
+}
+
+// Direct light on the floor along a line that crosses the opaque sphere's shadow, divided by the
+// unshadowed light: RRTA steps from 0 to 1, LMM ramps.
+std::vector<double> shadow_profile(const Scene& scene, const std::string& method, double step,
+                                   double kl, const std::vector<double>& xs, double z) {
+  const auto tracer = make_embree_tracer(scene);
+  IntegratorSettings settings;
+  settings.light_mesh = {step, kl};
+  const auto integrator = make_integrator(method, scene, *tracer, settings);
+  Stats stats;
+  integrator->prepare(stats);
+  std::vector<double> profile;
+  for (double x : xs) {
+    const Ray down{{x, 0.05, z}, {0, -1, 0}};
+    const ShadingPoint sp = make_shading_point(scene, down, tracer->intersect(down));
+    RenderCounters counters;
+    const Vec3 to_light = scene.lights[0].position - sp.surface.position;
+    const Rgb lit = local_illumination(sp, scene.lights[0], normalize(to_light), length(to_light));
+    profile.push_back(integrator->direct_lighting().shade(sp, counters).g / lit.g);
+  }
+  return profile;
+}
+
+double penumbra_width(const std::vector<double>& xs, const std::vector<double>& profile) {
+  double lo = 0, hi = 0;
+  for (size_t i = 0; i < xs.size(); ++i) {
+    if (profile[i] <= 0.02) lo = xs[i];
+    if (profile[i] < 0.98) hi = xs[i];
+  }
+  return std::abs(hi - lo);
+}
+
+TEST(LightMeshProperties, P2PenumbraIsMonotoneAndWidensWithRadius) {
+  Scene scene = test::paper_scene();
+  scene.spheres.pop_back();  // the opaque sphere alone
+  // The shadow of the sphere at (-2,1,0) from (0,10,4) is centred near (-2.22, 0, -0.44); walk
+  // from inside it towards -x, across its edge.
+  std::vector<double> xs;
+  for (double x = -2.2; x >= -4.2; x -= 0.004) xs.push_back(x);
+  const double z = -0.44;
+  const std::vector<double> hard = shadow_profile(scene, "rrta", 0.15, 1.5, xs, z);
+  const double hard_width = penumbra_width(xs, hard);
+  EXPECT_LT(hard_width, 0.01);
+  double previous_width = hard_width;
+  for (const auto& [step, kl] : {std::pair{0.1, 1.0}, {0.15, 1.5}, {0.2, 2.5}}) {
+    const std::vector<double> soft = shadow_profile(scene, "lmm", step, kl, xs, z);
+    const double width = penumbra_width(xs, soft);
+    EXPECT_GT(width, previous_width * 1.2) << "h " << step << " kl " << kl;
+    EXPECT_GT(width, step * kl * 0.5);
+    previous_width = width;
+    // Monotone up to the lattice's discreteness: the profile never drops by more than a small
+    // fraction while it climbs out of the shadow.
+    double running_max = 0;
+    for (double v : soft) {
+      EXPECT_GE(v, running_max - 0.08) << "h " << step << " kl " << kl;
+      running_max = std::max(running_max, v);
+    }
+    EXPECT_NEAR(soft.front(), 0.0, 1e-6);
+    EXPECT_NEAR(soft.back(), 1.0, 1e-4);
+  }
+}
+
+TEST(LightMeshProperties, P3ConvergesToRrtaAsStepDecreases) {
+  const Scene scene = test::paper_scene(1.0, 160, 120);
+  const Image reference = render(scene, "rrta", 0.15).image;
+  double previous = 1e9;
+  for (double step : {0.3, 0.15, 0.075, 0.0375}) {
+    const double e = rmse(render(scene, "lmm", step, 1.5).image, reference);
+    EXPECT_LT(e, previous) << "h " << step;
+    previous = e;
+  }
+  EXPECT_LT(previous, 0.02);
+}
+
+// Under an opaque-free but semitransparent cover that sits between two lattice planes, every
+// lattice point in front of the floor is hidden by the cover: Psi finds m = 0 and falls back to
+// shadow rays, which then give exactly RRTA's kt-attenuated light.
+TEST(LightMeshProperties, EmptyInterpolationSetFallsBackToRrta) {
+  Scene scene;
+  test::add_material(scene, Material{"floor", Rgb(1.0), 0.8});
+  test::add_material(scene, Material{"veil", Rgb(1.0), 0.0, 0.0, 1, 0.0, 0.5, 1.0});
+  test::add_quad(scene, {-3, 0.05, -3}, {0, 0, 6}, {6, 0, 0}, 0);
+  test::add_quad(scene, {-4, 0.06, -4}, {0, 0, 8}, {8, 0, 0}, 1);
+  scene.lights.push_back({{0.3, 5, 0.2}, Rgb(10.0), Falloff::InverseSquare});
+  scene.camera.eye = {0, 0.055, 0};
+  scene.camera.look_at = {0, 0.0, 0.0001};
+  scene.camera.up = {0, 0, 1};
+  scene.camera.vertical_fov_degrees = 90;
+  scene.camera.width = 32;
+  scene.camera.height = 32;
+  scene.render.max_depth = 1;
+  const Rendered rrta = render(scene, "rrta", 0.15);
+  const Rendered lmm = render(scene, "lmm", 0.15);
+  EXPECT_EQ(lmm.counters.lattice_fallbacks, lmm.counters.shading_points);
+  EXPECT_GT(lmm.counters.shading_points, 500u);
+  EXPECT_EQ(std::memcmp(lmm.image.beauty().data().data(), rrta.image.beauty().data().data(),
+                        rrta.image.beauty().data().size_bytes()),
+            0);
+  EXPECT_GT(rrta.image.rgb(16, 16).g, 0.0);
+}
+
+TEST(LightMeshProperties, IdenticalForAnyThreadCount) {
+  const Scene scene = test::paper_scene(1.0, 96, 72);
+  Image one;
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+    one = render(scene, "lmm", 0.15).image;
+  }
+  const Image many = render(scene, "lmm", 0.15).image;
+  EXPECT_EQ(std::memcmp(one.beauty().data().data(), many.beauty().data().data(),
+                        one.beauty().data().size_bytes()),
+            0);
+}
+
+}  // namespace
+}  // namespace lmm

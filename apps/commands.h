@@ -10,5 +10,6 @@ CLI::App* add_render_command(CLI::App& root);
 CLI::App* add_compare_command(CLI::App& root);
 CLI::App* add_generate_command(CLI::App& root);
 CLI::App* add_embree_limit_command(CLI::App& root);
+CLI::App* add_figures_command(CLI::App& root);
 
 }  // namespace lmm

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   lmm::add_compare_command(app);
   lmm::add_generate_command(app);
   lmm::add_embree_limit_command(app);
+  lmm::add_figures_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

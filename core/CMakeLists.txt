@@ -23,6 +23,7 @@ set(CORE_IMAGE_SOURCES
   image.cpp
   image_io.cpp
   image_compare.cpp
+  contact_sheet.cpp
   progress.cpp
   stats.cpp)
 

@@ -3,6 +3,7 @@
 add_library(lmm_lightmesh STATIC
   lattice.cpp
   distance.cpp
+  sole_surfaces.cpp
   needed_points.cpp
   sparse_lattice.cpp
   value_source.cpp

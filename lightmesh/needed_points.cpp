@@ -6,12 +6,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <map>
 #include <sstream>
-#include <tuple>
 
 #include "core/error.h"
 #include "lightmesh/distance.h"
+#include "lightmesh/sole_surfaces.h"
 
 namespace lmm {
 namespace {
@@ -40,124 +39,6 @@ void reduce_sorted(std::vector<Emit>& items) {
   items.resize(out);
 }
 
-double coordinate_scale(const Scene& scene) {
-  const Bounds3 b = scene.bounds();
-  if (b.empty()) return 1.0;
-  return std::max(max_abs_component(b.lo), max_abs_component(b.hi)) + b.extent();
-}
-
-struct TrianglePlane {
-  bool valid = false;
-  Vec3 normal;  // unit, sign chosen so that the largest-magnitude component is positive
-  double offset = 0.0;
-  double area = 0.0;
-};
-
-TrianglePlane plane_of(const Vec3& a, const Vec3& b, const Vec3& c) {
-  TrianglePlane p;
-  const Vec3 n = cross(b - a, c - a);
-  const double len = length(n);
-  if (!(len > 0.0) || !std::isfinite(len)) return p;
-  p.normal = n / len;
-  int axis = 0;
-  for (int i = 1; i < 3; ++i)
-    if (std::abs(p.normal[i]) > std::abs(p.normal[axis])) axis = i;
-  if (p.normal[axis] < 0.0) p.normal = -p.normal;
-  p.offset = dot(p.normal, a);
-  p.area = 0.5 * len;
-  p.valid = true;
-  return p;
-}
-
-// Groups coplanar triangles into planes. Triangles are bucketed by their plane rounded to
-// 2^-16, then join the first group of their bucket whose plane all three vertices lie within
-// 2^-20 of the scene's coordinate scale (the float rounding of vertex positions is 2^-24 of
-// it). Nearly equal planes that land in different buckets simply stay separate: that only
-// costs skipped work, never correctness. Planes and spheres are then numbered by decreasing
-// area (large floors, walls and spheres first), so that if a scene has more than 65535 of them
-// the 16-bit ids go where they save most; the rest get kNoSoleSurface.
-void number_surfaces(const Scene& scene, std::vector<uint16_t>& triangle_sole,
-                     std::vector<uint16_t>& sphere_sole, std::vector<SoleSurface>& surfaces) {
-  const double scale = coordinate_scale(scene);
-  const double max_deviation = scale * std::ldexp(1.0, -20);
-  const double q = std::ldexp(1.0, 16);
-
-  struct Group {
-    SoleSurface surface;
-    double area = 0.0;
-    size_t first = 0;  // first triangle (or triangle count + sphere index): the tie-break
-  };
-  std::vector<Group> groups;
-  std::vector<uint32_t> group_of;  // per global triangle; UINT32_MAX if degenerate
-  std::map<std::tuple<int64_t, int64_t, int64_t, int64_t>, std::vector<uint32_t>> buckets;
-
-  size_t t = 0;
-  for (const TriangleMesh& mesh : scene.meshes) {
-    for (size_t i = 0; i < mesh.triangle_count(); ++i, ++t) {
-      const uint32_t* idx = &mesh.indices[3 * i];
-      const Vec3 v[3] = {mesh.vertex(idx[0]), mesh.vertex(idx[1]), mesh.vertex(idx[2])};
-      const TrianglePlane p = plane_of(v[0], v[1], v[2]);
-      group_of.push_back(UINT32_MAX);
-      if (!p.valid) continue;
-      auto key = std::make_tuple(std::llround(p.normal.x * q), std::llround(p.normal.y * q),
-                                 std::llround(p.normal.z * q), std::llround(p.offset / scale * q));
-      std::vector<uint32_t>& bucket = buckets[key];
-      for (uint32_t g : bucket) {
-        SoleSurface& gp = groups[g].surface;
-        double dev = 0.0;
-        for (const Vec3& x : v) dev = std::max(dev, std::abs(dot(gp.normal, x) - gp.offset));
-        if (dev <= max_deviation && dot(gp.normal, p.normal) > 0.0) {
-          gp.tolerance = std::max(gp.tolerance, dev);
-          groups[g].area += p.area;
-          group_of.back() = g;
-          break;
-        }
-      }
-      if (group_of.back() == UINT32_MAX) {
-        Group g;
-        g.surface.kind = SoleSurface::Kind::Plane;
-        g.surface.normal = p.normal;
-        g.surface.offset = p.offset;
-        for (const Vec3& x : v)
-          g.surface.tolerance =
-              std::max(g.surface.tolerance, std::abs(dot(p.normal, x) - p.offset));
-        g.area = p.area;
-        g.first = t;
-        group_of.back() = uint32_t(groups.size());
-        bucket.push_back(group_of.back());
-        groups.push_back(g);
-      }
-    }
-  }
-  const size_t plane_groups = groups.size();
-  for (size_t i = 0; i < scene.spheres.size(); ++i) {
-    Group g;
-    g.surface.kind = SoleSurface::Kind::Sphere;
-    g.surface.centre = scene.spheres[i].centre;
-    g.surface.radius = scene.spheres[i].radius;
-    g.area = 4.0 * kPi * g.surface.radius * g.surface.radius;
-    g.first = t + i;
-    groups.push_back(g);
-  }
-
-  std::vector<uint32_t> order(groups.size());
-  for (uint32_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](uint32_t x, uint32_t y) {
-    return groups[x].area != groups[y].area ? groups[x].area > groups[y].area
-                                            : groups[x].first < groups[y].first;
-  });
-  std::vector<uint16_t> id_of_group(groups.size(), kNoSoleSurface);
-  for (size_t rank = 0; rank < order.size() && rank < kNoSoleSurface; ++rank) {
-    id_of_group[order[rank]] = uint16_t(rank);
-    surfaces.push_back(groups[order[rank]].surface);
-  }
-  triangle_sole.resize(group_of.size());
-  for (size_t i = 0; i < group_of.size(); ++i)
-    triangle_sole[i] = group_of[i] == UINT32_MAX ? kNoSoleSurface : id_of_group[group_of[i]];
-  sphere_sole.resize(scene.spheres.size());
-  for (size_t i = 0; i < scene.spheres.size(); ++i) sphere_sole[i] = id_of_group[plane_groups + i];
-}
-
 // One primitive's share of the search: the lattice columns [slab_lo, slab_hi] along its slab
 // axis. Small primitives are searched whole, large ones in several slabs so that two huge floor
 // triangles do not serialise the search.
@@ -178,7 +59,10 @@ class Searcher {
       mesh_first_.push_back(triangle_count_);
       triangle_count_ += uint32_t(mesh.triangle_count());
     }
-    number_surfaces(scene, triangle_sole_, sphere_sole_, surfaces_);
+    SurfaceNumbering numbering = number_surfaces(scene);
+    triangle_sole_ = std::move(numbering.triangle);
+    sphere_sole_ = std::move(numbering.sphere);
+    surfaces_ = std::move(numbering.surfaces);
   }
 
   uint32_t primitive_count() const { return triangle_count_ + uint32_t(scene_.spheres.size()); }
@@ -270,6 +154,14 @@ class Searcher {
     const double half = flat ? near_ / std::abs(nn[w]) : 0.0;
     const double h = lattice_.step();
     const Vec3& o = lattice_.origin();
+    // A bounding sphere rejects most of the candidates of triangles smaller than h (a fine
+    // mesh) before the exact distance.
+    const Vec3 centre = (v[0] + v[1] + v[2]) / 3.0;
+    const double bound =
+        std::sqrt(std::max({length_squared(v[0] - centre), length_squared(v[1] - centre),
+                            length_squared(v[2] - centre)})) +
+        near_;
+    const double bound2 = bound * bound;
     for (int64_t iu = u_lo; iu <= u_hi; ++iu) {
       const double xu = o[u] + h * double(iu);
       for (int64_t iv = lo[vv]; iv <= hi[vv]; ++iv) {
@@ -282,7 +174,9 @@ class Searcher {
         }
         for (int64_t iw = w_lo; iw <= w_hi; ++iw) {
           const LatticeCoord k = coord(u, iu, vv, iv, w, iw);
-          emit(k, squared_distance_to_triangle(lattice_.point(k), v[0], v[1], v[2]), sole, out);
+          const Vec3 x = lattice_.point(k);
+          if (length_squared(x - centre) >= bound2) continue;
+          emit(k, squared_distance_to_triangle(x, v[0], v[1], v[2]), sole, out);
         }
       }
     }
@@ -413,7 +307,19 @@ NeededPoints find_needed_points(const Scene& scene, const Lattice& lattice) {
     result.keys.push_back(e.key);
     result.sole.push_back(e.sole);
   }
-  result.surfaces = searcher.take_surfaces();
+  // Keep only the surfaces some point refers to (a fine mesh has one plane per triangle, and
+  // nearly all its points are near several), renumbered in the same (area) order.
+  std::vector<SoleSurface> all_surfaces = searcher.take_surfaces();
+  std::vector<uint16_t> renumber(all_surfaces.size(), kNoSoleSurface);
+  for (uint16_t id : result.sole)
+    if (id != kNoSoleSurface) renumber[id] = 0;
+  for (size_t id = 0; id < all_surfaces.size(); ++id) {
+    if (renumber[id] == kNoSoleSurface) continue;
+    renumber[id] = uint16_t(result.surfaces.size());
+    result.surfaces.push_back(all_surfaces[id]);
+  }
+  for (uint16_t& id : result.sole)
+    if (id != kNoSoleSurface) id = renumber[id];
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

@@ -10,6 +10,10 @@
 
 namespace lmm {
 
+namespace {
+constexpr double kBenchmarkCameraPullIn = 0.6;
+}  // namespace
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -227,7 +231,10 @@ JsonValue mesh_scene_json(const MeshSceneSpec& spec) {
     return a;
   };
 
-  const Camera camera = frame_bounds(spec.bounds);
+  // Benchmark scenes are flat (a floor or a terrain): framing the whole bounding sphere would leave
+  // most pixels on the background, so the camera moves in until the content fills the frame.
+  Camera camera = frame_bounds(spec.bounds);
+  camera.eye = camera.look_at + (camera.eye - camera.look_at) * kBenchmarkCameraPullIn;
   const PointLight key = key_light(camera, spec.bounds, 1.0 / spec.light_count);
   const Vec3 centre = spec.bounds.centre();
   const Vec3 offset = key.position - centre;

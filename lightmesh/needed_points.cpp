@@ -1,5 +1,6 @@
 #include "lightmesh/needed_points.h"
 
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
@@ -38,6 +39,84 @@ void reduce_sorted(std::vector<Emit>& items) {
   }
   items.resize(out);
 }
+
+// The points one work item finds, merged in place as primitives report them. Collecting every
+// (point, primitive) pair and sorting would cost a fine mesh, whose points are each near a
+// hundred triangles, a hundred entries per point. And once a point is needed and its sole
+// surface is settled as none (or as the reporting primitive's own), no primitive can change it:
+// its distance is not even computed.
+class ItemPoints {
+ public:
+  // True if merging any report from a primitive of surface `sole` cannot change the point.
+  bool settled(PointKey key, uint16_t sole) const {
+    const Slot* s = find(key);
+    return s && s->needed && (s->sole == kNoSoleSurface || s->sole == sole);
+  }
+
+  void merge(PointKey key, uint16_t sole, bool needed) {
+    if (2 * (used_.size() + 1) > slots_.size()) grow();
+    const size_t i = slot_of(key);
+    Slot& s = slots_[i];
+    if (!s.used) {
+      s = {key, sole, uint8_t(needed), 1};
+      used_.push_back(uint32_t(i));
+      return;
+    }
+    s.needed |= uint8_t(needed);
+    if (s.sole != sole) s.sole = kNoSoleSurface;
+  }
+
+  // Appends the points sorted by key and empties the map (keeping its memory for the next item).
+  void take(std::vector<Emit>& out) {
+    const size_t first = out.size();
+    for (uint32_t i : used_) {
+      out.push_back({slots_[i].key, slots_[i].sole, slots_[i].needed});
+      slots_[i].used = 0;
+    }
+    used_.clear();
+    std::sort(out.begin() + std::ptrdiff_t(first), out.end(),
+              [](const Emit& x, const Emit& y) { return x.key < y.key; });
+  }
+
+ private:
+  struct Slot {
+    PointKey key = 0;
+    uint16_t sole = 0;
+    uint8_t needed = 0;
+    uint8_t used = 0;
+  };
+
+  static size_t hash(PointKey x) {
+    x ^= x >> 31;
+    x *= 0x9E3779B97F4A7C15ull;
+    return size_t(x ^ (x >> 29));
+  }
+  // The slot holding key, or the empty slot where it would go.
+  size_t slot_of(PointKey key) const {
+    size_t i = hash(key) & (slots_.size() - 1);
+    while (slots_[i].used && slots_[i].key != key) i = (i + 1) & (slots_.size() - 1);
+    return i;
+  }
+  const Slot* find(PointKey key) const {
+    if (slots_.empty()) return nullptr;
+    const Slot& s = slots_[slot_of(key)];
+    return s.used ? &s : nullptr;
+  }
+  void grow() {
+    std::vector<Slot> old(std::max<size_t>(1024, 2 * slots_.size()));
+    old.swap(slots_);
+    std::vector<uint32_t> used;
+    used.swap(used_);
+    for (uint32_t i : used) {
+      const size_t j = slot_of(old[i].key);
+      slots_[j] = old[i];
+      used_.push_back(uint32_t(j));
+    }
+  }
+
+  std::vector<Slot> slots_;
+  std::vector<uint32_t> used_;  // slots in use, for take() without scanning the table
+};
 
 // One primitive's share of the search: the lattice columns [slab_lo, slab_hi] along its slab
 // axis. Small primitives are searched whole, large ones in several slabs so that two huge floor
@@ -100,7 +179,7 @@ class Searcher {
     }
   }
 
-  void search(const WorkItem& item, std::vector<Emit>& out) const {
+  void search(const WorkItem& item, ItemPoints& out) const {
     for (uint32_t prim = item.first; prim < item.last; ++prim) {
       if (prim < triangle_count_)
         search_triangle(prim, item.slab_lo, item.slab_hi, out);
@@ -121,8 +200,15 @@ class Searcher {
     for (int i = 0; i < 3; ++i) v[i] = mesh.vertex(idx[i]);
   }
 
-  void emit(const LatticeCoord& k, double d2, uint16_t sole, std::vector<Emit>& out) const {
-    if (d2 < near2_) out.push_back({point_key_of(k), sole, uint8_t(d2 < need2_ ? 1 : 0)});
+  // Reports lattice point k for a primitive of surface `sole`; squared_distance() is called
+  // only if the report can change the point.
+  template <class Distance>
+  void consider(const LatticeCoord& k, uint16_t sole, ItemPoints& out,
+                Distance&& squared_distance) const {
+    const PointKey key = point_key_of(k);
+    if (out.settled(key, sole)) return;
+    const double d2 = squared_distance();
+    if (d2 < near2_) out.merge(key, sole, d2 < need2_);
   }
 
   static LatticeCoord coord(int u, int64_t iu, int v, int64_t iv, int w, int64_t iw) {
@@ -136,8 +222,7 @@ class Searcher {
   // Walks the columns along the dominant normal axis w; in each column only the few lattice
   // points of the slab |distance to the plane| < near can qualify, so a large tilted triangle
   // costs its area / h^2, not its bounding volume / h^3.
-  void search_triangle(uint32_t prim, int64_t slab_lo, int64_t slab_hi,
-                       std::vector<Emit>& out) const {
+  void search_triangle(uint32_t prim, int64_t slab_lo, int64_t slab_hi, ItemPoints& out) const {
     Vec3 v[3];
     triangle(prim, v);
     int64_t lo[3], hi[3];
@@ -176,7 +261,7 @@ class Searcher {
           const LatticeCoord k = coord(u, iu, vv, iv, w, iw);
           const Vec3 x = lattice_.point(k);
           if (length_squared(x - centre) >= bound2) continue;
-          emit(k, squared_distance_to_triangle(x, v[0], v[1], v[2]), sole, out);
+          consider(k, sole, out, [&] { return squared_distance_to_triangle(x, v[0], v[1], v[2]); });
         }
       }
     }
@@ -184,7 +269,7 @@ class Searcher {
 
   // Walks the (x, y) columns; in each, the points within `near` of the sphere's surface form
   // at most two z intervals (through the shell above and below the centre).
-  void search_sphere(size_t index, int64_t slab_lo, int64_t slab_hi, std::vector<Emit>& out) const {
+  void search_sphere(size_t index, int64_t slab_lo, int64_t slab_hi, ItemPoints& out) const {
     const Sphere& s = scene_.spheres[index];
     const uint16_t sole = sphere_sole_[index];
     int64_t lo[3], hi[3];
@@ -196,7 +281,9 @@ class Searcher {
     auto scan = [&](int64_t a, int64_t b, int64_t c_lo, int64_t c_hi) {
       for (int64_t c = std::max(c_lo, lo[2]); c <= std::min(c_hi, hi[2]); ++c) {
         const LatticeCoord k{int32_t(a), int32_t(b), int32_t(c)};
-        emit(k, sq(distance_to_sphere_surface(lattice_.point(k), s.centre, s.radius)), sole, out);
+        consider(k, sole, out, [&] {
+          return sq(distance_to_sphere_surface(lattice_.point(k), s.centre, s.radius));
+        });
       }
     };
     for (int64_t a = std::max(lo[0], slab_lo); a <= std::min(hi[0], slab_hi); ++a) {
@@ -276,11 +363,11 @@ NeededPoints find_needed_points(const Scene& scene, const Lattice& lattice) {
   // One output per work item, reduced within the item, so the result is the same whatever
   // thread ran which item.
   std::vector<std::vector<Emit>> partial(items.size());
+  tbb::enumerable_thread_specific<ItemPoints> maps;  // reused across items: no reallocation
   tbb::parallel_for(size_t(0), items.size(), [&](size_t i) {
-    searcher.search(items[i], partial[i]);
-    std::sort(partial[i].begin(), partial[i].end(),
-              [](const Emit& x, const Emit& y) { return x.key < y.key; });
-    reduce_sorted(partial[i]);
+    ItemPoints& map = maps.local();
+    searcher.search(items[i], map);
+    map.take(partial[i]);
   });
 
   size_t total = 0;

@@ -141,8 +141,7 @@ CLI::App* add_render_command(CLI::App& root) {
   CLI::App* cmd = root.add_subcommand(
       "render", "Render a scene (.json scene file or an .obj model) to an EXR and a PNG preview");
   cmd->add_option("scene", args->scene_path, "Scene file (.json) or OBJ model (.obj)")
-      ->required()
-      ->check(CLI::ExistingFile);
+      ->required();
   cmd->add_option("-o,--output", args->output,
                   "Output EXR path; the PNG preview is written beside it "
                   "(default: out/<scene>_<method>.exr)");

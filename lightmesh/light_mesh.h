@@ -55,7 +55,7 @@ struct InterpolationResult {
   uint32_t candidates = 0;     // |D(P)|: stored points with |x - P| < r
   uint32_t front = 0;          // of those, on the shaded side: dot(n, x - P) >= 0
   uint32_t segment_tests = 0;  // segments traced to test the visibility of front points
-  uint32_t skipped_tests = 0;  // front points proven visible without a segment (see below)
+  uint32_t skipped_tests = 0;  // front points proven visible without one (InterpolationOptions)
   uint32_t m = 0;              // survivors: front points visible from P
   // Lattice points within r of P missing from the mesh. Zero whenever P lies on a surface of
   // the scene the mesh was built for; otherwise those points are ignored.

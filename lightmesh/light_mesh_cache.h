@@ -42,4 +42,15 @@ void write_light_mesh_cache(const std::string& path, const LightMesh& mesh, uint
 std::optional<LightMesh> read_light_mesh_cache(const std::string& path, uint64_t expected_key,
                                                std::string* reason = nullptr);
 
+// What an integrator calls: the mesh from the cache at `path` if it is valid for these inputs,
+// else built (and written to `path`). An empty path means no cache. A cache that cannot be
+// written does not fail the build: the mesh is still returned, and `note` says why.
+struct LightMeshLoad {
+  LightMesh mesh;
+  bool from_cache = false;
+  std::string note;  // why the cache was not used or not written; empty when all went well
+};
+LightMeshLoad load_or_build_light_mesh(const Scene& scene, const Lattice& lattice,
+                                       const LatticeValueSource& source, const std::string& path);
+
 }  // namespace lmm

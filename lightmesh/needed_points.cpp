@@ -19,12 +19,12 @@ namespace {
 // A lattice point some primitive lies near, before the per-point reduction.
 struct Emit {
   PointKey key;
-  uint16_t sole;
+  uint32_t group;  // the group of every near primitive, or kNoGroup
   uint8_t needed;
 };
 
 // Reduces a key-sorted run of emits to one entry per key: needed if any primitive needs it; a
-// sole surface only if every near primitive belongs to that same surface.
+// group only if every near primitive belongs to that same group.
 void reduce_sorted(std::vector<Emit>& items) {
   size_t out = 0;
   for (size_t i = 0; i < items.size();) {
@@ -32,7 +32,7 @@ void reduce_sorted(std::vector<Emit>& items) {
     size_t j = i + 1;
     for (; j < items.size() && items[j].key == merged.key; ++j) {
       merged.needed |= items[j].needed;
-      if (items[j].sole != merged.sole) merged.sole = kNoSoleSurface;
+      if (items[j].group != merged.group) merged.group = kNoGroup;
     }
     items[out++] = merged;
     i = j;
@@ -43,34 +43,34 @@ void reduce_sorted(std::vector<Emit>& items) {
 // The points one work item finds, merged in place as primitives report them. Collecting every
 // (point, primitive) pair and sorting would cost a fine mesh, whose points are each near a
 // hundred triangles, a hundred entries per point. And once a point is needed and its sole
-// surface is settled as none (or as the reporting primitive's own), no primitive can change it:
+// group is settled as none (or as the reporting primitive's own), no primitive can change it:
 // its distance is not even computed.
 class ItemPoints {
  public:
-  // True if merging any report from a primitive of surface `sole` cannot change the point.
-  bool settled(PointKey key, uint16_t sole) const {
+  // True if merging any report from a primitive of `group` cannot change the point.
+  bool settled(PointKey key, uint32_t group) const {
     const Slot* s = find(key);
-    return s && s->needed && (s->sole == kNoSoleSurface || s->sole == sole);
+    return s && s->needed && (s->group == kNoGroup || s->group == group);
   }
 
-  void merge(PointKey key, uint16_t sole, bool needed) {
+  void merge(PointKey key, uint32_t group, bool needed) {
     if (2 * (used_.size() + 1) > slots_.size()) grow();
     const size_t i = slot_of(key);
     Slot& s = slots_[i];
     if (!s.used) {
-      s = {key, sole, uint8_t(needed), 1};
+      s = {key, group, uint8_t(needed), 1};
       used_.push_back(uint32_t(i));
       return;
     }
     s.needed |= uint8_t(needed);
-    if (s.sole != sole) s.sole = kNoSoleSurface;
+    if (s.group != group) s.group = kNoGroup;
   }
 
   // Appends the points sorted by key and empties the map (keeping its memory for the next item).
   void take(std::vector<Emit>& out) {
     const size_t first = out.size();
     for (uint32_t i : used_) {
-      out.push_back({slots_[i].key, slots_[i].sole, slots_[i].needed});
+      out.push_back({slots_[i].key, slots_[i].group, slots_[i].needed});
       slots_[i].used = 0;
     }
     used_.clear();
@@ -81,7 +81,7 @@ class ItemPoints {
  private:
   struct Slot {
     PointKey key = 0;
-    uint16_t sole = 0;
+    uint32_t group = 0;
     uint8_t needed = 0;
     uint8_t used = 0;
   };
@@ -138,14 +138,11 @@ class Searcher {
       mesh_first_.push_back(triangle_count_);
       triangle_count_ += uint32_t(mesh.triangle_count());
     }
-    SurfaceNumbering numbering = number_surfaces(scene);
-    triangle_sole_ = std::move(numbering.triangle);
-    sphere_sole_ = std::move(numbering.sphere);
-    surfaces_ = std::move(numbering.surfaces);
+    groups_ = group_surfaces(scene);
   }
 
   uint32_t primitive_count() const { return triangle_count_ + uint32_t(scene_.spheres.size()); }
-  std::vector<SoleSurface> take_surfaces() { return std::move(surfaces_); }
+  const SurfaceGroups& groups() const { return groups_; }
 
   // Lattice index ranges of the primitive's bounds grown by the near distance; slab_axis is the
   // first column axis (the one work is split along).
@@ -167,6 +164,8 @@ class Searcher {
       box.extend(s.centre - rr);
       box.extend(s.centre + rr);
     }
+    if (!is_finite(box.lo) || !is_finite(box.hi))
+      throw UsageError("light mesh: a primitive has non-finite coordinates");
     for (int axis = 0; axis < 3; ++axis) {
       lo[axis] = lattice_.index_at_or_above(axis, box.lo[axis] - near_);
       hi[axis] = lattice_.index_at_or_below(axis, box.hi[axis] + near_);
@@ -200,15 +199,15 @@ class Searcher {
     for (int i = 0; i < 3; ++i) v[i] = mesh.vertex(idx[i]);
   }
 
-  // Reports lattice point k for a primitive of surface `sole`; squared_distance() is called
-  // only if the report can change the point.
+  // Reports lattice point k for a primitive of `group`; squared_distance() is called only if
+  // the report can change the point.
   template <class Distance>
-  void consider(const LatticeCoord& k, uint16_t sole, ItemPoints& out,
+  void consider(const LatticeCoord& k, uint32_t group, ItemPoints& out,
                 Distance&& squared_distance) const {
     const PointKey key = point_key_of(k);
-    if (out.settled(key, sole)) return;
+    if (out.settled(key, group)) return;
     const double d2 = squared_distance();
-    if (d2 < near2_) out.merge(key, sole, d2 < need2_);
+    if (d2 < near2_) out.merge(key, group, d2 < need2_);
   }
 
   static LatticeCoord coord(int u, int64_t iu, int v, int64_t iv, int w, int64_t iw) {
@@ -228,7 +227,7 @@ class Searcher {
     int64_t lo[3], hi[3];
     int u;
     ranges(prim, lo, hi, u);
-    const uint16_t sole = triangle_sole_[prim];
+    const uint32_t group = groups_.triangle[prim];
     const Vec3 n = cross(v[1] - v[0], v[2] - v[0]);
     const int w = (u + 2) % 3, vv = (u + 1) % 3;
     const int64_t u_lo = std::max(lo[u], slab_lo), u_hi = std::min(hi[u], slab_hi);
@@ -261,7 +260,8 @@ class Searcher {
           const LatticeCoord k = coord(u, iu, vv, iv, w, iw);
           const Vec3 x = lattice_.point(k);
           if (length_squared(x - centre) >= bound2) continue;
-          consider(k, sole, out, [&] { return squared_distance_to_triangle(x, v[0], v[1], v[2]); });
+          consider(k, group, out,
+                   [&] { return squared_distance_to_triangle(x, v[0], v[1], v[2]); });
         }
       }
     }
@@ -271,7 +271,7 @@ class Searcher {
   // at most two z intervals (through the shell above and below the centre).
   void search_sphere(size_t index, int64_t slab_lo, int64_t slab_hi, ItemPoints& out) const {
     const Sphere& s = scene_.spheres[index];
-    const uint16_t sole = sphere_sole_[index];
+    const uint32_t group = groups_.sphere_group(index);
     int64_t lo[3], hi[3];
     int axis;
     ranges(triangle_count_ + uint32_t(index), lo, hi, axis);
@@ -281,7 +281,7 @@ class Searcher {
     auto scan = [&](int64_t a, int64_t b, int64_t c_lo, int64_t c_hi) {
       for (int64_t c = std::max(c_lo, lo[2]); c <= std::min(c_hi, hi[2]); ++c) {
         const LatticeCoord k{int32_t(a), int32_t(b), int32_t(c)};
-        consider(k, sole, out, [&] {
+        consider(k, group, out, [&] {
           return sq(distance_to_sphere_surface(lattice_.point(k), s.centre, s.radius));
         });
       }
@@ -314,8 +314,7 @@ class Searcher {
   double need2_, near_, near2_;
   uint32_t triangle_count_ = 0;
   std::vector<uint32_t> mesh_first_;
-  std::vector<uint16_t> triangle_sole_, sphere_sole_;
-  std::vector<SoleSurface> surfaces_;
+  SurfaceGroups groups_;
 };
 
 // Splits the primitives into work items of roughly kColumnsPerItem lattice columns each.
@@ -389,24 +388,23 @@ NeededPoints find_needed_points(const Scene& scene, const Lattice& lattice) {
   for (const Emit& e : all) needed += e.needed;
   result.keys.reserve(needed);
   result.sole.reserve(needed);
+  std::vector<uint32_t> used;  // the groups stored points have
   for (const Emit& e : all) {
     if (!e.needed) continue;
     result.keys.push_back(e.key);
-    result.sole.push_back(e.sole);
+    if (e.group != kNoGroup) used.push_back(e.group);
   }
-  // Keep only the surfaces some point refers to (a fine mesh has one plane per triangle, and
-  // nearly all its points are near several), renumbered in the same (area) order.
-  std::vector<SoleSurface> all_surfaces = searcher.take_surfaces();
-  std::vector<uint16_t> renumber(all_surfaces.size(), kNoSoleSurface);
-  for (uint16_t id : result.sole)
-    if (id != kNoSoleSurface) renumber[id] = 0;
-  for (size_t id = 0; id < all_surfaces.size(); ++id) {
-    if (renumber[id] == kNoSoleSurface) continue;
-    renumber[id] = uint16_t(result.surfaces.size());
-    result.surfaces.push_back(all_surfaces[id]);
+  std::sort(used.begin(), used.end());
+  used.erase(std::unique(used.begin(), used.end()), used.end());
+  SoleSurfaceTable table = number_sole_surfaces(scene, searcher.groups(), used);
+  for (const Emit& e : all) {
+    if (!e.needed) continue;
+    uint16_t id = kNoSoleSurface;
+    if (e.group != kNoGroup)
+      id = table.id[size_t(std::lower_bound(used.begin(), used.end(), e.group) - used.begin())];
+    result.sole.push_back(id);
   }
-  for (uint16_t& id : result.sole)
-    if (id != kNoSoleSurface) id = renumber[id];
+  result.surfaces = std::move(table.surfaces);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

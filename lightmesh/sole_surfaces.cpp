@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/error.h"
+
 namespace lmm {
 namespace {
 
@@ -24,9 +26,9 @@ uint64_t mix(uint64_t h, int64_t v) {
   return x ^ (x >> 29);
 }
 
-TrianglePlane plane_of(const Vec3& a, const Vec3& b, const Vec3& c, double scale) {
+TrianglePlane plane_of(const Vec3 v[3], double scale) {
   TrianglePlane p;
-  const Vec3 n = cross(b - a, c - a);
+  const Vec3 n = cross(v[1] - v[0], v[2] - v[0]);
   const double len = length(n);
   if (!(len > 0.0) || !std::isfinite(len)) return p;
   p.normal = n / len;
@@ -34,13 +36,13 @@ TrianglePlane plane_of(const Vec3& a, const Vec3& b, const Vec3& c, double scale
   for (int i = 1; i < 3; ++i)
     if (std::abs(p.normal[i]) > std::abs(p.normal[axis])) axis = i;
   if (p.normal[axis] < 0.0) p.normal = -p.normal;
-  p.offset = dot(p.normal, a);
+  p.offset = dot(p.normal, v[0]);
   p.area = 0.5 * len;
   // A hash collision only puts two planes in one bucket, where the vertex test separates them.
   const double q = std::ldexp(1.0, 16);
   uint64_t h = 0;
-  for (double v : {p.normal.x, p.normal.y, p.normal.z, p.offset / scale})
-    h = mix(h, std::llround(v * q));
+  for (double c : {p.normal.x, p.normal.y, p.normal.z, p.offset / scale})
+    h = mix(h, std::llround(c * q));
   p.bucket = h;
   p.valid = true;
   return p;
@@ -70,11 +72,11 @@ class Triangles {
   size_t count_ = 0;
 };
 
-struct Group {
-  SoleSurface surface;
-  double area = 0.0;
-  size_t first = 0;  // first triangle (or triangle count + sphere index): the tie-break
-};
+double max_deviation(const Vec3 v[3], const Vec3& normal, double offset) {
+  double dev = 0.0;
+  for (int i = 0; i < 3; ++i) dev = std::max(dev, std::abs(dot(normal, v[i]) - offset));
+  return dev;
+}
 
 }  // namespace
 
@@ -85,18 +87,17 @@ double coordinate_scale(const Scene& scene) {
 }
 
 // Triangles are bucketed by their plane rounded to 2^-16, then join the first group of their
-// bucket whose plane all three vertices lie within 2^-20 of the scene's coordinate scale (the
-// float rounding of vertex positions is 2^-24 of it). Nearly equal planes that land in
-// different buckets simply stay separate groups: that only costs skipped work, never
-// correctness. The plane's tolerance records the largest vertex deviation, so that Psi treats
-// the group as a slab of that half-width.
-SurfaceNumbering number_surfaces(const Scene& scene) {
+// bucket whose plane (its first triangle's) all three vertices lie within 2^-20 of the scene's
+// coordinate scale (the float rounding of vertex positions is 2^-24 of it). Nearly equal planes
+// that land in different buckets simply stay separate groups: that only costs skipped work,
+// never correctness. The group's tolerance records the largest vertex deviation, so that Psi
+// treats the group as a slab of that half-width.
+SurfaceGroups group_surfaces(const Scene& scene) {
   const double scale = coordinate_scale(scene);
-  const double max_deviation = scale * std::ldexp(1.0, -20);
-
-  // Sort (bucket, index) pairs: 16 bytes per triangle, then one sequential pass over the
-  // buckets that recomputes each plane from its vertices.
+  const double deviation_limit = scale * std::ldexp(1.0, -20);
   const Triangles tris(scene);
+
+  // (bucket, index) pairs, 16 bytes per triangle, sorted: each bucket's triangles in order.
   struct Entry {
     uint64_t bucket;
     uint32_t index;
@@ -105,79 +106,118 @@ SurfaceNumbering number_surfaces(const Scene& scene) {
   tbb::parallel_for(size_t(0), tris.count(), [&](size_t t) {
     Vec3 v[3];
     tris.get(t, v);
-    const TrianglePlane p = plane_of(v[0], v[1], v[2], scale);
+    const TrianglePlane p = plane_of(v, scale);
     entries[t] = {p.valid ? p.bucket : UINT64_MAX, uint32_t(t)};
   });
   tbb::parallel_sort(entries.begin(), entries.end(), [](const Entry& x, const Entry& y) {
     return x.bucket != y.bucket ? x.bucket < y.bucket : x.index < y.index;
   });
 
-  std::vector<Group> groups;
-  std::vector<uint32_t> group_of(tris.count(), UINT32_MAX);
-  for (size_t begin = 0; begin < entries.size();) {
-    size_t end = begin + 1;
-    while (end < entries.size() && entries[end].bucket == entries[begin].bucket) ++end;
-    const size_t bucket_first_group = groups.size();
-    for (size_t k = begin; k < end; ++k) {
-      const uint32_t t = entries[k].index;
+  // Chunks of whole buckets, grouped in parallel; group ids follow the chunk order.
+  constexpr size_t kChunk = 1 << 14;
+  std::vector<size_t> starts;
+  for (size_t pos = 0; pos < entries.size();) {
+    starts.push_back(pos);
+    pos = std::min(entries.size(), pos + kChunk);
+    while (pos < entries.size() && entries[pos].bucket == entries[pos - 1].bucket) ++pos;
+  }
+  starts.push_back(entries.size());
+  const size_t chunks = starts.size() - 1;
+  std::vector<std::vector<SurfaceGroups::Plane>> chunk_planes(chunks);
+  std::vector<uint32_t> local(entries.size(), kNoGroup);  // group within the chunk, per entry
+  tbb::parallel_for(size_t(0), chunks, [&](size_t c) {
+    std::vector<SurfaceGroups::Plane>& planes = chunk_planes[c];
+    struct Reference {
+      Vec3 normal;
+      double offset;
+    };
+    std::vector<Reference> bucket_groups;  // planes of the current bucket's groups
+    size_t bucket_first = 0;               // index in `planes` of the bucket's first group
+    for (size_t k = starts[c]; k < starts[c + 1]; ++k) {
+      if (k == starts[c] || entries[k].bucket != entries[k - 1].bucket) {
+        bucket_groups.clear();
+        bucket_first = planes.size();
+      }
       Vec3 v[3];
-      tris.get(t, v);
-      const TrianglePlane p = plane_of(v[0], v[1], v[2], scale);
+      tris.get(entries[k].index, v);
+      const TrianglePlane p = plane_of(v, scale);
       if (!p.valid) continue;  // the degenerate triangles' bucket
-      for (size_t g = bucket_first_group; g < groups.size() && group_of[t] == UINT32_MAX; ++g) {
-        SoleSurface& gp = groups[g].surface;
-        double dev = 0.0;
-        for (const Vec3& x : v) dev = std::max(dev, std::abs(dot(gp.normal, x) - gp.offset));
-        if (dev <= max_deviation && dot(gp.normal, p.normal) > 0.0) {
-          gp.tolerance = std::max(gp.tolerance, dev);
-          groups[g].area += p.area;
-          group_of[t] = uint32_t(g);
+      for (size_t g = 0; g < bucket_groups.size() && local[k] == kNoGroup; ++g) {
+        const double dev = max_deviation(v, bucket_groups[g].normal, bucket_groups[g].offset);
+        if (dev <= deviation_limit && dot(bucket_groups[g].normal, p.normal) > 0.0) {
+          SurfaceGroups::Plane& plane = planes[bucket_first + g];
+          plane.tolerance = std::max(plane.tolerance, dev);
+          plane.area += p.area;
+          local[k] = uint32_t(bucket_first + g);
         }
       }
-      if (group_of[t] == UINT32_MAX) {
-        Group g;
-        g.surface.kind = SoleSurface::Kind::Plane;
-        g.surface.normal = p.normal;
-        g.surface.offset = p.offset;
-        for (const Vec3& x : v)
-          g.surface.tolerance =
-              std::max(g.surface.tolerance, std::abs(dot(p.normal, x) - p.offset));
-        g.area = p.area;
-        g.first = t;
-        group_of[t] = uint32_t(groups.size());
-        groups.push_back(g);
+      if (local[k] == kNoGroup) {
+        local[k] = uint32_t(planes.size());
+        planes.push_back({entries[k].index, max_deviation(v, p.normal, p.offset), p.area});
+        bucket_groups.push_back({p.normal, p.offset});
       }
     }
-    begin = end;
-  }
-  const size_t plane_groups = groups.size();
-  for (size_t i = 0; i < scene.spheres.size(); ++i) {
-    Group g;
-    g.surface.kind = SoleSurface::Kind::Sphere;
-    g.surface.centre = scene.spheres[i].centre;
-    g.surface.radius = scene.spheres[i].radius;
-    g.area = 4.0 * kPi * g.surface.radius * g.surface.radius;
-    g.first = tris.count() + i;
-    groups.push_back(g);
-  }
-
-  std::vector<uint32_t> rank(groups.size());
-  for (uint32_t i = 0; i < rank.size(); ++i) rank[i] = i;
-  std::sort(rank.begin(), rank.end(), [&](uint32_t x, uint32_t y) {
-    return groups[x].area != groups[y].area ? groups[x].area > groups[y].area
-                                            : groups[x].first < groups[y].first;
   });
-  SurfaceNumbering out;
-  std::vector<uint16_t> id_of_group(groups.size(), kNoSoleSurface);
-  for (size_t r = 0; r < rank.size() && r < kNoSoleSurface; ++r) {
-    id_of_group[rank[r]] = uint16_t(r);
-    out.surfaces.push_back(groups[rank[r]].surface);
+
+  SurfaceGroups out;
+  std::vector<size_t> offset(chunks + 1, 0);
+  for (size_t c = 0; c < chunks; ++c) offset[c + 1] = offset[c] + chunk_planes[c].size();
+  if (offset[chunks] + scene.spheres.size() >= kNoGroup)
+    throw UsageError("scene has too many distinct triangle planes (>= 2^32)");
+  out.planes.reserve(offset[chunks]);
+  for (auto& p : chunk_planes) out.planes.insert(out.planes.end(), p.begin(), p.end());
+  out.triangle.assign(tris.count(), kNoGroup);
+  tbb::parallel_for(size_t(0), chunks, [&](size_t c) {
+    for (size_t k = starts[c]; k < starts[c + 1]; ++k)
+      if (local[k] != kNoGroup) out.triangle[entries[k].index] = uint32_t(offset[c] + local[k]);
+  });
+  out.sphere_count = scene.spheres.size();
+  return out;
+}
+
+SoleSurfaceTable number_sole_surfaces(const Scene& scene, const SurfaceGroups& groups,
+                                      std::span<const uint32_t> used) {
+  const double scale = coordinate_scale(scene);
+  const size_t triangles = groups.triangle.size();
+  auto area = [&](uint32_t g) {
+    if (g < groups.planes.size()) return groups.planes[g].area;
+    const double r = scene.spheres[g - groups.planes.size()].radius;
+    return 4.0 * kPi * r * r;
+  };
+  auto first = [&](uint32_t g) {
+    return g < groups.planes.size() ? size_t(groups.planes[g].first)
+                                    : triangles + (g - groups.planes.size());
+  };
+  std::vector<uint32_t> order(used.size());
+  for (uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](uint32_t x, uint32_t y) {
+    const double ax = area(used[x]), ay = area(used[y]);
+    return ax != ay ? ax > ay : first(used[x]) < first(used[y]);
+  });
+
+  const Triangles tris(scene);
+  SoleSurfaceTable out;
+  out.id.assign(used.size(), kNoSoleSurface);
+  for (size_t rank = 0; rank < order.size() && rank < kNoSoleSurface; ++rank) {
+    const uint32_t g = used[order[rank]];
+    SoleSurface s;
+    if (g < groups.planes.size()) {
+      Vec3 v[3];
+      tris.get(groups.planes[g].first, v);
+      const TrianglePlane p = plane_of(v, scale);  // the group's reference plane
+      s.kind = SoleSurface::Kind::Plane;
+      s.normal = p.normal;
+      s.offset = p.offset;
+      s.tolerance = groups.planes[g].tolerance;
+    } else {
+      const Sphere& sphere = scene.spheres[g - groups.planes.size()];
+      s.kind = SoleSurface::Kind::Sphere;
+      s.centre = sphere.centre;
+      s.radius = sphere.radius;
+    }
+    out.id[order[rank]] = uint16_t(rank);
+    out.surfaces.push_back(s);
   }
-  out.triangle.resize(tris.count());
-  for (size_t i = 0; i < tris.count(); ++i)
-    out.triangle[i] = group_of[i] == UINT32_MAX ? kNoSoleSurface : id_of_group[group_of[i]];
-  out.sphere.resize(scene.spheres.size());
-  for (size_t i = 0; i < scene.spheres.size(); ++i) out.sphere[i] = id_of_group[plane_groups + i];
   return out;
 }
 

@@ -1,8 +1,13 @@
 #pragma once
 // The surfaces a lattice point can have as its sole surface (see needed_points.h): planes, each
 // a group of coplanar triangles, and spheres. Internal to the needed-point search.
+//
+// The search works with 32-bit group ids (one per plane group, then one per sphere). Only the
+// groups some stored point ends up with get a 16-bit sole-surface id and a SoleSurface record:
+// a fine mesh has one plane per triangle, and nearly all its points are near several.
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "core/scene.h"
@@ -14,16 +19,34 @@ namespace lmm {
 // and vertex rounding are relative to it.
 double coordinate_scale(const Scene& scene);
 
-struct SurfaceNumbering {
-  std::vector<uint16_t> triangle;  // per triangle, meshes in scene order: surface id or none
-  std::vector<uint16_t> sphere;    // per sphere
+inline constexpr uint32_t kNoGroup = UINT32_MAX;
+
+struct SurfaceGroups {
+  struct Plane {
+    uint32_t first = 0;      // the group's first triangle (global index): its plane is the group's
+    double tolerance = 0.0;  // largest distance of a member's vertex from that plane
+    double area = 0.0;
+  };
+  std::vector<uint32_t> triangle;  // group per triangle (meshes in scene order), or kNoGroup
+  std::vector<Plane> planes;       // group ids [0, planes.size())
+  size_t sphere_count = 0;         // group id planes.size() + i is sphere i
+
+  uint32_t sphere_group(size_t sphere) const { return uint32_t(planes.size() + sphere); }
+};
+
+// Groups coplanar triangles. Parallel; the result does not depend on the thread count. Throws
+// UsageError beyond 2^32 - 1 groups.
+SurfaceGroups group_surfaces(const Scene& scene);
+
+struct SoleSurfaceTable {
+  std::vector<uint16_t> id;  // per entry of `used`: its sole-surface id, or kNoSoleSurface
   std::vector<SoleSurface> surfaces;
 };
 
-// Groups coplanar triangles into planes and numbers planes and spheres by decreasing area, so
-// that if a scene has more than 65535 of them the 16-bit ids go where they save most (floors,
-// walls, big spheres); the rest, and degenerate triangles, get kNoSoleSurface. Parallel; the
-// result does not depend on the thread count.
-SurfaceNumbering number_surfaces(const Scene& scene);
+// Sole-surface ids for the groups in `used` (ascending, unique), by decreasing area (ties: the
+// earlier primitive first), so that if more than 65535 are used the ids go where they save most
+// (floors, walls, big spheres); the rest get kNoSoleSurface.
+SoleSurfaceTable number_sole_surfaces(const Scene& scene, const SurfaceGroups& groups,
+                                      std::span<const uint32_t> used);
 
 }  // namespace lmm

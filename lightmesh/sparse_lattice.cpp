@@ -33,6 +33,7 @@ SparseLattice::SparseLattice(std::vector<Brick> bricks) : bricks_(std::move(bric
   size_t n = 0;
   for (size_t i = 0; i < bricks_.size(); ++i) {
     if (bricks_[i].occupancy == 0) throw Error("light mesh brick with no points");
+    if (bricks_[i].key >> (3 * kBrickBits)) throw Error("light mesh brick key out of range");
     if (i > 0 && bricks_[i - 1].key >= bricks_[i].key)
       throw Error("light mesh bricks not sorted by key");
     bricks_[i].first = uint32_t(n);

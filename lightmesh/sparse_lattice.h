@@ -8,8 +8,9 @@
 // point. Points are numbered brick by brick in key order, so point i's values live at row i of
 // any per-point array and the numbering does not depend on hashing or threads. An open-addressing
 // table (load <= 1/2, linear probing) maps a brick key to its position in the sorted array.
-// Memory: 24 bytes per brick + 8 bytes per brick of table, i.e. about 2 bytes per point for a
-// surface that fills a quarter of each brick it crosses.
+// Memory: 24 bytes per brick plus 8-16 bytes of table per brick; a floor and two spheres at
+// h = 0.15, kl = 1.5 fill 26 of a brick's 64 points on average: 1.5 bytes per point, less than
+// one light's values (2 bytes per point).
 
 #include <bit>
 #include <cstdint>

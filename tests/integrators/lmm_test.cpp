@@ -140,16 +140,24 @@ TEST(LightMeshProperties, P2PenumbraIsMonotoneAndWidensWithRadius) {
   std::vector<double> xs;
   for (double x = -2.2; x >= -4.2; x -= 0.004) xs.push_back(x);
   const double z = -0.44;
-  const std::vector<double> hard = shadow_profile(scene, "rrta", 0.15, 1.5, xs, z);
-  const double hard_width = penumbra_width(xs, hard);
+  // Widths are averaged over a few parallel lines: along one line the lattice's alignment with
+  // the shadow edge makes the width jitter by about a step.
+  const std::vector<double> zs = {-0.64, -0.54, -0.44, -0.34, -0.24};
+  auto mean_width = [&](const std::string& method, double step, double kl) {
+    double sum = 0;
+    for (double line_z : zs)
+      sum += penumbra_width(xs, shadow_profile(scene, method, step, kl, xs, line_z));
+    return sum / double(zs.size());
+  };
+  const double hard_width = mean_width("rrta", 0.15, 1.5);
   EXPECT_LT(hard_width, 0.01);
   double previous_width = hard_width;
-  for (const auto& [step, kl] : {std::pair{0.1, 1.0}, {0.15, 1.5}, {0.2, 2.5}}) {
-    const std::vector<double> soft = shadow_profile(scene, "lmm", step, kl, xs, z);
-    const double width = penumbra_width(xs, soft);
-    EXPECT_GT(width, previous_width * 1.2) << "h " << step << " kl " << kl;
+  for (const auto& [step, kl] : {std::pair{0.0667, 1.5}, {0.15, 1.5}, {0.2, 2.5}}) {
+    const double width = mean_width("lmm", step, kl);
+    EXPECT_GT(width, previous_width * 1.5) << "h " << step << " kl " << kl;
     EXPECT_GT(width, step * kl * 0.5);
     previous_width = width;
+    const std::vector<double> soft = shadow_profile(scene, "lmm", step, kl, xs, z);
     // Monotone up to the lattice's discreteness: the profile never drops by more than a small
     // fraction while it climbs out of the shadow.
     double running_max = 0;

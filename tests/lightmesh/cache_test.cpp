@@ -205,5 +205,32 @@ TEST_F(Cache, MissingOrForeignFileIsRejectedWithAReason) {
                IoError);
 }
 
+TEST_F(Cache, LoadOrBuildUsesAValidCacheAndRebuildsOtherwise) {
+  StraightTransmittanceSource source(scene, *tracer);
+  const Lattice lattice = Lattice::from_settings(settings);
+  LightMeshLoad first = load_or_build_light_mesh(scene, lattice, source, path);
+  EXPECT_FALSE(first.from_cache);
+  EXPECT_NE(first.note.find("cannot open"), std::string::npos) << first.note;  // no file yet
+  ASSERT_TRUE(fs::exists(path));
+  LightMeshLoad second = load_or_build_light_mesh(scene, lattice, source, path);
+  EXPECT_TRUE(second.from_cache);
+  EXPECT_TRUE(second.note.empty()) << second.note;
+  EXPECT_TRUE(second.mesh.data().values == first.mesh.data().values);
+  // Another light position: the cache is stale, rebuilt and replaced.
+  scene.lights[0].position.y += 0.3;
+  LightMeshLoad third = load_or_build_light_mesh(scene, lattice, source, path);
+  EXPECT_FALSE(third.from_cache);
+  EXPECT_NE(third.note.find("key mismatch"), std::string::npos) << third.note;
+  EXPECT_FALSE(third.mesh.data().values == first.mesh.data().values);
+  EXPECT_TRUE(load_or_build_light_mesh(scene, lattice, source, path).from_cache);
+  // No path: no cache at all.
+  EXPECT_FALSE(load_or_build_light_mesh(scene, lattice, source, "").from_cache);
+  // An unwritable path still gives the mesh, with a note.
+  const LightMeshLoad unwritable =
+      load_or_build_light_mesh(scene, lattice, source, (dir / "no" / "x.lmc").string());
+  EXPECT_EQ(unwritable.mesh.point_count(), first.mesh.point_count());
+  EXPECT_NE(unwritable.note.find("cannot write"), std::string::npos) << unwritable.note;
+}
+
 }  // namespace
 }  // namespace lmm

@@ -25,9 +25,11 @@ struct ShadingPoint {
   Vec3 side_normal;  // the geometric normal turned towards the ray that found the point
 };
 
-// Surface points as an integrator finds them: hits of rays from random eyes.
+// Surface points as an integrator finds them: hits of rays from random eyes. With `tilt`, the
+// side normal leans away from the geometric one as an interpolated shading normal does, so that
+// some front points lie behind the surface itself and must be found blocked.
 std::vector<ShadingPoint> shading_points(const Scene& scene, const RayTracer& tracer, int count,
-                                         uint64_t seed) {
+                                         uint64_t seed, bool tilt = false) {
   std::mt19937_64 rng(seed);
   std::vector<ShadingPoint> out;
   while (int(out.size()) < count) {
@@ -40,6 +42,11 @@ std::vector<ShadingPoint> shading_points(const Scene& scene, const RayTracer& tr
     p.sp = scene.surface_at(ray, hit);
     p.side_normal = p.sp.geometric_normal;
     if (dot(p.side_normal, ray.direction) > 0.0) p.side_normal = -p.side_normal;
+    if (tilt) {
+      const Vec3 n = normalize(p.side_normal + lmtest::random_unit(rng) * 0.7);
+      if (dot(n, p.side_normal) < 0.3) continue;
+      p.side_normal = n;
+    }
     out.push_back(p);
   }
   return out;
@@ -81,7 +88,11 @@ TEST_P(Psi, InterpolationSetEqualsBruteForceFilter) {
   std::vector<double> means(scene.lights.size());
   uint64_t tests = 0, skipped = 0;
   size_t nonempty = 0;
-  for (const ShadingPoint& p : shading_points(scene, *tracer, 400, 5)) {
+  std::vector<ShadingPoint> points = shading_points(scene, *tracer, 400, 5);
+  const std::vector<ShadingPoint> tilted = shading_points(scene, *tracer, 200, 6, true);
+  points.insert(points.end(), tilted.begin(), tilted.end());
+  size_t behind = 0;  // tilted-normal front points behind the surface: blocked by P's own surface
+  for (const ShadingPoint& p : points) {
     const std::vector<LatticeCoord> expected = brute_force_set(mesh, *tracer, p);
     for (bool skip : {true, false}) {
       std::vector<LatticeCoord> got;
@@ -105,9 +116,15 @@ TEST_P(Psi, InterpolationSetEqualsBruteForceFilter) {
       }
     }
     nonempty += !expected.empty();
+    mesh.points().for_each_point([&](uint32_t, const LatticeCoord& k) {
+      const Vec3 d = lattice.point(k) - p.sp.position;
+      behind += length(d) < lattice.radius() && dot(p.side_normal, d) >= 0.0 &&
+                dot(p.sp.geometric_normal, d) * dot(p.sp.geometric_normal, p.side_normal) < 0.0;
+    });
   }
-  // With kl = sqrt(3)/2 a few points on curved surfaces or in creases keep no point (m = 0).
-  EXPECT_GT(nonempty, 350u);
+  EXPECT_GT(behind, 20u);
+  // With kl = sqrt(3)/2 some points on curved surfaces or in creases keep no point (m = 0).
+  EXPECT_GT(nonempty, 500u);
   // The shading points lie on the spheres, the floor, the wall and the box; those on open floor
   // or wall need no test at all.
   EXPECT_GT(skipped, (tests + skipped) / 4);
@@ -116,7 +133,9 @@ TEST_P(Psi, InterpolationSetEqualsBruteForceFilter) {
               100.0 * double(skipped) / double(tests + skipped));
 }
 
-INSTANTIATE_TEST_SUITE_P(RadiusFactors, Psi, ::testing::Values(std::sqrt(3.0) / 2.0, 1.5, 2.5));
+// kl = 5 holds about 520 points per sphere: the candidate buffers move to the heap.
+INSTANTIATE_TEST_SUITE_P(RadiusFactors, Psi,
+                         ::testing::Values(std::sqrt(3.0) / 2.0, 1.5, 2.5, 5.0));
 
 TEST(PsiMeans, EqualTheMeanOfTheSurvivorsValues) {
   const Scene scene = reference_scene();

@@ -4,7 +4,8 @@ add_library(lmm_accel STATIC
   embree_tracer.cpp
   embree_filters.cpp
   brute_force_tracer.cpp
-  raw_throughput.cpp)
+  raw_throughput.cpp
+  sphere_paths.cpp)
 target_link_libraries(lmm_accel
   PUBLIC lmm_core TBB::tbb
   PRIVATE embree)

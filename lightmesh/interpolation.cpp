@@ -200,17 +200,29 @@ InterpolationResult LightMesh::interpolate(const Vec3& position, const Vec3& sid
   for (size_t i = 0; i < tested.size(); ++i)
     if (!blocked[i]) visible.push_back(tested[i]);
 
-  // Steps 4-5: the mean over the survivors. The stored integers are summed in double, which is
-  // exact (sums stay far below 2^53), so the result does not depend on the order of survivors.
+  // Steps 4-5: the mean over the survivors, a row of values per survivor (contiguous, so the
+  // light loop vectorises). Summation runs in survivor order, which is deterministic.
   const size_t lights = d_.light_count;
   result.m = uint32_t(visible.size());
   if (result.m > 0) {
+    std::fill(mean_values.begin(), mean_values.end(), 0.0);
     const uint16_t* values = d_.values.data();
-    for (size_t i = 0; i < lights; ++i) {
-      double sum = 0.0;
-      for (size_t j = 0; j < visible.size(); ++j)
-        sum += double(values[size_t(visible[j]) * lights + i]);
-      mean_values[i] = sum * (d_.scale[i] / (kQuantisationLevels * double(result.m)));
+    if (!d_.palette.empty()) {
+      const float* palette = d_.palette.data();
+      for (size_t j = 0; j < visible.size(); ++j) {
+        const uint16_t* row = values + size_t(visible[j]) * lights;
+        for (size_t i = 0; i < lights; ++i) mean_values[i] += double(palette[row[i]]);
+      }
+      const double inv_m = 1.0 / double(result.m);
+      for (size_t i = 0; i < lights; ++i) mean_values[i] *= inv_m;
+    } else {
+      // Integer sums in double are exact (far below 2^53).
+      for (size_t j = 0; j < visible.size(); ++j) {
+        const uint16_t* row = values + size_t(visible[j]) * lights;
+        for (size_t i = 0; i < lights; ++i) mean_values[i] += double(row[i]);
+      }
+      for (size_t i = 0; i < lights; ++i)
+        mean_values[i] *= d_.scale[i] / (kQuantisationLevels * double(result.m));
     }
   }
   if (options.survivors) {

@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <unordered_set>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -43,8 +44,9 @@ void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& so
 
   mesh.values.assign(n * lights, 0);
   mesh.scale.assign(lights, bound ? *bound : 1.0);
-  // Without a known bound the scale needs every value first: keep floats until then.
-  std::vector<float> raw(bound ? 0 : n * lights);
+  mesh.palette.clear();
+  // The coding (palette or fixed point) needs every value first: keep floats until then.
+  std::vector<float> raw(n * lights);
   // A tiny slack for a source whose float results round up past its own bound (1.0f is exact).
   const double limit = bound ? *bound * (1.0 + 1e-6) : INFINITY;
 
@@ -73,17 +75,38 @@ void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& so
             for (size_t k = 0; k < count; ++k) {
               check_value(batch[k], limit);
               const size_t slot = (first + begin + k) * lights + light;
-              if (bound)
-                mesh.values[slot] = quantise(std::min(double(batch[k]), *bound), *bound);
-              else
-                raw[slot] = batch[k];
+              raw[slot] = bound ? float(std::min(double(batch[k]), *bound)) : batch[k];
             }
           }
         }
         segments += traced;
       });
 
-  if (!bound) {
+  // Lossless palette coding when the mesh has few distinct values (always in straight mode).
+  // Most values repeat their neighbour (runs of 0 and 1), so the scan is cheap; it stops as soon
+  // as the palette would overflow.
+  std::unordered_set<float> seen;
+  bool fits = true;
+  float previous = -1.0f;
+  for (float v : raw) {
+    if (v == previous) continue;
+    previous = v;
+    if (seen.insert(v).second && seen.size() > kMaxPaletteSize) {
+      fits = false;
+      break;
+    }
+  }
+  if (fits) {
+    mesh.palette.assign(seen.begin(), seen.end());
+    std::sort(mesh.palette.begin(), mesh.palette.end());
+    tbb::parallel_for(size_t(0), raw.size(), [&](size_t i) {
+      mesh.values[i] = uint16_t(std::lower_bound(mesh.palette.begin(), mesh.palette.end(), raw[i]) -
+                                mesh.palette.begin());
+    });
+  } else if (bound) {
+    tbb::parallel_for(size_t(0), raw.size(),
+                      [&](size_t i) { mesh.values[i] = quantise(raw[i], *bound); });
+  } else {
     // Scale at least 1, so that a mode whose values happen to stay <= 1 stores 0 and 1 exactly,
     // as the straight mode does.
     for (size_t light = 0; light < lights; ++light) {

@@ -44,6 +44,9 @@ struct LightMeshData {
   SparseLattice points;
   size_t light_count = 0;
   std::vector<double> scale;     // per light: quantisation scale s_i (see quantisation.h)
+  // When not empty, values are indices into this sorted table of the distinct values of the
+  // whole mesh (lossless; see quantisation.h), and `scale` is unused.
+  std::vector<float> palette;
   std::vector<uint16_t> values;  // row per point, light_count entries per row
   std::vector<uint16_t> sole;    // per point, see NeededPoints::sole
   std::vector<SoleSurface> surfaces;
@@ -90,8 +93,10 @@ class LightMesh {
 
   // v(light, point) as stored (dequantised) and the raw fixed-point value.
   double value(uint32_t point, size_t light) const {
-    return dequantise(raw_value(point, light), d_.scale[light]);
+    const uint16_t q = raw_value(point, light);
+    return d_.palette.empty() ? dequantise(q, d_.scale[light]) : double(d_.palette[q]);
   }
+  bool lossless() const { return !d_.palette.empty(); }
   uint16_t raw_value(uint32_t point, size_t light) const {
     return d_.values[size_t(point) * d_.light_count + light];
   }

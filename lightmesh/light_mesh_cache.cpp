@@ -106,6 +106,8 @@ std::vector<unsigned char> encode_payload(const LightMesh& mesh) {
   w.put(d.near_distance);
   w.put(uint64_t(d.light_count));
   w.put_array(d.scale.data(), d.scale.size());
+  w.put(uint64_t(d.palette.size()));
+  w.put_array(d.palette.data(), d.palette.size());
   w.put(uint64_t(d.points.brick_count()));
   for (const Brick& b : d.points.bricks()) w.put(BrickRecord{b.key, b.occupancy});
   w.put(uint64_t(d.values.size()));
@@ -137,6 +139,8 @@ LightMesh decode_payload(const std::vector<unsigned char>& payload) {
   d.light_count = r.get_count(sizeof(double));
   d.scale.resize(d.light_count);
   r.get_array(d.scale.data(), d.light_count);
+  d.palette.resize(r.get_count(sizeof(float)));
+  r.get_array(d.palette.data(), d.palette.size());
 
   std::vector<Brick> bricks(r.get_count(sizeof(BrickRecord)));
   for (Brick& b : bricks) {

@@ -4,11 +4,11 @@
 // it was computed from: its key hashes everything the values depend on, and anything that does
 // not verify (key, version, size, checksum) is rejected with a reason so the caller recomputes.
 //
-// File layout (native byte order; version 1):
+// File layout (native byte order; version 2):
 //   header:  char[8] magic "LMMLMESH", uint32 version, uint32 0, uint64 key,
 //            uint64 payload size, uint64 payload checksum (Hasher64 of the payload)
 //   payload: lattice (h, kl, origin), near distance, counts (lights, bricks, points, surfaces),
-//            per-light scales, bricks (key, occupancy), values (uint16, row per point),
+//            per-light scales, value palette, bricks (key, occupancy), values (uint16, row per point),
 //            sole-surface ids (uint16 per point), surfaces, statistics of the original build.
 
 #include <cstdint>
@@ -22,7 +22,7 @@
 
 namespace lmm {
 
-inline constexpr uint32_t kLightMeshCacheVersion = 1;
+inline constexpr uint32_t kLightMeshCacheVersion = 2;
 
 // Hash of everything the lattice values depend on: all geometry (vertex positions, indices,
 // sphere centres and radii), each primitive's kt (and eta, for any mode but "straight", since
@@ -36,7 +36,7 @@ uint64_t light_mesh_key(const Scene& scene, const LightMeshSettings& settings,
 // Writes atomically (a temporary file renamed over `path`). Throws IoError on failure.
 void write_light_mesh_cache(const std::string& path, const LightMesh& mesh, uint64_t key);
 
-// The cached mesh if `path` holds a complete, uncorrupted version-1 cache whose key equals
+// The cached mesh if `path` holds a complete, uncorrupted cache of the current version whose key equals
 // expected_key; otherwise nullopt and, if `reason` is given, why (missing file, not a cache,
 // other version, key mismatch, truncated, checksum mismatch, inconsistent contents).
 std::optional<LightMesh> read_light_mesh_cache(const std::string& path, uint64_t expected_key,

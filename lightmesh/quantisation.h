@@ -1,6 +1,13 @@
 #pragma once
-// Fixed-point storage of lattice values: 2 bytes per (point, light).
+// 16-bit storage of lattice values: 2 bytes per (point, light), in one of two codings.
 //
+// Palette (lossless): when the whole mesh has at most 65536 distinct values, each is stored as
+// an index into a table of them. Straight-segment transmittance takes only a handful of values
+// (0, 1 and products of the scene's kt), so the straight mode is always lossless, and LMM equals
+// RRTA exactly where the interpolation set sees one visibility (property P1 holds to float
+// rounding, not to the 7.6e-6 of the fixed point below: 0.36 would be off by 2e-5 relative).
+//
+// Fixed point, otherwise (refracted mode: continuous values):
 // A value v of light i is stored as q = round(v / s_i * 65535), s_i the light's scale:
 //   - s_i = 1 when every value of the light is <= 1 (straight-segment transmittance, a product of
 //     kt factors). Then 0 and 1, the values of nearly every point (free or blocked segments), are
@@ -14,11 +21,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 namespace lmm {
 
 inline constexpr double kQuantisationLevels = 65535.0;
+inline constexpr size_t kMaxPaletteSize = 65536;
 
 inline uint16_t quantise(double value, double scale) {
   const double q = std::round(value / scale * kQuantisationLevels);

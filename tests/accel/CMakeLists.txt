@@ -4,3 +4,4 @@ lmm_test(accel_tests SOURCES
   transmittance_test.cpp
   raw_throughput_test.cpp
   LIBS lmm_accel)
+include(${CMAKE_CURRENT_SOURCE_DIR}/light_path_tests.cmake)

@@ -60,7 +60,9 @@ class Preprocessing : public ::testing::Test {
 
 TEST_F(Preprocessing, ValuesAreStraightSegmentTransmittance) {
   const LightMesh mesh = build();
-  const double eps = quantisation_error_bound(1.0);
+  // Straight mode has a handful of distinct values: the palette coding stores them exactly.
+  ASSERT_TRUE(mesh.lossless());
+  const double eps = 1e-7;  // float storage of kt products
   // Near (-2, 0, 0.1): the light's segment crosses the kt 0.6 quad once.
   EXPECT_NEAR(stored_value(mesh, {-2, 0, 0.1}), 0.6, eps);
   // Near (2, 0, 0.1): behind the opaque quad.
@@ -75,7 +77,7 @@ TEST_F(Preprocessing, ValuesAreStraightSegmentTransmittance) {
   mesh.points().for_each_point([&](uint32_t i, const LatticeCoord& k) {
     const Vec3 x = lattice.point(k);
     if (x.z > 0 && x.y > 2.5) {
-      ASSERT_EQ(mesh.raw_value(i, 0), 65535) << x.x << " " << x.y;
+      ASSERT_EQ(mesh.value(i, 0), 1.0) << x.x << " " << x.y;
     }
   });
 
@@ -153,17 +155,21 @@ class SyntheticSource final : public LatticeValueSource {
     return 2 * points.size();
   }
   static double expected(const Vec3& p, size_t light) {
-    return (light + 1) * (1.0 + std::sin(3.0 * p.x + p.y) * std::cos(2.0 * p.z));
+    // The fast term makes nearly every point's value distinct (more than a palette holds).
+    return (light + 1) * (1.0 + std::sin(3.0 * p.x + p.y) * std::cos(2.0 * p.z)) +
+           0.01 * (1.0 + std::sin(977.0 * p.x + 661.0 * p.y + 331.0 * p.z));
   }
 
  private:
   float poison_;
 };
 
+// Continuous values, more distinct ones than a palette holds: fixed point with per-light scales.
 TEST(PluggableSource, ValuesAboveOneUseAPerLightScale) {
   Scene scene = lmtest::floor_and_two_spheres(2);
-  const Lattice lattice(0.2, 1.5);
+  const Lattice lattice(0.05, 1.5);
   const LightMesh mesh = LightMesh::build(scene, lattice, SyntheticSource());
+  ASSERT_FALSE(mesh.lossless());
   ASSERT_EQ(mesh.light_count(), 2u);
   double max0 = 0.0, max1 = 0.0;
   mesh.points().for_each_point([&](uint32_t, const LatticeCoord& k) {
@@ -179,6 +185,19 @@ TEST(PluggableSource, ValuesAboveOneUseAPerLightScale) {
                   quantisation_error_bound(mesh.value_scale(light)) + 1e-6);
   });
   EXPECT_EQ(mesh.stats().preprocessing_segments, 2 * 2 * mesh.point_count());
+}
+
+// Few distinct values, whatever their size: the palette stores each exactly.
+TEST(PluggableSource, FewDistinctValuesAreStoredExactly) {
+  Scene scene = lmtest::floor_and_two_spheres(2);
+  const Lattice lattice(0.2, 1.5);
+  const LightMesh mesh = LightMesh::build(scene, lattice, SyntheticSource());
+  ASSERT_LT(mesh.point_count() * 2, kMaxPaletteSize);
+  ASSERT_TRUE(mesh.lossless());
+  mesh.points().for_each_point([&](uint32_t i, const LatticeCoord& k) {
+    for (size_t light = 0; light < 2; ++light)
+      ASSERT_EQ(mesh.value(i, light), double(float(SyntheticSource::expected(lattice.point(k), light))));
+  });
 }
 
 TEST(PluggableSource, InvalidValuesAreErrors) {

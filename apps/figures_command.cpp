@@ -98,7 +98,7 @@ void run_figures(const FiguresArgs& args) {
     const Scene scene = load(v.scene);
     RenderJobOptions job;
     job.method = v.method;
-    if (v.method == "lmm") job.integrator.light_mesh = {v.step, v.kl};
+    if (v.method == "lmm") job.light_mesh = LightMeshSettings{v.step, v.kl};
     slot = std::make_unique<Rendered>();
     slot->job = run_render_job(scene, job);
     const RenderJobResult& r = slot->job;

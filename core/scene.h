@@ -54,6 +54,10 @@ struct RenderSettings {
   Rgb ambient{0.0};
 };
 
+// The smallest interpolation radius factor kl: below sqrt(3)/2 a point at the centre of a lattice
+// cell has no lattice point within kl * h.
+inline constexpr double kMinRadiusFactor = 0.86602540378443864676;
+
 // Parameters of the light meshes method (section 3 of the method document).
 struct LightMeshSettings {
   double step = 0.15;          // lattice step h

@@ -38,8 +38,4 @@ Scene interpret_scene(const JsonValue& root, const std::string& file_name,
                       const std::string& base_dir, const SceneLoadOptions& options = {},
                       std::map<std::string, ObjModel>* preloaded = nullptr);
 
-// The smallest light_mesh.radius_factor: below it, a point at the centre of a lattice cell has
-// no lattice point within radius_factor * step.
-inline constexpr double kMinRadiusFactor = 0.86602540378443864676;  // sqrt(3) / 2
-
 }  // namespace lmm

@@ -1,6 +1,7 @@
 #include "integrators/lmm.h"
 
 #include <cstdio>
+#include <filesystem>
 #include <vector>
 
 #include "core/error.h"
@@ -23,24 +24,18 @@ class LmmIntegrator final : public Integrator {
   void prepare(Stats& stats) override {
     const Timer timer;
     const StraightTransmittanceSource source(scene_, tracer_);
-    const uint64_t key = light_mesh_key(scene_, lattice_, source.mode());
+    const bool cache_existed = !settings_.light_mesh_cache.empty() &&
+                               std::filesystem::exists(settings_.light_mesh_cache);
+    LightMeshLoad load =
+        load_or_build_light_mesh(scene_, lattice_, source, settings_.light_mesh_cache);
+    const bool computed = !load.from_cache;
     std::string cache_state = "off";
-    if (!settings_.light_mesh_cache.empty()) {
-      std::string reason;
-      mesh_ = read_light_mesh_cache(settings_.light_mesh_cache, key, &reason);
-      if (mesh_) {
-        cache_state = "hit";
-      } else {
-        cache_state = "recomputed (" + reason + ")";
-        if (settings_.progress || !reason.starts_with("missing"))
-          std::fprintf(stderr, "lmm: light-mesh cache %s not used: %s; recomputing\n",
-                       settings_.light_mesh_cache.c_str(), reason.c_str());
-      }
-    }
-    const bool computed = !mesh_;
-    if (computed) mesh_ = LightMesh::build(scene_, lattice_, source);
-    if (computed && !settings_.light_mesh_cache.empty())
-      write_light_mesh_cache(settings_.light_mesh_cache, *mesh_, key);
+    if (!settings_.light_mesh_cache.empty())
+      cache_state = computed ? "recomputed (" + load.note + ")" : "hit";
+    // A missing cache file is the normal first run; anything else deserves a word.
+    if (!load.note.empty() && cache_existed)
+      std::fprintf(stderr, "lmm: %s; recomputed\n", load.note.c_str());
+    mesh_.emplace(std::move(load.mesh));
     lighting_ = std::make_unique<LightMeshLighting>(scene_, tracer_, *mesh_);
 
     const LightMeshStats& s = mesh_->stats();

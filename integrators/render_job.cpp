@@ -17,7 +17,7 @@ RenderJobResult run_render_job(const Scene& scene, const RenderJobOptions& optio
     else out.metadata.set(key, double(value));
   };
   IntegratorSettings settings = options.integrator;
-  if (settings.light_mesh.step <= 0.0) settings.light_mesh = scene.light_mesh;
+  settings.light_mesh = options.light_mesh.value_or(scene.light_mesh);
 
   Timer timer;
   const std::unique_ptr<RayTracer> tracer = make_embree_tracer(scene, options.accel);

@@ -2,6 +2,7 @@
 // One complete render of a loaded scene: BVH build, the method's preprocessing, the tiles, and
 // the statistics of all of it. The CLI's render and figures commands and the benchmarks share it.
 
+#include <optional>
 #include <string>
 
 #include "accel/ray_tracer.h"
@@ -14,7 +15,9 @@ namespace lmm {
 
 struct RenderJobOptions {
   std::string method = "rrta";
-  IntegratorSettings integrator;  // light_mesh is taken from the scene when left at zero step
+  IntegratorSettings integrator;  // its light_mesh is replaced, see below
+  // The light mesh's step and radius factor; the scene's light_mesh settings when absent.
+  std::optional<LightMeshSettings> light_mesh;
   TileRenderOptions tiles;
   AccelOptions accel;
 };

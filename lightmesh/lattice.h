@@ -19,11 +19,6 @@ struct LatticeCoord {
   constexpr auto operator<=>(const LatticeCoord&) const = default;
 };
 
-// Smallest accepted kl. A cube cell's centre is h*sqrt(3)/2 from its corners, so with a smaller
-// radius some shading points would have no lattice point at all in their sphere and LMM would
-// silently fall back to shadow rays there.
-inline constexpr double kMinRadiusFactor = 0.86602540378443864676;  // sqrt(3)/2
-
 // Lattice coordinates must lie in [-kMaxLatticeIndex, kMaxLatticeIndex): the packed key gives
 // each axis 21 bits. That is 2^21 points per axis, far beyond any mesh that fits in memory.
 inline constexpr int64_t kMaxLatticeIndex = int64_t(1) << 20;

@@ -93,8 +93,32 @@ expect_error "missing scene file" 'nowhere\.json' -- "$LMM" render nowhere.json 
 expect_error "unknown method" "unknown method 'magic'" -- "$LMM" render "$scenes/paper/spheres.json" --method magic -q
 expect_error "bad --res" "--res" -- "$LMM" render "$scenes/paper/spheres.json" --res 10by10 -q
 
-# 7. Every command has a --help.
-for cmd in render compare generate embree-limit; do
+# 7. LMM renders with soft shadows, reports its error against RRTA, and reuses a light-mesh cache.
+"$LMM" render "$scenes/paper/spheres.json" --method lmm --step 0.15 -o out/l1.exr --res 160x120 -q \
+  --light-mesh-cache out/mesh.cache --stats-json l1.json --reference out/a.exr
+"$LMM" render "$scenes/paper/spheres.json" --method lmm --step 0.15 -o out/l2.exr --res 80x60 -q \
+  -D camera.fov=30 --light-mesh-cache out/mesh.cache --stats-json l2.json
+"$LMM" render "$scenes/paper/spheres.json" --method lmm --step 0.15 -o out/l3.exr --res 160x120 -q \
+  --light-mesh-cache out/mesh.cache --stats-json l3.json
+if grep -q '"rmse"' l1.json && grep -q '"cache": "recomputed' l1.json && grep -q '"cache": "hit"' l2.json &&
+   grep -q '"cache": "hit"' l3.json && "$LMM" compare out/l1.exr out/l3.exr --json | grep -Eq '"rmse": *0(\.0)?[,}]'; then
+  ok "light-mesh cache is written, reused with another camera, and gives the same image"
+else
+  fail "light-mesh cache reuse: $(grep cache l1.json l2.json l3.json)"
+fi
+"$LMM" render "$scenes/paper/spheres.json" --method lmm --step 0.3 -o out/l4.exr --res 40x30 -q \
+  --light-mesh-cache out/mesh.cache --stats-json l4.json 2>/dev/null
+"$LMM" render "$scenes/paper/three_spheres.json" --method lmm --step 0.3 -o out/l5.exr --res 40x30 -q \
+  --light-mesh-cache out/mesh.cache --stats-json l5.json 2>/dev/null
+if grep -q '"cache": "recomputed' l4.json && grep -q '"cache": "recomputed' l5.json; then
+  ok "a cache from another step or scene is rejected and recomputed"
+else
+  fail "cache rejection: $(grep cache l4.json l5.json)"
+fi
+expect_error "radius factor below sqrt(3)/2" "radius_factor|radius factor" -- "$LMM" render "$scenes/paper/spheres.json" --method lmm --radius-factor 0.5 -q
+
+# 8. Every command has a --help.
+for cmd in render compare generate embree-limit figures; do
   "$LMM" "$cmd" --help | grep -q "Usage" && ok "$cmd --help" || fail "$cmd --help"
 done
 

@@ -71,9 +71,10 @@ class LmmIntegrator final : public Integrator {
 
 LightMeshLighting::LightMeshLighting(const Scene& scene, const RayTracer& tracer,
                                      const LightMesh& mesh)
-    : scene_(scene), tracer_(tracer), mesh_(mesh), fallback_(scene, tracer) {}
+    : scene_(scene), tracer_(tracer), mesh_(mesh), fallback_(scene, tracer), lights_(scene.lights) {}
 
 Rgb LightMeshLighting::shade(const ShadingPoint& sp, RenderCounters& counters) const {
+  if (reflects_no_direct_light(*sp.material)) return {};
   thread_local std::vector<double> means;
   means.resize(scene_.lights.size());
   // The geometric normal decides the visible half-space (step 2 of Psi): an interpolated normal
@@ -85,15 +86,7 @@ Rgb LightMeshLighting::shade(const ShadingPoint& sp, RenderCounters& counters) c
     return fallback_.shade(sp, counters);
   }
   counters.interpolation_points += r.m;
-  Rgb sum;
-  for (size_t i = 0; i < scene_.lights.size(); ++i) {
-    if (means[i] <= 0.0) continue;
-    const PointLight& light = scene_.lights[i];
-    const Vec3 to_light = light.position - sp.surface.position;
-    const double distance = length(to_light);
-    sum += local_illumination(sp, light, to_light / distance, distance) * means[i];
-  }
-  return sum;
+  return weighted_local_illumination(sp, lights_, means);
 }
 
 std::unique_ptr<Integrator> make_lmm_integrator(const Scene& scene, const RayTracer& tracer,

@@ -24,6 +24,7 @@ class LightMeshLighting final : public DirectLighting {
   const RayTracer& tracer_;
   const LightMesh& mesh_;
   ShadowRayLighting fallback_;
+  LightTable lights_;
 };
 
 std::unique_ptr<Integrator> make_lmm_integrator(const Scene& scene, const RayTracer& tracer,

@@ -1,6 +1,5 @@
 #include "integrators/rrta.h"
 
-#include <array>
 #include <vector>
 
 #include "core/error.h"
@@ -26,44 +25,35 @@ class RrtaIntegrator final : public Integrator {
 }  // namespace
 
 ShadowRayLighting::ShadowRayLighting(const Scene& scene, const RayTracer& tracer)
-    : scene_(scene), tracer_(tracer) {}
+    : scene_(scene), tracer_(tracer), lights_(scene.lights) {}
 
 Rgb ShadowRayLighting::shade(const ShadingPoint& sp, RenderCounters& counters) const {
+  if (reflects_no_direct_light(*sp.material)) return {};
   const size_t n_lights = scene_.lights.size();
-  Rgb sum;
-  if (n_lights < kBatchShadowRaysFrom) {
-    for (const PointLight& light : scene_.lights) {
-      const Vec3 to_light = light.position - sp.surface.position;
-      const double distance = length(to_light);
-      const Vec3 l = to_light / distance;
-      const Rgb q = local_illumination(sp, light, l, distance);
-      if (q.is_black()) continue;
-      ++counters.shadow_rays;
-      const double v = tracer_.transmittance({sp.surface.spawn_point(l), light.position});
-      if (v > 0.0) sum += q * v;
-    }
-    return sum;
-  }
+  thread_local std::vector<double> visibility;
   thread_local std::vector<Segment> segments;
-  thread_local std::vector<Rgb> terms;
-  thread_local std::vector<float> visibility;
+  thread_local std::vector<uint32_t> light_of;
+  thread_local std::vector<float> batch;
+  visibility.assign(n_lights, 0.0);
   segments.clear();
-  terms.clear();
-  for (const PointLight& light : scene_.lights) {
-    const Vec3 to_light = light.position - sp.surface.position;
-    const double distance = length(to_light);
-    const Vec3 l = to_light / distance;
-    const Rgb q = local_illumination(sp, light, l, distance);
-    if (q.is_black()) continue;
-    segments.push_back({sp.surface.spawn_point(l), light.position});
-    terms.push_back(q);
+  light_of.clear();
+  // Shadow rays only towards lights in front of the shaded side: Q is zero for the others.
+  for (size_t i = 0; i < n_lights; ++i) {
+    const Vec3 to_light = scene_.lights[i].position - sp.surface.position;
+    if (dot(to_light, sp.normal) <= 0.0) continue;
+    segments.push_back({sp.surface.spawn_point(to_light), scene_.lights[i].position});
+    light_of.push_back(uint32_t(i));
   }
-  visibility.resize(segments.size());
-  tracer_.transmittance(segments, visibility);
   counters.shadow_rays += segments.size();
-  for (size_t i = 0; i < segments.size(); ++i)
-    if (visibility[i] > 0.0f) sum += terms[i] * double(visibility[i]);
-  return sum;
+  if (segments.size() < kBatchShadowRaysFrom) {
+    for (size_t k = 0; k < segments.size(); ++k)
+      visibility[light_of[k]] = tracer_.transmittance(segments[k]);
+  } else {
+    batch.resize(segments.size());
+    tracer_.transmittance(segments, batch);
+    for (size_t k = 0; k < segments.size(); ++k) visibility[light_of[k]] = double(batch[k]);
+  }
+  return weighted_local_illumination(sp, lights_, visibility);
 }
 
 std::unique_ptr<Integrator> make_rrta_integrator(const Scene& scene, const RayTracer& tracer,

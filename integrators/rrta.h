@@ -18,6 +18,7 @@ class ShadowRayLighting final : public DirectLighting {
  private:
   const Scene& scene_;
   const RayTracer& tracer_;
+  LightTable lights_;
 };
 
 std::unique_ptr<Integrator> make_rrta_integrator(const Scene& scene, const RayTracer& tracer,

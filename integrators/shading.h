@@ -1,6 +1,10 @@
 #pragma once
 // The local illumination term Q(i,P) of formula (1) and the shading frame it is evaluated in.
 
+#include <cstdint>
+#include <span>
+#include <vector>
+
 #include "core/colour.h"
 #include "core/math.h"
 #include "core/scene.h"
@@ -27,5 +31,24 @@ double light_falloff(const PointLight& light, double distance);
 // Zero when the light is behind the shaded side (n.l <= 0).
 Rgb local_illumination(const ShadingPoint& sp, const PointLight& light, const Vec3& to_light,
                        double distance);
+
+// The scene's lights as arrays, for the per-shading-point loop over many lights.
+struct LightTable {
+  explicit LightTable(const std::vector<PointLight>& lights);
+  size_t size() const { return x.size(); }
+  std::vector<double> x, y, z;  // positions
+  std::vector<double> r, g, b;  // intensities
+  std::vector<uint8_t> inverse_square;
+};
+
+// True when Q(i,P) is zero for every light whatever its position (no diffuse, no specular term),
+// so no visibility needs computing.
+bool reflects_no_direct_light(const Material& m);
+
+// sum_i weights[i] * Q(i,P) over lights with weights[i] > 0: formula (1) with weights = V(i,P)
+// and formula (5) with weights = the interpolated lattice values. Equal to summing
+// local_illumination() up to floating-point rounding.
+Rgb weighted_local_illumination(const ShadingPoint& sp, const LightTable& lights,
+                                std::span<const double> weights);
 
 }  // namespace lmm

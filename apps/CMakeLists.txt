@@ -1,6 +1,7 @@
 # apps: thin CLI mains. Only code here exits the process.
 add_executable(lmm
   lmm_main.cpp
+  cli_options.cpp
   render_command.cpp
   compare_command.cpp
   generate_command.cpp

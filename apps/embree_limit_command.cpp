@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "accel/raw_throughput.h"
+#include "apps/cli_options.h"
 #include "apps/commands.h"
 #include "core/error.h"
 #include "core/scene_loader.h"
@@ -79,15 +80,7 @@ void write_json(const RawThroughputReport& r, const std::string& path) {
 void run_embree_limit(const EmbreeLimitArgs& args) {
   SceneLoadOptions load;
   load.overrides = args.defines;
-  if (!args.resolution.empty()) {
-    int w = 0, h = 0;
-    char extra = 0;
-    if (std::sscanf(args.resolution.c_str(), "%dx%d%c", &w, &h, &extra) != 2 || w <= 0 || h <= 0)
-      throw UsageError("--res expects WIDTHxHEIGHT with positive integers, e.g. 1280x720; got '" +
-                       args.resolution + "'");
-    load.overrides.push_back("camera.resolution=[" + std::to_string(w) + "," + std::to_string(h) +
-                             "]");
-  }
+  if (!args.resolution.empty()) load.overrides.push_back(resolution_override(args.resolution));
   const Scene scene = load_scene(args.scene_path, load);
 
   RawThroughputOptions options;

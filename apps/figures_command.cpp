@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/cli_options.h"
 #include "apps/commands.h"
 #include "core/contact_sheet.h"
 #include "core/error.h"
@@ -84,12 +85,7 @@ void run_figures(const FiguresArgs& args) {
 
   auto load = [&](const std::string& scene_file) {
     SceneLoadOptions options;
-    if (!args.resolution.empty()) {
-      int w = 0, h = 0;
-      if (std::sscanf(args.resolution.c_str(), "%dx%d", &w, &h) != 2 || w <= 0 || h <= 0)
-        throw UsageError("--res expects WIDTHxHEIGHT, got '" + args.resolution + "'");
-      options.overrides.push_back(fmt::format("camera.resolution=[{},{}]", w, h));
-    }
+    if (!args.resolution.empty()) options.overrides.push_back(resolution_override(args.resolution));
     return load_scene((std::filesystem::path(args.scenes_dir) / scene_file).string(), options);
   };
   std::function<Rendered&(const Variant&)> render = [&](const Variant& v) -> Rendered& {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "accel/ray_tracer.h"
+#include "apps/cli_options.h"
 #include "apps/commands.h"
 #include "core/error.h"
 #include "core/image_io.h"
@@ -48,14 +49,7 @@ struct RenderArgs {
 // validated (and reported) exactly like the scene values they replace.
 std::vector<std::string> overrides_from(const RenderArgs& args) {
   std::vector<std::string> overrides = args.defines;
-  if (!args.resolution.empty()) {
-    int w = 0, h = 0;
-    char extra = 0;
-    if (std::sscanf(args.resolution.c_str(), "%dx%d%c", &w, &h, &extra) != 2 || w <= 0 || h <= 0)
-      throw UsageError("--res expects WIDTHxHEIGHT with positive integers, e.g. 1280x720; got '" +
-                       args.resolution + "'");
-    overrides.push_back("camera.resolution=[" + std::to_string(w) + "," + std::to_string(h) + "]");
-  }
+  if (!args.resolution.empty()) overrides.push_back(resolution_override(args.resolution));
   if (args.spp > 0) overrides.push_back("render.spp=" + std::to_string(args.spp));
   if (args.step > 0.0) overrides.push_back(fmt::format("light_mesh.step={:.17g}", args.step));
   if (args.radius_factor > 0.0)

@@ -8,6 +8,7 @@
 // of |x| and break the odd symmetry the on-axis case relies on).
 
 #include "accel/sphere_paths.h"
+#include "accel/sphere_paths_roots.h"
 
 #include <algorithm>
 #include <cmath>
@@ -33,192 +34,7 @@ constexpr double kBehindTolerance = 1e-9;
 // Cosines of grazing angles are kept at least this, so that a derivative that is infinite at a
 // total-internal-reflection edge stays finite (inf * 0 would be NaN).
 constexpr double kMinCosine = 1e-150;
-// Between two samples with f' of one sign, a dip of f' through zero (two close folds, hence two
-// extra roots of f) is searched for when the cubic Hermite fit of f predicts f' falls below this
-// fraction of its smaller end value.
-constexpr double kDipFraction = 0.5;
-// Brent's absolute tolerance floor in the parameter (radians): far below anything meaningful,
-// it only stops iterations on a root at exactly s = 0.
-constexpr double kParameterFloor = 1e-30;
-constexpr int kMaxIterations = 200;
-
-struct ValueSlope {
-  double v = 0.0, dv = 0.0;
-};
-
-struct GridPoint {
-  double s = 0.0, v = 0.0, dv = 0.0;
-};
-
-struct Root {
-  double s = 0.0;
-  bool fold = false;  // f = f' = 0 to rounding: two roots merged, infinite focusing
-};
-
-// Brent's method (zeroin, as in Numerical Recipes' zbrent) for a root of f in (a, b), where fa and
-// fb have strictly opposite signs. Converges to ~2 eps |root|, superlinearly on smooth f.
-template <class F>
-double brent_root(F&& f, double a, double b, double fa, double fb) {
-  double c = b, fc = fb, d = b - a, e = d;
-  for (int iteration = 0; iteration < kMaxIterations; ++iteration) {
-    if ((fb > 0.0 && fc > 0.0) || (fb < 0.0 && fc < 0.0)) {
-      c = a;
-      fc = fa;
-      d = e = b - a;
-    }
-    if (std::abs(fc) < std::abs(fb)) {
-      a = b;
-      b = c;
-      c = a;
-      fa = fb;
-      fb = fc;
-      fc = fa;
-    }
-    const double tol = 2.0 * kEpsilon * std::abs(b) + kParameterFloor;
-    const double m = 0.5 * (c - b);
-    if (std::abs(m) <= tol || fb == 0.0) return b;
-    if (std::abs(e) >= tol && std::abs(fa) > std::abs(fb)) {
-      // Inverse quadratic interpolation (secant when only two points are distinct).
-      const double s = fb / fa;
-      double p, q;
-      if (a == c) {
-        p = 2.0 * m * s;
-        q = 1.0 - s;
-      } else {
-        const double qa = fa / fc, r = fb / fc;
-        p = s * (2.0 * m * qa * (qa - r) - (b - a) * (r - 1.0));
-        q = (qa - 1.0) * (r - 1.0) * (s - 1.0);
-      }
-      if (p > 0.0) q = -q;
-      p = std::abs(p);
-      if (2.0 * p < std::min(3.0 * m * q - std::abs(tol * q), std::abs(e * q))) {
-        e = d;
-        d = p / q;
-      } else {
-        d = e = m;  // interpolation would leave the bracket or converge slowly: bisect
-      }
-    } else {
-      d = e = m;
-    }
-    a = b;
-    fa = fb;
-    b += std::abs(d) > tol ? d : std::copysign(tol, m);
-    fb = f(b);
-  }
-  return b;
-}
-
-// A point of (a, b) where sign * g <= 0, given sign * g > 0 at both ends, or nothing. Probes the
-// Hermite fit's guess first, then golden-section minimises sign * g (stopping at the first
-// non-positive value).
-template <class G>
-std::optional<double> find_dip(G&& g, double a, double b, double guess, double sign) {
-  if (sign * g(guess) <= 0.0) return guess;
-  constexpr double kGolden = 0.3819660112501051;  // (3 - sqrt 5) / 2
-  double lo = a, hi = b;
-  double x1 = lo + kGolden * (hi - lo), x2 = hi - kGolden * (hi - lo);
-  double g1 = sign * g(x1), g2 = sign * g(x2);
-  const double stop = 1e-9 * (b - a);
-  for (int iteration = 0; iteration < kMaxIterations && (g1 > 0.0 && g2 > 0.0); ++iteration) {
-    if (hi - lo <= stop) return std::nullopt;
-    if (g1 < g2) {
-      hi = x2;
-      x2 = x1;
-      g2 = g1;
-      x1 = lo + kGolden * (hi - lo);
-      g1 = sign * g(x1);
-    } else {
-      lo = x1;
-      x1 = x2;
-      g1 = g2;
-      x2 = hi - kGolden * (hi - lo);
-      g2 = sign * g(x2);
-    }
-  }
-  if (g1 <= 0.0) return x1;
-  if (g2 <= 0.0) return x2;
-  return std::nullopt;
-}
-
-// Does f' have a zero pair hidden between two samples where it has one sign? The cubic Hermite
-// interpolant of f from (v, dv) at both ends has a quadratic derivative; returns its interior
-// extremum when that comes close to zero, relative to the end values.
-std::optional<double> hermite_dip_guess(const GridPoint& p, const GridPoint& q) {
-  const double h = q.s - p.s;
-  const double m0 = h * p.dv, m1 = h * q.dv, delta = q.v - p.v;
-  const double a = 3.0 * (m0 + m1) - 6.0 * delta;  // p'(tau) = a tau^2 + b tau + m0, tau in [0,1]
-  const double b = 6.0 * delta - 4.0 * m0 - 2.0 * m1;
-  if (!(a != 0.0) || !std::isfinite(a) || !std::isfinite(b)) return std::nullopt;
-  const double tau = -b / (2.0 * a);
-  if (!(tau > 0.0 && tau < 1.0)) return std::nullopt;
-  const double extremum = m0 + tau * (b + tau * a);
-  const double sign = p.dv > 0.0 ? 1.0 : -1.0;
-  if (!(sign * extremum < kDipFraction * std::min(std::abs(m0), std::abs(m1))))
-    return std::nullopt;
-  return p.s + tau * h;
-}
-
-// All roots of a function v(s) on the grid's span. grid(i) gives sampled values and slopes for
-// i = first..last (s increasing), eval(s) the same anywhere, near_zero(s, v) whether a value at a
-// critical point is zero to rounding. Sign changes of v' (and hidden dips found by the Hermite
-// test) are refined to critical points, which with the grid points split the span into pieces
-// where v is monotone; each piece whose ends differ in sign holds exactly one root.
-template <class Grid, class Eval, class NearZero>
-void find_roots(int first, int last, Grid&& grid, Eval&& eval, NearZero&& near_zero,
-                bool skip_end_zeros, std::vector<Root>& roots, SpherePathStats& stats) {
-  auto value = [&](double s) { return eval(s).v; };
-  auto slope = [&](double s) { return eval(s).dv; };
-
-  GridPoint previous = grid(first);
-  double bs = previous.s, bv = previous.v;  // the last breakpoint
-  auto add_breakpoint = [&](double s, double v, bool fold, bool count_zero) {
-    if ((bv < 0.0 && v > 0.0) || (bv > 0.0 && v < 0.0)) {
-      roots.push_back({brent_root(value, bs, s, bv, v), false});
-    } else if (v == 0.0 && count_zero) {
-      roots.push_back({s, fold});
-    }
-    bs = s;
-    bv = v;
-  };
-  auto add_critical = [&](double c) {
-    ++stats.critical_points;
-    double vc = value(c);
-    const bool fold = near_zero(c, vc);
-    if (fold) vc = 0.0;
-    add_breakpoint(c, vc, fold, true);
-  };
-
-  if (previous.v == 0.0 && !skip_end_zeros)
-    roots.push_back({previous.s, previous.dv == 0.0});
-  for (int i = first + 1; i <= last; ++i) {
-    const GridPoint current = grid(i);
-    if ((previous.dv < 0.0 && current.dv > 0.0) || (previous.dv > 0.0 && current.dv < 0.0)) {
-      add_critical(brent_root(slope, previous.s, current.s, previous.dv, current.dv));
-    } else if (previous.dv * current.dv > 0.0) {
-      if (const auto guess = hermite_dip_guess(previous, current)) {
-        ++stats.dip_searches;
-        const double sign = previous.dv > 0.0 ? 1.0 : -1.0;
-        if (const auto m = find_dip(slope, previous.s, current.s, *guess, sign)) {
-          const double dm = slope(*m);
-          if (dm == 0.0) {
-            add_critical(*m);  // f' touches zero: one (degenerate) critical point
-          } else {
-            add_critical(brent_root(slope, previous.s, *m, previous.dv, dm));
-            add_critical(brent_root(slope, *m, current.s, dm, current.dv));
-          }
-        }
-      }
-    }
-    double v = current.v;
-    bool fold = false;
-    if (current.dv == 0.0 && near_zero(current.s, v)) {
-      v = 0.0;
-      fold = true;
-    }
-    add_breakpoint(current.s, v, fold, !(skip_end_zeros && i == last));
-    previous = current;
-  }
-}
+using namespace sphere_paths_detail;
 
 }  // namespace
 
@@ -268,60 +84,80 @@ Residual residual(const S& q, double xa, double rho) {
 
 }  // namespace
 
+namespace {
+
+// Unit complex numbers for the polar angles of the construction: sums and differences of angles
+// become products, so one sincos per evaluation replaces a dozen trigonometric calls (and
+// asin, whose values are never needed, only their sines and cosines).
+struct Turn {
+  double c, s;  // cos, sin
+};
+inline Turn operator*(const Turn& a, const Turn& b) {
+  return {a.c * b.c - a.s * b.s, a.s * b.c + a.c * b.s};
+}
+inline Turn conj(const Turn& a) { return {a.c, -a.s}; }
+inline Turn turn_from_sine(double sine) {  // the angle in [-pi/2, pi/2] with this sine
+  return {std::sqrt(std::max(0.0, (1.0 - sine) * (1.0 + sine))), sine};
+}
+inline Turn doubled(const Turn& a) { return {(a.c - a.s) * (a.c + a.s), 2.0 * a.s * a.c}; }
+
+}  // namespace
+
 SphereLightPaths::State SphereLightPaths::evaluate(const Family& family, double s) const {
   const double n = eta_, d = d_;
   State st;
   st.s = s;
+  const Turn param{std::cos(s), std::sin(s)};
   if (family.kind != Kind::OutOf) {
     // s is the angle on the optically thinner side: the incidence angle t for glass, the internal
-    // angle t' for a bubble. The other angle is then asin(sin s * min(n, 1/n)), smooth on all of
+    // angle t' for a bubble. The other angle has sine sin(s) * min(n, 1/n): smooth on all of
     // [-pi/2, pi/2], and the bubble's total internal reflection is outside the interval.
-    double t, tp, dt, dtp;
+    Turn t, tp;
+    double dt, dtp;
     if (n > 1.0) {
-      t = s;
-      tp = std::asin(std::sin(s) / n);
+      t = param;
+      tp = turn_from_sine(param.s / n);
       dt = 1.0;
-      dtp = std::cos(s) / (n * std::max(std::cos(tp), kMinCosine));
+      dtp = t.c / (n * std::max(tp.c, kMinCosine));
     } else {
-      tp = s;
-      t = std::asin(n * std::sin(s));
+      tp = param;
+      t = turn_from_sine(n * param.s);
       dtp = 1.0;
-      dt = n * std::cos(s) / std::max(std::cos(t), kMinCosine);
+      dt = n * tp.c / std::max(t.c, kMinCosine);
     }
-    const double sin_t = std::sin(t), cos_t = std::cos(t);
     // Emission angle gamma from the axis: d sin gamma = sin t (the impact parameter).
-    const double sg = sin_t / d;
-    const double g = std::asin(std::clamp(sg, -1.0, 1.0));
-    const double dcg = std::sqrt(std::max(0.0, (d - sin_t) * (d + sin_t)));  // d cos gamma
+    const double sg = t.s / d;
+    const double dcg = std::sqrt(std::max(0.0, (d - t.s) * (d + t.s)));  // d cos gamma
+    const Turn g{dcg / d, sg};
     // dgamma/dt = cos t / (d cos gamma); its limit is 1 for a light on the surface at grazing.
-    const double dg = dcg > 0.0 ? cos_t * dt / dcg : dt;
+    const double dg = dcg > 0.0 ? t.c * dt / dcg : dt;
     // |L - P1| = d cos gamma - cos t, without the cancellation for a light near the surface.
-    const double to_entry = dcg + cos_t > 0.0 ? (d - 1.0) * ((d + 1.0) / (dcg + cos_t)) : 0.0;
-    st.ex = -dcg / d;
-    st.ey = sg;
+    const double to_entry = dcg + t.c > 0.0 ? (d - 1.0) * ((d + 1.0) / (dcg + t.c)) : 0.0;
+    st.ex = -g.c;  // emission direction: polar angle pi - gamma
+    st.ey = g.s;
     st.sin_emission = sg;
     st.demission = dg;
-    const double phi1 = t - g;  // polar angle of the entry point
-    st.fx = std::cos(phi1);
-    st.fy = std::sin(phi1);
+    const Turn entry = t * conj(g);  // polar angle t - gamma of the entry point
+    st.fx = entry.c;
+    st.fy = entry.s;
     if (family.kind == Kind::Through) {
       // The chord subtends pi - 2t': exit at pi + (t - gamma - 2t'); each crossing turns the ray
       // by t - t': direction pi + 2(t - t') - gamma.
-      const double exit_offset = t - g - 2.0 * tp;
-      const double dir_offset = 2.0 * (t - tp) - g;
-      st.ox = -std::cos(exit_offset);
-      st.oy = -std::sin(exit_offset);
-      st.ux = -std::cos(dir_offset);
-      st.uy = -std::sin(dir_offset);
+      const Turn exit = entry * conj(doubled(tp));
+      const Turn dir = exit * t;
+      st.ox = -exit.c;
+      st.oy = -exit.s;
+      st.ux = -dir.c;
+      st.uy = -dir.s;
       st.dphi = dt - dg - 2.0 * dtp;
       st.dbeta = 2.0 * (dt - dtp) - dg;
-      st.lead = to_entry + 2.0 * std::cos(tp);
+      st.lead = to_entry + 2.0 * tp.c;
     } else {
-      const double dir_offset = t - tp - g;
+      const Turn dir = entry * conj(tp);  // direction pi + t - t' - gamma
       st.ox = st.fx;
       st.oy = st.fy;
-      st.ux = -std::cos(dir_offset);
-      st.uy = -std::sin(dir_offset);
+      st.ux = -dir.c;
+      st.uy = -dir.s;
       st.dphi = dt - dg;
       st.dbeta = dt - dtp - dg;
       st.lead = to_entry;
@@ -329,36 +165,31 @@ SphereLightPaths::State SphereLightPaths::evaluate(const Family& family, double 
   } else {
     // Light inside at (d, 0), d < 1; s is the emission angle measured from the axis direction
     // +branch (pointing away from C for the forward branch). The internal angle at the exit is
-    // tau = asin(d sin s) (impact parameter), the outgoing angle asin(n sin tau).
+    // tau, sin tau = d sin s (impact parameter); the outgoing angle has sine n sin tau.
     const double sig = family.branch;
-    const double sw = std::sin(s), cw = std::cos(s);
-    const double st1 = d * sw;
-    const double tau = std::asin(st1);
-    const double ct = std::sqrt((1.0 - st1) * (1.0 + st1));
-    const double so = std::clamp(n * st1, -1.0, 1.0);
-    const double tauo = std::asin(so);
-    const double co = std::sqrt(std::max(0.0, (1.0 - so) * (1.0 + so)));
-    const double dtau = d * cw / ct;
-    const double dtauo = n * d * cw / std::max(co, kMinCosine);
-    // Polar angles: exit point branch_base + s - sig tau, outgoing direction that + sig tauo,
-    // where branch_base is 0 or pi (cos(base + a) = sig cos a).
-    const double exit_offset = s - sig * tau;
-    const double dir_offset = s - sig * (tau - tauo);
-    st.ox = sig * std::cos(exit_offset);
-    st.oy = sig * std::sin(exit_offset);
-    st.ux = sig * std::cos(dir_offset);
-    st.uy = sig * std::sin(dir_offset);
+    const Turn tau = turn_from_sine(d * param.s);
+    const Turn tauo = turn_from_sine(std::clamp(n * tau.s, -1.0, 1.0));
+    const double dtau = d * param.c / tau.c;
+    const double dtauo = n * d * param.c / std::max(tauo.c, kMinCosine);
+    // Polar angles: exit point base + s - sig tau, outgoing direction that + sig tauo, where the
+    // branch's base is 0 or pi (cos(base + a) = sig cos a).
+    const Turn exit = param * (sig > 0.0 ? conj(tau) : tau);
+    const Turn dir = exit * (sig > 0.0 ? tauo : conj(tauo));
+    st.ox = sig * exit.c;
+    st.oy = sig * exit.s;
+    st.ux = sig * dir.c;
+    st.uy = sig * dir.s;
     st.dphi = 1.0 - sig * dtau;
     st.dbeta = 1.0 - sig * (dtau - dtauo);
     st.fx = st.ox;
     st.fy = st.oy;
-    st.ex = sig * cw;
-    st.ey = sig * sw;
-    st.sin_emission = sig * sw;
+    st.ex = sig * param.c;
+    st.ey = sig * param.s;
+    st.sin_emission = sig * param.s;
     st.demission = 1.0;
     // Distance to the exit: cos tau - sig d cos s, without cancellation when both are positive.
-    const double toward = sig * d * cw;
-    st.lead = toward > 0.0 ? (1.0 - d) * (1.0 + d) / (ct + toward) : ct - toward;
+    const double toward = sig * d * param.c;
+    st.lead = toward > 0.0 ? (1.0 - d) * (1.0 + d) / (tau.c + toward) : tau.c - toward;
   }
   return st;
 }
@@ -384,8 +215,11 @@ SphereLightPaths::SphereLightPaths(const Vec3& light, const Vec3& centre, double
   const double dist = length(lc);
   d_ = dist / radius;
   axis_ = dist > 0.0 ? lc / dist : Vec3{1, 0, 0};
-  light_inside_ = d_ < 1.0 - kSurfaceTolerance;
-  if (!light_inside_) d_ = std::max(d_, 1.0);  // a light on the surface is projected onto it
+  // No tolerance here: a light just inside the glass sends half its rays straight out through
+  // the nearby surface, one just outside refracts every entering ray at its own position. The
+  // two differ physically, and the light-inside family is well-conditioned up to d = 1.
+  light_inside_ = dist < radius;
+  if (!light_inside_) d_ = std::max(d_, 1.0);  // rounding of dist / radius
   if (straight_) return;
 
   if (light_inside_) {
@@ -462,7 +296,6 @@ void SphereLightPaths::solve(const Family& family, double xa, double rho, bool o
                              const Vec3& axis, const Vec3& e, std::vector<RefractedPath>& out,
                              SpherePathStats& stats) const {
   const auto& samples = family.samples;
-  const int n = int(samples.size()) - 1;
   // Rounding of f: products of unit vectors with coordinates up to |x| (and 1 for the vertex).
   const double tolerance = 32.0 * kEpsilon * (1.0 + std::hypot(xa, rho));
 
@@ -471,21 +304,26 @@ void SphereLightPaths::solve(const Family& family, double xa, double rho, bool o
     return residual(evaluate(family, s).sample(), xa, rho);
   };
 
-  std::vector<Root> roots;
+  // Per-thread scratch: no allocation per query once warm.
+  thread_local std::vector<GridPoint> grid;
+  thread_local std::vector<Root> roots;
+  roots.clear();
+  RootCounts counts;
   if (!on_axis) {
-    stats.samples += uint64_t(n + 1);
+    grid.resize(samples.size());
+    for (size_t i = 0; i < samples.size(); ++i) {
+      const Residual r = residual(samples[i], xa, rho);
+      grid[i] = {samples[i].s, r.f, r.df};
+    }
+    stats.samples += grid.size();
     find_roots(
-        0, n,
-        [&](int i) {
-          const Residual r = residual(samples[i], xa, rho);
-          return GridPoint{samples[i].s, r.f, r.df};
-        },
+        grid,
         [&](double s) {
           const Residual r = full(s);
           return ValueSlope{r.f, r.df};
         },
         [&](double, double v) { return std::abs(v) <= tolerance; }, family.skip_end_zeros,
-        roots, stats);
+        roots, counts);
   } else {
     // On the axis f is odd in s: f(0) = 0 is the axial path, and each other root s stands for a
     // ring (s and -s, all meridional planes). Roots of h = f / sin s on s >= 0 find the rings,
@@ -495,21 +333,25 @@ void SphereLightPaths::solve(const Family& family, double xa, double rho, bool o
       if (sn == 0.0) return ValueSlope{df / cs, 0.0};  // h is even: h'(0) = 0
       return ValueSlope{f / sn, (df * sn - f * cs) / (sn * sn)};
     };
-    stats.samples += uint64_t(n / 2 + 1);
+    grid.clear();
+    for (size_t i = samples.size() / 2; i < samples.size(); ++i) {
+      const Residual r = residual(samples[i], xa, 0.0);
+      const ValueSlope vs = h(samples[i].s, r.f, r.df);
+      grid.push_back({samples[i].s, vs.v, vs.dv});
+    }
+    stats.samples += grid.size();
     find_roots(
-        n / 2, n,
-        [&](int i) {
-          const Residual r = residual(samples[i], xa, 0.0);
-          const ValueSlope vs = h(samples[i].s, r.f, r.df);
-          return GridPoint{samples[i].s, vs.v, vs.dv};
-        },
+        grid,
         [&](double s) {
           const Residual r = full(s);
           return h(s, r.f, r.df);
         },
         [&](double s, double v) { return std::abs(v * std::sin(s)) <= tolerance; },
-        family.skip_end_zeros, roots, stats);
+        family.skip_end_zeros, roots, counts);
   }
+
+  stats.critical_points += counts.critical_points;
+  stats.dip_searches += counts.dip_searches;
 
   auto emit = [&](const State& st, const Residual& r, double focusing, bool singular) {
     if (r.along < -kBehindTolerance) {
@@ -533,7 +375,7 @@ void SphereLightPaths::solve(const Family& family, double xa, double rho, bool o
     path.length = (st.lead + std::max(0.0, r.along)) * radius_;
     if (!std::isfinite(focusing)) singular = true;
     path.singular = singular;
-    path.focusing = singular ? kInfinity : focusing / (radius_ * radius_);
+    path.focusing = singular ? kInfinity : focusing / radius_ / radius_;
     ++stats.paths;
     if (singular) ++stats.singular_paths;
     out.push_back(path);
@@ -555,8 +397,12 @@ void SphereLightPaths::solve(const Family& family, double xa, double rho, bool o
     if (on_axis || root.fold) {
       emit(st, r, kInfinity, true);
     } else {
-      // F = |sin gamma| |dgamma/ds| / (rho |f'|): solid angle sin(gamma) dgamma dpsi over the
-      // area |f'| ds (in the plane) times rho dpsi (around the axis) at x.
+      // F = |sin gamma| |dgamma/ds| / (rho |f'|). The rays of ds around s and of dpsi in azimuth
+      // about the axis leave the light in the solid angle |sin gamma| |dgamma/ds| ds dpsi. At x
+      // they cover, perpendicular to the arriving ray, |f'| ds in the meridional plane (f' is
+      // the rate at which the ray's line sweeps past the fixed x) times rho dpsi across it.
+      // Without refraction f(s) = r sin(gamma - gamma_x) at distance r, so f' = r dgamma/ds at the
+      // root, and rho = r sin gamma: F = 1/r^2.
       emit(st, r, std::abs(st.sin_emission * st.demission) / (rho * std::abs(r.df)), false);
     }
   }
@@ -572,8 +418,8 @@ void SphereLightPaths::straight_path(const Vec3& x, bool x_inside, std::vector<R
   const Vec3 w = dir / len;
   const Vec3 oc = light_ - centre_;
   const double b = dot(oc, w);
-  const double oc_len = length(oc);
-  const double disc = b * b - (oc_len - radius_) * (oc_len + radius_);
+  const double miss = length(oc - w * b);  // the line's distance from C (stable form)
+  const double disc = (radius_ - miss) * (radius_ + miss);
   if (!(disc > 0.0)) return;  // misses or touches the sphere
   const double root = std::sqrt(disc);
   const double t_in = -b - root, t_out = -b + root;
@@ -615,7 +461,10 @@ std::optional<Ray> forward_trace_through_sphere(const Vec3& light, const Vec3& c
   const Vec3 oc = light - centre;
   const double oc_len = length(oc);
   const double b = dot(oc, d);
-  const double disc = b * b - (oc_len - radius) * (oc_len + radius);
+  // R^2 - (distance of the line from C)^2, not b^2 - (|oc|^2 - R^2), which cancels
+  // catastrophically for a distant light (Haines et al., Ray Tracing Gems, ch. 7).
+  const double miss = length(oc - d * b);
+  const double disc = (radius - miss) * (radius + miss);
   if (!(disc >= 0.0)) return std::nullopt;
   Vec3 start, w;
   double chord;

@@ -9,12 +9,14 @@
 // the incidence angle at the entry point, or the internal angle for bubbles, or the emission
 // angle for a light inside the glass). The residual f(s) is the signed distance of x from the
 // last segment's line, and the paths are the roots of f with x in front of the last vertex.
-// f and f' are sampled on a grid of a few hundred s (the x-independent part is precomputed per
-// light, so a query costs ~10 flops per sample); sign changes of f' (and dips of f' hidden
-// between samples, found from a Hermite fit of f) split the grid into monotone pieces that hold
-// at most one root each; each root and each critical point is refined with Brent's method to
-// machine precision. Roots at folds (f = f' = 0) and on the axis (x on the line LC: a ring of
-// paths) are reported once, flagged singular, with infinite focusing.
+// f and f' (analytic) are sampled on a grid of 257 s, Chebyshev-spaced (the x-independent part
+// is tabulated per light, so a sample costs ~10 flops); sign changes of f' (and dips of f'
+// hidden between samples, found from a Hermite fit of f) split the grid into monotone pieces
+// that hold at most one root each; each critical point and each root is refined with Brent's
+// method to machine precision (accel/sphere_paths_roots.h). Roots at folds (f = f' = 0) and on
+// the axis (x on the line LC: a ring of paths) are reported once, flagged singular, with
+// infinite focusing. Entry on the lit side and transmission (no total internal reflection) hold
+// by construction: the parameter interval contains only the rays that enter and leave.
 
 #include <cstddef>
 #include <cstdint>
@@ -49,7 +51,7 @@ struct RefractedPath {
 struct SpherePathStats {
   uint64_t queries = 0;           // receiver points asked for
   uint64_t samples = 0;           // grid samples of f, f' (cheap, from the per-light table)
-  uint64_t evaluations = 0;       // full evaluations of the ray family (refinement, tables)
+  uint64_t evaluations = 0;       // full evaluations of the ray family in refinement
   uint64_t critical_points = 0;   // zeros of f' refined (fold directions)
   uint64_t dip_searches = 0;      // minimisations of |f'| between samples (hidden fold pairs)
   uint64_t roots = 0;             // zeros of f found, before the "x in front" test
@@ -65,20 +67,22 @@ struct SpherePathStats {
 // decimal 1.0001 included), and the one path is the straight segment if it crosses the sphere.
 inline constexpr double kStraightEtaTolerance = 1e-4 * (1.0 + 1e-9);
 
-// Grid samples of the residual per parameter interval. Stable under refinement (tests compare
-// with 16x this); below ~64 hidden fold pairs near the rear surface start to be missed.
+// Grid intervals per parameter interval. Tests find the same paths with 16x as many; measured on
+// 600k receivers around and behind spheres (eta 1.33-4, lights at 1.05 R to 1000 R, focal
+// regions included), even 16 intervals missed none: 256 is a wide margin at a few ns a sample.
 inline constexpr int kDefaultSpherePathSamples = 256;
 
 // The paths from one light through one sphere to any number of receivers. Construction tabulates
-// the ray family (a few hundred evaluations, ~40 us); each query then costs a few microseconds.
-// Immutable after construction: paths() may be called from many threads at once.
+// the ray family (2 x 257 evaluations, ~30 us); a query then costs ~2 us (about 11 full
+// evaluations to refine a critical point and the roots). Immutable after construction:
+// paths() may be called from many threads at once.
 //
 // Conventions and cases:
 // - eta = n_inside / n_outside (> 0). eta < 1 is a bubble: total internal reflection at entry
 //   removes the rays beyond the critical angle. A light inside the glass with eta > 1 loses the
 //   rays beyond the critical angle at exit. Reflected rays are never paths here.
-// - A receiver within 1e-10 R of the surface counts as outside (the light that has crossed it);
-//   so does a light, which is then projected onto the surface if slightly inside.
+// - A receiver within 1e-10 R of the surface counts as outside (the light that has crossed it).
+//   A light is inside iff |L - C| < R, without tolerance (on the surface it is outside).
 // - Light outside: x outside -> paths with 2 crossings; x inside -> 1 crossing. Light inside:
 //   x outside -> 1 crossing; x inside -> no path here (the straight segment, which crosses no
 //   surface, is the caller's unrefracted term u of formula 4).
@@ -133,7 +137,7 @@ class SphereLightPaths {
 
   Vec3 light_, centre_;
   double radius_ = 1.0, eta_ = 1.0;
-  double d_ = 0.0;  // |L - C| / R, after projection onto the surface for a light just inside
+  double d_ = 0.0;  // |L - C| / R
   Vec3 axis_;       // unit, from C towards L (chosen per receiver when the light is at C)
   bool light_inside_ = false;
   bool straight_ = false;
@@ -143,7 +147,8 @@ class SphereLightPaths {
 };
 
 // All refracted paths from a point light through the sphere to x (appended to out). One-shot
-// form of SphereLightPaths: builds only the family x needs (~25 us); use the class for many x.
+// form of SphereLightPaths: tabulates only the family x needs (~15 us a call); use the class
+// for many x.
 void sphere_refracted_paths(const Vec3& light, const Vec3& centre, double radius, double eta,
                             const Vec3& x, std::vector<RefractedPath>& out,
                             SpherePathStats* stats = nullptr);

@@ -210,12 +210,13 @@ class Searcher {
     if (d2 < near2_) out.merge(key, group, d2 < need2_);
   }
 
-  static LatticeCoord coord(int u, int64_t iu, int v, int64_t iv, int w, int64_t iw) {
-    int32_t c[3];
-    c[u] = int32_t(iu);
-    c[v] = int32_t(iv);
-    c[w] = int32_t(iw);
-    return {c[0], c[1], c[2]};
+  // The lattice coordinate with index iu on axis U, iv on axis U + 1 and iw on axis U + 2 (mod
+  // 3); U is a template parameter so that no array is indexed at run time in the inner loop.
+  template <int U>
+  static LatticeCoord coord(int64_t iu, int64_t iv, int64_t iw) {
+    if constexpr (U == 0) return {int32_t(iu), int32_t(iv), int32_t(iw)};
+    if constexpr (U == 1) return {int32_t(iw), int32_t(iu), int32_t(iv)};
+    if constexpr (U == 2) return {int32_t(iv), int32_t(iw), int32_t(iu)};
   }
 
   // Walks the columns along the dominant normal axis w; in each column only the few lattice
@@ -227,9 +228,20 @@ class Searcher {
     int64_t lo[3], hi[3];
     int u;
     ranges(prim, lo, hi, u);
+    if (u == 0)
+      search_triangle<0>(prim, v, lo, hi, slab_lo, slab_hi, out);
+    else if (u == 1)
+      search_triangle<1>(prim, v, lo, hi, slab_lo, slab_hi, out);
+    else
+      search_triangle<2>(prim, v, lo, hi, slab_lo, slab_hi, out);
+  }
+
+  template <int u>
+  void search_triangle(uint32_t prim, const Vec3 v[3], const int64_t lo[3], const int64_t hi[3],
+                       int64_t slab_lo, int64_t slab_hi, ItemPoints& out) const {
     const uint32_t group = groups_.triangle[prim];
     const Vec3 n = cross(v[1] - v[0], v[2] - v[0]);
-    const int w = (u + 2) % 3, vv = (u + 1) % 3;
+    constexpr int w = (u + 2) % 3, vv = (u + 1) % 3;
     const int64_t u_lo = std::max(lo[u], slab_lo), u_hi = std::min(hi[u], slab_hi);
     const double nlen = length(n);
     const bool flat = nlen > 0.0 && std::isfinite(nlen);
@@ -257,7 +269,7 @@ class Searcher {
           w_hi = std::min(w_hi, lattice_.index_at_or_below(w, xw + half) + 1);
         }
         for (int64_t iw = w_lo; iw <= w_hi; ++iw) {
-          const LatticeCoord k = coord(u, iu, vv, iv, w, iw);
+          const LatticeCoord k = coord<u>(iu, iv, iw);
           const Vec3 x = lattice_.point(k);
           if (length_squared(x - centre) >= bound2) continue;
           consider(k, group, out,

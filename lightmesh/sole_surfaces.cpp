@@ -127,6 +127,7 @@ SurfaceGroups group_surfaces(const Scene& scene) {
   std::vector<uint32_t> local(entries.size(), kNoGroup);  // group within the chunk, per entry
   tbb::parallel_for(size_t(0), chunks, [&](size_t c) {
     std::vector<SurfaceGroups::Plane>& planes = chunk_planes[c];
+    planes.reserve(starts[c + 1] - starts[c]);  // at most a group per entry: no regrowth
     struct Reference {
       Vec3 normal;
       double offset;
@@ -137,6 +138,14 @@ SurfaceGroups group_surfaces(const Scene& scene) {
       if (k == starts[c] || entries[k].bucket != entries[k - 1].bucket) {
         bucket_groups.clear();
         bucket_first = planes.size();
+        // Alone in a bucket of valid planes: a group of its own, whose tolerance and area
+        // number_sole_surfaces() computes if it needs them (no vertex fetch in bucket order).
+        if (entries[k].bucket != UINT64_MAX &&
+            (k + 1 == starts[c + 1] || entries[k + 1].bucket != entries[k].bucket)) {
+          local[k] = uint32_t(planes.size());
+          planes.push_back({entries[k].index, 0.0, SurfaceGroups::kSingle});
+          continue;
+        }
       }
       Vec3 v[3];
       tris.get(entries[k].index, v);
@@ -179,8 +188,24 @@ SoleSurfaceTable number_sole_surfaces(const Scene& scene, const SurfaceGroups& g
                                       std::span<const uint32_t> used) {
   const double scale = coordinate_scale(scene);
   const size_t triangles = groups.triangle.size();
-  auto area = [&](uint32_t g) {
-    if (g < groups.planes.size()) return groups.planes[g].area;
+  const Triangles tris(scene);
+  // Area and tolerance of each used plane group, computing those of single-triangle groups
+  // exactly as group_surfaces() would have.
+  std::vector<SurfaceGroups::Plane> plane(used.size());
+  for (size_t i = 0; i < used.size(); ++i) {
+    if (used[i] >= groups.planes.size()) continue;
+    plane[i] = groups.planes[used[i]];
+    if (plane[i].area == SurfaceGroups::kSingle) {
+      Vec3 v[3];
+      tris.get(plane[i].first, v);
+      const TrianglePlane p = plane_of(v, scale);
+      plane[i].tolerance = max_deviation(v, p.normal, p.offset);
+      plane[i].area = p.area;
+    }
+  }
+  auto area = [&](uint32_t i) {  // of used[i]
+    const uint32_t g = used[i];
+    if (g < groups.planes.size()) return plane[i].area;
     const double r = scene.spheres[g - groups.planes.size()].radius;
     return 4.0 * kPi * r * r;
   };
@@ -191,11 +216,10 @@ SoleSurfaceTable number_sole_surfaces(const Scene& scene, const SurfaceGroups& g
   std::vector<uint32_t> order(used.size());
   for (uint32_t i = 0; i < order.size(); ++i) order[i] = i;
   std::sort(order.begin(), order.end(), [&](uint32_t x, uint32_t y) {
-    const double ax = area(used[x]), ay = area(used[y]);
+    const double ax = area(x), ay = area(y);
     return ax != ay ? ax > ay : first(used[x]) < first(used[y]);
   });
 
-  const Triangles tris(scene);
   SoleSurfaceTable out;
   out.id.assign(used.size(), kNoSoleSurface);
   for (size_t rank = 0; rank < order.size() && rank < kNoSoleSurface; ++rank) {
@@ -208,7 +232,7 @@ SoleSurfaceTable number_sole_surfaces(const Scene& scene, const SurfaceGroups& g
       s.kind = SoleSurface::Kind::Plane;
       s.normal = p.normal;
       s.offset = p.offset;
-      s.tolerance = groups.planes[g].tolerance;
+      s.tolerance = plane[order[rank]].tolerance;
     } else {
       const Sphere& sphere = scene.spheres[g - groups.planes.size()];
       s.kind = SoleSurface::Kind::Sphere;

@@ -25,8 +25,11 @@ struct SurfaceGroups {
   struct Plane {
     uint32_t first = 0;      // the group's first triangle (global index): its plane is the group's
     double tolerance = 0.0;  // largest distance of a member's vertex from that plane
-    double area = 0.0;
+    double area = 0.0;       // < 0: a group of triangle `first` alone (see kSingle)
   };
+  // The area of a group of one triangle, nearly every group of a fine mesh: its area and
+  // tolerance are those of that triangle and its own plane, computed only if the group is used.
+  static constexpr double kSingle = -1.0;
   std::vector<uint32_t> triangle;  // group per triangle (meshes in scene order), or kNoGroup
   std::vector<Plane> planes;       // group ids [0, planes.size())
   size_t sphere_count = 0;         // group id planes.size() + i is sphere i

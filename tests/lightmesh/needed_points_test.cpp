@@ -187,5 +187,71 @@ TEST(NeededPoints, SoleSurfaceClassification) {
   EXPECT_GT(with_none, 100u);
 }
 
+// A grid of triangles much smaller than h (a fine mesh, each lattice point near many of them),
+// facing each axis so that every column orientation of the search is used; `bump` makes the
+// grid wavy (every triangle its own plane), 0 keeps it flat (one plane group).
+void add_fine_grid(Scene& scene, int facing, double bump, const Vec3& corner, uint32_t material) {
+  constexpr int kN = 24;
+  const double size = 0.6;
+  std::vector<Vec3> vertices;
+  std::vector<uint32_t> indices;
+  for (int i = 0; i <= kN; ++i)
+    for (int j = 0; j <= kN; ++j) {
+      const double s = size * i / kN, t = size * j / kN;
+      const double height = bump * std::sin(7.0 * s + 3.0 * t) * std::cos(5.0 * t);
+      double c[3];
+      c[(facing + 1) % 3] = s;
+      c[(facing + 2) % 3] = t;
+      c[facing] = height + 0.1 * s;  // tilted a little off the axis as well
+      vertices.push_back(corner + Vec3{c[0], c[1], c[2]});
+    }
+  for (int i = 0; i < kN; ++i)
+    for (int j = 0; j < kN; ++j) {
+      const uint32_t a = uint32_t(i * (kN + 1) + j), b = a + 1, d = a + kN + 1, e = d + 1;
+      indices.insert(indices.end(), {a, b, e, a, e, d});
+    }
+  lmtest::add_mesh(scene, vertices, indices, material);
+}
+
+TEST(NeededPoints, FineMeshesEqualDenseScanAndBruteForceSoleSurfaces) {
+  for (double bump : {0.0, 0.04}) {
+    Scene scene;
+    const uint32_t m = add_material(scene, 0.0);
+    add_fine_grid(scene, 0, bump, {0.0, 0.0, 0.0}, m);
+    add_fine_grid(scene, 1, bump, {0.45, 0.2, 0.1}, m);
+    add_fine_grid(scene, 2, bump, {0.1, 0.5, 0.35}, m);
+    const Lattice lattice(0.1, 1.5);
+    const NeededPoints needed = find_needed_points(scene, lattice);
+    const std::vector<PointKey> expected = dense_scan(scene, lattice);
+    ASSERT_GT(expected.size(), 100u);
+    ASSERT_TRUE(needed.keys == expected) << "bump " << bump;
+    ASSERT_EQ(needed.sole.size(), needed.keys.size());
+    // Brute force: a sole surface exactly where every triangle within the near distance
+    // belongs to one grid, and only a flat grid is one plane.
+    const double near2 = near_distance(scene, lattice) * near_distance(scene, lattice);
+    size_t with_sole = 0;
+    for (size_t i = 0; i < needed.keys.size(); ++i) {
+      const Vec3 x = lattice.point(coord_of(needed.keys[i]));
+      int grids = 0, near_triangles = 0;
+      for (const TriangleMesh& mesh : scene.meshes) {
+        int here = 0;
+        for (size_t t = 0; t < mesh.triangle_count(); ++t) {
+          const uint32_t* k = &mesh.indices[3 * t];
+          here += squared_distance_to_triangle(x, mesh.vertex(k[0]), mesh.vertex(k[1]),
+                                               mesh.vertex(k[2])) < near2;
+        }
+        grids += here > 0;
+        near_triangles += here;
+      }
+      const bool sole = bump == 0.0 ? grids == 1 : grids == 1 && near_triangles == 1;
+      ASSERT_EQ(needed.sole[i] != kNoSoleSurface, sole) << "bump " << bump << " point " << i;
+      with_sole += sole;
+    }
+    if (bump == 0.0) {
+      EXPECT_GT(with_sole, 100u);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace lmm

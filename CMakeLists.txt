@@ -19,6 +19,10 @@ target_compile_options(lmm_flags INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter
   # GCC 12 reports false -Wrestrict positives on "literal" + std::string.
   $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
+  # `#pragma omp simd` reductions vectorise hot loops without -ffast-math (no OpenMP runtime).
+  -fopenmp-simd
+  # errno from sqrt/pow is never read; without this GCC keeps a scalar path in vector loops.
+  -fno-math-errno
   $<$<CONFIG:Release>:-O3>
   $<$<BOOL:${LMM_NATIVE}>:-march=native>)
 target_include_directories(lmm_flags INTERFACE ${PROJECT_SOURCE_DIR})

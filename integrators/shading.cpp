@@ -1,5 +1,6 @@
 #include "integrators/shading.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace lmm {
@@ -29,20 +30,20 @@ Rgb local_illumination(const ShadingPoint& sp, const PointLight& light, const Ve
   Rgb reflected = m.colour * (m.kd * n_dot_l);
   if (m.ks > 0.0) {
     const double r_dot_v = dot(reflect(-to_light, sp.normal), sp.to_viewer);
-    if (r_dot_v > 0.0) reflected += Rgb(m.ks * std::pow(r_dot_v, m.exponent));
+    if (r_dot_v > 0.0) reflected += Rgb(m.ks * phong_power(r_dot_v, m.exponent));
   }
   return light.intensity * reflected * light_falloff(light, distance);
 }
 
 LightTable::LightTable(const std::vector<PointLight>& lights) {
   for (const PointLight& light : lights) {
-    x.push_back(light.position.x);
-    y.push_back(light.position.y);
-    z.push_back(light.position.z);
-    r.push_back(light.intensity.r);
-    g.push_back(light.intensity.g);
-    b.push_back(light.intensity.b);
-    inverse_square.push_back(light.falloff == Falloff::InverseSquare ? 1 : 0);
+    x.push_back(float(light.position.x));
+    y.push_back(float(light.position.y));
+    z.push_back(float(light.position.z));
+    r.push_back(float(light.intensity.r));
+    g.push_back(float(light.intensity.g));
+    b.push_back(float(light.intensity.b));
+    inverse_square.push_back(light.falloff == Falloff::InverseSquare ? 1.0f : 0.0f);
   }
 }
 
@@ -50,39 +51,82 @@ bool reflects_no_direct_light(const Material& m) {
   return (m.kd == 0.0 || m.colour.is_black()) && m.ks == 0.0;
 }
 
+double phong_power(double x, double exponent) {
+  // Phong exponents are nearly always whole numbers: square-and-multiply is exact to rounding
+  // and several times faster than std::pow, which dominated the many-light shading loop.
+  if (exponent >= 1.0 && exponent <= 4096.0 && exponent == std::floor(exponent)) {
+    unsigned e = unsigned(exponent);
+    double result = 1.0, base = x;
+    while (e) {
+      if (e & 1u) result *= base;
+      base *= base;
+      e >>= 1;
+    }
+    return result;
+  }
+  return std::pow(x, exponent);
+}
+
 Rgb weighted_local_illumination(const ShadingPoint& sp, const LightTable& lights,
                                 std::span<const double> weights) {
   const Material& m = *sp.material;
-  const Vec3 p = sp.surface.position, n = sp.normal, v = sp.to_viewer;
-  const double n_dot_v = dot(n, v);
-  // Diffuse and specular sums kept apart so that the material's factors multiply once.
-  double dr = 0, dg = 0, db = 0, sr = 0, sg = 0, sb = 0;
-  for (size_t i = 0; i < lights.size(); ++i) {
-    const double w = weights[i];
-    if (w <= 0.0) continue;
-    const double dx = lights.x[i] - p.x, dy = lights.y[i] - p.y, dz = lights.z[i] - p.z;
-    const double d2 = dx * dx + dy * dy + dz * dz;
-    const double inv_d = 1.0 / std::sqrt(d2);
-    const double n_dot_l = (n.x * dx + n.y * dy + n.z * dz) * inv_d;
-    if (n_dot_l <= 0.0) continue;
-    const double scale = w * (lights.inverse_square[i] ? inv_d * inv_d : 1.0);
-    const double diffuse = scale * n_dot_l;
-    dr += diffuse * lights.r[i];
-    dg += diffuse * lights.g[i];
-    db += diffuse * lights.b[i];
-    if (m.ks > 0.0) {
-      // r.v with r = reflect(-l, n) = 2 (n.l) n - l.
-      const double l_dot_v = (dx * v.x + dy * v.y + dz * v.z) * inv_d;
-      const double r_dot_v = 2.0 * n_dot_l * n_dot_v - l_dot_v;
-      if (r_dot_v > 0.0) {
-        const double specular = scale * std::pow(r_dot_v, m.exponent);
-        sr += specular * lights.r[i];
-        sg += specular * lights.g[i];
-        sb += specular * lights.b[i];
-      }
-    }
+  const size_t count = lights.size();
+  thread_local std::vector<float> lane_weight, lane_n_dot_l, lane_inv_d;
+  lane_weight.resize(count);
+  lane_n_dot_l.resize(count);
+  lane_inv_d.resize(count);
+  const float px = float(sp.surface.position.x), py = float(sp.surface.position.y),
+              pz = float(sp.surface.position.z);
+  const float nx = float(sp.normal.x), ny = float(sp.normal.y), nz = float(sp.normal.z);
+  for (size_t i = 0; i < count; ++i) lane_weight[i] = float(weights[i]);
+
+  // Diffuse term of every light at once, branch-free so that it vectorises: a light with weight
+  // 0 or behind the surface contributes an exact 0. The reduction order is fixed at compile time,
+  // so results do not depend on threads.
+  float dr = 0, dg = 0, db = 0;
+  const float* __restrict X = lights.x.data();
+  const float* __restrict Y = lights.y.data();
+  const float* __restrict Z = lights.z.data();
+  const float* __restrict R = lights.r.data();
+  const float* __restrict G = lights.g.data();
+  const float* __restrict B = lights.b.data();
+  const float* __restrict square = lights.inverse_square.data();
+  const float* __restrict w = lane_weight.data();
+  float* __restrict ndl_out = lane_n_dot_l.data();
+  float* __restrict inv_d_out = lane_inv_d.data();
+#pragma omp simd reduction(+ : dr, dg, db)
+  for (size_t i = 0; i < count; ++i) {
+    const float dx = X[i] - px, dy = Y[i] - py, dz = Z[i] - pz;
+    const float inv_d = 1.0f / std::sqrt(dx * dx + dy * dy + dz * dz);
+    const float n_dot_l = std::max(0.0f, (nx * dx + ny * dy + nz * dz) * inv_d);
+    const float falloff = square[i] * (inv_d * inv_d) + (1.0f - square[i]);
+    const float s = w[i] * falloff * n_dot_l;
+    dr += s * R[i];
+    dg += s * G[i];
+    db += s * B[i];
+    ndl_out[i] = n_dot_l;
+    inv_d_out[i] = inv_d;
   }
-  return Rgb(dr, dg, db) * m.colour * m.kd + Rgb(sr, sg, sb) * m.ks;
+  Rgb result = Rgb(dr, dg, db) * m.colour * m.kd;
+  if (m.ks <= 0.0) return result;
+
+  // Specular term, only where it can be non-zero: r.v with r = reflect(-l, n) = 2 (n.l) n - l.
+  const Vec3 v = sp.to_viewer;
+  const double n_dot_v = dot(sp.normal, v);
+  double sr = 0, sg = 0, sb = 0;
+  for (size_t i = 0; i < count; ++i) {
+    if (!(w[i] > 0.0f && ndl_out[i] > 0.0f)) continue;
+    const double inv_d = inv_d_out[i];
+    const double l_dot_v = ((X[i] - px) * v.x + (Y[i] - py) * v.y + (Z[i] - pz) * v.z) * inv_d;
+    const double r_dot_v = 2.0 * ndl_out[i] * n_dot_v - l_dot_v;
+    if (r_dot_v <= 0.0) continue;
+    const double falloff = square[i] * (inv_d * inv_d) + (1.0 - square[i]);
+    const double specular = w[i] * falloff * phong_power(r_dot_v, m.exponent);
+    sr += specular * R[i];
+    sg += specular * G[i];
+    sb += specular * B[i];
+  }
+  return result + Rgb(sr, sg, sb) * m.ks;
 }
 
 }  // namespace lmm

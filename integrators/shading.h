@@ -32,13 +32,17 @@ double light_falloff(const PointLight& light, double distance);
 Rgb local_illumination(const ShadingPoint& sp, const PointLight& light, const Vec3& to_light,
                        double distance);
 
-// The scene's lights as arrays, for the per-shading-point loop over many lights.
+// x^exponent for the Phong term (x in [0,1]).
+double phong_power(double x, double exponent);
+
+// The scene's lights as float arrays, for the per-shading-point loop over many lights: with
+// formula (5) that loop is most of LMM's render time, and float lanes vectorise twice as wide.
 struct LightTable {
   explicit LightTable(const std::vector<PointLight>& lights);
   size_t size() const { return x.size(); }
-  std::vector<double> x, y, z;  // positions
-  std::vector<double> r, g, b;  // intensities
-  std::vector<uint8_t> inverse_square;
+  std::vector<float> x, y, z;  // positions
+  std::vector<float> r, g, b;  // intensities
+  std::vector<float> inverse_square;  // 1 for inverse-square falloff, 0 for none
 };
 
 // True when Q(i,P) is zero for every light whatever its position (no diffuse, no specular term),

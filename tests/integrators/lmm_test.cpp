@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <vector>
 
 #include "accel/ray_tracer.h"
@@ -25,15 +26,27 @@ struct Rendered {
   RenderCounters counters;
 };
 
-Rendered render(const Scene& scene, const std::string& method, double step, double kl = 1.5,
-                TileRenderOptions options = {}) {
-  const auto tracer = make_embree_tracer(scene);
+// A tracer and a prepared integrator (for LMM: its light mesh built) for the scene.
+struct Prepared {
+  std::unique_ptr<RayTracer> tracer;
+  std::unique_ptr<Integrator> integrator;
+};
+
+Prepared prepare(const Scene& scene, const std::string& method, double step, double kl) {
+  Prepared p;
+  p.tracer = make_embree_tracer(scene);
   IntegratorSettings settings;
   settings.light_mesh = {step, kl};
-  const auto integrator = make_integrator(method, scene, *tracer, settings);
+  p.integrator = make_integrator(method, scene, *p.tracer, settings);
   Stats stats;
-  integrator->prepare(stats);
-  TileRenderResult r = render_tiles(scene, *tracer, integrator->direct_lighting(), options);
+  p.integrator->prepare(stats);
+  return p;
+}
+
+Rendered render(const Scene& scene, const std::string& method, double step, double kl = 1.5,
+                TileRenderOptions options = {}) {
+  const Prepared p = prepare(scene, method, step, kl);
+  TileRenderResult r = render_tiles(scene, *p.tracer, p.integrator->direct_lighting(), options);
   return {std::move(r.image), r.counters};
 }
 
@@ -105,12 +118,9 @@ TEST(LightMeshProperties, P1IdenticalFarFromShadowBoundaries) {
 // unshadowed light: RRTA steps from 0 to 1, LMM ramps.
 std::vector<double> shadow_profile(const Scene& scene, const std::string& method, double step,
                                    double kl, const std::vector<double>& xs, double z) {
-  const auto tracer = make_embree_tracer(scene);
-  IntegratorSettings settings;
-  settings.light_mesh = {step, kl};
-  const auto integrator = make_integrator(method, scene, *tracer, settings);
-  Stats stats;
-  integrator->prepare(stats);
+  const Prepared p = prepare(scene, method, step, kl);
+  const RayTracer* tracer = p.tracer.get();
+  const Integrator* integrator = p.integrator.get();
   std::vector<double> profile;
   for (double x : xs) {
     const Ray down{{x, 0.05, z}, {0, -1, 0}};

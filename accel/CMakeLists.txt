@@ -5,7 +5,10 @@ add_library(lmm_accel STATIC
   embree_filters.cpp
   brute_force_tracer.cpp
   raw_throughput.cpp
-  sphere_paths.cpp)
+  sphere_paths.cpp
+  light_path_trace.cpp
+  path_wavefront.cpp
+  light_paths.cpp)
 target_link_libraries(lmm_accel
   PUBLIC lmm_core TBB::tbb
   PRIVATE embree)

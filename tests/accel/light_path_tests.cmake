@@ -1,2 +1,8 @@
-# Exact refracted light paths through one sphere (accel/sphere_paths.h).
-lmm_test(light_path_tests SOURCES sphere_paths_test.cpp sphere_paths_caustics_test.cpp LIBS lmm_accel)
+# Refracted light paths: the exact one-sphere solver (accel/sphere_paths.h) and the general
+# finder (accel/light_paths.h).
+lmm_test(light_path_tests SOURCES
+  sphere_paths_test.cpp
+  sphere_paths_caustics_test.cpp
+  light_paths_test.cpp
+  test_scenes.cpp
+  LIBS lmm_accel)

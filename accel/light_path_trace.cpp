@@ -1,0 +1,216 @@
+#include "accel/light_path_trace.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "accel/sphere_paths.h"
+
+namespace lmm {
+
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+// A ray that keeps re-hitting surfaces it has already crossed (a ray in the plane of a triangle)
+// gives up after this many hits instead of looping.
+constexpr int kMaxHitsPerRay = 4096;
+
+uint64_t mix(uint64_t h, uint64_t v) {
+  h ^= v + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
+  h ^= h >> 31;
+  h *= 0xbf58476d1ce4e5b9ull;
+  h ^= h >> 27;
+  return h;
+}
+
+// The roots of |o + t d - c| = r for unit d, in double, from the distance of the centre to the
+// line (no cancellation for small spheres far away).
+bool sphere_line_roots(const Vec3& o, const Vec3& d, const Vec3& c, double r, double& t0,
+                       double& t1) {
+  const Vec3 f = o - c;
+  const double b = dot(f, d);
+  const Vec3 l = f - d * b;
+  const double disc = r * r - dot(l, l);
+  if (disc < 0.0) return false;
+  const double q = -(b + std::copysign(std::sqrt(disc), b));
+  if (q == 0.0) {
+    t0 = t1 = 0.0;
+    return true;
+  }
+  const double ta = (dot(f, f) - r * r) / q, tb = q;
+  t0 = std::min(ta, tb);
+  t1 = std::max(ta, tb);
+  return true;
+}
+
+}  // namespace
+
+bool refracts(const Material& m) {
+  return m.kt > 0.0 && std::abs(m.eta - 1.0) > kStraightEtaTolerance;
+}
+
+struct RefractiveTracer::Crossing {
+  double t = 0.0;
+  Vec3 position;
+  Vec3 geometric_normal;  // outward
+  Vec3 shading_normal;    // same side as geometric_normal
+  uint32_t material = 0;
+  double error_scale = 0.0;
+  bool faceted = false;  // a mesh without vertex normals
+};
+
+RefractiveTracer::RefractiveTracer(const Scene& scene, const RayTracer& tracer, int max_crossings)
+    : scene_(scene), tracer_(tracer), max_crossings_(std::max(0, max_crossings)) {
+  Bounds3 b = scene.bounds();
+  for (const PointLight& light : scene.lights) b.extend(light.position);
+  scale_ = b.empty() ? 1.0 : std::max(b.extent(), 1e-300);
+}
+
+bool RefractiveTracer::locate(const Ray& ray, const SurfaceHit& hit, Crossing& c) const {
+  const Vec3& o = ray.origin;
+  const Vec3& d = ray.direction;
+  if (hit.kind == ShapeKind::Sphere) {
+    const Sphere& s = scene_.spheres[hit.shape];
+    double t0 = 0, t1 = 0;
+    c.t = hit.t;
+    if (sphere_line_roots(o, d, s.centre, s.radius, t0, t1)) {
+      if (t0 > ray.tmin)
+        c.t = t0;
+      else if (t1 > ray.tmin)
+        c.t = t1;
+    }
+    const Vec3 n = normalize(o + d * c.t - s.centre);
+    c.position = s.centre + n * s.radius;
+    c.geometric_normal = c.shading_normal = n;
+    c.material = s.material;
+    c.error_scale = max_abs_component(s.centre) + s.radius;
+    return true;
+  }
+  const TriangleMesh& mesh = scene_.meshes[hit.shape];
+  const uint32_t* tri = &mesh.indices[3 * size_t(hit.primitive)];
+  const Vec3 p0 = mesh.vertex(tri[0]), p1 = mesh.vertex(tri[1]), p2 = mesh.vertex(tri[2]);
+  const Vec3 e1 = p1 - p0, e2 = p2 - p0;
+  const Vec3 n = cross(e1, e2);
+  const double denom = dot(d, n);
+  // The plane intersection in double; the tracer's float t only picked the triangle.
+  c.t = denom != 0.0 ? dot(p0 - o, n) / denom : hit.t;
+  if (!std::isfinite(c.t)) c.t = hit.t;
+  const Vec3 p = o + d * c.t;
+  // Barycentrics of the plane point, clamped into the triangle: a float hit on an edge may lie a
+  // rounding error outside the triangle it reported.
+  const Vec3 w = p - p0;
+  const double d00 = dot(e1, e1), d01 = dot(e1, e2), d11 = dot(e2, e2);
+  const double d20 = dot(w, e1), d21 = dot(w, e2);
+  const double det = d00 * d11 - d01 * d01;
+  double u = hit.u, v = hit.v;
+  if (det > 0.0) {
+    u = (d11 * d20 - d01 * d21) / det;
+    v = (d00 * d21 - d01 * d20) / det;
+  }
+  u = std::clamp(u, 0.0, 1.0);
+  v = std::clamp(v, 0.0, 1.0 - u);
+  c.position = p;
+  c.geometric_normal = normalize(n);
+  c.shading_normal = c.geometric_normal;
+  c.faceted = !mesh.has_normals();
+  if (mesh.has_normals()) {
+    auto normal = [&](uint32_t i) {
+      return Vec3{mesh.normals[3 * i], mesh.normals[3 * i + 1], mesh.normals[3 * i + 2]};
+    };
+    const Vec3 ns = normal(tri[0]) * (1.0 - u - v) + normal(tri[1]) * u + normal(tri[2]) * v;
+    const double len = length(ns);
+    if (len > 0.0 && std::isfinite(len)) {
+      c.shading_normal = ns / len;
+      if (dot(c.shading_normal, c.geometric_normal) < 0.0) c.geometric_normal = -c.geometric_normal;
+    }
+  }
+  c.material = mesh.material;
+  c.error_scale = std::max({max_abs_component(p0), max_abs_component(p1), max_abs_component(p2),
+                            length(e1), length(e2)});
+  return std::isfinite(c.position.x + c.position.y + c.position.z);
+}
+
+void RefractiveTracer::trace(const Vec3& origin, const Vec3& direction, LightRayTrace& out) const {
+  out.clear();
+  TracedSegment segment;
+  segment.origin = origin;
+  segment.direction = direction;
+  segment.key = 0x243f6a8885a308d3ull;
+  Ray ray{origin, direction, 0.0, kInfinity};
+  int refracting = 0;
+  bool have_last = false;
+  SurfaceHit last;  // the surface the ray last crossed: a plane is never hit twice by a line
+  auto finish = [&](double length, TraceEnd end) {
+    segment.length = length;
+    segment.passes_end = uint32_t(out.passes.size());
+    out.segments.push_back(segment);
+    out.end = end;
+  };
+  for (int hits = 0; hits < kMaxHitsPerRay; ++hits) {
+    const SurfaceHit hit = tracer_.intersect(ray);
+    if (!hit.hit) return finish(kInfinity, TraceEnd::Escaped);
+    if (have_last && hit.kind == ShapeKind::Mesh && last.kind == ShapeKind::Mesh &&
+        hit.shape == last.shape && hit.primitive == last.primitive) {
+      ray.tmin = std::nextafter(std::max(hit.t, ray.tmin), kInfinity);
+      continue;
+    }
+    Crossing c;
+    if (!locate(ray, hit, c)) return finish(hit.t, TraceEnd::Blocked);
+    const Material& m = scene_.materials[c.material];
+    if (!(m.kt > 0.0)) return finish(c.t, TraceEnd::Blocked);
+    const double offset = kRelativeSpawnOffset * c.error_scale;
+    last = hit;
+    have_last = true;
+    if (!refracts(m)) {
+      out.passes.push_back({c.t, m.kt});
+      ray.tmin = std::max(c.t, ray.tmin) + offset;
+      continue;
+    }
+    const double length_here = c.t;
+    if (refracting == max_crossings_) return finish(length_here, TraceEnd::CrossingLimit);
+    const Vec3 d = ray.direction;
+    const bool entering = dot(d, c.geometric_normal) < 0.0;
+    const Vec3 facing = entering ? c.shading_normal : -c.shading_normal;
+    if (dot(d, facing) >= 0.0) return finish(length_here, TraceEnd::GrazingNormal);
+    Vec3 bent;
+    if (!refract(d, facing, entering ? 1.0 / m.eta : m.eta, bent))
+      return finish(length_here, TraceEnd::TotalInternalReflection);
+    bent = normalize(bent);
+    // The interpolated normal may send the ray back to the side it came from.
+    if ((dot(bent, c.geometric_normal) < 0.0) != entering)
+      return finish(length_here, TraceEnd::GrazingNormal);
+
+    double through = segment.transmittance * m.kt;
+    for (size_t p = segment.passes_begin; p < out.passes.size(); ++p) through *= out.passes[p].kt;
+    const RefractorId id{hit.kind, hit.shape};
+    segment.length = length_here;
+    segment.passes_end = uint32_t(out.passes.size());
+    out.segments.push_back(segment);
+
+    TracedSegment next;
+    next.origin = c.position;
+    next.direction = bent;
+    next.transmittance = through;
+    next.passes_begin = next.passes_end = uint32_t(out.passes.size());
+    const uint64_t tag = (uint64_t(hit.kind) << 62) ^ (uint64_t(hit.shape) << 31) ^
+                         (uint64_t(entering) << 30) ^ (c.faceted ? hit.primitive : 0u);
+    next.key = mix(segment.key, tag);
+    next.first_refractor = refracting == 0 ? id : segment.first_refractor;
+    next.one_refractor = refracting == 0 || (segment.one_refractor && segment.first_refractor == id);
+    next.path_length = segment.path_length + length_here;
+    segment = next;
+    ++refracting;
+    ray = Ray{c.position, bent, offset, kInfinity};
+  }
+  finish(ray.tmin, TraceEnd::Blocked);
+}
+
+double RefractiveTracer::transmittance_at(const LightRayTrace& trace, size_t k, double t) const {
+  const TracedSegment& s = trace.segments[k];
+  double value = s.transmittance;
+  for (uint32_t p = s.passes_begin; p < s.passes_end; ++p)
+    if (trace.passes[p].t < t - end_tolerance()) value *= trace.passes[p].kt;
+  return value;
+}
+
+}  // namespace lmm

@@ -31,19 +31,29 @@ struct Variant {
   std::string method;
   double step = 0.0;  // LMM only
   double kl = 1.5;
+  ShadowMode shadows = ShadowMode::Straight;
+  CausticWeight weight = CausticWeight::Paper;
 
-  std::string key() const { return fmt::format("{}_{}_{}_{}", scene, method, step, kl); }
+  std::string shadow_name() const {
+    if (shadows == ShadowMode::Straight) return "straight";
+    return weight == CausticWeight::Paper ? "refracted" : "refracted_physical";
+  }
+  std::string key() const { return file_stem(); }
   std::string file_stem() const {
     const std::string stem = std::filesystem::path(scene).stem().string();
-    if (method == "rrta") return stem + "_rrta_straight";
-    return fmt::format("{}_lmm_straight_h{}_kl{}", stem, step, kl);
+    if (method == "rrta") return stem + "_rrta_" + shadow_name();
+    return fmt::format("{}_lmm_{}_h{}_kl{}", stem, shadow_name(), step, kl);
   }
+  // The error reference of an LMM render: RRTA of the same scene and shadow paths.
+  Variant reference() const { return {scene, "rrta", 0.0, 1.5, shadows, weight}; }
 };
 
 struct Figure {
   int number;
   std::string title;
   std::vector<Variant> variants;
+  std::string sheet;  // file name; default figure<number>.png
+  int columns = 4;
 };
 
 std::vector<Figure> paper_figures() {
@@ -51,11 +61,25 @@ std::vector<Figure> paper_figures() {
   auto lmm = [](double h, double kl = 1.5, const char* scene = "spheres.json") {
     return Variant{scene, "lmm", h, kl};
   };
+  auto refracted = [](Variant v, CausticWeight w = CausticWeight::Paper) {
+    v.shadows = ShadowMode::Refracted;
+    v.weight = w;
+    return v;
+  };
+  const Variant three_rrta{"three_spheres.json", "rrta"};
+  const Variant three_lmm = lmm(0.15, 1.5, "three_spheres.json");
   return {
       {1, "Figure 1: RRTA, shadow rays without refraction", {rrta}},
+      {2, "Figure 2: RRTA, shadow paths with refraction (paper weight; physical weight beside)",
+       {refracted(rrta), refracted(rrta, CausticWeight::Physical)}},
       {3, "Figure 3: LMM without refraction (h = 0.15, kl = 1.5)", {rrta, lmm(0.15)}},
-      {5, "Figure 5: one opaque and two semitransparent spheres (kt 0.8, 0.4), without refraction",
-       {{"three_spheres.json", "rrta"}, lmm(0.15, 1.5, "three_spheres.json")}},
+      {4, "Figure 4: LMM with refraction (h = 0.15, kl = 1.5; physical weight beside)",
+       {refracted(rrta), refracted(lmm(0.15)), refracted(lmm(0.15), CausticWeight::Physical)}},
+      {0, "Figures 1-4: RRTA / LMM, without / with refraction",
+       {rrta, refracted(rrta), lmm(0.15), refracted(lmm(0.15))}, "figures1-4.png", 2},
+      {5, "Figure 5: one opaque and two semitransparent spheres (kt 0.8, 0.4); top without, "
+          "bottom with refraction",
+       {three_rrta, three_lmm, refracted(three_rrta), refracted(three_lmm)}, "", 2},
       {6, "Figure 6: RRTA and LMM with h = 0.05, 0.15, 0.3 (kl = 1.5)",
        {rrta, lmm(0.05), lmm(0.15), lmm(0.3)}},
       {7, "Figure 7: dependence on the step h (kl = 1.5)",
@@ -94,18 +118,22 @@ void run_figures(const FiguresArgs& args) {
     const Scene scene = load(v.scene);
     RenderJobOptions job;
     job.method = v.method;
+    job.integrator.shadows = v.shadows;
+    job.integrator.caustic_weight = v.weight;
     if (v.method == "lmm") job.light_mesh = LightMeshSettings{v.step, v.kl};
     slot = std::make_unique<Rendered>();
     slot->job = run_render_job(scene, job);
     const RenderJobResult& r = slot->job;
     const double seconds = r.build_seconds + r.prepare_seconds + r.render_seconds;
+    std::string shadows = v.shadows == ShadowMode::Straight ? "straight" : "refracted";
+    if (v.weight == CausticWeight::Physical) shadows += " (physical)";
     if (v.method == "rrta") {
-      slot->label = fmt::format("RRTA, straight shadows\n{:.2f} s", seconds);
+      slot->label = fmt::format("RRTA, {} shadows\n{:.2f} s", shadows, seconds);
     } else {
-      const Rendered& reference = render({v.scene, "rrta"});
+      const Rendered& reference = render(v.reference());
       const ImageComparison e = compare_images(r.image, reference.job.image);
-      slot->label = fmt::format("LMM h = {}, kl = {}\n{:.2f} s, RMSE {:.4f}, PSNR {} dB", v.step,
-                                v.kl, seconds, e.rmse, format_psnr(e.psnr));
+      slot->label = fmt::format("LMM {}, h = {}, kl = {}\n{:.2f} s, RMSE {:.4f}, PSNR {} dB",
+                                shadows, v.step, v.kl, seconds, e.rmse, format_psnr(e.psnr));
     }
     const std::filesystem::path exr = out / (v.file_stem() + ".exr");
     write_exr(exr, r.image, r.metadata);
@@ -117,21 +145,20 @@ void run_figures(const FiguresArgs& args) {
 
   for (const Figure& figure : paper_figures()) {
     if (!wanted.empty() && !wanted.count(figure.number)) continue;
-    std::printf("figure %d\n", figure.number);
+    std::printf("%s\n", figure.number ? fmt::format("figure {}", figure.number).c_str()
+                                        : "figures 1-4");
     std::vector<LabelledImage> sheet;
     for (const Variant& v : figure.variants) {
       const Rendered& r = render(v);
       sheet.push_back({&r.job.image, r.label});
     }
-    const std::filesystem::path sheet_path = out / fmt::format("figure{}.png", figure.number);
+    const std::filesystem::path sheet_path =
+        out / (figure.sheet.empty() ? fmt::format("figure{}.png", figure.number) : figure.sheet);
     std::string warning;
-    write_contact_sheet(sheet_path, sheet, 4, figure.title, &warning);
+    write_contact_sheet(sheet_path, sheet, figure.columns, figure.title, &warning);
     if (!warning.empty()) std::fprintf(stderr, "lmm: warning: %s\n", warning.c_str());
     std::printf("  -> %s\n", sheet_path.string().c_str());
   }
-  std::printf(
-      "figures 2 and 4 (shadow paths with refraction) need --shadows refracted, which is not "
-      "implemented yet\n");
 }
 
 }  // namespace

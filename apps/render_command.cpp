@@ -31,6 +31,10 @@ struct RenderArgs {
   std::string output;
   std::string method = "rrta";
   std::string shadows = "straight";
+  std::string caustic_weight = "paper";
+  int max_crossings = LightPathOptions{}.max_crossings;
+  int path_grid = LightPathOptions{}.wavefront_resolution;
+  bool wavefront_spheres = false;
   std::string resolution;
   int spp = 0;
   int threads = 0;
@@ -72,6 +76,10 @@ void run_render(const RenderArgs& args) {
   RenderJobOptions job;
   job.method = args.method;
   job.integrator.shadows = parse_shadow_mode(args.shadows);
+  job.integrator.caustic_weight = parse_caustic_weight(args.caustic_weight);
+  job.integrator.light_paths.max_crossings = args.max_crossings;
+  job.integrator.light_paths.wavefront_resolution = args.path_grid;
+  job.integrator.light_paths.exact_spheres = !args.wavefront_spheres;
   job.integrator.light_mesh_cache = args.light_mesh_cache;
   job.integrator.progress = progress;
   job.tiles.progress = progress;
@@ -144,6 +152,22 @@ CLI::App* add_render_command(CLI::App& root) {
   cmd->add_option("--shadows", args->shadows,
                   "Shadow paths: straight (product of kt along the segment) or refracted")
       ->capture_default_str();
+  cmd->add_option("--caustic-weight", args->caustic_weight,
+                  "Refracted path weight: paper (product of kt) or physical (times the focusing "
+                  "factor: energy-conserving caustics)")
+      ->capture_default_str();
+  cmd->add_option("--max-crossings", args->max_crossings,
+                  "Refracted mode: refracting surfaces one light path may cross")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  cmd->add_option("--path-grid", args->path_grid,
+                  "Refracted mode: emission directions per side of each light's wavefront onto "
+                  "a refracting mesh")
+      ->check(CLI::Range(2, 4096))
+      ->capture_default_str();
+  cmd->add_flag("--wavefront-spheres", args->wavefront_spheres,
+                "Refracted mode: find paths through analytic spheres with the general wavefront "
+                "solver instead of the exact one (for comparisons)");
   cmd->add_option("--res", args->resolution, "Resolution WIDTHxHEIGHT (overrides the scene)");
   cmd->add_option("--spp", args->spp, "Samples per pixel on a stratified grid")
       ->check(CLI::PositiveNumber);

@@ -1,4 +1,5 @@
 #include "core/shapes.h"
+#include "core/mesh_generator.h"
 
 #include <algorithm>
 #include <cctype>
@@ -147,6 +148,23 @@ void read_sphere(const JsonObjectReader& reader, ShapeContext& context, Scene& s
     if (!is_finite(sphere.centre) || !std::isfinite(sphere.radius))
       fail(*steps, "the transformed sphere is not finite");
   }
+  if (const JsonValue* tessellation = reader.find("tessellation")) {
+    // A UV-sphere mesh with smooth normals instead of the analytic sphere: the same shape
+    // through the triangle code paths (refraction by interpolated normals, for instance).
+    if (!tessellation->is_array() || tessellation->items().size() != 2)
+      fail(*tessellation, "'tessellation' must be [slices, stacks], found " +
+                              tessellation->describe());
+    const int slices = json_int(tessellation->items()[0], "slices");
+    const int stacks = json_int(tessellation->items()[1], "stacks");
+    if (slices < 3 || stacks < 2 || double(slices) * stacks > 5e7)
+      fail(*tessellation, "'tessellation' needs slices >= 3 and stacks >= 2 (and at most 5e7 "
+                          "quads), found " + tessellation->dump());
+    TriangleMesh mesh = make_uv_sphere(sphere.centre, sphere.radius, slices, stacks);
+    mesh.material = sphere.material;
+    mesh.where = sphere.where;
+    scene.meshes.push_back(std::move(mesh));
+    return;
+  }
   scene.spheres.push_back(sphere);
 }
 
@@ -290,7 +308,8 @@ void read_shape(const JsonValue& shape, ShapeContext& context, Scene& scene) {
   const size_t first_mesh = scene.meshes.size();
   if (type == "sphere") {
     read_sphere(
-        JsonObjectReader(shape, "sphere", {"type", "material", "transform", "centre", "radius"}),
+        JsonObjectReader(shape, "sphere", {"type", "material", "transform", "centre", "radius",
+                                            "tessellation"}),
         context, scene);
   } else if (type == "box") {
     read_box(

@@ -5,6 +5,7 @@ add_library(lmm_integrators STATIC
   tile_renderer.cpp
   rrta.cpp
   lmm.cpp
+  light_path_setup.cpp
   integrator_registry.cpp
   render_job.cpp)
 target_link_libraries(lmm_integrators PUBLIC lmm_lightmesh TBB::tbb)

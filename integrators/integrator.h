@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "accel/light_paths.h"
 #include "accel/ray_tracer.h"
 #include "core/colour.h"
 #include "core/scene.h"
@@ -27,10 +28,13 @@ struct RenderCounters {
   uint64_t shading_points = 0;
   uint64_t lattice_fallbacks = 0;    // shading points with an empty interpolation set
   uint64_t interpolation_points = 0; // sum of m over shading points that used the light mesh
+  LightPathCounters paths;           // refracted shadow paths searched at shading points
+  uint64_t path_search_ns = 0;       // thread time in that search (statistics only)
 
   void add(const RenderCounters& o);
   uint64_t rays_traced() const {
-    return primary_rays + reflection_rays + refraction_rays + shadow_rays + segment_tests;
+    return primary_rays + reflection_rays + refraction_rays + shadow_rays + segment_tests +
+           paths.traces;
   }
 };
 
@@ -50,6 +54,8 @@ struct IntegratorSettings {
   ShadowMode shadows = ShadowMode::Straight;
   LightMeshSettings light_mesh;     // from the scene, possibly overridden by flags
   std::string light_mesh_cache;     // empty: no cache file
+  CausticWeight caustic_weight = CausticWeight::Paper;  // refracted mode's path weight
+  LightPathOptions light_paths;     // refracted mode's path search
   bool progress = false;            // progress lines for long preprocessing
 };
 

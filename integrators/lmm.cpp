@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "core/stats.h"
+#include "integrators/light_path_setup.h"
 #include "lightmesh/light_mesh_cache.h"
 #include "lightmesh/value_source.h"
 
@@ -23,7 +24,13 @@ class LmmIntegrator final : public Integrator {
 
   void prepare(Stats& stats) override {
     const Timer timer;
-    const StraightTransmittanceSource source(scene_, tracer_);
+    if (settings_.shadows == ShadowMode::Refracted)
+      paths_ = prepare_light_paths(scene_, tracer_, settings_, stats);
+    const StraightTransmittanceSource straight(scene_, tracer_);
+    std::optional<RefractedPathSource> refracted;
+    if (paths_) refracted.emplace(scene_, *paths_, settings_.caustic_weight);
+    const LatticeValueSource& source =
+        refracted ? static_cast<const LatticeValueSource&>(*refracted) : straight;
     const bool cache_existed = !settings_.light_mesh_cache.empty() &&
                                std::filesystem::exists(settings_.light_mesh_cache);
     LightMeshLoad load =
@@ -36,7 +43,8 @@ class LmmIntegrator final : public Integrator {
     if (!load.note.empty() && cache_existed)
       std::fprintf(stderr, "lmm: %s; recomputed\n", load.note.c_str());
     mesh_.emplace(std::move(load.mesh));
-    lighting_ = std::make_unique<LightMeshLighting>(scene_, tracer_, *mesh_);
+    lighting_ = std::make_unique<LightMeshLighting>(scene_, tracer_, *mesh_, paths_.get(),
+                                                    settings_.caustic_weight);
 
     const LightMeshStats& s = mesh_->stats();
     Stats& section = stats.section("light_mesh");
@@ -51,6 +59,11 @@ class LmmIntegrator final : public Integrator {
     section.set("values_s", computed ? s.preprocessing_seconds : 0.0);
     section.set("segments", computed ? s.preprocessing_segments : uint64_t(0));
     section.set("prepare_s", timer.seconds());
+    if (refracted && computed) {
+      Stats& lattice = stats.section("light_paths").section("lattice");
+      lattice.set("search_s", s.preprocessing_seconds);  // all of the values' time is the search
+      record_light_path_counters(refracted->counters(), lattice);
+    }
   }
 
   const DirectLighting& direct_lighting() const override {
@@ -63,6 +76,7 @@ class LmmIntegrator final : public Integrator {
   const RayTracer& tracer_;
   IntegratorSettings settings_;
   Lattice lattice_;
+  std::unique_ptr<LightPathFinder> paths_;
   std::optional<LightMesh> mesh_;
   std::unique_ptr<LightMeshLighting> lighting_;
 };
@@ -70,8 +84,10 @@ class LmmIntegrator final : public Integrator {
 }  // namespace
 
 LightMeshLighting::LightMeshLighting(const Scene& scene, const RayTracer& tracer,
-                                     const LightMesh& mesh)
-    : scene_(scene), tracer_(tracer), mesh_(mesh), fallback_(scene, tracer), lights_(scene.lights) {}
+                                     const LightMesh& mesh, const LightPathFinder* paths,
+                                     CausticWeight weight)
+    : scene_(scene), tracer_(tracer), mesh_(mesh), fallback_(scene, tracer, paths, weight),
+      lights_(scene.lights) {}
 
 Rgb LightMeshLighting::shade(const ShadingPoint& sp, RenderCounters& counters) const {
   if (reflects_no_direct_light(*sp.material)) return {};
@@ -91,10 +107,6 @@ Rgb LightMeshLighting::shade(const ShadingPoint& sp, RenderCounters& counters) c
 
 std::unique_ptr<Integrator> make_lmm_integrator(const Scene& scene, const RayTracer& tracer,
                                                 const IntegratorSettings& settings) {
-  if (settings.shadows == ShadowMode::Refracted)
-    throw UsageError(
-        "--shadows refracted is not implemented yet: LMM computes lattice values in 'straight' "
-        "mode only (refracted light paths are tracked as issue 4)");
   return std::make_unique<LmmIntegrator>(scene, tracer, settings);
 }
 

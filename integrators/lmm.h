@@ -15,8 +15,11 @@ namespace lmm {
 
 class LightMeshLighting final : public DirectLighting {
  public:
-  // All three must outlive this object.
-  LightMeshLighting(const Scene& scene, const RayTracer& tracer, const LightMesh& mesh);
+  // All must outlive this object. With `paths` (refracted mode) the fallback for an empty
+  // interpolation set is formula (3) instead of (1).
+  LightMeshLighting(const Scene& scene, const RayTracer& tracer, const LightMesh& mesh,
+                    const LightPathFinder* paths = nullptr,
+                    CausticWeight weight = CausticWeight::Paper);
   Rgb shade(const ShadingPoint& point, RenderCounters& counters) const override;
 
  private:

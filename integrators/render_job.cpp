@@ -5,6 +5,8 @@
 #include <memory>
 #include <type_traits>
 
+#include "integrators/light_path_setup.h"
+
 namespace lmm {
 
 RenderJobResult run_render_job(const Scene& scene, const RenderJobOptions& options) {
@@ -29,6 +31,8 @@ RenderJobResult run_render_job(const Scene& scene, const RenderJobOptions& optio
   record("scene_file", scene.source_path);
   record("method", integrator->name());
   record("shadows", std::string(to_string(settings.shadows)));
+  if (settings.shadows == ShadowMode::Refracted)
+    record("caustic_weight", std::string(to_string(settings.caustic_weight)));
   record("width", int64_t(scene.camera.width));
   record("height", int64_t(scene.camera.height));
   record("spp", int64_t(scene.render.samples_per_pixel));
@@ -73,6 +77,13 @@ RenderJobResult run_render_job(const Scene& scene, const RenderJobOptions& optio
   rays.set("render_mrays_per_s",
            out.render_seconds > 0 ? double(c.rays_traced()) / out.render_seconds * 1e-6 : 0.0);
   out.metadata.set("rays_total", double(c.rays_traced()));
+
+  if (c.paths.queries > 0) {
+    Stats& shading_paths = stats.section("light_paths").section("shading");
+    // Summed over threads: divide by the thread count for a share of the render's wall time.
+    shading_paths.set("search_thread_s", double(c.path_search_ns) * 1e-9);
+    record_light_path_counters(c.paths, shading_paths);
+  }
 
   Stats& shading = stats.section("shading");
   shading.set("points", c.shading_points);

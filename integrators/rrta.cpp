@@ -1,8 +1,11 @@
 #include "integrators/rrta.h"
 
+#include <chrono>
+#include <optional>
 #include <vector>
 
 #include "core/error.h"
+#include "integrators/light_path_setup.h"
 
 namespace lmm {
 
@@ -14,21 +17,64 @@ constexpr size_t kBatchShadowRaysFrom = 8;
 
 class RrtaIntegrator final : public Integrator {
  public:
-  RrtaIntegrator(const Scene& scene, const RayTracer& tracer) : lighting_(scene, tracer) {}
+  RrtaIntegrator(const Scene& scene, const RayTracer& tracer, const IntegratorSettings& settings)
+      : scene_(scene), tracer_(tracer), settings_(settings) {
+    // Straight shadows need no preparation; refracted ones need the path finder first.
+    if (settings_.shadows == ShadowMode::Straight) lighting_.emplace(scene_, tracer_);
+  }
   std::string name() const override { return "rrta"; }
-  const DirectLighting& direct_lighting() const override { return lighting_; }
+
+  void prepare(Stats& stats) override {
+    if (settings_.shadows == ShadowMode::Refracted)
+      paths_ = prepare_light_paths(scene_, tracer_, settings_, stats);
+    lighting_.emplace(scene_, tracer_, paths_.get(), settings_.caustic_weight);
+  }
+
+  const DirectLighting& direct_lighting() const override {
+    if (!lighting_)
+      throw Error("internal: refracted RRTA was used before prepare() built its path finder");
+    return *lighting_;
+  }
 
  private:
-  ShadowRayLighting lighting_;
+  const Scene& scene_;
+  const RayTracer& tracer_;
+  IntegratorSettings settings_;
+  std::unique_ptr<LightPathFinder> paths_;
+  std::optional<ShadowRayLighting> lighting_;
 };
 
 }  // namespace
 
-ShadowRayLighting::ShadowRayLighting(const Scene& scene, const RayTracer& tracer)
-    : scene_(scene), tracer_(tracer), lights_(scene.lights) {}
+ShadowRayLighting::ShadowRayLighting(const Scene& scene, const RayTracer& tracer,
+                                     const LightPathFinder* paths, CausticWeight weight)
+    : scene_(scene), tracer_(tracer), paths_(paths), weight_(weight), lights_(scene.lights) {}
+
+Rgb ShadowRayLighting::shade_refracted(const ShadingPoint& sp, RenderCounters& counters) const {
+  thread_local std::vector<LightPath> found;
+  const auto start = std::chrono::steady_clock::now();
+  // The receiver just off the surface on the shaded side, so that the surface itself does not
+  // end the last segment a rounding error early.
+  const Vec3 x = sp.surface.spawn_point(sp.geometric_normal);
+  Rgb sum;
+  for (size_t i = 0; i < scene_.lights.size(); ++i) {
+    found.clear();
+    paths_->find(x, i, found, counters.paths);
+    for (const LightPath& path : found) {
+      const double w = path.weight(weight_);
+      if (!(w > 0.0)) continue;
+      sum += local_illumination(sp, scene_.lights[i], -path.arrival_direction, path.length) * w;
+    }
+  }
+  counters.path_search_ns += uint64_t(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                          std::chrono::steady_clock::now() - start)
+                                          .count());
+  return sum;
+}
 
 Rgb ShadowRayLighting::shade(const ShadingPoint& sp, RenderCounters& counters) const {
   if (reflects_no_direct_light(*sp.material)) return {};
+  if (paths_) return shade_refracted(sp, counters);
   const size_t n_lights = scene_.lights.size();
   thread_local std::vector<double> visibility;
   thread_local std::vector<Segment> segments;
@@ -58,11 +104,7 @@ Rgb ShadowRayLighting::shade(const ShadingPoint& sp, RenderCounters& counters) c
 
 std::unique_ptr<Integrator> make_rrta_integrator(const Scene& scene, const RayTracer& tracer,
                                                  const IntegratorSettings& settings) {
-  if (settings.shadows == ShadowMode::Refracted)
-    throw UsageError(
-        "--shadows refracted is not implemented yet: RRTA renders shadow rays in 'straight' mode "
-        "only (refracted light paths are tracked as issue 4)");
-  return std::make_unique<RrtaIntegrator>(scene, tracer);
+  return std::make_unique<RrtaIntegrator>(scene, tracer, settings);
 }
 
 }  // namespace lmm

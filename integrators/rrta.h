@@ -1,23 +1,33 @@
 #pragma once
-// RRTA: Whitted's recursive ray tracing with point-light shadow rays (formula 1). In `straight`
-// mode V(i,P) is the product of kt over the surfaces crossed by the segment P -> light.
+// RRTA: Whitted's recursive ray tracing with point-light shadow rays. In `straight` mode V(i,P)
+// is the product of kt over the surfaces crossed by the segment P -> light (formula 1); in
+// `refracted` mode every light path refracted by semitransparent surfaces counts (formula 3).
 
 #include <memory>
 
+#include "accel/light_paths.h"
 #include "integrators/integrator.h"
 
 namespace lmm {
 
-// Shadow rays towards every light, through the tracer's straight-segment transmittance. Also the
-// light mesh's fallback when an interpolation set is empty.
+// Shadow rays towards every light: straight-segment transmittance, or with a path finder the sum
+// over refracted paths of V(i,j,P) * Q'(i,j,P) (Q' seen along the last segment, at the path's
+// length). Also the light mesh's fallback when an interpolation set is empty.
 class ShadowRayLighting final : public DirectLighting {
  public:
-  ShadowRayLighting(const Scene& scene, const RayTracer& tracer);
+  // scene, tracer and paths (if given) must outlive this object.
+  ShadowRayLighting(const Scene& scene, const RayTracer& tracer,
+                    const LightPathFinder* paths = nullptr,
+                    CausticWeight weight = CausticWeight::Paper);
   Rgb shade(const ShadingPoint& point, RenderCounters& counters) const override;
 
  private:
+  Rgb shade_refracted(const ShadingPoint& point, RenderCounters& counters) const;
+
   const Scene& scene_;
   const RayTracer& tracer_;
+  const LightPathFinder* paths_;
+  CausticWeight weight_;
   LightTable lights_;
 };
 

@@ -23,6 +23,8 @@ void RenderCounters::add(const RenderCounters& o) {
   shading_points += o.shading_points;
   lattice_fallbacks += o.lattice_fallbacks;
   interpolation_points += o.interpolation_points;
+  paths.add(o.paths);
+  path_search_ns += o.path_search_ns;
 }
 
 TileRenderResult render_tiles(const Scene& scene, const RayTracer& tracer,
@@ -54,7 +56,7 @@ TileRenderResult render_tiles(const Scene& scene, const RayTracer& tracer,
             const int x_end = std::min(width, (tx + 1) * kTileSize);
             for (int y = ty * kTileSize; y < y_end; ++y) {
               for (int x = tx * kTileSize; x < x_end; ++x) {
-                const uint64_t traced_before = counters.shadow_rays + counters.segment_tests;
+                const uint64_t traced_before = counters.shadow_rays + counters.segment_tests + counters.paths.traces;
                 Rgb sum;
                 PrimaryHitInfo first;
                 for (int k = 0; k < spp; ++k) {
@@ -69,7 +71,7 @@ TileRenderResult render_tiles(const Scene& scene, const RayTracer& tracer,
                   for (int c = 0; c < 3; ++c) normal->at(x, y, c) = float(first.normal[c]);
                 }
                 if (traced) {
-                  const uint64_t after = counters.shadow_rays + counters.segment_tests;
+                  const uint64_t after = counters.shadow_rays + counters.segment_tests + counters.paths.traces;
                   traced->set(x, y, float(after - traced_before));
                 }
               }

@@ -16,4 +16,45 @@ uint64_t StraightTransmittanceSource::evaluate(std::span<const Vec3> points, siz
   return points.size();
 }
 
+std::string RefractedPathSource::mode() const {
+  const LightPathOptions& o = paths_.options();
+  // Everything that changes the values enters the cache key.
+  return "refracted/" + std::string(to_string(weight_)) + "/crossings=" +
+         std::to_string(o.max_crossings) + "/grid=" + std::to_string(o.wavefront_resolution) +
+         "/exact_spheres=" + std::to_string(int(o.exact_spheres)) +
+         "/max_gain=" + std::to_string(o.max_focusing_gain);
+}
+
+uint64_t RefractedPathSource::evaluate(std::span<const Vec3> points, size_t light,
+                                       std::span<float> out) const {
+  const PointLight& l = scene_.lights.at(light);
+  LightPathCounters local;
+  std::vector<LightPath> found;
+  for (size_t k = 0; k < points.size(); ++k) {
+    found.clear();
+    paths_.find(points[k], light, found, local);
+    const double distance = length(points[k] - l.position);
+    double v = 0.0;
+    for (const LightPath& p : found) {
+      if (weight_ == CausticWeight::Paper) {
+        v += p.transmittance;
+      } else {
+        const double free = l.falloff == Falloff::InverseSquare
+                                ? 1.0 / (distance * distance)
+                                : 1.0 / (p.length * p.length);
+        v += p.transmittance * p.focusing / free;
+      }
+    }
+    out[k] = float(v);
+  }
+  std::lock_guard lock(mutex_);
+  counters_.add(local);
+  return local.traces;
+}
+
+LightPathCounters RefractedPathSource::counters() const {
+  std::lock_guard lock(mutex_);
+  return counters_;
+}
+
 }  // namespace lmm

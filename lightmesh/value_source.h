@@ -5,10 +5,12 @@
 // values possibly > 1) plugs in through the same interface.
 
 #include <cstdint>
+#include <mutex>
 #include <optional>
 #include <span>
 #include <string>
 
+#include "accel/light_paths.h"
 #include "accel/ray_tracer.h"
 #include "core/scene.h"
 
@@ -51,6 +53,32 @@ class StraightTransmittanceSource final : public LatticeValueSource {
  private:
   const Scene& scene_;
   const RayTracer& tracer_;
+};
+
+// Formula (4) with refraction: v(i, x) = sum over the light paths from light i to x of their
+// weight, relative to an unobstructed light at the straight distance |L - x| (the distance Q of
+// formula 5 uses): the product of kt (paper), times F / falloff(|L - x|) (physical, so that
+// v * Q(i, P) is the path's irradiance). Values may exceed 1 where several paths meet.
+class RefractedPathSource final : public LatticeValueSource {
+ public:
+  // Both must outlive the source.
+  RefractedPathSource(const Scene& scene, const LightPathFinder& paths, CausticWeight weight)
+      : scene_(scene), paths_(paths), weight_(weight) {}
+
+  std::string mode() const override;
+  std::optional<double> max_value() const override { return std::nullopt; }
+  uint64_t evaluate(std::span<const Vec3> points, size_t light,
+                    std::span<float> out) const override;
+
+  // Summed over every evaluate() so far.
+  LightPathCounters counters() const;
+
+ private:
+  const Scene& scene_;
+  const LightPathFinder& paths_;
+  CausticWeight weight_;
+  mutable std::mutex mutex_;
+  mutable LightPathCounters counters_;
 };
 
 }  // namespace lmm

@@ -4,5 +4,6 @@ lmm_test(light_path_tests SOURCES
   sphere_paths_test.cpp
   sphere_paths_caustics_test.cpp
   light_paths_test.cpp
+  light_paths_cases_test.cpp
   test_scenes.cpp
   LIBS lmm_accel)

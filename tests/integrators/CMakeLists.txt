@@ -2,4 +2,5 @@ lmm_test(integrators_tests SOURCES
   analytic_test.cpp
   render_invariants_test.cpp
   lmm_test.cpp
+  refracted_test.cpp
   LIBS lmm_integrators)

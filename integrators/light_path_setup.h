@@ -1,0 +1,29 @@
+#pragma once
+// What both methods do for `--shadows refracted`: build the light-path finder once per scene and
+// report what it found. Formula (3) (RRTA) and formula (4) (LMM preprocessing) both query it.
+
+#include <memory>
+
+#include "accel/light_paths.h"
+#include "core/stats.h"
+#include "integrators/integrator.h"
+
+namespace lmm {
+
+// The finder for refracted mode, or nullptr when the scene has no refracting surface (kt > 0 and
+// eta != 1): then refracted mode is straight mode and no path search runs. Records the setup in
+// stats' "light_paths" section and warns (stderr) about meshes refracting facet by facet.
+std::unique_ptr<LightPathFinder> prepare_light_paths(const Scene& scene, const RayTracer& tracer,
+                                                     const IntegratorSettings& settings,
+                                                     Stats& stats);
+
+// The counters of a search (paths per query, solver work, failures by reason) into `section`.
+void record_light_path_counters(const LightPathCounters& counters, Stats& section);
+
+// Irradiance weight of one path in formula (3) relative to Q' at the path's length and arrival
+// direction: the product of kt (paper), times the focusing gain (physical).
+inline double path_weight(const LightPath& path, CausticWeight weight) {
+  return path.weight(weight);
+}
+
+}  // namespace lmm

@@ -1,0 +1,185 @@
+// `--shadows refracted` in both methods (formulas 3, 4, 5): the refracted light inside a glass
+// sphere's shadow, equality with straight mode where nothing bends light, LMM's convergence to
+// RRTA as h decreases, and a smooth glass mesh of more than 10k triangles.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "core/mesh_generator.h"
+#include "integrators/integrator.h"
+#include "integrators/render_job.h"
+#include "integrators/shading.h"
+#include "test_scenes.h"
+
+namespace lmm {
+namespace {
+
+// A floor, a glass ball of radius 1 at (0, 2, 0) and a light up and to the left: the ball's
+// shadow falls to the right, where rays straight down see the floor.
+Scene glass_ball_scene(double eta, int slices = 0) {
+  Scene scene;
+  scene.name = "glass ball";
+  scene.camera.eye = {3, 20, 0.01};
+  scene.camera.look_at = {3, 0, 0};
+  scene.camera.vertical_fov_degrees = 25;
+  scene.camera.width = 64;
+  scene.camera.height = 48;
+  scene.lights.push_back({{-8, 10, 0}, Rgb(100.0), Falloff::InverseSquare});
+  const uint32_t floor = test::add_material(scene, Material{"floor", Rgb(1.0), 0.8});
+  Material glass{"glass", Rgb(1.0), 0.0, 0.0, 20, 0.0, 0.5, eta};
+  const uint32_t g = test::add_material(scene, glass);
+  test::add_box(scene, {-10, -0.5, -10}, {10, 0, 10}, floor);
+  if (slices == 0) {
+    test::add_sphere(scene, {0, 2, 0}, 1.0, g);
+  } else {
+    TriangleMesh mesh = make_uv_sphere({0, 2, 0}, 1.0, slices, slices / 2);
+    mesh.material = g;
+    scene.meshes.push_back(std::move(mesh));
+  }
+  return scene;
+}
+
+struct Profile {
+  std::vector<double> values;  // direct light at floor points x = 1.2 .. 5.2, z = 0
+  Stats stats;
+};
+
+Profile floor_profile(const Scene& scene, const std::string& method, ShadowMode shadows,
+                      CausticWeight weight = CausticWeight::Paper, double step = 0.15) {
+  const auto tracer = make_embree_tracer(scene);
+  IntegratorSettings settings;
+  settings.shadows = shadows;
+  settings.caustic_weight = weight;
+  settings.light_mesh = {step, 1.5};
+  auto integrator = make_integrator(method, scene, *tracer, settings);
+  Profile p;
+  integrator->prepare(p.stats);
+  RenderCounters counters;
+  for (int i = 0; i <= 80; ++i) {
+    const double x = 1.2 + 4.0 * i / 80.0;
+    const Ray down{{x, 20, 0.013}, {0, -1, 0}};
+    const SurfaceHit hit = tracer->intersect(down);
+    EXPECT_TRUE(hit.hit && hit.kind == ShapeKind::Mesh);
+    const ShadingPoint sp = make_shading_point(scene, down, hit);
+    p.values.push_back(integrator->direct_lighting().shade(sp, counters).r);
+  }
+  return p;
+}
+
+// The refracted spot: inside the straight shadow (where straight mode gives kt^2 * Q) the
+// brightest point of the refracted profile and the darkest (the annulus).
+struct ShadowSpot {
+  double brightest = 0.0, darkest = 1e300;
+};
+
+ShadowSpot spot_in_shadow(const Profile& refracted, const Profile& straight) {
+  const double lit = *std::max_element(straight.values.begin(), straight.values.end());
+  ShadowSpot s;
+  for (size_t i = 0; i < straight.values.size(); ++i) {
+    if (straight.values[i] > 0.8 * lit) continue;  // not in the ball's straight shadow
+    s.brightest = std::max(s.brightest, refracted.values[i]);
+    s.darkest = std::min(s.darkest, refracted.values[i]);
+  }
+  return s;
+}
+
+TEST(RefractedShadows, NothingBendsLightMeansStraightMode) {
+  const Scene scene = glass_ball_scene(1.0);  // kt > 0 but eta 1: attenuation only
+  for (const char* method : {"rrta", "lmm"}) {
+    const Profile a = floor_profile(scene, method, ShadowMode::Straight);
+    const Profile b = floor_profile(scene, method, ShadowMode::Refracted);
+    EXPECT_EQ(a.values, b.values) << method;
+    const Stats* paths = b.stats.find_section("light_paths");
+    ASSERT_NE(paths, nullptr);
+    EXPECT_EQ(paths->number("refractors"), 0.0);
+  }
+}
+
+TEST(RefractedShadows, RrtaShowsALitSpotRingedByADarkAnnulus) {
+  const Scene scene = glass_ball_scene(1.5);
+  const Profile straight = floor_profile(scene, "rrta", ShadowMode::Straight);
+  const Profile paper = floor_profile(scene, "rrta", ShadowMode::Refracted);
+  const Profile physical =
+      floor_profile(scene, "rrta", ShadowMode::Refracted, CausticWeight::Physical);
+  const double lit = *std::max_element(straight.values.begin(), straight.values.end());
+  const ShadowSpot p = spot_in_shadow(paper, straight), f = spot_in_shadow(physical, straight);
+  // Straight mode: a kt^2 shadow with the falloff's gentle slope. Refracted: dim where the bent
+  // light spreads, bright where it is collected.
+  const ShadowSpot s = spot_in_shadow(straight, straight);
+  EXPECT_LT(s.brightest, 1.6 * s.darkest);
+  EXPECT_GT(p.brightest, 2.5 * p.darkest);
+  EXPECT_GT(p.brightest, 1.2 * s.brightest);
+  // The physical weight concentrates the light the ball collects: a caustic brighter than the
+  // unshadowed floor.
+  EXPECT_GT(f.brightest, 1.5 * lit);
+  for (double v : physical.values) EXPECT_TRUE(std::isfinite(v));
+}
+
+TEST(RefractedShadows, EtaNearOneApproachesStraightMode) {
+  const Profile straight = floor_profile(glass_ball_scene(1.5), "rrta", ShadowMode::Straight);
+  double previous = 1e300;
+  for (double eta : {1.1, 1.01, 1.001}) {
+    const Profile p = floor_profile(glass_ball_scene(eta), "rrta", ShadowMode::Refracted);
+    // The mean difference: at the shadow's edge a sample may flip between lit and shadowed.
+    double mean = 0.0;
+    for (size_t i = 0; i < p.values.size(); ++i) mean += std::abs(p.values[i] - straight.values[i]);
+    mean /= double(p.values.size());
+    EXPECT_LT(mean, 0.5 * previous) << eta;
+    previous = mean;
+  }
+  EXPECT_LT(previous, 0.05 * *std::max_element(straight.values.begin(), straight.values.end()));
+}
+
+double rmse(const Image& a, const Image& b) {
+  double sum = 0;
+  for (int y = 0; y < a.height(); ++y)
+    for (int x = 0; x < a.width(); ++x) {
+      const Rgb d = a.rgb(x, y) - b.rgb(x, y);
+      sum += d.r * d.r + d.g * d.g + d.b * d.b;
+    }
+  return std::sqrt(sum / (3.0 * a.width() * a.height()));
+}
+
+TEST(RefractedShadows, LmmConvergesToRrtaAsTheStepShrinks) {
+  const Scene scene = test::paper_scene(1.0, 160, 120);
+  RenderJobOptions job;
+  job.integrator.shadows = ShadowMode::Refracted;
+  job.method = "rrta";
+  const Image reference = run_render_job(scene, job).image;
+  job.method = "lmm";
+  double previous = 1e300;
+  for (double h : {0.3, 0.15, 0.075}) {
+    job.light_mesh = LightMeshSettings{h, 1.5};
+    const RenderJobResult r = run_render_job(scene, job);
+    const double e = rmse(r.image, reference);
+    EXPECT_LT(e, previous) << "h = " << h;
+    previous = e;
+    const Stats* lattice = r.stats.find_section("light_paths");
+    ASSERT_NE(lattice, nullptr);
+    ASSERT_NE(lattice->find_section("lattice"), nullptr);
+    EXPECT_GT(lattice->find_section("lattice")->number("exact_sphere_paths"), 0.0);
+  }
+}
+
+TEST(RefractedShadows, SmoothGlassMeshCastsARefractedShadowInBothMethods) {
+  const Scene scene = glass_ball_scene(1.5, 128);  // 16k triangles, interpolated normals
+  ASSERT_GE(scene.triangle_count(), 10000u);
+  const Profile straight = floor_profile(scene, "rrta", ShadowMode::Straight);
+  const double lit = *std::max_element(straight.values.begin(), straight.values.end());
+  for (const char* method : {"rrta", "lmm"}) {
+    const Profile p = floor_profile(scene, method, ShadowMode::Refracted);
+    const ShadowSpot s = spot_in_shadow(p, straight);
+    EXPECT_GT(s.brightest, 2.0 * s.darkest) << method;
+    EXPECT_GT(s.brightest, 0.3 * lit) << method;
+    const Stats* paths = p.stats.find_section("light_paths");
+    ASSERT_NE(paths, nullptr);
+    EXPECT_EQ(paths->number("wavefronts"), 1.0);
+  }
+}
+
+}  // namespace
+}  // namespace lmm

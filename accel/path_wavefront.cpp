@@ -30,6 +30,8 @@ constexpr int kMaxNewtonIterations = 30;
 constexpr int kMaxHalvings = 24;
 // Newton converges when x is this close to the final ray (relative to the scene).
 constexpr double kRelativeTolerance = 1e-9;
+// ... and is accepted down to this when no step descends any more (kinks at mesh edges).
+constexpr double kAcceptanceTolerance = 1e-7;
 
 constexpr uint8_t kFirstHere = 1, kLone = 2;
 
@@ -523,6 +525,13 @@ bool Wavefront::solve(const Vec3& x, const TubeSeed& seed, double max_gain, Ligh
       }
     }
     if (!accepted) {
+      // On an edge of a mesh the interpolated normal has a kink and the finite-difference
+      // Jacobian stops descending just above the tolerance: a residual within the acceptance
+      // tolerance is a solution all the same.
+      if (norm <= kAcceptanceTolerance * tracer_.scale()) {
+        converged = true;
+        break;
+      }
       counters.newton_iterations += uint64_t(iteration + 1);
       return fail(left ? PathFailure::LeftSequence : PathFailure::NoDescent);
     }

@@ -48,6 +48,15 @@ void expect_bounded_work(const LightPathCounters& c, double max_traces_per_query
   EXPECT_LE(double(c.traces) / double(c.queries), max_traces_per_query);
 }
 
+// A coarser wavefront grid than the default 128: the build (most of it the refinement along
+// silhouettes and facet edges) dominates these tests' run time, and Newton makes the paths exact
+// whatever the grid.
+LightPathOptions grid(int resolution) {
+  LightPathOptions o;
+  o.wavefront_resolution = resolution;
+  return o;
+}
+
 double angle_between(const Vec3& a, const Vec3& b) {
   return std::atan2(length(cross(a, b)), dot(a, b));
 }
@@ -84,11 +93,7 @@ struct Slab {
   // The box refracts facet by facet: every face diagonal and edge splits the wavefront's tubes
   // and is refined cell by cell, so a coarse grid keeps the build short (Newton makes the paths
   // exact whatever the grid).
-  LightPathOptions options() const {
-    LightPathOptions o;
-    o.wavefront_resolution = 32;
-    return o;
-  }
+  LightPathOptions options() const { return grid(16); }
   double axial_focusing() const {
     const double r = h1 + d / eta + h2;
     return 1.0 / (r * r);
@@ -400,7 +405,7 @@ TEST(LightPathCases, OpaqueBlockersRemoveThePathsThroughThem) {
     test::add_glass_sphere(open, {0, 0, 0}, 1.0, 0.8, 1.5, slices);
     Scene blocked = open;
     test::add_box(blocked, lo, hi, test::add_material(blocked, 0.0));
-    PathQuery a(open), b(blocked);
+    PathQuery a(open, grid(64)), b(blocked, grid(64));
 
     const auto open_behind = a.at(behind), open_beside = a.at(beside);
     expect_sane(open_behind);
@@ -540,7 +545,7 @@ TEST(LightPathCases, GrazingIncidenceAndShadowEdge) {
   test::add_glass_sphere(exact_scene, {0, 0, 0}, 1.0, 0.8, eta);
   Scene mesh_scene = test::one_light_scene(light);
   test::add_glass_sphere(mesh_scene, {0, 0, 0}, 1.0, 0.8, eta, 64);
-  PathQuery exact(exact_scene), mesh(mesh_scene);
+  PathQuery exact(exact_scene), mesh(mesh_scene, grid(32));
   for (double incidence : {89.0, 89.5, 89.9, 89.95}) expect_grazing_path_found(exact, incidence);
   // Closer to grazing (see DISABLED_GrazingPathsCloserThan0_05Degrees), and on the tessellated
   // sphere, whose facets end the family earlier: sane results only.
@@ -586,7 +591,7 @@ TEST(LightPathCases, TotalInternalReflectionWithLightInsideSphere) {
   const double eta = 1.5;
   Scene scene = test::one_light_scene(light);
   test::add_glass_sphere(scene, {0, 0, 0}, 1.0, 0.8, eta);
-  LightPathOptions wavefront_only;
+  LightPathOptions wavefront_only = grid(64);
   wavefront_only.exact_spheres = false;
   PathQuery exact(scene), wavefront(scene, wavefront_only);
 
@@ -682,7 +687,7 @@ TEST(LightPathCases, EtaAtToleranceAndEtaFour) {
     test::add_glass_sphere(scene, {0, 0, 0}, 1.0, 0.8, eta);
     Scene mesh_scene = test::one_light_scene(light);
     test::add_glass_sphere(mesh_scene, {0, 0, 0}, 1.0, 0.8, eta, 64);
-    PathQuery q(scene), mesh(mesh_scene);
+    PathQuery q(scene), mesh(mesh_scene, grid(32));
     size_t lit = 0;
     for (const Vec3& x : receivers) {
       SCOPED_TRACE(testing::Message() << x.x << " " << x.y << " " << x.z);
@@ -710,7 +715,7 @@ TEST(LightPathCases, ReceiverOnTheSphereSurface) {
   test::add_glass_sphere(scene, {0, 0, 0}, 1.0, 0.8, eta);
   Scene mesh_scene = test::one_light_scene(light);
   test::add_glass_sphere(mesh_scene, {0, 0, 0}, 1.0, 0.8, eta, 64);
-  PathQuery q(scene), mesh(mesh_scene);
+  PathQuery q(scene), mesh(mesh_scene, grid(32));
   for (double psi : {0.0, 0.15, 0.3, 1.0, 1.3}) {
     SCOPED_TRACE(psi);
     // Lit side, facing the light: the straight segment ends on the surface, unattenuated.
@@ -793,7 +798,7 @@ TEST(LightPathCases, OnAxisReceiverInTheCausticIsSingularAndCapped) {
   // The tessellated sphere cannot be exactly singular: finite, capped at most.
   Scene mesh_scene = test::one_light_scene(light);
   test::add_glass_sphere(mesh_scene, {0, 0, 0}, 1.0, 0.8, eta, 64);
-  PathQuery mesh(mesh_scene);
+  PathQuery mesh(mesh_scene, grid(32));
   const auto paths = mesh.at(x);
   expect_sane(paths);
   for (const LightPath& p : paths) EXPECT_LE(p.focusing_gain(), 1000.0 * (1.0 + 1e-12));
@@ -807,7 +812,7 @@ TEST(LightPathCases, LightInsideGlassBox) {
   const double eta = 1.5, kt = 0.7;
   Scene scene = test::one_light_scene(light);
   test::add_box(scene, {-1, -1, -1}, {1, 1, 1}, test::add_glass(scene, kt, eta));
-  PathQuery q(scene);
+  PathQuery q(scene, grid(32));
   ASSERT_TRUE(q.finder.bends_light());
   const Vec3 up{0, 1, 0};
   for (const Vec3& x : {Vec3{0.4, 2, 0.3}, Vec3{-0.6, 3, 0.1}, Vec3{-0.9, 1.8, -0.7},
@@ -847,7 +852,7 @@ std::vector<std::vector<LightPath>> scaled_paths(double s, int slices,
                                                  const std::vector<Vec3>& receivers) {
   Scene scene = test::one_light_scene({0, 6 * s, 0});
   test::add_glass_sphere(scene, {0, 0, 0}, s, 0.8, 1.5, slices);
-  PathQuery q(scene);
+  PathQuery q(scene, grid(32));
   std::vector<std::vector<LightPath>> out;
   for (const Vec3& x : receivers) {
     auto paths = q.at(x * s);

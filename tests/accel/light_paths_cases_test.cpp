@@ -90,9 +90,8 @@ struct Slab {
   double focusing(double theta) const {
     return std::sin(theta) / (rho(theta) * drho(theta) * std::cos(theta));
   }
-  // The box refracts facet by facet: every face diagonal and edge splits the wavefront's tubes
-  // and is refined cell by cell, so a coarse grid keeps the build short (Newton makes the paths
-  // exact whatever the grid).
+  // The box refracts facet by facet: its face diagonals and edges split the wavefront's tubes and
+  // are refined cell by cell, which at the default grid takes ~1 s and ~130 MB per slab.
   LightPathOptions options() const { return grid(16); }
   double axial_focusing() const {
     const double r = h1 + d / eta + h2;
@@ -149,7 +148,7 @@ TEST(LightPathCases, SlabOffAxisClosedForm) {
       EXPECT_NEAR(p.weight(CausticWeight::Physical),
                   p.transmittance * p.focusing * p.length * p.length, 1e-12);
       EXPECT_NEAR(p.weight(CausticWeight::Paper), slab.kt * slab.kt, 1e-12);
-      // The slab brings the light closer than free space would (F above 1/r^2) on this side.
+      // The slab makes the light look nearer than it is: F above 1/length^2.
       EXPECT_GT(p.focusing_gain(), 1.0);
     }
   }
@@ -225,7 +224,8 @@ TEST(LightPathCases, SlabTendsToStraightAsEtaTendsToOne) {
 // 3. Flux conservation. With the physical weight, the irradiance summed over a receiver plane is
 // the flux the sphere's silhouette intercepts (times kt^2), less what lands outside the plane's
 // square. Sphere radius 1 at the origin, light at (0, 6, 0), eta 1.5: the paraxial focus is at
-// y = -2 and every ray crosses the axis above y = -1, so the plane y = -4 holds no caustic.
+// y = -2, the marginal rays cross the axis near y = -1, and beyond the paraxial focus the rays
+// only diverge: the plane y = -4 holds no caustic (one path per receiver, none singular).
 
 constexpr double kFluxLightHeight = 6.0, kFluxPlane = -4.0, kFluxHalfWidth = 4.0;
 
@@ -327,28 +327,36 @@ TEST(LightPathCases, PhysicalWeightConservesFluxThroughSphere) {
   }
 }
 
-// BUG (accel/light_path_trace.cpp over the Embree tracer, and accel/path_wavefront.cpp): paths
-// that cross a smooth-normal mesh exactly along its edges are lost. UV sphere of 128 slices with
-// the light on its polar axis: the planes x = +-z hold meridian edges, and so do the paths to the
-// receivers in them.
-// (a) A ray in such a plane can slip between the two triangles of an edge (Embree's float test is
-//     not watertight): some 6 % of the rays in those planes leave the glass with one crossing,
-//     "escaping" from inside the closed mesh. At (0.05, -4, 0.05) the Newton seed itself is such
-//     a ray: LeftSequence, no path.
-// (b) At (2.35, -4, -2.35) the solution lies on an edge, where the interpolated normal has a kink:
-//     Newton stalls at a residual ~1.1 times its tolerance and no halved step descends: NoDescent.
-// 1e-4 off the plane both receivers get their path. A symmetric 80 x 80 receiver grid in the
-// flux test above loses 1.4 % of the flux this way (0.986 of the expected, 0.9994 off the planes).
+// BUG (accel/light_path_trace.cpp over the Embree tracer): paths that cross a smooth-normal mesh
+// exactly along its edges get lost. UV sphere of 128 slices with the light on its polar axis: the
+// planes x = +-z hold meridian edges, and so do the paths to the receivers in them. A ray in such
+// a plane can slip between the two triangles of an edge (Embree's float test is not watertight):
+// 10 of the 500 rays below leave the glass after one crossing, "escaping" from inside the closed
+// mesh. The receivers (0.05, -4, 0.05) and (-0.05, -4, -0.05) lose their path so: the Newton seed
+// itself is such a ray (LeftSequence). 1e-4 off the plane both get their path. On a symmetric
+// 80 x 80 receiver grid the flux test above gets 0.993 of the expected flux (0.9994 with the grid
+// off the planes). (Newton stalling on the kink of the interpolated normal at such edges, the
+// other way these receivers lost paths, is handled since the acceptance tolerance of d15770c.)
 TEST(LightPathCases, DISABLED_PathsAlongMeshEdgesAreFound) {
   const Vec3 light{0, kFluxLightHeight, 0};
   Scene scene = test::one_light_scene(light);
   test::add_glass_sphere(scene, {0, 0, 0}, 1.0, 0.8, 1.5, 128);
   PathQuery q(scene);
-  for (const Vec3& x : {Vec3{0.05, kFluxPlane, 0.05}, Vec3{2.35, kFluxPlane, -2.35}}) {
-    SCOPED_TRACE(testing::Message() << x.x << " " << x.y << " " << x.z);
-    ASSERT_EQ(test::refracted_count(q.at(x + Vec3{0, 0, 1e-4})), 1u);
-    EXPECT_EQ(test::refracted_count(q.at(x)), 1u);
-  }
+  const int n = 80;
+  const double h = 2.0 * kFluxHalfWidth / n;
+  int lost = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j : {i, n - 1 - i}) {
+      const Vec3 x{-kFluxHalfWidth + (i + 0.5) * h, kFluxPlane, -kFluxHalfWidth + (j + 0.5) * h};
+      const size_t on = test::refracted_count(q.at(x));
+      const size_t off = test::refracted_count(q.at(x + Vec3{0, 0, 1e-4}));
+      if (on != off) {
+        ADD_FAILURE() << "receiver " << x.x << " " << x.y << " " << x.z << ": " << on
+                      << " paths, " << off << " just off the plane";
+        ++lost;
+      }
+    }
+  EXPECT_EQ(lost, 0);
   // Every ray that enters the closed glass leaves it: two crossings.
   const RefractiveTracer tracer(scene, *q.tracer, 4);
   LightRayTrace trace;

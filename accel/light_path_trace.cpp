@@ -14,6 +14,9 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // A ray that keeps re-hitting surfaces it has already crossed (a ray in the plane of a triangle)
 // gives up after this many hits instead of looping.
 constexpr int kMaxHitsPerRay = 4096;
+// Up to this many refracting analytic spheres are also intersected in double precision here: the
+// tracer's float ray misses a sphere it grazes within ~0.01 degrees.
+constexpr size_t kMaxDoubleCheckedSpheres = 32;
 
 uint64_t mix(uint64_t h, uint64_t v) {
   h ^= v + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
@@ -64,6 +67,25 @@ RefractiveTracer::RefractiveTracer(const Scene& scene, const RayTracer& tracer, 
   Bounds3 b = scene.bounds();
   for (const PointLight& light : scene.lights) b.extend(light.position);
   scale_ = b.empty() ? 1.0 : std::max(b.extent(), 1e-300);
+  for (uint32_t i = 0; i < scene.spheres.size(); ++i)
+    if (refracts(scene.materials[scene.spheres[i].material])) grazed_spheres_.push_back(i);
+  if (grazed_spheres_.size() > kMaxDoubleCheckedSpheres) grazed_spheres_.clear();
+}
+
+void RefractiveTracer::closer_sphere(const Ray& ray, int skip, SurfaceHit& hit) const {
+  for (const uint32_t i : grazed_spheres_) {
+    if (int(i) == skip) continue;
+    const Sphere& s = scene_.spheres[i];
+    double t0 = 0, t1 = 0;
+    if (!sphere_line_roots(ray.origin, ray.direction, s.centre, s.radius, t0, t1)) continue;
+    const double t = t0 > ray.tmin ? t0 : t1;
+    if (!(t > ray.tmin) || (hit.hit && !(t < hit.t))) continue;
+    hit = SurfaceHit{};
+    hit.hit = true;
+    hit.t = t;
+    hit.kind = ShapeKind::Sphere;
+    hit.shape = i;
+  }
 }
 
 bool RefractiveTracer::locate(const Ray& ray, const SurfaceHit& hit, Crossing& c) const {
@@ -146,11 +168,35 @@ void RefractiveTracer::trace(const Vec3& origin, const Vec3& direction, LightRay
     out.segments.push_back(segment);
     out.end = end;
   };
+  int inside = 0;  // refracting surfaces entered and not yet left
+  bool left_sphere = false;  // the last crossing left the sphere `last`
+  int leak_retries = 0;
   for (int hits = 0; hits < kMaxHitsPerRay; ++hits) {
-    const SurfaceHit hit = tracer_.intersect(ray);
+    SurfaceHit hit = tracer_.intersect(ray);
+    if (!hit.hit && inside > 0 && leak_retries < 2) {
+      // Inside a closed object every ray meets its surface again. The float intersection is not
+      // watertight: a ray exactly in the plane of a shared edge can pass between the two
+      // triangles. A copy moved off that plane by a hair finds the triangle; the hit point is
+      // then recomputed on the original ray.
+      ++leak_retries;
+      Vec3 side = cross(ray.direction, leak_retries == 1 ? Vec3{0.5773, 0.5774, 0.5775}
+                                                         : Vec3{0.8, -0.6, 0.1});
+      side = normalize(side) * (64.0 * kRelativeSpawnOffset * scale_ * 1e-3);
+      Ray moved = ray;
+      moved.origin = ray.origin + side;
+      hit = tracer_.intersect(moved);
+      if (!hit.hit) continue;
+    }
+    closer_sphere(ray, left_sphere ? int(last.shape) : -1, hit);
     if (!hit.hit) return finish(kInfinity, TraceEnd::Escaped);
     if (have_last && hit.kind == ShapeKind::Mesh && last.kind == ShapeKind::Mesh &&
         hit.shape == last.shape && hit.primitive == last.primitive) {
+      ray.tmin = std::nextafter(std::max(hit.t, ray.tmin), kInfinity);
+      continue;
+    }
+    // A line that has left a sphere never meets it again; the tracer, intersecting a float
+    // copy of a ray that leaves at a grazing angle, may still report it.
+    if (left_sphere && hit.kind == ShapeKind::Sphere && hit.shape == last.shape) {
       ray.tmin = std::nextafter(std::max(hit.t, ray.tmin), kInfinity);
       continue;
     }
@@ -200,6 +246,9 @@ void RefractiveTracer::trace(const Vec3& origin, const Vec3& direction, LightRay
     next.path_length = segment.path_length + length_here;
     segment = next;
     ++refracting;
+    inside += entering ? 1 : -1;
+    leak_retries = 0;
+    left_sphere = hit.kind == ShapeKind::Sphere && !entering;
     ray = Ray{c.position, bent, offset, kInfinity};
   }
   finish(ray.tmin, TraceEnd::Blocked);

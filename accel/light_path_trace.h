@@ -94,11 +94,14 @@ class RefractiveTracer {
  private:
   struct Crossing;
   bool locate(const Ray& ray, const SurfaceHit& hit, Crossing& out) const;
+  // Replaces `hit` by a closer refracting sphere found in double precision (except `skip`).
+  void closer_sphere(const Ray& ray, int skip, SurfaceHit& hit) const;
 
   const Scene& scene_;
   const RayTracer& tracer_;
   int max_crossings_;
   double scale_;
+  std::vector<uint32_t> grazed_spheres_;  // refracting spheres re-checked in double
 };
 
 }  // namespace lmm

@@ -69,23 +69,23 @@ std::vector<Figure> paper_figures() {
   const Variant three_rrta{"three_spheres.json", "rrta"};
   const Variant three_lmm = lmm(0.15, 1.5, "three_spheres.json");
   return {
-      {1, "Figure 1: RRTA, shadow rays without refraction", {rrta}},
+      {1, "Figure 1: RRTA, shadow rays without refraction", {rrta}, "", 4},
       {2, "Figure 2: RRTA, shadow paths with refraction (paper weight; physical weight beside)",
-       {refracted(rrta), refracted(rrta, CausticWeight::Physical)}},
-      {3, "Figure 3: LMM without refraction (h = 0.15, kl = 1.5)", {rrta, lmm(0.15)}},
+       {refracted(rrta), refracted(rrta, CausticWeight::Physical)}, "", 4},
+      {3, "Figure 3: LMM without refraction (h = 0.15, kl = 1.5)", {rrta, lmm(0.15)}, "", 4},
       {4, "Figure 4: LMM with refraction (h = 0.15, kl = 1.5; physical weight beside)",
-       {refracted(rrta), refracted(lmm(0.15)), refracted(lmm(0.15), CausticWeight::Physical)}},
+       {refracted(rrta), refracted(lmm(0.15)), refracted(lmm(0.15), CausticWeight::Physical)}, "", 4},
       {0, "Figures 1-4: RRTA / LMM, without / with refraction",
        {rrta, refracted(rrta), lmm(0.15), refracted(lmm(0.15))}, "figures1-4.png", 2},
       {5, "Figure 5: one opaque and two semitransparent spheres (kt 0.8, 0.4); top without, "
           "bottom with refraction",
        {three_rrta, three_lmm, refracted(three_rrta), refracted(three_lmm)}, "", 2},
       {6, "Figure 6: RRTA and LMM with h = 0.05, 0.15, 0.3 (kl = 1.5)",
-       {rrta, lmm(0.05), lmm(0.15), lmm(0.3)}},
+       {rrta, lmm(0.05), lmm(0.15), lmm(0.3)}, "", 4},
       {7, "Figure 7: dependence on the step h (kl = 1.5)",
-       {lmm(0.075), lmm(0.15), lmm(0.3), lmm(0.6)}},
+       {lmm(0.075), lmm(0.15), lmm(0.3), lmm(0.6)}, "", 4},
       {8, "Figure 8: dependence on the interpolation radius factor kl (h = 0.15)",
-       {lmm(0.15, 1.0), lmm(0.15, 1.5), lmm(0.15, 2.5), lmm(0.15, 4.0)}},
+       {lmm(0.15, 1.0), lmm(0.15, 1.5), lmm(0.15, 2.5), lmm(0.15, 4.0)}, "", 4},
   };
 }
 

@@ -264,7 +264,7 @@ struct Flux {
 
 // The receivers are the centres of an n x (n + 1) grid of cells over the square: with one count
 // even and the other odd, no receiver lies on the diagonals x = +-z, planes that hold edges of
-// the UV sphere (see DISABLED_PathsAlongMeshEdgesAreFound).
+// the UV sphere (see PathsAlongMeshEdgesAreFound).
 Flux refracted_flux(PathQuery& q, int n) {
   Flux f;
   const double hx = 2.0 * kFluxHalfWidth / n, hz = 2.0 * kFluxHalfWidth / (n + 1);
@@ -327,17 +327,13 @@ TEST(LightPathCases, PhysicalWeightConservesFluxThroughSphere) {
   }
 }
 
-// BUG (accel/light_path_trace.cpp over the Embree tracer): paths that cross a smooth-normal mesh
-// exactly along its edges get lost. UV sphere of 128 slices with the light on its polar axis: the
-// planes x = +-z hold meridian edges, and so do the paths to the receivers in them. A ray in such
-// a plane can slip between the two triangles of an edge (Embree's float test is not watertight):
-// 10 of the 500 rays below leave the glass after one crossing, "escaping" from inside the closed
-// mesh. The receivers (0.05, -4, 0.05) and (-0.05, -4, -0.05) lose their path so: the Newton seed
-// itself is such a ray (LeftSequence). 1e-4 off the plane both get their path. On a symmetric
-// 80 x 80 receiver grid the flux test above gets 0.993 of the expected flux (0.9994 with the grid
-// off the planes). (Newton stalling on the kink of the interpolated normal at such edges, the
-// other way these receivers lost paths, is handled since the acceptance tolerance of d15770c.)
-TEST(LightPathCases, DISABLED_PathsAlongMeshEdgesAreFound) {
+// Paths that cross a smooth-normal mesh exactly along its edges. UV sphere of 128 slices with
+// the light on its polar axis: the planes x = +-z hold meridian edges, and so do the paths to the
+// receivers in them. Embree's float test is not watertight, so a ray in such a plane can slip
+// between the two triangles of an edge and "escape" from inside the closed mesh; the forward
+// trace retries such a ray a hair off the plane (RefractiveTracer::trace), and Newton accepts the
+// residual where the interpolated normal's kink at the edge stops its descent.
+TEST(LightPathCases, PathsAlongMeshEdgesAreFound) {
   const Vec3 light{0, kFluxLightHeight, 0};
   Scene scene = test::one_light_scene(light);
   test::add_glass_sphere(scene, {0, 0, 0}, 1.0, 0.8, 1.5, 128);
@@ -555,7 +551,7 @@ TEST(LightPathCases, GrazingIncidenceAndShadowEdge) {
   test::add_glass_sphere(mesh_scene, {0, 0, 0}, 1.0, 0.8, eta, 64);
   PathQuery exact(exact_scene), mesh(mesh_scene, grid(32));
   for (double incidence : {89.0, 89.5, 89.9, 89.95}) expect_grazing_path_found(exact, incidence);
-  // Closer to grazing (see DISABLED_GrazingPathsCloserThan0_05Degrees), and on the tessellated
+  // Closer to grazing (see GrazingPathsCloserThan0_05Degrees), and on the tessellated
   // sphere, whose facets end the family earlier: sane results only.
   for (double incidence : {89.0, 89.5, 89.9, 89.95, 89.98, 89.99, 89.999}) {
     SCOPED_TRACE(incidence);
@@ -577,14 +573,11 @@ TEST(LightPathCases, GrazingIncidenceAndShadowEdge) {
   expect_bounded_work(mesh.counters, 1000.0);
 }
 
-// BUG (accel/light_path_trace.cpp, RefractiveTracer::trace): the exact solver finds these paths
-// (sphere_refracted_paths returns them; the brute force agrees), but the finder's re-trace drops
-// them as "blocked". At 89.98 degrees the exit ray, leaving the sphere almost tangentially,
-// re-hits the same sphere 4e-5 after the exit (the spawn offset does not clear Embree's float
-// hit) and is "totally internally reflected" there; at 89.99 degrees Embree's float intersection
-// misses the sphere altogether, so the re-traced ray escapes straight. Little flux is lost (gain
-// ~1e-4 there), but the finder's answer differs from the solver's.
-TEST(LightPathCases, DISABLED_GrazingPathsCloserThan0_05Degrees) {
+// Within 0.05 degrees of grazing the exit ray, leaving the sphere almost tangentially, used to
+// re-hit the same sphere (the tracer intersects a float copy of the ray), and at 0.01 degrees the
+// float intersection missed the sphere altogether. The forward trace now skips a sphere it has
+// just left and re-checks refracting spheres in double precision.
+TEST(LightPathCases, GrazingPathsCloserThan0_05Degrees) {
   Scene scene = test::one_light_scene({0, 6, 0});
   test::add_glass_sphere(scene, {0, 0, 0}, 1.0, 0.8, 1.5);
   PathQuery exact(scene);

@@ -47,6 +47,7 @@ TEST(LightPathFinder, NoRefractorsMeansOnlyTheStraightPath) {
 // the origin, light at (0, 6, 0)) over receivers behind and beside it. Receivers with a path near
 // a caustic (gain > 50, or singular) or near grazing (gain < 0.05: incidence beyond ~88 degrees,
 // where the wavefront's resolution ends) are left out of the count comparison, not the energy.
+// Receivers within 0.01 R of the surface are left out altogether.
 struct Agreement {
   size_t compared = 0, mismatched = 0;
   double worst_arrival = 0.0;  // largest |arrival direction difference| of matched paths
@@ -60,6 +61,8 @@ Agreement compare_with_exact(const Scene& general_scene, const LightPathOptions&
   Agreement result;
   double energy_exact = 0.0, energy_general = 0.0;
   for (const Vec3& x : receivers_behind(1.0, 40)) {
+    // Receivers within 1% of R of the surface are the stiff cases' business (light_paths_cases).
+    if (std::abs(length(x) - 1.0) < 0.01) continue;
     const auto a = exact.at(x), b = general.at(x);
     for (const LightPath& p : a)
       if (p.refractions) energy_exact += p.transmittance * std::min(p.focusing_gain(), 50.0);

@@ -35,6 +35,7 @@ struct RenderArgs {
   int max_crossings = LightPathOptions{}.max_crossings;
   int path_grid = LightPathOptions{}.wavefront_resolution;
   bool wavefront_spheres = false;
+  std::string lmm_directions = "arrival";
   std::string resolution;
   int spp = 0;
   int threads = 0;
@@ -80,6 +81,10 @@ void run_render(const RenderArgs& args) {
   job.integrator.light_paths.max_crossings = args.max_crossings;
   job.integrator.light_paths.wavefront_resolution = args.path_grid;
   job.integrator.light_paths.exact_spheres = !args.wavefront_spheres;
+  if (args.lmm_directions != "arrival" && args.lmm_directions != "straight")
+    throw UsageError("unknown --lmm-directions '" + args.lmm_directions +
+                     "' (expected 'arrival' or 'straight')");
+  job.integrator.lmm_arrival_directions = args.lmm_directions == "arrival";
   job.integrator.light_mesh_cache = args.light_mesh_cache;
   job.integrator.progress = progress;
   job.tiles.progress = progress;
@@ -168,6 +173,11 @@ CLI::App* add_render_command(CLI::App& root) {
   cmd->add_flag("--wavefront-spheres", args->wavefront_spheres,
                 "Refracted mode: find paths through analytic spheres with the general wavefront "
                 "solver instead of the exact one (for comparisons)");
+  cmd->add_option("--lmm-directions", args->lmm_directions,
+                  "Refracted LMM: see the refracted light along its mean arrival direction "
+                  "(arrival) or along the straight direction to the light as formula (5) does "
+                  "(straight)")
+      ->capture_default_str();
   cmd->add_option("--res", args->resolution, "Resolution WIDTHxHEIGHT (overrides the scene)");
   cmd->add_option("--spp", args->spp, "Samples per pixel on a stratified grid")
       ->check(CLI::PositiveNumber);

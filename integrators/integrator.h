@@ -56,6 +56,9 @@ struct IntegratorSettings {
   std::string light_mesh_cache;     // empty: no cache file
   CausticWeight caustic_weight = CausticWeight::Paper;  // refracted mode's path weight
   LightPathOptions light_paths;     // refracted mode's path search
+  // Refracted LMM: the refracted part of the lattice values is seen along its mean arrival
+  // direction (true), or along the straight direction to the light as in formula (5) (false).
+  bool lmm_arrival_directions = true;
   bool progress = false;            // progress lines for long preprocessing
 };
 

@@ -28,7 +28,9 @@ class LmmIntegrator final : public Integrator {
       paths_ = prepare_light_paths(scene_, tracer_, settings_, stats);
     const StraightTransmittanceSource straight(scene_, tracer_);
     std::optional<RefractedPathSource> refracted;
-    if (paths_) refracted.emplace(scene_, *paths_, settings_.caustic_weight);
+    if (paths_)
+      refracted.emplace(scene_, *paths_, settings_.caustic_weight,
+                        settings_.lmm_arrival_directions);
     const LatticeValueSource& source =
         refracted ? static_cast<const LatticeValueSource&>(*refracted) : straight;
     const bool cache_existed = !settings_.light_mesh_cache.empty() &&
@@ -92,7 +94,7 @@ LightMeshLighting::LightMeshLighting(const Scene& scene, const RayTracer& tracer
 Rgb LightMeshLighting::shade(const ShadingPoint& sp, RenderCounters& counters) const {
   if (reflects_no_direct_light(*sp.material)) return {};
   thread_local std::vector<double> means;
-  means.resize(scene_.lights.size());
+  means.resize(mesh_.columns());
   // The geometric normal decides the visible half-space (step 2 of Psi): an interpolated normal
   // may lean across the surface and admit lattice points behind it.
   const InterpolationResult r = mesh_.interpolate(sp.surface, sp.geometric_normal, tracer_, means);
@@ -102,7 +104,33 @@ Rgb LightMeshLighting::shade(const ShadingPoint& sp, RenderCounters& counters) c
     return fallback_.shade(sp, counters);
   }
   counters.interpolation_points += r.m;
+  if (mesh_.channels() == kRefractedChannels) return shade_with_arrival_directions(sp, means);
   return weighted_local_illumination(sp, lights_, means);
+}
+
+Rgb LightMeshLighting::shade_with_arrival_directions(const ShadingPoint& sp,
+                                                     std::span<const double> means) const {
+  // Formula (5) for the straight part; the refracted part seen along its mean arrival
+  // direction (the channels are described at kRefractedChannels).
+  const size_t lights = scene_.lights.size();
+  thread_local std::vector<double> straight;
+  straight.resize(lights);
+  Rgb refracted;
+  for (size_t i = 0; i < lights; ++i) {
+    const double* c = &means[i * kRefractedChannels];
+    straight[i] = c[0];
+    const double r = c[1];
+    if (!(r > 0.0)) continue;
+    const PointLight& light = scene_.lights[i];
+    const Vec3 to_light = light.position - sp.surface.position;
+    const double distance = length(to_light);
+    const Vec3 m{2.0 * c[2] - r, 2.0 * c[3] - r, 2.0 * c[4] - r};
+    const double m_length = length(m);
+    // Directions that cancel out over the set carry no direction: the straight one then.
+    const Vec3 l = m_length > 1e-6 * r ? m / m_length : to_light / distance;
+    refracted += local_illumination(sp, light, l, distance) * r;
+  }
+  return weighted_local_illumination(sp, lights_, straight) + refracted;
 }
 
 std::unique_ptr<Integrator> make_lmm_integrator(const Scene& scene, const RayTracer& tracer,

@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <optional>
+#include <span>
 
 #include "integrators/integrator.h"
 #include "integrators/rrta.h"
@@ -23,6 +24,9 @@ class LightMeshLighting final : public DirectLighting {
   Rgb shade(const ShadingPoint& point, RenderCounters& counters) const override;
 
  private:
+  Rgb shade_with_arrival_directions(const ShadingPoint& point,
+                                    std::span<const double> means) const;
+
   const Scene& scene_;
   const RayTracer& tracer_;
   const LightMesh& mesh_;

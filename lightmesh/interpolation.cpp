@@ -99,8 +99,8 @@ InterpolationResult LightMesh::interpolate(const Vec3& position, const Vec3& sid
                                            const Vec3& spawn_origin, const RayTracer& tracer,
                                            std::span<double> mean_values,
                                            const InterpolationOptions& options) const {
-  if (mean_values.size() != d_.light_count)
-    throw UsageError("interpolate: mean_values must have one entry per light");
+  if (mean_values.size() != d_.columns())
+    throw UsageError("interpolate: mean_values must have one entry per light and channel");
   InterpolationResult result;
   std::fill(mean_values.begin(), mean_values.end(), 0.0);
   if (options.survivors) options.survivors->clear();
@@ -202,7 +202,7 @@ InterpolationResult LightMesh::interpolate(const Vec3& position, const Vec3& sid
 
   // Steps 4-5: the mean over the survivors, a row of values per survivor (contiguous, so the
   // light loop vectorises). Summation runs in survivor order, which is deterministic.
-  const size_t lights = d_.light_count;
+  const size_t lights = d_.columns();  // every channel of every light is averaged alike
   result.m = uint32_t(visible.size());
   if (result.m > 0) {
     std::fill(mean_values.begin(), mean_values.end(), 0.0);

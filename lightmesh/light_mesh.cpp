@@ -37,16 +37,20 @@ void check_value(float v, double bound) {
 void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& source) {
   const auto start = std::chrono::steady_clock::now();
   const size_t lights = mesh.light_count;
+  const size_t channels = source.channels();
+  if (channels == 0) throw Error("light mesh value source has no channels");
+  mesh.channels = channels;
+  const size_t columns = lights * channels;
   const size_t n = mesh.points.point_count();
   const std::optional<double> bound = source.max_value();
   if (bound && !(std::isfinite(*bound) && *bound > 0.0))
     throw Error("light mesh value source has a max_value() that is not a positive number");
 
-  mesh.values.assign(n * lights, 0);
-  mesh.scale.assign(lights, bound ? *bound : 1.0);
+  mesh.values.assign(n * columns, 0);
+  mesh.scale.assign(columns, bound ? *bound : 1.0);
   mesh.palette.clear();
   // The coding (palette or fixed point) needs every value first: keep floats until then.
-  std::vector<float> raw(n * lights);
+  std::vector<float> raw(n * columns);
   // A tiny slack for a source whose float results round up past its own bound (1.0f is exact).
   const double limit = bound ? *bound * (1.0 + 1e-6) : INFINITY;
 
@@ -64,19 +68,21 @@ void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& so
           SparseLattice::for_each_point_in(bricks[b], [&](uint32_t, const LatticeCoord& k) {
             positions.push_back(mesh.lattice.point(k));
           });
-        std::vector<float> out(kBatchPoints);
+        std::vector<float> out(kBatchPoints * channels);
         uint64_t traced = 0;
         for (size_t light = 0; light < lights; ++light) {
           for (size_t begin = 0; begin < positions.size(); begin += kBatchPoints) {
             const size_t count = std::min(kBatchPoints, positions.size() - begin);
-            std::span<float> batch(out.data(), count);
+            std::span<float> batch(out.data(), count * channels);
             traced += source.evaluate(std::span<const Vec3>(positions).subspan(begin, count), light,
                                       batch);
-            for (size_t k = 0; k < count; ++k) {
-              check_value(batch[k], limit);
-              const size_t slot = (first + begin + k) * lights + light;
-              raw[slot] = bound ? float(std::min(double(batch[k]), *bound)) : batch[k];
-            }
+            for (size_t k = 0; k < count; ++k)
+              for (size_t c = 0; c < channels; ++c) {
+                const float v = batch[k * channels + c];
+                check_value(v, limit);
+                const size_t slot = (first + begin + k) * columns + light * channels + c;
+                raw[slot] = bound ? float(std::min(double(v), *bound)) : v;
+              }
           }
         }
         segments += traced;
@@ -109,14 +115,14 @@ void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& so
   } else {
     // Scale at least 1, so that a mode whose values happen to stay <= 1 stores 0 and 1 exactly,
     // as the straight mode does.
-    for (size_t light = 0; light < lights; ++light) {
+    for (size_t column = 0; column < columns; ++column) {
       double m = 1.0;
-      for (size_t p = 0; p < n; ++p) m = std::max(m, double(raw[p * lights + light]));
-      mesh.scale[light] = m;
+      for (size_t p = 0; p < n; ++p) m = std::max(m, double(raw[p * columns + column]));
+      mesh.scale[column] = m;
     }
     tbb::parallel_for(size_t(0), n, [&](size_t p) {
-      for (size_t light = 0; light < lights; ++light)
-        mesh.values[p * lights + light] = quantise(raw[p * lights + light], mesh.scale[light]);
+      for (size_t column = 0; column < columns; ++column)
+        mesh.values[p * columns + column] = quantise(raw[p * columns + column], mesh.scale[column]);
     });
   }
   mesh.stats.preprocessing_segments = segments.load();
@@ -125,8 +131,8 @@ void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& so
 
 LightMesh::LightMesh(LightMeshData data) : d_(std::move(data)) {
   const size_t n = d_.points.point_count();
-  if (d_.values.size() != n * d_.light_count || d_.scale.size() != d_.light_count ||
-      d_.sole.size() != n)
+  if (d_.channels == 0 || d_.values.size() != n * d_.columns() ||
+      d_.scale.size() != d_.columns() || d_.sole.size() != n)
     throw Error("light mesh data sizes disagree (points, lights, values, surface ids)");
   for (double s : d_.scale)
     if (!(std::isfinite(s) && s > 0.0)) throw Error("light mesh value scale is not positive");

@@ -43,11 +43,13 @@ struct LightMeshData {
   Lattice lattice;
   SparseLattice points;
   size_t light_count = 0;
-  std::vector<double> scale;     // per light: quantisation scale s_i (see quantisation.h)
+  size_t channels = 1;           // values per (point, light): LatticeValueSource::channels()
+  size_t columns() const { return light_count * channels; }
+  std::vector<double> scale;     // per column: quantisation scale s_i (see quantisation.h)
   // When not empty, values are indices into this sorted table of the distinct values of the
   // whole mesh (lossless; see quantisation.h), and `scale` is unused.
   std::vector<float> palette;
-  std::vector<uint16_t> values;  // row per point, light_count entries per row
+  std::vector<uint16_t> values;  // row per point, columns() entries per row (light-major)
   std::vector<uint16_t> sole;    // per point, see NeededPoints::sole
   std::vector<SoleSurface> surfaces;
   double near_distance = 0.0;  // see lmm::near_distance(); bounds Psi's skipping
@@ -86,25 +88,28 @@ class LightMesh {
 
   const Lattice& lattice() const { return d_.lattice; }
   size_t light_count() const { return d_.light_count; }
+  size_t channels() const { return d_.channels; }
+  size_t columns() const { return d_.columns(); }
   size_t point_count() const { return d_.points.point_count(); }
   const SparseLattice& points() const { return d_.points; }
   const LightMeshStats& stats() const { return d_.stats; }
   const LightMeshData& data() const { return d_; }
 
-  // v(light, point) as stored (dequantised) and the raw fixed-point value.
-  double value(uint32_t point, size_t light) const {
-    const uint16_t q = raw_value(point, light);
-    return d_.palette.empty() ? dequantise(q, d_.scale[light]) : double(d_.palette[q]);
+  // v(light, point) as stored (dequantised) and the raw fixed-point value; `column` is
+  // light * channels() + channel (just the light with one channel).
+  double value(uint32_t point, size_t column) const {
+    const uint16_t q = raw_value(point, column);
+    return d_.palette.empty() ? dequantise(q, d_.scale[column]) : double(d_.palette[q]);
   }
   bool lossless() const { return !d_.palette.empty(); }
-  uint16_t raw_value(uint32_t point, size_t light) const {
-    return d_.values[size_t(point) * d_.light_count + light];
+  uint16_t raw_value(uint32_t point, size_t column) const {
+    return d_.values[size_t(point) * d_.columns() + column];
   }
-  double value_scale(size_t light) const { return d_.scale[light]; }
+  double value_scale(size_t column) const { return d_.scale[column]; }
 
   // Algorithm Psi at a shaded point. `side_normal` is the unit normal turned towards the side
   // being shaded; segments start at sp.spawn_point(side_normal). Writes into mean_values (size
-  // light_count) the mean over the survivors of each light's value, the bracket of formula 5,
+  // columns()) the mean over the survivors of each column's value, the bracket of formula 5,
   // or zeros when m == 0 (then the caller falls back to shadow rays).
   // Thread-safe (const, no shared mutable state); allocation-free for kl up to about 4.
   InterpolationResult interpolate(const SurfacePoint& sp, const Vec3& side_normal,

@@ -104,7 +104,8 @@ std::vector<unsigned char> encode_payload(const LightMesh& mesh) {
   w.put(d.lattice.radius_factor());
   w.put(d.lattice.origin());
   w.put(d.near_distance);
-  w.put(uint64_t(d.light_count));
+  w.put(uint64_t(d.channels));
+  w.put(uint64_t(d.columns()));
   w.put_array(d.scale.data(), d.scale.size());
   w.put(uint64_t(d.palette.size()));
   w.put_array(d.palette.data(), d.palette.size());
@@ -136,9 +137,13 @@ LightMesh decode_payload(const std::vector<unsigned char>& payload) {
   const Vec3 origin = r.get<Vec3>();
   LightMeshData d{Lattice(step, radius_factor, origin)};
   d.near_distance = r.get<double>();
-  d.light_count = r.get_count(sizeof(double));
-  d.scale.resize(d.light_count);
-  r.get_array(d.scale.data(), d.light_count);
+  d.channels = r.get<uint64_t>();
+  if (d.channels == 0 || d.channels > 64) throw Error("implausible channel count");
+  const size_t columns = r.get_count(sizeof(double));
+  if (columns % d.channels != 0) throw Error("columns are not a multiple of the channels");
+  d.light_count = columns / d.channels;
+  d.scale.resize(columns);
+  r.get_array(d.scale.data(), columns);
   d.palette.resize(r.get_count(sizeof(float)));
   r.get_array(d.palette.data(), d.palette.size());
 

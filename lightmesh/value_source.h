@@ -29,12 +29,26 @@ class LatticeValueSource {
   // value while it runs) to choose the quantisation scale.
   virtual std::optional<double> max_value() const = 0;
 
-  // out[k] = v(light, points[k]) for a batch of lattice point positions (a few hundred).
-  // Called concurrently from many threads with different batches: must be thread-safe.
-  // Returns the number of segments (or rays) traced, for statistics.
+  // Values stored per (point, light): 1, or more where formula (5) needs more than the scalar
+  // v (the refracted source's arrival directions). Every channel is averaged over the
+  // interpolation set on its own, so a channel must be a quantity whose mean means something.
+  virtual size_t channels() const { return 1; }
+
+  // out[k * channels() + c] = channel c of v(light, points[k]) for a batch of lattice point
+  // positions (a few hundred). Called concurrently from many threads with different batches:
+  // must be thread-safe. Returns the number of segments (or rays) traced, for statistics.
   virtual uint64_t evaluate(std::span<const Vec3> points, size_t light,
                             std::span<float> out) const = 0;
 };
+
+// The channels of the refracted source with arrival directions (RefractedPathSource):
+// 0: s = sum of the weights of the straight paths (seen along the straight direction, as in
+//    formula 5);
+// 1: r = sum of the weights w_j of the refracted paths;
+// 2-4: (r + m) / 2 per axis, m = sum_j w_j l_j with l_j the unit direction towards the light
+//    along path j's last segment. Non-negative, and linear in the paths, so the mean over an
+//    interpolation set gives the mean m = 2 * mean(channel) - mean(r).
+inline constexpr size_t kRefractedChannels = 5;
 
 // v(i, x) = straight-segment transmittance between light i and x: 0 if an opaque surface blocks
 // the segment, else the product of kt of the surfaces it crosses (refraction ignored; figure 3
@@ -59,14 +73,20 @@ class StraightTransmittanceSource final : public LatticeValueSource {
 // weight, relative to an unobstructed light at the straight distance |L - x| (the distance Q of
 // formula 5 uses): the product of kt (paper), times F / falloff(|L - x|) (physical, so that
 // v * Q(i, P) is the path's irradiance). Values may exceed 1 where several paths meet.
+//
+// With arrival_directions the values are split into kRefractedChannels channels, so that the
+// refracted part of v can be seen along the mean direction it arrives from (see
+// kRefractedChannels) rather than along the straight direction to the light.
 class RefractedPathSource final : public LatticeValueSource {
  public:
   // Both must outlive the source.
-  RefractedPathSource(const Scene& scene, const LightPathFinder& paths, CausticWeight weight)
-      : scene_(scene), paths_(paths), weight_(weight) {}
+  RefractedPathSource(const Scene& scene, const LightPathFinder& paths, CausticWeight weight,
+                      bool arrival_directions = false)
+      : scene_(scene), paths_(paths), weight_(weight), arrival_directions_(arrival_directions) {}
 
   std::string mode() const override;
   std::optional<double> max_value() const override { return std::nullopt; }
+  size_t channels() const override { return arrival_directions_ ? kRefractedChannels : 1; }
   uint64_t evaluate(std::span<const Vec3> points, size_t light,
                     std::span<float> out) const override;
 
@@ -77,6 +97,7 @@ class RefractedPathSource final : public LatticeValueSource {
   const Scene& scene_;
   const LightPathFinder& paths_;
   CausticWeight weight_;
+  bool arrival_directions_;
   mutable std::mutex mutex_;
   mutable LightPathCounters counters_;
 };

@@ -165,6 +165,24 @@ TEST(RefractedShadows, LmmConvergesToRrtaAsTheStepShrinks) {
   }
 }
 
+// Near-grazing paths count in full with the paper's weight but arrive almost parallel to the
+// floor: RRTA's Q' sees them so, and LMM must too (its refracted channels keep the mean arrival
+// direction) rather than along the straight direction to the light.
+TEST(RefractedShadows, ArrivalDirectionsBringLmmCloserToRrta) {
+  const Scene scene = test::paper_scene(1.0, 160, 120);
+  RenderJobOptions job;
+  job.integrator.shadows = ShadowMode::Refracted;
+  job.method = "rrta";
+  const Image reference = run_render_job(scene, job).image;
+  job.method = "lmm";
+  job.light_mesh = LightMeshSettings{0.15, 1.5};
+  job.integrator.lmm_arrival_directions = false;
+  const double along_straight = rmse(run_render_job(scene, job).image, reference);
+  job.integrator.lmm_arrival_directions = true;
+  const double along_arrival = rmse(run_render_job(scene, job).image, reference);
+  EXPECT_LT(along_arrival, 0.6 * along_straight);
+}
+
 TEST(RefractedShadows, SmoothGlassMeshCastsARefractedShadowInBothMethods) {
   const Scene scene = glass_ball_scene(1.5, 128);  // 16k triangles, interpolated normals
   ASSERT_GE(scene.triangle_count(), 10000u);

@@ -93,6 +93,26 @@ TEST_F(Cache, RoundTripIsIdentical) {
   EXPECT_TRUE(ma == mb);
 }
 
+// A mesh with several channels per light (refracted mode's arrival directions) comes back whole.
+TEST_F(Cache, RoundTripKeepsChannels) {
+  tracer = make_embree_tracer(scene);
+  const LightPathFinder paths(scene, *tracer);
+  const RefractedPathSource source(scene, paths, CausticWeight::Paper, true);
+  const LightMesh mesh = LightMesh::build(scene, Lattice::from_settings(settings), source);
+  ASSERT_EQ(mesh.channels(), kRefractedChannels);
+  const uint64_t k = light_mesh_key(scene, settings, source.mode());
+  write_light_mesh_cache(path, mesh, k);
+  std::string why;
+  const std::optional<LightMesh> back = read_light_mesh_cache(path, k, &why);
+  ASSERT_TRUE(back) << why;
+  EXPECT_EQ(back->channels(), kRefractedChannels);
+  EXPECT_EQ(back->light_count(), 2u);
+  EXPECT_TRUE(mesh.data().values == back->data().values);
+  EXPECT_TRUE(mesh.data().scale == back->data().scale);
+  // The straight and refracted sources do not share a key.
+  EXPECT_NE(k, key());
+}
+
 TEST_F(Cache, KeyCoversEverythingTheValuesDependOn) {
   const uint64_t base = key();
   EXPECT_EQ(base, key());  // deterministic

@@ -187,6 +187,58 @@ TEST(PluggableSource, ValuesAboveOneUseAPerLightScale) {
   EXPECT_EQ(mesh.stats().preprocessing_segments, 2 * 2 * mesh.point_count());
 }
 
+// A source with several values per (point, light): each channel is its own column with its own
+// scale, and interpolation averages every column.
+TEST(PluggableSource, ChannelsAreStoredAndAveragedPerColumn) {
+  class ThreeChannels final : public LatticeValueSource {
+   public:
+    std::string mode() const override { return "three channels"; }
+    std::optional<double> max_value() const override { return std::nullopt; }
+    size_t channels() const override { return 3; }
+    uint64_t evaluate(std::span<const Vec3> points, size_t light,
+                      std::span<float> out) const override {
+      EXPECT_EQ(out.size(), 3 * points.size());
+      for (size_t k = 0; k < points.size(); ++k)
+        for (size_t c = 0; c < 3; ++c) out[3 * k + c] = float(value(points[k], light, c));
+      return points.size();
+    }
+    static double value(const Vec3& p, size_t light, size_t c) {
+      return double(c + 1) * SyntheticSource::expected(p, light) + double(10 * light);
+    }
+  };
+  Scene scene = lmtest::floor_and_two_spheres(2);
+  const Lattice lattice(0.05, 1.5);
+  const LightMesh mesh = LightMesh::build(scene, lattice, ThreeChannels());
+  ASSERT_EQ(mesh.light_count(), 2u);
+  ASSERT_EQ(mesh.channels(), 3u);
+  ASSERT_EQ(mesh.columns(), 6u);
+  mesh.points().for_each_point([&](uint32_t i, const LatticeCoord& k) {
+    for (size_t light = 0; light < 2; ++light)
+      for (size_t c = 0; c < 3; ++c)
+        ASSERT_NEAR(mesh.value(i, light * 3 + c), ThreeChannels::value(lattice.point(k), light, c),
+                    quantisation_error_bound(mesh.value_scale(light * 3 + c)) + 1e-5);
+  });
+  // The interpolated means are the means of each column over the same set.
+  const auto tracer = make_brute_force_tracer(scene);
+  SurfacePoint sp;
+  sp.position = {3.0, -3.0, 0.0};  // on the floor, away from the spheres
+  sp.geometric_normal = sp.shading_normal = {0, 0, 1};
+  sp.error_scale = 4.0;
+  std::vector<LatticeCoord> survivors;
+  InterpolationOptions options;
+  options.survivors = &survivors;
+  std::vector<double> means(6);
+  const InterpolationResult r = mesh.interpolate(sp, {0, 0, 1}, *tracer, means, options);
+  ASSERT_GT(r.m, 0u);
+  for (size_t column = 0; column < 6; ++column) {
+    double sum = 0.0;
+    for (const LatticeCoord& k : survivors) sum += mesh.value(mesh.points().find(k), column);
+    EXPECT_NEAR(means[column], sum / r.m, 1e-9 * (1.0 + sum)) << column;
+  }
+  std::vector<double> wrong(2);
+  EXPECT_THROW(mesh.interpolate(sp, {0, 0, 1}, *tracer, wrong), UsageError);
+}
+
 // Few distinct values, whatever their size: the palette stores each exactly.
 TEST(PluggableSource, FewDistinctValuesAreStoredExactly) {
   Scene scene = lmtest::floor_and_two_spheres(2);

@@ -77,8 +77,7 @@ std::vector<Figure> paper_figures() {
        {refracted(rrta), refracted(lmm(0.15)), refracted(lmm(0.15), CausticWeight::Physical)}, "", 4},
       {0, "Figures 1-4: RRTA / LMM, without / with refraction",
        {rrta, refracted(rrta), lmm(0.15), refracted(lmm(0.15))}, "figures1-4.png", 2},
-      {5, "Figure 5: one opaque and two semitransparent spheres (kt 0.8, 0.4); top without, "
-          "bottom with refraction",
+      {5, "Figure 5: kt 0.8 and 0.4; top straight, bottom refracted",
        {three_rrta, three_lmm, refracted(three_rrta), refracted(three_lmm)}, "", 2},
       {6, "Figure 6: RRTA and LMM with h = 0.05, 0.15, 0.3 (kl = 1.5)",
        {rrta, lmm(0.05), lmm(0.15), lmm(0.3)}, "", 4},

@@ -8,6 +8,7 @@ add_library(lmm_accel STATIC
   sphere_paths.cpp
   light_path_trace.cpp
   path_wavefront.cpp
+  path_tubes.cpp
   light_paths.cpp)
 target_link_libraries(lmm_accel
   PUBLIC lmm_core TBB::tbb

@@ -63,6 +63,8 @@ void LightPathCounters::add(const LightPathCounters& o) {
   singular_paths += o.singular_paths;
   culled_refractors += o.culled_refractors;
   tube_candidates += o.tube_candidates;
+  tube_nodes += o.tube_nodes;
+  tube_tests += o.tube_tests;
   newton_solves += o.newton_solves;
   newton_iterations += o.newton_iterations;
   duplicates += o.duplicates;
@@ -228,7 +230,7 @@ void LightPathFinder::Impl::wavefront_paths(size_t light, uint32_t index, const 
   thread_local std::vector<TubeSeed> seeds;
   seeds.clear();
   const Wavefront& wavefront = *wavefronts[light][index];
-  wavefront.seeds(x, seeds);
+  wavefront.seeds(x, seeds, counters);
   counters.tube_candidates += seeds.size();
   const size_t first_new = out.size();
   for (const TubeSeed& seed : seeds) {

@@ -18,11 +18,6 @@ constexpr double kMaxConeHalfAngle = 1.15;
 // Neighbouring cube faces overlap by this much (in tangent units) so that no tube is lost on a
 // seam; the duplicate check removes the paths found twice.
 constexpr double kCubeOverlap = 1.04;
-// A receiver counts as inside a linearised tube down to this barycentric coordinate: the tube
-// is curved between its corners, and Newton decides.
-constexpr double kBarycentricMargin = 0.05;
-// The corner bound of a cell is widened by this factor for the rays between its corners.
-constexpr double kCellInflation = 1.25;
 // Levels of 2 x 2 subdivision of a cell whose corners cross different sequences: a silhouette
 // is then resolved to 1/64 of a cell.
 constexpr int kMaxRefinement = 6;
@@ -34,12 +29,6 @@ constexpr double kRelativeTolerance = 1e-9;
 constexpr double kAcceptanceTolerance = 1e-7;
 
 constexpr uint8_t kFirstHere = 1, kLone = 2;
-
-Vec3 to_vec(const float* f) { return {f[0], f[1], f[2]}; }
-
-double angle_between(const Vec3& a, const Vec3& b) {
-  return std::atan2(length(cross(a, b)), dot(a, b));
-}
 
 }  // namespace
 
@@ -79,10 +68,6 @@ Wavefront::Wavefront(const RefractiveTracer& tracer, const Vec3& light, const Re
   const int side = n_ + 1;
   const size_t vertices = size_t(side) * side;
   first_.resize(faces_.size());
-  mixed_.resize(faces_.size());
-  micro_.resize(faces_.size());
-  micro_first_.resize(faces_.size());
-  uint32_t max_k = 0;
   for (uint32_t face = 0; face < faces_.size(); ++face) {
     std::vector<CornerRay> grid(vertices);
     tbb::parallel_for(0, side, [&](int j) {
@@ -91,6 +76,7 @@ Wavefront::Wavefront(const RefractiveTracer& tracer, const Vec3& light, const Re
         trace_corner(face, grid_u(i), grid_u(j), grid[size_t(j) * side + i], trace);
     });
     rays_ += vertices;
+    uint32_t max_k = 0;
     std::vector<uint32_t>& first = first_[face];
     first.resize(vertices + 1);
     for (size_t v = 0; v < vertices; ++v) {
@@ -101,36 +87,37 @@ Wavefront::Wavefront(const RefractiveTracer& tracer, const Vec3& light, const Re
     }
     first[vertices] = uint32_t(records_.size());
 
-    // Cells whose corners disagree on the crossing sequence are refined into micro tubes.
-    const size_t cells = size_t(n_) * n_;
-    std::vector<uint8_t>& mixed = mixed_[face];
-    mixed.assign(cells, 0);
-    std::vector<std::vector<MicroTube>> per_cell(cells);
-    std::atomic<size_t> refined_rays{0};
+    // Cells whose corners agree give two tubes each; cells whose corners disagree on the
+    // crossing sequence are refined into finer tubes. Per row in parallel, concatenated in row
+    // order (deterministic).
+    std::vector<std::vector<RefinedTube>> per_row(static_cast<size_t>(n_));
     tbb::parallel_for(0, n_, [&](int cj) {
       LightRayTrace trace;
+      std::vector<RefinedTube>& out = per_row[size_t(cj)];
       for (int ci = 0; ci < n_; ++ci) {
         const CornerRay* c[4] = {&grid[size_t(cj) * side + ci], &grid[size_t(cj) * side + ci + 1],
                                  &grid[size_t(cj + 1) * side + ci + 1],
                                  &grid[size_t(cj + 1) * side + ci]};
         bool any = false;
         for (const CornerRay* r : c) any = any || !r->segments.empty();
-        if (!any || uniform(c, max_k)) continue;
-        mixed[size_t(cj) * n_ + ci] = 1;
-        refine(face, c, 0, max_k + 2, per_cell[size_t(cj) * n_ + ci], trace);
+        if (!any) continue;
+        if (uniform(c, max_k)) {
+          // refine() at its depth limit emits the cell's own two triangles.
+          refine(face, c, kMaxRefinement, max_k, out, trace);
+        } else {
+          refine(face, c, 0, max_k + 2, out, trace);
+        }
       }
     });
-    std::vector<uint32_t>& micro_first = micro_first_[face];
-    micro_first.resize(cells + 1);
-    for (size_t c = 0; c < cells; ++c) {
-      micro_first[c] = uint32_t(micro_[face].size());
-      for (const MicroTube& t : per_cell[c]) max_k = std::max(max_k, t.k);
-      micro_[face].insert(micro_[face].end(), per_cell[c].begin(), per_cell[c].end());
-    }
-    micro_first[cells] = uint32_t(micro_[face].size());
+    std::vector<std::vector<Tube>> by_k;
+    for (const auto& row : per_row)
+      for (const RefinedTube& t : row) {
+        if (by_k.size() <= t.k) by_k.resize(t.k + 1);
+        by_k[t.k].push_back(t.tube);
+      }
+    for (uint32_t k = 1; k < by_k.size(); ++k)
+      if (!by_k[k].empty()) trees_.emplace_back(face, k, std::move(by_k[k]), tracer_.scale());
   }
-  for (uint32_t face = 0; face < faces_.size(); ++face)
-    for (uint32_t k = 1; k <= max_k; ++k) build_tree(face, k);
 }
 
 void Wavefront::trace_corner(uint32_t face, double u, double v, CornerRay& out,
@@ -177,24 +164,40 @@ bool Wavefront::uniform(const CornerRay* const c[4], uint32_t max_k) const {
   return true;
 }
 
+Tube Wavefront::make_tube(const SegmentRecord* const c[3], const double u[3],
+                         const double v[3]) {
+  Tube t;
+  for (int a = 0; a < 3; ++a) {
+    for (int i = 0; i < 3; ++i) {
+      t.corner[a].origin[i] = c[a]->origin[i];
+      t.corner[a].direction[i] = c[a]->direction[i];
+    }
+    t.corner[a].length = c[a]->length;
+    t.u[a] = float(u[a]);
+    t.v[a] = float(v[a]);
+  }
+  t.key = c[0]->key;
+  return t;
+}
+
 void Wavefront::refine(uint32_t face, const CornerRay* const c[4], int depth, uint32_t max_k,
-                       std::vector<MicroTube>& out, LightRayTrace& trace) const {
-  if (depth == kMaxRefinement || uniform(c, max_k)) {
+                       std::vector<RefinedTube>& out, LightRayTrace& trace) const {
+  if (depth >= kMaxRefinement || uniform(c, max_k)) {
     const int tri[2][3] = {{0, 1, 2}, {0, 2, 3}};
-    for (uint32_t k = 1; k <= max_k; ++k)
+    size_t longest = 0;
+    for (int q = 0; q < 4; ++q) longest = std::max(longest, c[q]->segments.size());
+    for (uint32_t k = 1; k < longest; ++k)
       for (const auto& t : tri) {
-        MicroTube m;
-        m.k = k;
+        const SegmentRecord* r[3];
+        double u[3], v[3];
         bool ok = true;
         for (int a = 0; a < 3 && ok; ++a) {
-          const SegmentRecord* r = usable(c[t[a]]->segments, k);
-          ok = r && (a == 0 || r->key == m.corner[0].key);
-          if (!ok) break;
-          m.corner[a] = *r;
-          m.u[a] = c[t[a]]->u;
-          m.v[a] = c[t[a]]->v;
+          r[a] = usable(c[t[a]]->segments, k);
+          ok = r[a] && r[a]->key == (r[0] ? r[0]->key : 0);
+          u[a] = c[t[a]]->u;
+          v[a] = c[t[a]]->v;
         }
-        if (ok) out.push_back(m);
+        if (ok) out.push_back({k, make_tube(r, u, v)});
       }
     return;
   }
@@ -229,206 +232,9 @@ const Wavefront::SegmentRecord* Wavefront::segment(uint32_t face, int i, int j, 
   return &r;
 }
 
-void Wavefront::build_tree(uint32_t face, uint32_t k) {
-  Tree tree;
-  tree.face = face;
-  tree.k = k;
-  tree.triangle_mask.assign(size_t(n_) * n_, 0);
-  std::vector<Bound> cells(size_t(n_) * n_);
-  bool any = false;
-  const double slack = 1e-9 * tracer_.scale();
-  std::vector<const SegmentRecord*> rays;
-  for (int cj = 0; cj < n_; ++cj)
-    for (int ci = 0; ci < n_; ++ci) {
-      const size_t cell = size_t(cj) * n_ + ci;
-      Bound& b = cells[cell];
-      b.half_angle = -1.0f;
-      rays.clear();
-      if (mixed_[face][cell]) {
-        for (uint32_t m = micro_first_[face][cell]; m < micro_first_[face][cell + 1]; ++m)
-          if (micro_[face][m].k == k)
-            for (const SegmentRecord& r : micro_[face][m].corner) rays.push_back(&r);
-      } else {
-        const SegmentRecord* c[4] = {segment(face, ci, cj, k), segment(face, ci + 1, cj, k),
-                                     segment(face, ci + 1, cj + 1, k),
-                                     segment(face, ci, cj + 1, k)};
-        // Unmixed: all four corners agree, so both triangles are tubes or neither is.
-        if (c[0] && c[1] && c[2] && c[3]) {
-          tree.triangle_mask[cell] = 3;
-          rays.assign(c, c + 4);
-        }
-      }
-      if (rays.empty()) continue;
-      any = true;
-      Vec3 centre{}, axis{};
-      double reach = 0.0;
-      for (const SegmentRecord* r : rays) {
-        centre += to_vec(r->origin);
-        axis += to_vec(r->direction);
-        reach = std::max(reach, double(r->length));
-      }
-      centre = centre / double(rays.size());
-      axis = normalize(axis);
-      double radius = 0.0, half = 0.0;
-      for (const SegmentRecord* r : rays) {
-        radius = std::max(radius, length(to_vec(r->origin) - centre));
-        half = std::max(half, angle_between(axis, to_vec(r->direction)));
-      }
-      for (int a = 0; a < 3; ++a) {
-        b.centre[a] = float((&centre.x)[a]);
-        b.axis[a] = float((&axis.x)[a]);
-      }
-      b.radius = float(radius * kCellInflation + slack);
-      b.half_angle = float(std::min(kPi, half * kCellInflation + 1e-6));
-      b.reach = float(reach);
-    }
-  if (!any) return;
-  tree.levels.push_back(std::move(cells));
-  for (int width = n_; width > 1; width /= 2) {
-    const std::vector<Bound>& below = tree.levels.back();
-    const int up = width / 2;
-    std::vector<Bound> level(size_t(up) * up);
-    for (int j = 0; j < up; ++j)
-      for (int i = 0; i < up; ++i) {
-        const Bound* kids[4] = {&below[size_t(2 * j) * width + 2 * i],
-                                &below[size_t(2 * j) * width + 2 * i + 1],
-                                &below[size_t(2 * j + 1) * width + 2 * i],
-                                &below[size_t(2 * j + 1) * width + 2 * i + 1]};
-        Bound& b = level[size_t(j) * up + i];
-        b.half_angle = -1.0f;
-        Vec3 centre{}, axis{};
-        int count = 0;
-        for (const Bound* kid : kids)
-          if (kid->half_angle >= 0.0f) {
-            centre += to_vec(kid->centre);
-            axis += to_vec(kid->axis);
-            ++count;
-          }
-        if (!count) continue;
-        centre = centre / double(count);
-        const double axis_length = length(axis);
-        axis = axis_length > 0.0 ? axis / axis_length : Vec3{1, 0, 0};
-        double radius = 0.0, half = axis_length > 0.0 ? 0.0 : kPi, reach = 0.0;
-        for (const Bound* kid : kids)
-          if (kid->half_angle >= 0.0f) {
-            radius = std::max(radius, length(to_vec(kid->centre) - centre) + kid->radius);
-            half = std::max(half, angle_between(axis, to_vec(kid->axis)) + kid->half_angle);
-            reach = std::max(reach, double(kid->reach));
-          }
-        for (int a = 0; a < 3; ++a) {
-          b.centre[a] = float((&centre.x)[a]);
-          b.axis[a] = float((&axis.x)[a]);
-        }
-        // Rounded up: the float bound must contain the double one.
-        b.radius = std::nextafter(float(radius), std::numeric_limits<float>::infinity());
-        b.half_angle = float(std::min(kPi, half * (1.0 + 1e-6)));
-        b.reach = float(reach);
-      }
-    tree.levels.push_back(std::move(level));
-  }
-  trees_.push_back(std::move(tree));
-}
-
-namespace {
-
-bool may_contain(const float* centre, float radius, const float* axis, float half_angle,
-                 float reach, const Vec3& x) {
-  if (half_angle < 0.0f) return false;
-  const Vec3 w = x - to_vec(centre);
-  const double dist = length(w);
-  if (dist <= radius) return true;
-  if (dist > double(reach) + radius) return false;
-  const double allowed = double(half_angle) + std::asin(std::min(1.0, radius / dist));
-  if (allowed >= kPi) return true;
-  return dot(w, to_vec(axis)) >= dist * std::cos(allowed);
-}
-
-}  // namespace
-
-bool Wavefront::triangle_seed(const SegmentRecord* const c[3], const double u[3],
-                              const double v[3], uint32_t face, uint32_t k, const Vec3& x,
-                              std::vector<TubeSeed>& out) const {
-  Vec3 mean{};
-  for (int a = 0; a < 3; ++a) mean += to_vec(c[a]->direction);
-  const Vec3 n = normalize(mean);
-  Vec3 q[3];
-  const double slack = tracer_.end_tolerance();
-  for (int a = 0; a < 3; ++a) {
-    const Vec3 p = to_vec(c[a]->origin), d = to_vec(c[a]->direction);
-    const double denom = dot(d, n);
-    if (denom < 0.05) return false;
-    // The plane through x may cut a corner's line behind its origin (x close to the surface, the
-    // corner ray leaving at a slant): the tube test still holds there, Newton checks the rest.
-    const double t = dot(x - p, n) / denom;
-    if (t > double(c[a]->length) * 1.05 + slack) return false;
-    q[a] = p + d * t;
-  }
-  const double area = dot(cross(q[1] - q[0], q[2] - q[0]), n);
-  if (!(std::abs(area) > 0.0)) return false;
-  double b[3];
-  b[0] = dot(cross(q[1] - x, q[2] - x), n) / area;
-  b[1] = dot(cross(q[2] - x, q[0] - x), n) / area;
-  b[2] = 1.0 - b[0] - b[1];
-  if (b[0] < -kBarycentricMargin || b[1] < -kBarycentricMargin || b[2] < -kBarycentricMargin)
-    return false;
-  TubeSeed seed;
-  seed.face = face;
-  seed.k = k;
-  seed.key = c[0]->key;
-  seed.plane_normal = n;
-  for (int a = 0; a < 3; ++a) {
-    seed.u += b[a] * u[a];
-    seed.v += b[a] * v[a];
-  }
-  out.push_back(seed);
-  return true;
-}
-
-void Wavefront::seeds(const Vec3& x, std::vector<TubeSeed>& out) const {
-  struct Item {
-    uint32_t level;
-    int i, j;
-  };
-  Item stack[256];
-  for (const Tree& tree : trees_) {
-    int top = 0;
-    stack[top++] = {uint32_t(tree.levels.size() - 1), 0, 0};
-    while (top > 0) {
-      const Item item = stack[--top];
-      const int width = n_ >> item.level;
-      const Bound& b = tree.levels[item.level][size_t(item.j) * width + item.i];
-      if (!may_contain(b.centre, b.radius, b.axis, b.half_angle, b.reach, x)) continue;
-      if (item.level == 0) {
-        const size_t cell = size_t(item.j) * n_ + item.i;
-        if (tree.triangle_mask[cell]) {
-          const int ci = item.i, cj = item.j;
-          const SegmentRecord* c[4] = {
-              segment(tree.face, ci, cj, tree.k), segment(tree.face, ci + 1, cj, tree.k),
-              segment(tree.face, ci + 1, cj + 1, tree.k), segment(tree.face, ci, cj + 1, tree.k)};
-          const double u[4] = {grid_u(ci), grid_u(ci + 1), grid_u(ci + 1), grid_u(ci)};
-          const double v[4] = {grid_u(cj), grid_u(cj), grid_u(cj + 1), grid_u(cj + 1)};
-          const SegmentRecord* lower[3] = {c[0], c[1], c[2]};
-          const SegmentRecord* upper[3] = {c[0], c[2], c[3]};
-          const double lu[3] = {u[0], u[1], u[2]}, lv[3] = {v[0], v[1], v[2]};
-          const double uu[3] = {u[0], u[2], u[3]}, uv[3] = {v[0], v[2], v[3]};
-          triangle_seed(lower, lu, lv, tree.face, tree.k, x, out);
-          triangle_seed(upper, uu, uv, tree.face, tree.k, x, out);
-        } else if (mixed_[tree.face][cell]) {
-          for (uint32_t m = micro_first_[tree.face][cell]; m < micro_first_[tree.face][cell + 1];
-               ++m) {
-            const MicroTube& t = micro_[tree.face][m];
-            if (t.k != tree.k) continue;
-            const SegmentRecord* c[3] = {&t.corner[0], &t.corner[1], &t.corner[2]};
-            triangle_seed(c, t.u, t.v, tree.face, tree.k, x, out);
-          }
-        }
-        continue;
-      }
-      for (int dj = 0; dj < 2; ++dj)
-        for (int di = 0; di < 2; ++di)
-          stack[top++] = {item.level - 1, 2 * item.i + di, 2 * item.j + dj};
-    }
-  }
+void Wavefront::seeds(const Vec3& x, std::vector<TubeSeed>& out,
+                      LightPathCounters& counters) const {
+  for (const TubeTree& tree : trees_) tree.seeds(x, out, counters);
 }
 
 bool Wavefront::evaluate(const Vec3& x, const TubeSeed& seed, const Vec3& f1, const Vec3& f2,
@@ -565,14 +371,8 @@ bool Wavefront::solve(const Vec3& x, const TubeSeed& seed, double max_gain, Ligh
 
 size_t Wavefront::bytes() const {
   size_t total = records_.size() * sizeof(SegmentRecord);
-  for (const auto& m : micro_) total += m.size() * sizeof(MicroTube);
-  for (const auto& m : micro_first_) total += m.size() * sizeof(uint32_t);
-  for (const auto& m : mixed_) total += m.size();
+  for (const TubeTree& t : trees_) total += t.bytes();
   for (const auto& f : first_) total += f.size() * sizeof(uint32_t);
-  for (const Tree& t : trees_) {
-    total += t.triangle_mask.size();
-    for (const auto& level : t.levels) total += level.size() * sizeof(Bound);
-  }
   return total;
 }
 

@@ -11,6 +11,7 @@
 
 #include "accel/light_path_trace.h"
 #include "accel/light_paths.h"
+#include "accel/path_tubes.h"
 
 namespace lmm {
 
@@ -24,16 +25,6 @@ struct Refractor {
   bool faceted = false;  // a mesh without vertex normals
 };
 
-// Where Newton starts: a direction (u, v) on a face of the emission grid, the segment index k
-// (refracting crossings before x) and the crossing sequence the tube holds.
-struct TubeSeed {
-  uint32_t face = 0;
-  double u = 0.0, v = 0.0;
-  uint32_t k = 0;
-  uint64_t key = 0;
-  Vec3 plane_normal;  // mean corner direction at x: the residual is measured across it
-};
-
 class Wavefront {
  public:
   // skip_lone_sphere: paths crossing only this refractor are the exact sphere solver's, so tubes
@@ -41,7 +32,7 @@ class Wavefront {
   Wavefront(const RefractiveTracer& tracer, const Vec3& light, const Refractor& refractor,
             uint32_t refractor_index, int resolution, bool skip_lone_sphere);
 
-  void seeds(const Vec3& x, std::vector<TubeSeed>& out) const;
+  void seeds(const Vec3& x, std::vector<TubeSeed>& out, LightPathCounters& counters) const;
 
   // Newton on the emission direction from `seed`. On success fills `path` (focusing capped at
   // max_gain) and returns true; otherwise counts the reason.
@@ -71,22 +62,9 @@ class Wavefront {
   };
   // A tube from adaptive refinement of a cell where the crossing sequence changes (silhouettes,
   // total internal reflection edges, the rims of other objects): a triangle of finer rays.
-  struct MicroTube {
+  struct RefinedTube {
     uint32_t k = 0;
-    SegmentRecord corner[3];
-    double u[3], v[3];
-  };
-  struct Bound {  // a ray cone: every ray of the node starts in the ball and points in the cone
-    float centre[3];
-    float radius;
-    float axis[3];
-    float half_angle;  // negative: no tube in the node
-    float reach;       // longest segment (+inf allowed)
-  };
-  struct Tree {  // the tubes at one segment index k on one face
-    uint32_t face = 0, k = 0;
-    std::vector<std::vector<Bound>> levels;  // levels[0]: cells, levels.back(): the root
-    std::vector<uint8_t> triangle_mask;      // per cell: bit 0 lower, bit 1 upper triangle valid
+    Tube tube;
   };
 
   Vec3 direction(const Face& f, double u, double v) const;
@@ -97,10 +75,9 @@ class Wavefront {
                     LightRayTrace& scratch) const;
   bool uniform(const CornerRay* const c[4], uint32_t max_k) const;
   void refine(uint32_t face, const CornerRay* const c[4], int depth, uint32_t max_k,
-              std::vector<MicroTube>& out, LightRayTrace& scratch) const;
-  bool triangle_seed(const SegmentRecord* const c[3], const double u[3], const double v[3],
-                     uint32_t face, uint32_t k, const Vec3& x, std::vector<TubeSeed>& out) const;
-  void build_tree(uint32_t face, uint32_t k);
+              std::vector<RefinedTube>& out, LightRayTrace& scratch) const;
+  // The tube over three usable segment records (same key) with their grid directions.
+  static Tube make_tube(const SegmentRecord* const c[3], const double u[3], const double v[3]);
   bool evaluate(const Vec3& x, const TubeSeed& seed, const Vec3& f1, const Vec3& f2, double u,
                 double v, double r[2], LightRayTrace& trace, LightPathCounters& counters,
                 bool& left_sequence) const;
@@ -115,11 +92,7 @@ class Wavefront {
   // Per face, per grid vertex ((n+1)^2): its segments in records_[first[v] .. first[v+1]).
   std::vector<std::vector<uint32_t>> first_;
   std::vector<SegmentRecord> records_;
-  // Per face: which cells were refined, and their micro tubes (by cell: micro_first_[face][c]).
-  std::vector<std::vector<uint8_t>> mixed_;
-  std::vector<std::vector<MicroTube>> micro_;
-  std::vector<std::vector<uint32_t>> micro_first_;
-  std::vector<Tree> trees_;
+  std::vector<TubeTree> trees_;  // per face and segment index k
   size_t rays_ = 0;
 };
 

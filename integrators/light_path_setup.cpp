@@ -42,6 +42,8 @@ void record_light_path_counters(const LightPathCounters& c, Stats& section) {
   section.set("wavefront_paths", c.wavefront_paths);
   section.set("singular_paths", c.singular_paths);
   section.set("culled_refractors", c.culled_refractors);
+  section.set("tube_nodes", c.tube_nodes);
+  section.set("tube_tests", c.tube_tests);
   section.set("tube_candidates", c.tube_candidates);
   section.set("duplicates", c.duplicates);
   section.set("newton_solves", c.newton_solves);

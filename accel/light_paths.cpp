@@ -327,6 +327,25 @@ void LightPathFinder::find(const Vec3& x, size_t light, std::vector<LightPath>& 
   ++counters.paths_histogram[std::min<size_t>(3, out.size() - before)];
 }
 
+std::vector<Vec3> LightPathFinder::vertices(size_t light, const LightPath& path,
+                                            const Vec3& x) const {
+  const Impl& m = *impl_;
+  LightRayTrace trace;
+  m.tracer.trace(m.scene.lights.at(light).position, path.emission_direction, trace);
+  std::vector<Vec3> out;
+  const size_t k = std::min<size_t>(size_t(path.refractions), trace.segments.size() - 1);
+  for (size_t s = 0; s <= k; ++s) {
+    const TracedSegment& segment = trace.segments[s];
+    out.push_back(segment.origin);
+    // Crossings of non-bending surfaces on this segment, up to x on the last one.
+    const double end = s == k ? dot(x - segment.origin, segment.direction) : segment.length;
+    for (uint32_t p = segment.passes_begin; p < segment.passes_end; ++p)
+      if (trace.passes[p].t < end) out.push_back(segment.origin + segment.direction * trace.passes[p].t);
+  }
+  out.push_back(x);
+  return out;
+}
+
 bool LightPathFinder::bends_light() const { return !impl_->refractors.empty(); }
 size_t LightPathFinder::refractor_count() const { return impl_->refractors.size(); }
 

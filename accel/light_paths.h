@@ -114,6 +114,11 @@ class LightPathFinder {
   void find(const Vec3& x, size_t light, std::vector<LightPath>& out,
             LightPathCounters& counters) const;
 
+  // The vertices of a path find() returned for `light` and x: the light, every crossing (the
+  // refracting ones, where Snell's law holds, and those of non-bending surfaces), then x. Re-traces
+  // the path, so it costs one forward trace; for inspection and tests, not per shading point.
+  std::vector<Vec3> vertices(size_t light, const LightPath& path, const Vec3& x) const;
+
   // Does any surface bend light? Without one, refracted mode is straight mode.
   bool bends_light() const;
   size_t refractor_count() const;

@@ -21,6 +21,10 @@ constexpr double kCubeOverlap = 1.04;
 // Levels of 2 x 2 subdivision of a cell whose corners cross different sequences: a silhouette
 // is then resolved to 1/64 of a cell.
 constexpr int kMaxRefinement = 6;
+// On a mesh refracted facet by facet most such cells straddle a facet edge, where the tubes of
+// the two facets part and no path lies between them: 1/8 of a cell finds the paths near the
+// edge at an eighth of the cost (a 12-triangle slab: 1.6 s and ~200 MB at 6 levels).
+constexpr int kMaxFacetedRefinement = 3;
 constexpr int kMaxNewtonIterations = 30;
 constexpr int kMaxHalvings = 24;
 // Newton converges when x is this close to the final ray (relative to the scene).
@@ -39,7 +43,8 @@ Vec3 Wavefront::direction(const Face& f, double u, double v) const {
 Wavefront::Wavefront(const RefractiveTracer& tracer, const Vec3& light, const Refractor& refractor,
                      uint32_t refractor_index, int resolution, bool skip_lone_sphere)
     : tracer_(tracer), light_(light), refractor_index_(refractor_index),
-      refractor_id_(refractor.id), skip_lone_sphere_(skip_lone_sphere) {
+      refractor_id_(refractor.id), skip_lone_sphere_(skip_lone_sphere),
+      max_refinement_(refractor.faceted ? kMaxFacetedRefinement : kMaxRefinement) {
   n_ = 1;
   while (n_ < std::max(2, resolution)) n_ *= 2;
   const Vec3 to_centre = refractor.centre - light;
@@ -103,7 +108,7 @@ Wavefront::Wavefront(const RefractiveTracer& tracer, const Vec3& light, const Re
         if (!any) continue;
         if (uniform(c, max_k)) {
           // refine() at its depth limit emits the cell's own two triangles.
-          refine(face, c, kMaxRefinement, max_k, out, trace);
+          refine(face, c, max_refinement_, max_k, out, trace);
         } else {
           refine(face, c, 0, max_k + 2, out, trace);
         }
@@ -182,7 +187,7 @@ Tube Wavefront::make_tube(const SegmentRecord* const c[3], const double u[3],
 
 void Wavefront::refine(uint32_t face, const CornerRay* const c[4], int depth, uint32_t max_k,
                        std::vector<RefinedTube>& out, LightRayTrace& trace) const {
-  if (depth >= kMaxRefinement || uniform(c, max_k)) {
+  if (depth >= max_refinement_ || uniform(c, max_k)) {
     const int tri[2][3] = {{0, 1, 2}, {0, 2, 3}};
     size_t longest = 0;
     for (int q = 0; q < 4; ++q) longest = std::max(longest, c[q]->segments.size());

@@ -87,6 +87,7 @@ class Wavefront {
   uint32_t refractor_index_;
   RefractorId refractor_id_;
   bool skip_lone_sphere_;
+  int max_refinement_;  // levels of subdivision of a mixed cell
   int n_ = 0;  // cells per side
   std::vector<Face> faces_;
   // Per face, per grid vertex ((n+1)^2): its segments in records_[first[v] .. first[v+1]).

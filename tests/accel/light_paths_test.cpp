@@ -91,6 +91,33 @@ Agreement compare_with_exact(const Scene& general_scene, const LightPathOptions&
   return result;
 }
 
+// The vertices of a path through a slab: on its faces, with Snell's law at each.
+TEST(LightPathFinder, PathVerticesLieOnTheSurfacesAndObeySnell) {
+  Scene scene = test::one_light_scene({0, 5, 0});
+  const uint32_t glass = test::add_glass(scene, 0.7, 1.5);
+  test::add_box(scene, {-20, 0, -20}, {20, 1, 20}, glass);
+  PathQuery q(scene);
+  const Vec3 x{2.5, -2.0, 1.0};
+  const auto paths = q.at(x);
+  ASSERT_EQ(test::refracted_count(paths), 1u);
+  const std::vector<Vec3> v = q.finder.vertices(0, paths[0], x);
+  ASSERT_EQ(v.size(), 4u);  // light, top face, bottom face, x
+  EXPECT_EQ(v[0], Vec3(0, 5, 0));
+  EXPECT_NEAR(v[1].y, 1.0, 1e-12);
+  EXPECT_NEAR(v[2].y, 0.0, 1e-12);
+  EXPECT_EQ(v[3], x);
+  auto sine = [](const Vec3& a, const Vec3& b) {  // of the angle from the vertical
+    const Vec3 d = normalize(b - a);
+    return std::sqrt(d.x * d.x + d.z * d.z);
+  };
+  EXPECT_NEAR(sine(v[0], v[1]), 1.5 * sine(v[1], v[2]), 1e-9);
+  EXPECT_NEAR(sine(v[2], v[3]), 1.5 * sine(v[1], v[2]), 1e-9);
+  // Each vertex's incoming and outgoing directions lie in one vertical plane (no twist).
+  EXPECT_NEAR(dot(cross(v[1] - v[0], v[2] - v[1]), Vec3(0, 1, 0)), 0.0, 1e-9);
+  EXPECT_NEAR(length(v[1] - v[0]) + length(v[2] - v[1]) + length(v[3] - v[2]), paths[0].length,
+              1e-9);
+}
+
 TEST(LightPathFinder, WavefrontOnAnalyticSphereMatchesExactSolver) {
   Scene scene = test::one_light_scene({0, 6, 0});
   test::add_glass_sphere(scene, {0, 0, 0}, 1.0, 0.8, 1.5);

@@ -1,9 +1,15 @@
 #pragma once
 // Flag parsing shared by the subcommands.
 
+#include <CLI/CLI.hpp>
+
 #include <string>
 
 namespace lmm {
+
+// Number checks with a plain message ("must be > 0, got -1"), unlike CLI11's ranges to DBL_MAX.
+CLI::Validator positive_number();
+CLI::Validator non_negative_number();
 
 // "--res WIDTHxHEIGHT" as the -D override it stands for ("camera.resolution=[W,H]").
 // Throws UsageError for anything but two positive integers.

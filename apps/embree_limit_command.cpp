@@ -104,10 +104,10 @@ CLI::App* add_embree_limit_command(CLI::App& root) {
       "short segments) on a scene: the limit a renderer can reach on this machine");
   cmd->add_option("scene", args->scene_path, "Scene file (.json) or OBJ model (.obj)")->required();
   cmd->add_option("--threads", args->threads, "Worker threads (default: all cores)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   cmd->add_option("--json", args->json_path, "Also write the report as JSON to this file");
   cmd->add_option("--seconds", args->seconds, "Time spent on each ray kind (default 1)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   cmd->add_option("--res", args->resolution, "Resolution WIDTHxHEIGHT (overrides the scene)");
   cmd->add_flag("--filter-all", args->filter_all,
                 "Put the kt filter on every mesh for the filtered shadow rays (worst case)");

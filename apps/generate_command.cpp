@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "apps/cli_options.h"
 #include "apps/commands.h"
 #include "core/mesh_generator.h"
 #include "core/stats.h"
@@ -40,7 +41,7 @@ CLI::App* add_generate_command(CLI::App& root) {
   cmd->add_option("-t,--triangles", args->triangles, "Target triangle count (100 .. 1e8)")
       ->capture_default_str();
   cmd->add_option("-l,--lights", args->lights, "Number of point lights")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number())
       ->capture_default_str();
   cmd->add_option("-o,--output-dir", args->directory, "Directory for NAME.ply and NAME.json")
       ->capture_default_str();

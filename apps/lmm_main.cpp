@@ -22,7 +22,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version print through CLI11; a usage error is one line, like every other.
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::fprintf(stderr, "lmm: error: %s (see --help)\n", e.what());
+    return 2;
   } catch (const lmm::Error& e) {
     std::fprintf(stderr, "lmm: %s\n", e.what());
     return 1;

@@ -180,19 +180,19 @@ CLI::App* add_render_command(CLI::App& root) {
       ->capture_default_str();
   cmd->add_option("--res", args->resolution, "Resolution WIDTHxHEIGHT (overrides the scene)");
   cmd->add_option("--spp", args->spp, "Samples per pixel on a stratified grid")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   cmd->add_option("--threads", args->threads, "Worker threads (default: all cores)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   cmd->add_option("--stats-json", args->stats_json, "Write the run summary as JSON to this file");
   cmd->add_option("-D,--define", args->defines,
                   "Override a scene value by its dotted path, e.g. -D lights.0.intensity=[50,50,50]");
   cmd->add_option("--aov", args->aovs, "Extra EXR channels: depth, normal, shadow_rays")
       ->delimiter(',');
   cmd->add_option("--step", args->step, "Light-mesh lattice step h (LMM)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   cmd->add_option("--radius-factor", args->radius_factor,
                   "Interpolation radius factor kl, r = kl*h (LMM; at least sqrt(3)/2)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   cmd->add_option("--light-mesh-cache", args->light_mesh_cache,
                   "Read the preprocessed light mesh from this file when it matches, else write it");
   cmd->add_option("--reference", args->reference,

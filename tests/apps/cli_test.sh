@@ -117,7 +117,23 @@ else
 fi
 expect_error "radius factor below sqrt(3)/2" "radius_factor|radius factor" -- "$LMM" render "$scenes/paper/spheres.json" --method lmm --radius-factor 0.5 -q
 
-# 8. Every command has a --help.
+# 8. Refracted shadow paths: both methods, the path statistics, and bad values.
+"$LMM" render "$scenes/paper/spheres.json" --shadows refracted -o out/r1.exr --res 80x60 -q \
+  --stats-json r1.json
+"$LMM" render "$scenes/paper/spheres.json" --shadows refracted --method lmm --step 0.3 \
+  --caustic-weight physical -o out/r2.exr --res 80x60 -q --stats-json r2.json
+if grep -q '"paths_per_query"' r1.json && grep -q '"exact_sphere_paths"' r1.json &&
+   grep -q '"caustic_weight": "physical"' r2.json && grep -q '"lattice"' r2.json; then
+  ok "refracted shadows in RRTA and LMM report their path search"
+else
+  fail "refracted shadows: $(head -c 400 r1.json) $(head -c 400 r2.json)"
+fi
+expect_error "unknown caustic weight" "caustic weight 'bogus'" -- "$LMM" render "$scenes/paper/spheres.json" --shadows refracted --caustic-weight bogus -q
+expect_error "unknown shadow mode" "shadow mode 'bent'" -- "$LMM" render "$scenes/paper/spheres.json" --shadows bent -q
+expect_error "max crossings out of range" "max-crossings" -- "$LMM" render "$scenes/paper/spheres.json" --shadows refracted --max-crossings 0 -q
+expect_error "unknown lmm directions" "lmm-directions 'sideways'" -- "$LMM" render "$scenes/paper/spheres.json" --method lmm --shadows refracted --lmm-directions sideways -q
+
+# 9. Every command has a --help.
 for cmd in render compare generate embree-limit figures; do
   "$LMM" "$cmd" --help | grep -q "Usage" && ok "$cmd --help" || fail "$cmd --help"
 done

@@ -1,4 +1,9 @@
 # apps: thin CLI mains. Only code here exits the process.
+# The benchmark sweeps and their report, a library so that tests can run a tiny sweep.
+add_library(lmm_bench STATIC bench/bench_runner.cpp bench/bench_report.cpp)
+target_link_libraries(lmm_bench PUBLIC lmm_integrators fmt::fmt nlohmann_json::nlohmann_json)
+target_include_directories(lmm_bench PUBLIC ${PROJECT_SOURCE_DIR})
+
 add_executable(lmm
   lmm_main.cpp
   cli_options.cpp
@@ -6,7 +11,9 @@ add_executable(lmm
   compare_command.cpp
   generate_command.cpp
   embree_limit_command.cpp
-  figures_command.cpp)
-target_link_libraries(lmm PRIVATE lmm_integrators CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+  figures_command.cpp
+  bench_command.cpp)
+target_link_libraries(lmm PRIVATE lmm_bench lmm_integrators CLI11::CLI11 fmt::fmt
+                      nlohmann_json::nlohmann_json)
 # The binary is build/lmm, as README.md promises.
 set_target_properties(lmm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

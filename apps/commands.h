@@ -11,5 +11,7 @@ CLI::App* add_compare_command(CLI::App& root);
 CLI::App* add_generate_command(CLI::App& root);
 CLI::App* add_embree_limit_command(CLI::App& root);
 CLI::App* add_figures_command(CLI::App& root);
+CLI::App* add_bench_command(CLI::App& root);
+CLI::App* add_report_command(CLI::App& root);
 
 }  // namespace lmm

@@ -1,5 +1,5 @@
-// The lmm command line: render, compare, generate, embree-limit. Libraries throw; this file alone
-// prints errors and chooses the exit code.
+// The lmm command line: render, compare, generate, embree-limit, figures, bench, report.
+// Libraries throw; this file alone prints errors and chooses the exit code.
 
 #include <cstdio>
 #include <exception>
@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
   lmm::add_generate_command(app);
   lmm::add_embree_limit_command(app);
   lmm::add_figures_command(app);
+  lmm::add_bench_command(app);
+  lmm::add_report_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -6,7 +6,7 @@ packages=(
   libembree-dev libtbb-dev libopenimageio-dev libopenexr-dev openimageio-tools
   nlohmann-json3-dev libcli11-dev libfmt-dev libtinyobjloader-dev
   libgtest-dev libbenchmark-dev
-  assimp-testmodels fonts-dejavu-core
+  assimp-testmodels fonts-dejavu-core gnuplot-nox
 )
 missing=()
 for p in "${packages[@]}"; do

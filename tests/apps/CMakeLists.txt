@@ -3,3 +3,7 @@ add_test(NAME cli_end_to_end
   COMMAND ${CMAKE_COMMAND} -E env LMM=$<TARGET_FILE:lmm> LMM_SOURCE_DIR=${PROJECT_SOURCE_DIR}
           bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh)
 set_tests_properties(cli_end_to_end PROPERTIES TIMEOUT 300)
+
+# The bench sweeps and the report on the tiny test preset.
+lmm_test(bench_tests SOURCES bench_test.cpp LIBS lmm_bench)
+target_include_directories(bench_tests PRIVATE ${PROJECT_SOURCE_DIR})

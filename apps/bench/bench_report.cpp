@@ -1,0 +1,314 @@
+#include "apps/bench/bench_report.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include "core/error.h"
+
+namespace lmm {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The RRTA row and the LMM rows of one configuration (same sweep, scene, resolution, shadows).
+struct Pair {
+  const BenchRow* rrta = nullptr;
+  std::vector<const BenchRow*> lmm;
+};
+
+std::vector<Pair> pairs_of(const std::vector<BenchRow>& rows, const std::string& sweep) {
+  std::vector<Pair> out;
+  for (const BenchRow& r : rows) {
+    if (r.sweep != sweep) continue;
+    if (r.method == "rrta") {
+      out.push_back({&r, {}});
+    } else if (!out.empty() && out.back().rrta->scene == r.scene &&
+               out.back().rrta->width == r.width && out.back().rrta->height == r.height) {
+      out.back().lmm.push_back(&r);
+    }
+  }
+  return out;
+}
+
+std::string seconds(double s) { return fmt::format("{:.3f}", s); }
+std::string megabytes(uint64_t b) { return fmt::format("{:.0f}", double(b) / (1 << 20)); }
+std::string psnr(double p) { return std::isfinite(p) ? fmt::format("{:.2f}", p) : "inf"; }
+
+// A log-log plot of total time per configuration for both methods, drawn by gnuplot.
+struct Series {
+  std::string title;
+  std::vector<std::pair<double, double>> points;
+};
+
+bool plot(const ReportOptions& o, const std::string& name, const std::string& xlabel,
+          const std::string& ylabel, bool log_x, bool log_y, const std::vector<Series>& series,
+          const std::string& extra, ReportResult& result) {
+  const fs::path dir = fs::path(o.out_dir) / "plots";
+  fs::create_directories(dir);
+  const fs::path script = dir / (name + ".gp");
+  std::ofstream gp(script);
+  for (size_t i = 0; i < series.size(); ++i) {
+    gp << "$d" << i << " << EOD\n";
+    for (const auto& [x, y] : series[i].points) gp << fmt::format("{:.9g} {:.9g}\n", x, y);
+    gp << "EOD\n";
+  }
+  gp << "set grid\nset key top left\n";
+  gp << "set xlabel '" << xlabel << "'\nset ylabel '" << ylabel << "'\n";
+  if (log_x) gp << "set logscale x\n";
+  if (log_y) gp << "set logscale y\n";
+  gp << extra;
+  std::string command = "plot ";
+  for (size_t i = 0; i < series.size(); ++i)
+    command += fmt::format("{}$d{} using 1:2 with linespoints lw 2 pt 7 title '{}'",
+                           i ? ", " : "", i, series[i].title);
+  const std::string svg = (dir / (name + ".svg")).string(), png = (dir / (name + ".png")).string();
+  gp << "set terminal svg size 720,450 dynamic font 'sans,12'\nset output '" << svg << "'\n"
+     << command << "\n";
+  gp << "set terminal pngcairo size 720,450 font 'sans,10'\nset output '" << png << "'\n"
+     << command << "\nset output\n";
+  gp.close();
+  const std::string log = (dir / (name + ".log")).string();
+  const std::string run = o.gnuplot + " '" + script.string() + "' > '" + log + "' 2>&1";
+  const int rc = std::system(run.c_str());
+  const bool ok = rc == 0 && fs::exists(svg) && fs::file_size(svg) > 0 && fs::exists(png) &&
+                  fs::file_size(png) > 0;
+  if (!ok) {
+    result.warnings.push_back("plot " + name + " not drawn ('" + run + "' failed; install " +
+                              "gnuplot-nox)");
+    return false;
+  }
+  result.plots.push_back(svg);
+  result.plots.push_back(png);
+  return true;
+}
+
+std::string image_line(const std::string& name, bool drawn) {
+  return drawn ? "![" + name + "](plots/" + name + ".svg)\n\n" : "";
+}
+
+double speedup(const Pair& p) {
+  return p.lmm.empty() || !(p.lmm.front()->total_s > 0) ? 0.0
+                                                       : p.rrta->total_s / p.lmm.front()->total_s;
+}
+
+void lights_section(std::ostream& md, const std::vector<Pair>& pairs, const std::string& title,
+                    const std::string& name, const ReportOptions& o, ReportResult& result) {
+  if (pairs.empty()) return;
+  md << "## " << title << "\n\n";
+  md << "| lights | RRTA s | LMM s | speed-up | LMM preprocess s | LMM RMSE | PSNR dB | RRTA rays | "
+        "LMM rays | peak RSS MB |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  Series rrta{"RRTA", {}}, lmm{"LMM", {}};
+  for (const Pair& p : pairs) {
+    if (p.lmm.empty()) continue;
+    const BenchRow& l = *p.lmm.front();
+    md << fmt::format("| {} | {} | {} | {:.2f} | {} | {:.4f} | {} | {} | {} | {} |\n",
+                      p.rrta->lights, seconds(p.rrta->total_s), seconds(l.total_s), speedup(p),
+                      seconds(l.preprocess_s), l.rmse, psnr(l.psnr_db), p.rrta->rays, l.rays,
+                      megabytes(l.peak_rss_bytes));
+    rrta.points.push_back({double(p.rrta->lights), p.rrta->total_s});
+    lmm.points.push_back({double(l.lights), l.total_s});
+  }
+  md << "\n";
+  md << image_line(name, plot(o, name, "point lights", "total time s (BVH + preprocess + render)",
+                              true, true, {rrta, lmm}, "", result));
+}
+
+}  // namespace
+
+double fitted_exponent(const std::vector<double>& x, const std::vector<double>& y) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int n = 0;
+  for (size_t i = 0; i < std::min(x.size(), y.size()); ++i) {
+    if (!(x[i] > 0 && y[i] > 0)) continue;
+    const double lx = std::log(x[i]), ly = std::log(y[i]);
+    sx += lx;
+    sy += ly;
+    sxx += lx * lx;
+    sxy += lx * ly;
+    ++n;
+  }
+  const double d = n * sxx - sx * sx;
+  if (n < 2 || !(std::abs(d) > 0)) return std::numeric_limits<double>::quiet_NaN();
+  return (n * sxy - sx * sy) / d;
+}
+
+std::string machine_description() {
+  std::string cpu = "unknown CPU";
+  std::ifstream info("/proc/cpuinfo");
+  for (std::string line; std::getline(info, line);)
+    if (line.rfind("model name", 0) == 0) {
+      cpu = line.substr(line.find(':') + 2);
+      break;
+    }
+  double gib = 0.0;
+  std::ifstream mem("/proc/meminfo");
+  for (std::string line; std::getline(mem, line);)
+    if (line.rfind("MemTotal:", 0) == 0) {
+      gib = std::stod(line.substr(9)) / (1024.0 * 1024.0);
+      break;
+    }
+  return fmt::format("{}, {} hardware threads, {:.0f} GiB", cpu,
+                     std::thread::hardware_concurrency(), gib);
+}
+
+ReportResult write_report(const std::vector<BenchRow>& rows, const ReportOptions& o) {
+  if (rows.empty()) throw UsageError("no bench rows to report (run `lmm bench` first)");
+  fs::create_directories(o.out_dir);
+  ReportResult result;
+  std::ostringstream md;
+  const std::time_t now = std::time(nullptr);
+  char date[32];
+  std::strftime(date, sizeof date, "%Y-%m-%d", std::gmtime(&now));
+  md << "# Measured results\n\n";
+  md << "Generated by `lmm report` on " << date << " from " << o.source << ".\n\n";
+  md << "Machine: " << machine_description() << ". One process; every time is the median of "
+     << rows.front().repeats << " runs with RRTA and LMM interleaved. Times are BVH build + "
+        "preprocessing + render; LMM's error is against the RRTA render of the same scene, "
+        "lights, resolution and shadow mode.\n\n";
+  md << "Hand-written measurements (the paper's figures, the profiling passes, the refracted "
+        "path search, raw Embree throughput): [notes.md](notes.md).\n\n";
+
+  const std::vector<Pair> lights = pairs_of(rows, "lights"), refracted = pairs_of(rows, "refracted");
+  const std::vector<Pair> triangles = pairs_of(rows, "triangles"),
+                          resolution = pairs_of(rows, "resolution"),
+                          frontier = pairs_of(rows, "frontier");
+
+  md << "## The answers\n\n";
+  auto crossover = [&](const std::vector<Pair>& pairs, const char* what) {
+    if (pairs.empty()) return;
+    const Pair* first = nullptr;
+    for (const Pair& p : pairs)
+      if (speedup(p) > 1.0) {
+        first = &p;
+        break;
+      }
+    if (first)
+      md << fmt::format("- {}: LMM is faster from {} light(s) on ({:.2f}x there).\n", what,
+                        first->rrta->lights, speedup(*first));
+    else
+      md << fmt::format("- {}: LMM is not faster up to {} lights.\n", what,
+                        pairs.back().rrta->lights);
+    for (const Pair& p : pairs)
+      if (p.rrta->lights == 64 || p.rrta->lights == 256)
+        md << fmt::format("  - {} lights: speed-up {:.2f}, LMM RMSE {:.4f}.\n", p.rrta->lights,
+                          speedup(p), p.lmm.empty() ? 0.0 : p.lmm.front()->rmse);
+  };
+  crossover(lights, "Straight shadows");
+  crossover(refracted, "Refracted shadows");
+  auto growth = [&](const std::vector<Pair>& pairs, const char* what, auto x_of) {
+    if (pairs.size() < 2) return;
+    std::vector<double> x, rt, lt;
+    for (const Pair& p : pairs) {
+      if (p.lmm.empty()) continue;
+      x.push_back(x_of(*p.rrta));
+      rt.push_back(p.rrta->total_s);
+      lt.push_back(p.lmm.front()->total_s);
+    }
+    md << fmt::format("- Time against {}: RRTA ~ {}^{:.2f}, LMM ~ {}^{:.2f} (least squares on "
+                      "log-log, {} points).\n",
+                      what, what, fitted_exponent(x, rt), what, fitted_exponent(x, lt), x.size());
+  };
+  growth(triangles, "triangles", [](const BenchRow& r) { return double(r.triangles); });
+  growth(resolution, "pixels", [](const BenchRow& r) { return double(r.width) * r.height; });
+  if (!frontier.empty() && !frontier.front().lmm.empty()) {
+    double best = 1e300, worst = 0;
+    for (const BenchRow* l : frontier.front().lmm) {
+      best = std::min(best, l->rmse);
+      worst = std::max(worst, l->rmse);
+    }
+    md << fmt::format("- LMM's error over its (h, kl) settings: RMSE {:.4f} to {:.4f} (table "
+                      "below).\n", best, worst);
+  }
+  md << "- The fraction of raw Embree throughput reached is measured by `lmm embree-limit` "
+        "(see notes.md), not by this bench.\n\n";
+
+  lights_section(md, lights, "Time against the number of lights (straight shadows)", "lights", o,
+                 result);
+  lights_section(md, refracted, "Time against the number of lights (refracted shadows)",
+                 "lights_refracted", o, result);
+
+  if (!triangles.empty()) {
+    md << "## Time against triangles (generated sphere fields, 8 lights)\n\n";
+    md << "| triangles | load s | load s per M | RRTA s | LMM s | speed-up | LMM h | LMM RMSE | "
+          "peak RSS MB | peak bytes per triangle |\n|---|---|---|---|---|---|---|---|---|---|\n";
+    Series rrta{"RRTA", {}}, lmm{"LMM", {}};
+    for (const Pair& p : triangles) {
+      if (p.lmm.empty()) continue;
+      const BenchRow& l = *p.lmm.front();
+      md << fmt::format("| {} | {} | {:.3f} | {} | {} | {:.2f} | {:.3g} | {:.4f} | {} | {:.0f} |\n",
+                        p.rrta->triangles, seconds(p.rrta->load_s),
+                        p.rrta->load_s / (double(p.rrta->triangles) * 1e-6),
+                        seconds(p.rrta->total_s), seconds(l.total_s), speedup(p), l.step, l.rmse,
+                        megabytes(l.peak_rss_bytes),
+                        double(l.peak_rss_bytes) / double(std::max<uint64_t>(1, l.triangles)));
+      rrta.points.push_back({double(p.rrta->triangles), p.rrta->total_s});
+      lmm.points.push_back({double(l.triangles), l.total_s});
+    }
+    md << "\n" << image_line("triangles", plot(o, "triangles", "triangles", "total time s", true,
+                                                 true, {rrta, lmm}, "", result));
+  }
+  if (!resolution.empty()) {
+    md << "## Time against resolution (16 lights)\n\n";
+    md << "| resolution | pixels | RRTA s | LMM s | speed-up | LMM RMSE |\n"
+          "|---|---|---|---|---|---|\n";
+    Series rrta{"RRTA", {}}, lmm{"LMM", {}};
+    for (const Pair& p : resolution) {
+      if (p.lmm.empty()) continue;
+      const double pixels = double(p.rrta->width) * p.rrta->height;
+      md << fmt::format("| {}x{} | {:.0f} | {} | {} | {:.2f} | {:.4f} |\n", p.rrta->width,
+                        p.rrta->height, pixels, seconds(p.rrta->total_s),
+                        seconds(p.lmm.front()->total_s), speedup(p), p.lmm.front()->rmse);
+      rrta.points.push_back({pixels, p.rrta->total_s});
+      lmm.points.push_back({pixels, p.lmm.front()->total_s});
+    }
+    md << "\n" << image_line("resolution", plot(o, "resolution", "pixels", "total time s", true,
+                                                  true, {rrta, lmm}, "", result));
+  }
+  if (!frontier.empty() && !frontier.front().lmm.empty()) {
+    const Pair& p = frontier.front();
+    md << fmt::format("## LMM's error against time over (h, kl) ({}, {}x{}; RRTA {} s)\n\n",
+                      p.rrta->scene, p.rrta->width, p.rrta->height, seconds(p.rrta->total_s));
+    md << "| h | kl | LMM s | preprocess s | RMSE | rel. MSE | PSNR dB | max error |\n"
+          "|---|---|---|---|---|---|---|---|\n";
+    std::map<double, Series> by_kl;
+    for (const BenchRow* l : p.lmm) {
+      md << fmt::format("| {:.3g} | {:.3g} | {} | {} | {:.4f} | {:.5f} | {} | {:.3f} |\n", l->step,
+                        l->kl, seconds(l->total_s), seconds(l->preprocess_s), l->rmse, l->rel_mse,
+                        psnr(l->psnr_db), l->max_err);
+      Series& s = by_kl[l->kl];
+      s.title = fmt::format("LMM, kl = {:.3g}", l->kl);
+      s.points.push_back({l->total_s, l->rmse});
+    }
+    std::vector<Series> series;
+    for (auto& [kl, s] : by_kl) series.push_back(s);
+    const std::string rrta_line = fmt::format(
+        "set arrow from {:.9g}, graph 0 to {:.9g}, graph 1 nohead lw 2 dt 2\n"
+        "set label 'RRTA time' at {:.9g}, graph 0.95 offset 0.5,0\n",
+        p.rrta->total_s, p.rrta->total_s, p.rrta->total_s);
+    md << "\n" << image_line("frontier", plot(o, "frontier", "LMM total time s", "RMSE against RRTA",
+                                                true, true, series, rrta_line, result));
+  }
+  md << "## Raw rows\n\nThe rows behind this page, one per configuration and method, are in "
+        "`bench.csv` beside it (columns: sweep, scene, method, shadows, triangles, lights, width, "
+        "height, step, kl, load_s, build_s, preprocess_s, render_s, total_s, rays, segments, rmse, "
+        "rel_mse, psnr_db, max_err, peak_rss_bytes, repeats).\n";
+
+  result.markdown = (fs::path(o.out_dir) / "README.md").string();
+  std::ofstream out(result.markdown);
+  if (!out) throw IoError("cannot write " + result.markdown);
+  out << md.str();
+  return result;
+}
+
+}  // namespace lmm

@@ -1,0 +1,34 @@
+#pragma once
+// `lmm report`: bench rows (bench_runner.h) into a Markdown page with the answers in numbers
+// (crossover light count, speed-ups, fitted growth exponents, LMM's error per setting), a table
+// per sweep, and plots drawn by gnuplot (Debian's gnuplot-nox) as SVG and PNG.
+
+#include <string>
+#include <vector>
+
+#include "apps/bench/bench_runner.h"
+
+namespace lmm {
+
+struct ReportOptions {
+  std::string out_dir = "docs/results";  // README.md and plots/ go here
+  std::string source;                    // what produced the rows (quoted in the page)
+  std::string gnuplot = "gnuplot";       // the program; plots are skipped if it cannot run
+};
+
+struct ReportResult {
+  std::string markdown;             // path of the page
+  std::vector<std::string> plots;   // paths of the SVG and PNG files written
+  std::vector<std::string> warnings;
+};
+
+ReportResult write_report(const std::vector<BenchRow>& rows, const ReportOptions& options);
+
+// Least-squares slope of log(y) against log(x) over points with x, y > 0: the exponent a of
+// y ~ x^a. NaN with fewer than two such points.
+double fitted_exponent(const std::vector<double>& x, const std::vector<double>& y);
+
+// This machine in one line: CPU model, cores, memory (from /proc; "unknown" parts elsewhere).
+std::string machine_description();
+
+}  // namespace lmm

@@ -1,0 +1,369 @@
+#include "apps/bench/bench_runner.h"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/image_compare.h"
+#include "core/mesh_generator.h"
+#include "core/scene_loader.h"
+#include "core/stats.h"
+#include "integrators/render_job.h"
+
+namespace lmm {
+
+namespace {
+
+struct LmmSetting {
+  double step, kl;
+};
+
+// One scene at one resolution and shadow mode: RRTA once, LMM at each setting.
+struct Config {
+  std::string sweep;
+  std::string label;
+  Scene scene;
+  double load_s = 0.0;
+  ShadowMode shadows = ShadowMode::Straight;
+  std::vector<LmmSetting> lmm;
+};
+
+struct Plan {
+  std::vector<int> light_grid_sides;      // n x n lights
+  std::vector<int> refracted_grid_sides;  // the same with refracted shadows
+  std::vector<size_t> triangles;
+  std::vector<std::pair<int, int>> resolutions;
+  std::vector<double> frontier_steps, frontier_kls;
+  std::pair<int, int> base_resolution;
+  double step = 0.15;
+  int repeats = 3;
+};
+
+Plan plan_for(BenchPreset preset) {
+  Plan p;
+  switch (preset) {
+    case BenchPreset::Test:
+      p.light_grid_sides = {1, 2};
+      p.refracted_grid_sides = {1};
+      p.triangles = {1000};
+      p.resolutions = {{32, 18}, {64, 36}};
+      p.frontier_steps = {0.3};
+      p.frontier_kls = {1.5};
+      p.base_resolution = {48, 27};
+      p.step = 0.3;
+      p.repeats = 1;
+      break;
+    case BenchPreset::Quick:
+      p.light_grid_sides = {1, 2, 4, 8, 16};
+      p.refracted_grid_sides = {1, 2, 4};
+      p.triangles = {1000, 10000, 100000, 1000000};
+      p.resolutions = {{320, 180}, {640, 360}, {1280, 720}, {1920, 1080}};
+      p.frontier_steps = {0.6, 0.3, 0.15, 0.075};
+      p.frontier_kls = {1.0, 1.5, 2.5};
+      p.base_resolution = {640, 360};
+      p.repeats = 3;
+      break;
+    case BenchPreset::Full:
+      p.light_grid_sides = {1, 2, 4, 8, 16};
+      p.refracted_grid_sides = {1, 2, 4, 8};
+      p.triangles = {1000, 10000, 100000, 1000000, 10000000};
+      p.resolutions = {{640, 360}, {1280, 720}, {1920, 1080}, {3840, 2160}};
+      p.frontier_steps = {0.6, 0.3, 0.15, 0.075, 0.05};
+      p.frontier_kls = {1.0, 1.5, 2.5, 4.0};
+      p.base_resolution = {1280, 720};
+      p.repeats = 5;
+      break;
+  }
+  return p;
+}
+
+// The paper scene with its light replaced by an n x n grid over a 4 x 4 patch centred on
+// (0, 10, 4), total intensity 120 (scenes/paper/make_many_light_scenes.py).
+Scene with_light_grid(Scene scene, int n) {
+  const std::vector<PointLight> original = scene.lights;
+  scene.lights.clear();
+  const double total = original.empty() ? 120.0 : original.front().intensity.r;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      PointLight l;
+      l.position = {-2.0 + 4.0 * (i + 0.5) / n, 10.0, 2.0 + 4.0 * (j + 0.5) / n};
+      l.intensity = Rgb(total / double(n * n));
+      scene.lights.push_back(l);
+    }
+  scene.name += fmt::format("_{}_lights", n * n);
+  return scene;
+}
+
+Scene at_resolution(Scene scene, std::pair<int, int> r) {
+  scene.camera.width = r.first;
+  scene.camera.height = r.second;
+  return scene;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n == 0 ? 0.0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
+}
+
+struct Timings {
+  std::vector<double> build, preprocess, render, total;
+  RenderJobResult last;
+};
+
+RenderJobResult run_once(const Config& c, const std::string& method, const LmmSetting* s) {
+  RenderJobOptions job;
+  job.method = method;
+  job.integrator.shadows = c.shadows;
+  if (s) job.light_mesh = LightMeshSettings{s->step, s->kl};
+  return run_render_job(c.scene, job);
+}
+
+void record(Timings& t, RenderJobResult r) {
+  t.build.push_back(r.build_seconds);
+  t.preprocess.push_back(r.prepare_seconds);
+  t.render.push_back(r.render_seconds);
+  t.total.push_back(r.build_seconds + r.prepare_seconds + r.render_seconds);
+  t.last = std::move(r);
+}
+
+BenchRow row_of(const Config& c, const std::string& method, const LmmSetting* s, const Timings& t,
+                const Image* reference) {
+  BenchRow row;
+  row.sweep = c.sweep;
+  row.scene = c.label;
+  row.method = method;
+  row.shadows = std::string(to_string(c.shadows));
+  row.triangles = c.scene.triangle_count();
+  row.lights = c.scene.lights.size();
+  row.width = c.scene.camera.width;
+  row.height = c.scene.camera.height;
+  if (s) {
+    row.step = s->step;
+    row.kl = s->kl;
+  }
+  row.load_s = c.load_s;
+  row.build_s = median(t.build);
+  row.preprocess_s = median(t.preprocess);
+  row.render_s = median(t.render);
+  row.total_s = median(t.total);
+  row.rays = t.last.counters.rays_traced();
+  row.segments = t.last.counters.segment_tests;
+  if (reference) {
+    const ImageComparison e = compare_images(t.last.image, *reference);
+    row.rmse = e.rmse;
+    row.rel_mse = e.rel_mse;
+    row.psnr_db = e.psnr;
+    row.max_err = e.max_abs_diff;
+  }
+  row.peak_rss_bytes = peak_rss_bytes();
+  row.repeats = int(t.total.size());
+  return row;
+}
+
+void run_config(const Config& c, int repeats, std::vector<BenchRow>& rows) {
+  Timings rrta;
+  std::vector<Timings> lmm(c.lmm.size());
+  for (int r = 0; r < repeats; ++r) {
+    // Interleaved, the order alternating, so that a slow phase of the machine hits both.
+    if (r % 2 == 0) record(rrta, run_once(c, "rrta", nullptr));
+    for (size_t i = 0; i < c.lmm.size(); ++i) record(lmm[i], run_once(c, "lmm", &c.lmm[i]));
+    if (r % 2 == 1) record(rrta, run_once(c, "rrta", nullptr));
+  }
+  rows.push_back(row_of(c, "rrta", nullptr, rrta, &rrta.last.image));
+  for (size_t i = 0; i < c.lmm.size(); ++i)
+    rows.push_back(row_of(c, "lmm", &c.lmm[i], lmm[i], &rrta.last.image));
+}
+
+std::vector<Config> configs(const BenchOptions& o, const Plan& p) {
+  const auto wanted = [&](const std::string& sweep) {
+    return o.sweeps.empty() || std::find(o.sweeps.begin(), o.sweeps.end(), sweep) != o.sweeps.end();
+  };
+  std::vector<Config> out;
+  const Timer timer;
+  const Scene paper = load_scene((std::filesystem::path(o.scenes_dir) / "spheres.json").string());
+  const double paper_load = timer.seconds();
+  auto paper_config = [&](const std::string& sweep, int side, std::pair<int, int> res,
+                          ShadowMode shadows, std::vector<LmmSetting> lmm) {
+    Config c;
+    c.sweep = sweep;
+    c.scene = at_resolution(with_light_grid(paper, side), res);
+    c.label = c.scene.name;
+    c.load_s = paper_load;
+    c.shadows = shadows;
+    c.lmm = std::move(lmm);
+    return c;
+  };
+  const std::vector<LmmSetting> one{{p.step, 1.5}};
+  if (wanted("lights"))
+    for (int side : p.light_grid_sides)
+      out.push_back(paper_config("lights", side, p.base_resolution, ShadowMode::Straight, one));
+  if (wanted("refracted"))
+    for (int side : p.refracted_grid_sides)
+      out.push_back(paper_config("refracted", side, p.base_resolution, ShadowMode::Refracted, one));
+  if (wanted("resolution"))
+    for (const auto& res : p.resolutions)
+      out.push_back(paper_config("resolution", 4, res, ShadowMode::Straight, one));
+  if (wanted("frontier")) {
+    std::vector<LmmSetting> settings;
+    for (double h : p.frontier_steps)
+      for (double kl : p.frontier_kls) settings.push_back({h, kl});
+    out.push_back(paper_config("frontier", 4, p.base_resolution, ShadowMode::Straight, settings));
+  }
+  if (wanted("triangles"))
+    for (size_t n : p.triangles) {
+      const GeneratedScene g = write_generated_scene(o.work_dir + "/scenes",
+                                                     GeneratedKind::SphereField, n, 8);
+      const Timer load;
+      Config c;
+      c.sweep = "triangles";
+      c.scene = at_resolution(load_scene(g.scene_path), p.base_resolution);
+      c.load_s = load.seconds();
+      c.label = c.scene.name;
+      // The generated scene's own step (1/100 of its diagonal), kl 1.5.
+      c.lmm = {{c.scene.light_mesh.step, c.scene.light_mesh.radius_factor}};
+      out.push_back(std::move(c));
+    }
+  return out;
+}
+
+}  // namespace
+
+BenchPreset parse_bench_preset(const std::string& name) {
+  if (name == "test") return BenchPreset::Test;
+  if (name == "quick") return BenchPreset::Quick;
+  if (name == "full") return BenchPreset::Full;
+  throw UsageError("unknown bench preset '" + name + "' (expected test, quick or full)");
+}
+
+std::vector<std::string> bench_sweep_names() {
+  return {"lights", "refracted", "resolution", "frontier", "triangles"};
+}
+
+std::vector<BenchRow> run_bench(const BenchOptions& options) {
+  for (const std::string& s : options.sweeps) {
+    const auto names = bench_sweep_names();
+    if (std::find(names.begin(), names.end(), s) == names.end())
+      throw UsageError("unknown sweep '" + s +
+                       "' (known: lights, refracted, resolution, frontier, triangles)");
+  }
+  const Plan plan = plan_for(options.preset);
+  const int repeats = options.repeats > 0 ? options.repeats : plan.repeats;
+  std::vector<BenchRow> rows;
+  const std::vector<Config> all = configs(options, plan);
+  for (size_t i = 0; i < all.size(); ++i) {
+    const Config& c = all[i];
+    if (options.progress)
+      options.progress(fmt::format("[{}/{}] {} {} {}x{} {} ({} LMM settings, {} runs each)", i + 1,
+                                   all.size(), c.sweep, c.label, c.scene.camera.width,
+                                   c.scene.camera.height, to_string(c.shadows), c.lmm.size(),
+                                   repeats));
+    run_config(c, repeats, rows);
+  }
+  return rows;
+}
+
+namespace {
+
+const char* kColumns =
+    "sweep,scene,method,shadows,triangles,lights,width,height,step,kl,load_s,build_s,"
+    "preprocess_s,render_s,total_s,rays,segments,rmse,rel_mse,psnr_db,max_err,peak_rss_bytes,"
+    "repeats";
+
+}  // namespace
+
+void write_bench_csv(const std::string& path, const std::vector<BenchRow>& rows) {
+  std::ofstream out(path);
+  if (!out) throw IoError("cannot write " + path);
+  out << kColumns << "\n";
+  for (const BenchRow& r : rows)
+    out << fmt::format("{},{},{},{},{},{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},"
+                       "{:.6g},{:.6g},{:.6g},{:.6g},{},{}\n",
+                       r.sweep, r.scene, r.method, r.shadows, r.triangles, r.lights, r.width,
+                       r.height, r.step, r.kl, r.load_s, r.build_s, r.preprocess_s, r.render_s,
+                       r.total_s, r.rays, r.segments, r.rmse, r.rel_mse, r.psnr_db, r.max_err,
+                       r.peak_rss_bytes, r.repeats);
+  if (!out) throw IoError("cannot write " + path);
+}
+
+void write_bench_json(const std::string& path, const std::vector<BenchRow>& rows) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const BenchRow& r : rows) {
+    // A PSNR of +inf (identical images) is not JSON: null.
+    const nlohmann::json psnr = std::isfinite(r.psnr_db) ? nlohmann::json(r.psnr_db) : nullptr;
+    list.push_back({{"sweep", r.sweep}, {"scene", r.scene}, {"method", r.method},
+                    {"shadows", r.shadows}, {"triangles", r.triangles}, {"lights", r.lights},
+                    {"width", r.width}, {"height", r.height}, {"step", r.step}, {"kl", r.kl},
+                    {"load_s", r.load_s}, {"build_s", r.build_s},
+                    {"preprocess_s", r.preprocess_s}, {"render_s", r.render_s},
+                    {"total_s", r.total_s}, {"rays", r.rays}, {"segments", r.segments},
+                    {"rmse", r.rmse}, {"rel_mse", r.rel_mse}, {"psnr_db", psnr},
+                    {"max_err", r.max_err}, {"peak_rss_bytes", r.peak_rss_bytes},
+                    {"repeats", r.repeats}});
+  }
+  std::ofstream out(path);
+  if (!out) throw IoError("cannot write " + path);
+  out << list.dump(1) << "\n";
+}
+
+std::vector<BenchRow> read_bench_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw IoError("cannot read " + path);
+  std::string line;
+  if (!std::getline(in, line) || line != kColumns)
+    throw Error(path + ":1: not a bench CSV (expected the header '" + std::string(kColumns) + "')");
+  std::vector<BenchRow> rows;
+  int number = 1;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.empty()) continue;
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
+    if (f.size() != 23) throw Error(fmt::format("{}:{}: expected 23 columns, found {}", path, number, f.size()));
+    try {
+      BenchRow r;
+      r.sweep = f[0];
+      r.scene = f[1];
+      r.method = f[2];
+      r.shadows = f[3];
+      r.triangles = std::stoull(f[4]);
+      r.lights = std::stoull(f[5]);
+      r.width = std::stoi(f[6]);
+      r.height = std::stoi(f[7]);
+      r.step = std::stod(f[8]);
+      r.kl = std::stod(f[9]);
+      r.load_s = std::stod(f[10]);
+      r.build_s = std::stod(f[11]);
+      r.preprocess_s = std::stod(f[12]);
+      r.render_s = std::stod(f[13]);
+      r.total_s = std::stod(f[14]);
+      r.rays = std::stoull(f[15]);
+      r.segments = std::stoull(f[16]);
+      r.rmse = std::stod(f[17]);
+      r.rel_mse = std::stod(f[18]);
+      r.psnr_db = std::stod(f[19]);
+      r.max_err = std::stod(f[20]);
+      r.peak_rss_bytes = std::stoull(f[21]);
+      r.repeats = std::stoi(f[22]);
+      rows.push_back(std::move(r));
+    } catch (const std::exception& e) {
+      throw Error(fmt::format("{}:{}: bad number in bench row ({})", path, number, e.what()));
+    }
+  }
+  return rows;
+}
+
+uint64_t peak_rss_bytes() {
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) != 0) return 0;
+  return uint64_t(usage.ru_maxrss) * 1024u;  // kilobytes on Linux
+}
+
+}  // namespace lmm

@@ -1,0 +1,68 @@
+#pragma once
+// `lmm bench`: sweeps that time RRTA against LMM as the problem grows (lights, triangles,
+// resolution), LMM's error-against-time frontier over (h, kl), in both shadow modes. Every LMM
+// row carries its error against the RRTA render of the same scene, lights, resolution and shadow
+// mode. Timings are medians of several runs in one process, the two methods interleaved (and
+// their order alternated) so that drift of the machine hits both.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/scene.h"
+#include "integrators/integrator.h"
+
+namespace lmm {
+
+// One row of the bench output (CSV and JSON columns in this order).
+struct BenchRow {
+  std::string sweep;   // lights, triangles, resolution, frontier
+  std::string scene;
+  std::string method;  // rrta, lmm
+  std::string shadows; // straight, refracted
+  uint64_t triangles = 0;
+  uint64_t lights = 0;
+  int width = 0, height = 0;
+  double step = 0.0, kl = 0.0;  // LMM only (0 for RRTA)
+  double load_s = 0.0;          // scene parse + mesh load (generated scenes: from the files)
+  double build_s = 0.0;         // BVH build
+  double preprocess_s = 0.0;    // light mesh (LMM), path wavefronts (refracted)
+  double render_s = 0.0;
+  double total_s = 0.0;         // build + preprocess + render
+  uint64_t rays = 0;            // every ray and segment traced while rendering
+  uint64_t segments = 0;        // LMM's light-mesh segments (part of rays)
+  double rmse = 0.0, rel_mse = 0.0, psnr_db = 0.0, max_err = 0.0;  // against RRTA (RRTA: 0)
+  uint64_t peak_rss_bytes = 0;  // the process's peak so far (getrusage): an upper bound
+  int repeats = 0;              // runs the median is over
+};
+
+enum class BenchPreset {
+  Test,   // seconds: two light counts at 48x27, the CI test of bench and report
+  Quick,  // under 5 minutes on 2 cores
+  Full,   // the committed results (docs/results/README.md gives its duration)
+};
+BenchPreset parse_bench_preset(const std::string& name);  // throws UsageError
+
+struct BenchOptions {
+  BenchPreset preset = BenchPreset::Quick;
+  std::vector<std::string> sweeps;  // empty: every sweep of the preset
+  int repeats = 0;                  // 0: the preset's
+  std::string scenes_dir = "scenes/paper";
+  std::string work_dir = "out/bench";  // generated meshes go here
+  std::function<void(const std::string&)> progress;  // one line per configuration
+};
+
+std::vector<std::string> bench_sweep_names();
+
+// Runs the sweeps; rows come in sweep order, RRTA before LMM within a configuration.
+std::vector<BenchRow> run_bench(const BenchOptions& options);
+
+void write_bench_csv(const std::string& path, const std::vector<BenchRow>& rows);
+void write_bench_json(const std::string& path, const std::vector<BenchRow>& rows);
+// Reads what write_bench_csv wrote. Throws IoError, or Error naming the line of a bad row.
+std::vector<BenchRow> read_bench_csv(const std::string& path);
+
+// The process's peak resident set size in bytes (0 where unknown).
+uint64_t peak_rss_bytes();
+
+}  // namespace lmm

@@ -1,0 +1,115 @@
+// `lmm bench` and `lmm report`: the sweeps of apps/bench/bench_runner.h into CSV and JSON, and
+// those into the Markdown page with plots of apps/bench/bench_report.h.
+
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "apps/bench/bench_report.h"
+#include "apps/bench/bench_runner.h"
+#include "apps/commands.h"
+#include "core/stats.h"
+
+namespace lmm {
+
+namespace {
+
+struct BenchArgs {
+  bool quick = false, full = false;
+  std::string preset;
+  std::vector<std::string> sweeps;
+  int repeats = 0;
+  std::string out_dir = "out/bench";
+  std::string scenes_dir = "scenes/paper";
+  bool quiet = false;
+};
+
+void run_bench_command(const BenchArgs& args) {
+  BenchOptions o;
+  if (args.quick && args.full) throw UsageError("--quick and --full exclude each other");
+  o.preset = args.full ? BenchPreset::Full : BenchPreset::Quick;
+  if (!args.preset.empty()) o.preset = parse_bench_preset(args.preset);
+  o.sweeps = args.sweeps;
+  o.repeats = args.repeats;
+  o.scenes_dir = args.scenes_dir;
+  o.work_dir = args.out_dir;
+  if (!args.quiet) o.progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+  std::filesystem::create_directories(args.out_dir);
+  const Timer timer;
+  const std::vector<BenchRow> rows = run_bench(o);
+  const std::string csv = args.out_dir + "/bench.csv", json = args.out_dir + "/bench.json";
+  write_bench_csv(csv, rows);
+  write_bench_json(json, rows);
+  if (!args.quiet)
+    std::printf("%zu rows in %.1f s -> %s, %s\n", rows.size(), timer.seconds(), csv.c_str(),
+                json.c_str());
+}
+
+struct ReportArgs {
+  std::string input = "out/bench/bench.csv";
+  std::string out_dir = "docs/results";
+  std::string gnuplot = "gnuplot";
+  bool quiet = false;
+};
+
+void run_report_command(const ReportArgs& args) {
+  const std::vector<BenchRow> rows = read_bench_csv(args.input);
+  ReportOptions o;
+  o.out_dir = args.out_dir;
+  o.source = "`" + args.input + "` (" + std::to_string(rows.size()) + " rows)";
+  o.gnuplot = args.gnuplot;
+  const ReportResult r = write_report(rows, o);
+  // The rows travel with the page they are the source of.
+  const std::filesystem::path copy = std::filesystem::path(args.out_dir) / "bench.csv";
+  if (!std::filesystem::exists(copy) ||
+      !std::filesystem::equivalent(copy, std::filesystem::path(args.input)))
+    std::filesystem::copy_file(args.input, copy,
+                               std::filesystem::copy_options::overwrite_existing);
+  for (const std::string& w : r.warnings) std::fprintf(stderr, "lmm: warning: %s\n", w.c_str());
+  if (!args.quiet) std::printf("%s (%zu plot files)\n", r.markdown.c_str(), r.plots.size());
+}
+
+}  // namespace
+
+CLI::App* add_bench_command(CLI::App& root) {
+  auto args = std::make_shared<BenchArgs>();
+  CLI::App* cmd = root.add_subcommand(
+      "bench", "Time RRTA against LMM over sweeps of lights, triangles, resolution and (h, kl); "
+               "write bench.csv and bench.json");
+  cmd->add_flag("--quick", args->quick, "The quick preset (under 5 minutes on 2 cores; default)");
+  cmd->add_flag("--full", args->full, "The full preset (the committed results)");
+  cmd->add_option("--preset", args->preset, "test, quick or full");
+  cmd->add_option("--sweep", args->sweeps,
+                  "Only these sweeps: lights, refracted, resolution, frontier, triangles")
+      ->delimiter(',');
+  cmd->add_option("--repeats", args->repeats, "Runs per timing (the median is reported)")
+      ->check(CLI::Range(1, 1000));
+  cmd->add_option("-o,--output-dir", args->out_dir, "Where bench.csv, bench.json and generated "
+                                                    "scenes go")
+      ->capture_default_str();
+  cmd->add_option("--scenes", args->scenes_dir, "Folder of the paper's scenes")
+      ->capture_default_str()
+      ->check(CLI::ExistingDirectory);
+  cmd->add_flag("-q,--quiet", args->quiet, "No progress lines");
+  cmd->callback([args] { run_bench_command(*args); });
+  return cmd;
+}
+
+CLI::App* add_report_command(CLI::App& root) {
+  auto args = std::make_shared<ReportArgs>();
+  CLI::App* cmd = root.add_subcommand(
+      "report", "Turn bench.csv into docs/results/README.md with tables and plots (gnuplot)");
+  cmd->add_option("-i,--input", args->input, "The bench rows")->capture_default_str();
+  cmd->add_option("-o,--output-dir", args->out_dir, "Where README.md and plots/ go")
+      ->capture_default_str();
+  cmd->add_option("--gnuplot", args->gnuplot, "The gnuplot program")->capture_default_str();
+  cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");
+  cmd->callback([args] { run_report_command(*args); });
+  return cmd;
+}
+
+}  // namespace lmm

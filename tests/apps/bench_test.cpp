@@ -1,0 +1,166 @@
+// `lmm bench` and `lmm report` on the tiny test preset: the rows, their error reference, the CSV
+// round trip, the fitted exponents, the page and its plots.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "apps/bench/bench_report.h"
+#include "apps/bench/bench_runner.h"
+#include "core/image_compare.h"
+#include "core/scene_loader.h"
+#include "integrators/render_job.h"
+
+namespace lmm {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path work_dir(const char* name) {
+  const fs::path dir = fs::path(LMM_BINARY_DIR) / "bench_test" / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+class TinyBench : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir = new fs::path(work_dir("tiny"));
+    BenchOptions o;
+    o.preset = BenchPreset::Test;
+    o.scenes_dir = std::string(LMM_SOURCE_DIR) + "/scenes/paper";
+    o.work_dir = dir->string();
+    rows = new std::vector<BenchRow>(run_bench(o));
+  }
+  static void TearDownTestSuite() {
+    delete rows;
+    delete dir;
+  }
+  static std::vector<BenchRow>* rows;
+  static fs::path* dir;
+};
+std::vector<BenchRow>* TinyBench::rows = nullptr;
+fs::path* TinyBench::dir = nullptr;
+
+TEST_F(TinyBench, EverySweepHasItsRowsWithRrtaFirst) {
+  // lights 1 and 4, refracted 1, resolutions 32x18 and 64x36, one frontier setting, 1000
+  // triangles: each an RRTA row and an LMM row.
+  ASSERT_EQ(rows->size(), 14u);
+  std::multiset<std::string> sweeps;
+  for (size_t i = 0; i < rows->size(); i += 2) {
+    const BenchRow& r = (*rows)[i];
+    const BenchRow& l = (*rows)[i + 1];
+    sweeps.insert(r.sweep);
+    EXPECT_EQ(r.method, "rrta");
+    EXPECT_EQ(l.method, "lmm");
+    EXPECT_EQ(r.scene, l.scene);
+    EXPECT_EQ(r.lights, l.lights);
+    EXPECT_EQ(r.width, l.width);
+    EXPECT_EQ(r.shadows, l.shadows);
+    EXPECT_GT(l.step, 0.0);
+    EXPECT_GT(r.total_s, 0.0);
+    EXPECT_NEAR(r.total_s, r.build_s + r.preprocess_s + r.render_s, 1e-6 + 1e-3 * r.total_s);
+    EXPECT_GT(r.rays, 0u);
+    EXPECT_GT(l.segments, 0u);
+    EXPECT_GT(l.peak_rss_bytes, 0u);
+  }
+  EXPECT_EQ(sweeps.count("lights"), 2u);
+  EXPECT_EQ(sweeps.count("refracted"), 1u);
+  EXPECT_EQ(sweeps.count("resolution"), 2u);
+  EXPECT_EQ(sweeps.count("frontier"), 1u);
+  EXPECT_EQ(sweeps.count("triangles"), 1u);
+  EXPECT_EQ((*rows)[0].lights, 1u);
+  EXPECT_EQ((*rows)[2].lights, 4u);
+  EXPECT_EQ((*rows)[4].shadows, "refracted");
+}
+
+TEST_F(TinyBench, TheErrorReferenceIsTheRrtaRender) {
+  // RRTA against itself: no error. LMM: the error of its image against a fresh RRTA render of
+  // the same configuration (renders are deterministic).
+  const BenchRow& rrta = (*rows)[0];
+  const BenchRow& lmm = (*rows)[1];
+  EXPECT_EQ(rrta.rmse, 0.0);
+  EXPECT_FALSE(std::isfinite(rrta.psnr_db));
+  Scene scene = load_scene(std::string(LMM_SOURCE_DIR) + "/scenes/paper/spheres.json");
+  scene.camera.width = rrta.width;
+  scene.camera.height = rrta.height;
+  RenderJobOptions job;
+  job.method = "rrta";
+  const Image reference = run_render_job(scene, job).image;
+  job.method = "lmm";
+  job.light_mesh = LightMeshSettings{lmm.step, lmm.kl};
+  const ImageComparison e = compare_images(run_render_job(scene, job).image, reference);
+  EXPECT_GT(lmm.rmse, 0.0);
+  EXPECT_NEAR(lmm.rmse, e.rmse, 1e-6 * e.rmse);
+  EXPECT_NEAR(lmm.max_err, e.max_abs_diff, 1e-6);
+}
+
+TEST_F(TinyBench, CsvRoundTrips) {
+  const std::string csv = (*dir / "bench.csv").string();
+  write_bench_csv(csv, *rows);
+  const std::vector<BenchRow> back = read_bench_csv(csv);
+  ASSERT_EQ(back.size(), rows->size());
+  for (size_t i = 0; i < back.size(); ++i) {
+    EXPECT_EQ(back[i].scene, (*rows)[i].scene);
+    EXPECT_EQ(back[i].method, (*rows)[i].method);
+    EXPECT_EQ(back[i].triangles, (*rows)[i].triangles);
+    EXPECT_NEAR(back[i].total_s, (*rows)[i].total_s, 1e-5 * (*rows)[i].total_s + 1e-9);
+    EXPECT_NEAR(back[i].rmse, (*rows)[i].rmse, 1e-5 * (*rows)[i].rmse);
+    EXPECT_EQ(std::isfinite(back[i].psnr_db), std::isfinite((*rows)[i].psnr_db));
+  }
+  std::ofstream(csv, std::ios::app) << "lights,x,rrta,straight,1,2\n";
+  EXPECT_THROW(read_bench_csv(csv), Error);
+}
+
+TEST_F(TinyBench, ReportWritesThePageAndThePlots) {
+  ReportOptions o;
+  o.out_dir = (*dir / "report").string();
+  o.source = "the test preset";
+  const ReportResult r = write_report(*rows, o);
+  std::ifstream in(r.markdown);
+  std::stringstream page;
+  page << in.rdbuf();
+  const std::string text = page.str();
+  for (const char* section :
+       {"## The answers", "## Time against the number of lights (straight shadows)",
+        "## Time against the number of lights (refracted shadows)", "## Time against triangles",
+        "## Time against resolution", "## LMM's error against time"})
+    EXPECT_NE(text.find(section), std::string::npos) << section;
+  EXPECT_NE(text.find("| 4 |"), std::string::npos);  // the 4-light row
+  if (std::system("gnuplot --version > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "gnuplot is not installed (scripts/install_deps.sh installs gnuplot-nox)";
+  EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
+  ASSERT_EQ(r.plots.size(), 10u);  // lights, lights_refracted, triangles, resolution, frontier
+  for (const std::string& p : r.plots) {
+    EXPECT_TRUE(fs::exists(p)) << p;
+    EXPECT_GT(fs::file_size(p), 1000u) << p;
+    EXPECT_NE(text.find(fs::path(p).stem().string() + ".svg"), std::string::npos);
+  }
+}
+
+TEST(BenchReport, FittedExponentRecoversPowerLaws) {
+  std::vector<double> x, y;
+  for (double v : {1e3, 1e4, 1e5, 1e6}) {
+    x.push_back(v);
+    y.push_back(3.0 * std::pow(v, 0.37));
+  }
+  EXPECT_NEAR(fitted_exponent(x, y), 0.37, 1e-12);
+  EXPECT_TRUE(std::isnan(fitted_exponent({1.0}, {2.0})));
+  EXPECT_TRUE(std::isnan(fitted_exponent({0.0, -1.0}, {1.0, 2.0})));
+}
+
+TEST(BenchRunner, BadOptionsAreUsageErrors) {
+  EXPECT_THROW(parse_bench_preset("medium"), UsageError);
+  BenchOptions o;
+  o.sweeps = {"lights", "colours"};
+  EXPECT_THROW(run_bench(o), UsageError);
+  EXPECT_THROW(write_report({}, {}), UsageError);
+}
+
+}  // namespace
+}  // namespace lmm

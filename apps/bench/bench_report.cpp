@@ -230,6 +230,16 @@ ReportResult write_report(const std::vector<BenchRow>& rows, const ReportOptions
     md << fmt::format("- LMM's error over its (h, kl) settings: RMSE {:.4f} to {:.4f} (table "
                       "below).\n", best, worst);
   }
+  for (const Pair& p : pairs_of(rows, "target"))
+    if (!p.lmm.empty())
+      md << fmt::format("- The target scene ({} triangles, {} lights, {}x{}): RRTA {} s, LMM {} s "
+                        "({} s preprocessing), speed-up {:.2f} (the target is 8), LMM RMSE {:.4f}, "
+                        "peak memory {} MB (LMM) / {} MB (RRTA).\n",
+                        p.rrta->triangles, p.rrta->lights, p.rrta->width, p.rrta->height,
+                        seconds(p.rrta->total_s), seconds(p.lmm.front()->total_s),
+                        seconds(p.lmm.front()->preprocess_s), speedup(p), p.lmm.front()->rmse,
+                        megabytes(p.lmm.front()->peak_rss_bytes),
+                        megabytes(p.rrta->peak_rss_bytes));
   md << "- The fraction of raw Embree throughput reached is measured by `lmm embree-limit` "
         "(see notes.md), not by this bench.\n\n";
 
@@ -239,19 +249,35 @@ ReportResult write_report(const std::vector<BenchRow>& rows, const ReportOptions
                  "lights_refracted", o, result);
 
   if (!triangles.empty()) {
-    md << "## Time against triangles (generated sphere fields, 8 lights)\n\n";
+    md << fmt::format("## Time against triangles (generated sphere fields, {} lights, h {:.3g})\n\n",
+                      triangles.front().rrta->lights,
+                      triangles.front().lmm.empty() ? 0.0 : triangles.front().lmm.front()->step);
+    md << "Peak memory is the resident set's peak during the run; the marginal bytes per "
+          "triangle compare it with the smallest scene's run (the libraries' own ~130 MB "
+          "cancel).\n\n";
     md << "| triangles | load s | load s per M | RRTA s | LMM s | speed-up | LMM h | LMM RMSE | "
-          "peak RSS MB | peak bytes per triangle |\n|---|---|---|---|---|---|---|---|---|---|\n";
+          "RRTA peak MB | LMM peak MB | RRTA bytes per triangle | LMM bytes per triangle |\n"
+          "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     Series rrta{"RRTA", {}}, lmm{"LMM", {}};
+    const Pair* smallest = nullptr;
+    for (const Pair& p : triangles)
+      if (!p.lmm.empty() && (!smallest || p.rrta->triangles < smallest->rrta->triangles))
+        smallest = &p;
+    auto marginal = [&](const BenchRow& r, const BenchRow& base) {
+      if (r.triangles <= base.triangles) return std::string("-");
+      return fmt::format("{:.0f}", (double(r.peak_rss_bytes) - double(base.peak_rss_bytes)) /
+                                       double(r.triangles - base.triangles));
+    };
     for (const Pair& p : triangles) {
       if (p.lmm.empty()) continue;
       const BenchRow& l = *p.lmm.front();
-      md << fmt::format("| {} | {} | {:.3f} | {} | {} | {:.2f} | {:.3g} | {:.4f} | {} | {:.0f} |\n",
+      md << fmt::format("| {} | {} | {:.3f} | {} | {} | {:.2f} | {:.3g} | {:.4f} | {} | {} | {} | "
+                        "{} |\n",
                         p.rrta->triangles, seconds(p.rrta->load_s),
                         p.rrta->load_s / (double(p.rrta->triangles) * 1e-6),
                         seconds(p.rrta->total_s), seconds(l.total_s), speedup(p), l.step, l.rmse,
-                        megabytes(l.peak_rss_bytes),
-                        double(l.peak_rss_bytes) / double(std::max<uint64_t>(1, l.triangles)));
+                        megabytes(p.rrta->peak_rss_bytes), megabytes(l.peak_rss_bytes),
+                        marginal(*p.rrta, *smallest->rrta), marginal(l, *smallest->lmm.front()));
       rrta.points.push_back({double(p.rrta->triangles), p.rrta->total_s});
       lmm.points.push_back({double(l.triangles), l.total_s});
     }

@@ -43,6 +43,10 @@ struct Plan {
   std::pair<int, int> base_resolution;
   double step = 0.15;
   int repeats = 3;
+  int triangle_lights = 16;    // lights of the generated scenes
+  double triangle_step = 0.3;  // LMM's step there (the spheres have radius 1)
+  // The target configuration (full preset): 1M triangles, 256 lights, 1080p.
+  bool target = false;
 };
 
 Plan plan_for(BenchPreset preset) {
@@ -58,6 +62,7 @@ Plan plan_for(BenchPreset preset) {
       p.base_resolution = {48, 27};
       p.step = 0.3;
       p.repeats = 1;
+      p.triangle_lights = 2;
       break;
     case BenchPreset::Quick:
       p.light_grid_sides = {1, 2, 4, 8, 16};
@@ -71,13 +76,14 @@ Plan plan_for(BenchPreset preset) {
       break;
     case BenchPreset::Full:
       p.light_grid_sides = {1, 2, 4, 8, 16};
-      p.refracted_grid_sides = {1, 2, 4, 8};
+      p.refracted_grid_sides = {1, 2, 4};
       p.triangles = {1000, 10000, 100000, 1000000, 10000000};
       p.resolutions = {{640, 360}, {1280, 720}, {1920, 1080}, {3840, 2160}};
       p.frontier_steps = {0.6, 0.3, 0.15, 0.075, 0.05};
       p.frontier_kls = {1.0, 1.5, 2.5, 4.0};
       p.base_resolution = {1280, 720};
-      p.repeats = 5;
+      p.repeats = 3;
+      p.target = true;
       break;
   }
   return p;
@@ -114,10 +120,12 @@ double median(std::vector<double> v) {
 
 struct Timings {
   std::vector<double> build, preprocess, render, total;
+  uint64_t peak_rss = 0;
   RenderJobResult last;
 };
 
 RenderJobResult run_once(const Config& c, const std::string& method, const LmmSetting* s) {
+  reset_peak_rss();
   RenderJobOptions job;
   job.method = method;
   job.integrator.shadows = c.shadows;
@@ -130,6 +138,7 @@ void record(Timings& t, RenderJobResult r) {
   t.preprocess.push_back(r.prepare_seconds);
   t.render.push_back(r.render_seconds);
   t.total.push_back(r.build_seconds + r.prepare_seconds + r.render_seconds);
+  t.peak_rss = std::max(t.peak_rss, peak_rss_bytes());
   t.last = std::move(r);
 }
 
@@ -162,7 +171,7 @@ BenchRow row_of(const Config& c, const std::string& method, const LmmSetting* s,
     row.psnr_db = e.psnr;
     row.max_err = e.max_abs_diff;
   }
-  row.peak_rss_bytes = peak_rss_bytes();
+  row.peak_rss_bytes = t.peak_rss;
   row.repeats = int(t.total.size());
   return row;
 }
@@ -216,20 +225,25 @@ std::vector<Config> configs(const BenchOptions& o, const Plan& p) {
       for (double kl : p.frontier_kls) settings.push_back({h, kl});
     out.push_back(paper_config("frontier", 4, p.base_resolution, ShadowMode::Straight, settings));
   }
+  auto generated = [&](const std::string& sweep, size_t n, int lights, std::pair<int, int> res) {
+    const GeneratedScene g = write_generated_scene(o.work_dir + "/scenes",
+                                                   GeneratedKind::SphereField, n, lights);
+    const Timer load;
+    Config c;
+    c.sweep = sweep;
+    c.scene = at_resolution(load_scene(g.scene_path), res);
+    c.load_s = load.seconds();
+    c.label = c.scene.name + fmt::format("_{}_lights", lights);
+    // A step fixed against the unit spheres rather than the scene's own 1/100 of the diagonal,
+    // which grows with the field and would blur the big scenes more than the small ones.
+    c.lmm = {{p.triangle_step, 1.5}};
+    return c;
+  };
   if (wanted("triangles"))
-    for (size_t n : p.triangles) {
-      const GeneratedScene g = write_generated_scene(o.work_dir + "/scenes",
-                                                     GeneratedKind::SphereField, n, 8);
-      const Timer load;
-      Config c;
-      c.sweep = "triangles";
-      c.scene = at_resolution(load_scene(g.scene_path), p.base_resolution);
-      c.load_s = load.seconds();
-      c.label = c.scene.name;
-      // The generated scene's own step (1/100 of its diagonal), kl 1.5.
-      c.lmm = {{c.scene.light_mesh.step, c.scene.light_mesh.radius_factor}};
-      out.push_back(std::move(c));
-    }
+    for (size_t n : p.triangles)
+      out.push_back(generated("triangles", n, p.triangle_lights, p.base_resolution));
+  if (p.target && wanted("target"))
+    out.push_back(generated("target", 1000000, 256, {1920, 1080}));
   return out;
 }
 
@@ -243,7 +257,7 @@ BenchPreset parse_bench_preset(const std::string& name) {
 }
 
 std::vector<std::string> bench_sweep_names() {
-  return {"lights", "refracted", "resolution", "frontier", "triangles"};
+  return {"lights", "refracted", "resolution", "frontier", "triangles", "target"};
 }
 
 std::vector<BenchRow> run_bench(const BenchOptions& options) {
@@ -251,7 +265,7 @@ std::vector<BenchRow> run_bench(const BenchOptions& options) {
     const auto names = bench_sweep_names();
     if (std::find(names.begin(), names.end(), s) == names.end())
       throw UsageError("unknown sweep '" + s +
-                       "' (known: lights, refracted, resolution, frontier, triangles)");
+                       "' (known: lights, refracted, resolution, frontier, triangles, target)");
   }
   const Plan plan = plan_for(options.preset);
   const int repeats = options.repeats > 0 ? options.repeats : plan.repeats;
@@ -361,9 +375,18 @@ std::vector<BenchRow> read_bench_csv(const std::string& path) {
 }
 
 uint64_t peak_rss_bytes() {
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("VmHWM:", 0) == 0) return uint64_t(std::stoull(line.substr(6))) * 1024u;
   rusage usage{};
   if (getrusage(RUSAGE_SELF, &usage) != 0) return 0;
   return uint64_t(usage.ru_maxrss) * 1024u;  // kilobytes on Linux
+}
+
+void reset_peak_rss() {
+  // "5" resets the peak resident set size (VmHWM) to the current one (Linux 4.0 and later).
+  std::ofstream clear("/proc/self/clear_refs");
+  if (clear) clear << "5";
 }
 
 }  // namespace lmm

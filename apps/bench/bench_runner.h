@@ -32,7 +32,7 @@ struct BenchRow {
   uint64_t rays = 0;            // every ray and segment traced while rendering
   uint64_t segments = 0;        // LMM's light-mesh segments (part of rays)
   double rmse = 0.0, rel_mse = 0.0, psnr_db = 0.0, max_err = 0.0;  // against RRTA (RRTA: 0)
-  uint64_t peak_rss_bytes = 0;  // the process's peak so far (getrusage): an upper bound
+  uint64_t peak_rss_bytes = 0;  // peak resident memory during this method's runs (see below)
   int repeats = 0;              // runs the median is over
 };
 
@@ -62,7 +62,9 @@ void write_bench_json(const std::string& path, const std::vector<BenchRow>& rows
 // Reads what write_bench_csv wrote. Throws IoError, or Error naming the line of a bad row.
 std::vector<BenchRow> read_bench_csv(const std::string& path);
 
-// The process's peak resident set size in bytes (0 where unknown).
+// The process's peak resident set size in bytes since the last reset_peak_rss() (Linux:
+// VmHWM, reset through /proc/self/clear_refs; elsewhere the peak since start, 0 if unknown).
 uint64_t peak_rss_bytes();
+void reset_peak_rss();
 
 }  // namespace lmm

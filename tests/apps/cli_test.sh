@@ -134,7 +134,7 @@ expect_error "max crossings out of range" "max-crossings" -- "$LMM" render "$sce
 expect_error "unknown lmm directions" "lmm-directions 'sideways'" -- "$LMM" render "$scenes/paper/spheres.json" --method lmm --shadows refracted --lmm-directions sideways -q
 
 # 9. Every command has a --help.
-for cmd in render compare generate embree-limit figures; do
+for cmd in render compare generate embree-limit figures bench report; do
   "$LMM" "$cmd" --help | grep -q "Usage" && ok "$cmd --help" || fail "$cmd --help"
 done
 

@@ -127,30 +127,38 @@ class Harness {
     prepare_rays();
   }
 
-  void run() {
-    const double budget = options_.seconds_per_kind;
-    auto& results = report_.results;
-    results.push_back(measure("primary", "rtcIntersect1", budget, [&] { return primary(false); }));
-    results.push_back(measure("primary", "rtcIntersect16 coherent, 4x4 pixel blocks", budget,
-                              [&] { return primary(true); }));
+  struct Pass {
+    std::string kind, method;
+    std::function<std::pair<uint64_t, uint64_t>()> run;  // rays traced, rays that hit
+  };
+
+  // Every measurement, in report order.
+  std::vector<Pass> passes() {
+    std::vector<Pass> p;
+    p.push_back({"primary", "rtcIntersect1", [this] { return primary(false); }});
+    p.push_back({"primary", "rtcIntersect16 coherent, 4x4 pixel blocks",
+                 [this] { return primary(true); }});
     if (!shadow_.empty()) {  // a scene without lights has no shadow rays
-      results.push_back(measure("shadow", "rtcOccluded1", budget,
-                                [&] { return single(plain_, QueryMode::AnyHit, shadow_); }));
-      results.push_back(measure("shadow", stream_name(), budget,
-                                [&] { return stream(plain_, QueryMode::AnyHit, shadow_); }));
-      results.push_back(measure("shadow+kt", "rtcOccluded1, kt filter", budget, [&] {
-        return single(filtered_, QueryMode::Transmittance, shadow_);
-      }));
-      results.push_back(measure("shadow+kt", stream_name() + ", kt filter", budget, [&] {
-        return stream(filtered_, QueryMode::Transmittance, shadow_);
-      }));
+      p.push_back({"shadow", "rtcOccluded1",
+                   [this] { return single(plain_, QueryMode::AnyHit, shadow_); }});
+      p.push_back({"shadow", stream_name(),
+                   [this] { return stream(plain_, QueryMode::AnyHit, shadow_); }});
+      p.push_back({"shadow+kt", "rtcOccluded1, kt filter",
+                   [this] { return single(filtered_, QueryMode::Transmittance, shadow_); }});
+      p.push_back({"shadow+kt", stream_name() + ", kt filter",
+                   [this] { return stream(filtered_, QueryMode::Transmittance, shadow_); }});
     }
-    results.push_back(measure("segment", "rtcOccluded1", budget,
-                              [&] { return single(plain_, QueryMode::AnyHit, segments_); }));
-    results.push_back(measure("segment", "rtcOccluded16 incoherent", budget,
-                              [&] { return packet16(plain_, segments_); }));
-    results.push_back(measure("segment", stream_name(), budget,
-                              [&] { return stream(plain_, QueryMode::AnyHit, segments_); }));
+    p.push_back({"segment", "rtcOccluded1",
+                 [this] { return single(plain_, QueryMode::AnyHit, segments_); }});
+    p.push_back({"segment", "rtcOccluded16 incoherent", [this] { return packet16(plain_, segments_); }});
+    p.push_back({"segment", stream_name(),
+                 [this] { return stream(plain_, QueryMode::AnyHit, segments_); }});
+    return p;
+  }
+
+  void run() {
+    for (const Pass& p : passes())
+      report_.results.push_back(measure(p.kind, p.method, options_.seconds_per_kind, p.run));
   }
 
  private:
@@ -380,5 +388,21 @@ RawThroughputReport measure_raw_throughput(const Scene& scene,
   report.total_seconds = seconds_since(start);
   return report;
 }
+
+struct RawRayPasses::Impl {
+  Impl(const Scene& scene, const RawThroughputOptions& options)
+      : harness(scene, options, report), passes(harness.passes()) {}
+  RawThroughputReport report;
+  Harness harness;
+  std::vector<Harness::Pass> passes;
+};
+
+RawRayPasses::RawRayPasses(const Scene& scene, const RawThroughputOptions& options)
+    : impl_(std::make_unique<Impl>(scene, options)) {}
+RawRayPasses::~RawRayPasses() = default;
+size_t RawRayPasses::size() const { return impl_->passes.size(); }
+const std::string& RawRayPasses::kind(size_t i) const { return impl_->passes.at(i).kind; }
+const std::string& RawRayPasses::method(size_t i) const { return impl_->passes.at(i).method; }
+uint64_t RawRayPasses::run(size_t i) { return impl_->passes.at(i).run().first; }
 
 }  // namespace lmm

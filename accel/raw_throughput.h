@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -57,5 +58,20 @@ struct RawThroughputReport {
 // Throws lmm::Error on Embree errors and when the camera sees nothing (no hits to start from).
 RawThroughputReport measure_raw_throughput(const Scene& scene,
                                            const RawThroughputOptions& options = {});
+
+// The same measurements one pass at a time, for a harness that does its own timing (the Google
+// Benchmark micro-benchmark): the rays are prepared once, run(i) traces every ray of pass i.
+class RawRayPasses {
+ public:
+  RawRayPasses(const Scene& scene, const RawThroughputOptions& options = {});
+  ~RawRayPasses();
+  size_t size() const;
+  const std::string& kind(size_t i) const;    // "primary", "shadow", "shadow+kt", "segment"
+  const std::string& method(size_t i) const;  // the Embree call
+  uint64_t run(size_t i);                     // rays traced
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace lmm

@@ -17,3 +17,10 @@ target_link_libraries(lmm PRIVATE lmm_bench lmm_integrators CLI11::CLI11 fmt::fm
                       nlohmann_json::nlohmann_json)
 # The binary is build/lmm, as README.md promises.
 set_target_properties(lmm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# The raw Embree micro-benchmark (Google Benchmark): not a test, run by hand or by lmm bench.
+find_package(benchmark REQUIRED)
+add_executable(lmm_embree_microbench bench/embree_microbench.cpp)
+target_link_libraries(lmm_embree_microbench PRIVATE lmm_accel benchmark::benchmark)
+target_include_directories(lmm_embree_microbench PRIVATE ${PROJECT_SOURCE_DIR})
+set_target_properties(lmm_embree_microbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

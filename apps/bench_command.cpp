@@ -40,10 +40,12 @@ void run_bench_command(const BenchArgs& args) {
   if (!args.quiet) o.progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   std::filesystem::create_directories(args.out_dir);
   const Timer timer;
-  const std::vector<BenchRow> rows = run_bench(o);
+  const BenchResult result = run_bench(o);
+  const std::vector<BenchRow>& rows = result.rows;
   const std::string csv = args.out_dir + "/bench.csv", json = args.out_dir + "/bench.json";
   write_bench_csv(csv, rows);
   write_bench_json(json, rows);
+  if (!result.limits.empty()) write_limits_csv(args.out_dir + "/limits.csv", result.limits);
   if (!args.quiet)
     std::printf("%zu rows in %.1f s -> %s, %s\n", rows.size(), timer.seconds(), csv.c_str(),
                 json.c_str());
@@ -59,6 +61,9 @@ struct ReportArgs {
 void run_report_command(const ReportArgs& args) {
   const std::vector<BenchRow> rows = read_bench_csv(args.input);
   ReportOptions o;
+  const std::filesystem::path limits =
+      std::filesystem::path(args.input).parent_path() / "limits.csv";
+  if (std::filesystem::exists(limits)) o.limits = read_limits_csv(limits.string());
   o.out_dir = args.out_dir;
   o.source = "`" + args.input + "` (" + std::to_string(rows.size()) + " rows)";
   o.gnuplot = args.gnuplot;
@@ -68,6 +73,11 @@ void run_report_command(const ReportArgs& args) {
   if (!std::filesystem::exists(copy) ||
       !std::filesystem::equivalent(copy, std::filesystem::path(args.input)))
     std::filesystem::copy_file(args.input, copy,
+                               std::filesystem::copy_options::overwrite_existing);
+  const std::filesystem::path limits_copy = std::filesystem::path(args.out_dir) / "limits.csv";
+  if (std::filesystem::exists(limits) &&
+      !(std::filesystem::exists(limits_copy) && std::filesystem::equivalent(limits, limits_copy)))
+    std::filesystem::copy_file(limits, limits_copy,
                                std::filesystem::copy_options::overwrite_existing);
   for (const std::string& w : r.warnings) std::fprintf(stderr, "lmm: warning: %s\n", w.c_str());
   if (!args.quiet) std::printf("%s (%zu plot files)\n", r.markdown.c_str(), r.plots.size());

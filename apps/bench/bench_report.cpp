@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -240,8 +241,43 @@ ReportResult write_report(const std::vector<BenchRow>& rows, const ReportOptions
                         seconds(p.lmm.front()->preprocess_s), speedup(p), p.lmm.front()->rmse,
                         megabytes(p.lmm.front()->peak_rss_bytes),
                         megabytes(p.rrta->peak_rss_bytes));
-  md << "- The fraction of raw Embree throughput reached is measured by `lmm embree-limit` "
-        "(see notes.md), not by this bench.\n\n";
+  // Against the raw Embree limit: the time the same rays take in Embree's own best loops.
+  std::ostringstream limit_md;
+  for (const std::string& scene : [&] {
+         std::vector<std::string> names;
+         for (const BenchLimit& l : o.limits)
+           if (std::find(names.begin(), names.end(), l.scene) == names.end())
+             names.push_back(l.scene);
+         return names;
+       }()) {
+    auto best = [&](const std::string& kind) {
+      double rate = 0.0;
+      for (const BenchLimit& l : o.limits)
+        if (l.scene == scene && l.kind == kind) rate = std::max(rate, l.mrays_per_s);
+      return rate * 1e6;
+    };
+    const double primary = best("primary"), segment = best("segment");
+    const double shadow = best("shadow+kt") > 0 ? best("shadow+kt") : best("shadow");
+    for (const BenchRow& r : rows) {
+      if (r.scene != scene || (r.sweep != "lights" && r.sweep != "triangles")) continue;
+      if (!(primary > 0 && shadow > 0 && segment > 0 && r.render_s > 0)) continue;
+      const double raw = double(r.intersect_rays) / primary + double(r.shadow_rays) / shadow +
+                         double(r.segments) / segment;
+      const double ratio = r.render_s / raw;
+      limit_md << fmt::format("| {} | {} | {} | {} | {} | {:.1f} | {:.3f} | {:.3f} | {:.2f} |\n",
+                              scene, r.method, r.intersect_rays, r.shadow_rays, r.segments,
+                              double(r.rays) / r.render_s * 1e-6, r.render_s, raw, ratio);
+      if (r.method == "rrta")
+        md << fmt::format("- Raw Embree limit, {}: RRTA's render takes {:.2f}x the time Embree's "
+                          "best loops need for the same rays ({:.0f} % of the limit; target "
+                          "within 1.5x).\n",
+                          scene, ratio, 100.0 / ratio);
+    }
+  }
+  if (o.limits.empty())
+    md << "- The fraction of raw Embree throughput reached: run `lmm bench` with limits (the "
+          "quick and full presets) or `lmm embree-limit`.\n";
+  md << "\n";
 
   lights_section(md, lights, "Time against the number of lights (straight shadows)", "lights", o,
                  result);
@@ -324,6 +360,17 @@ ReportResult write_report(const std::vector<BenchRow>& rows, const ReportOptions
         p.rrta->total_s, p.rrta->total_s, p.rrta->total_s);
     md << "\n" << image_line("frontier", plot(o, "frontier", "LMM total time s", "RMSE against RRTA",
                                                 true, true, series, rrta_line, result));
+  }
+  if (!limit_md.str().empty()) {
+    md << "## Against the raw Embree limit\n\n";
+    md << "The render phase's rays by kind, and the time Embree's best loop for each kind "
+          "(`lmm_embree_microbench`, the same passes as `lmm embree-limit`, measured by this "
+          "bench on the same scene) needs for them: primary for closest-hit rays, shadow "
+          "(with the kt filter where the scene has semitransparent meshes) for shadow rays, "
+          "segment for light-mesh segments. Raw rates per kind are in `limits.csv`.\n\n";
+    md << "| scene | method | closest-hit rays | shadow rays | segments | Mrays/s | render s | "
+          "raw Embree s | ratio |\n|---|---|---|---|---|---|---|---|---|\n"
+       << limit_md.str() << "\n";
   }
   md << "## Raw rows\n\nThe rows behind this page, one per configuration and method, are in "
         "`bench.csv` beside it (columns: sweep, scene, method, shadows, triangles, lights, width, "

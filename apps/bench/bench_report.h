@@ -14,6 +14,7 @@ struct ReportOptions {
   std::string out_dir = "docs/results";  // README.md and plots/ go here
   std::string source;                    // what produced the rows (quoted in the page)
   std::string gnuplot = "gnuplot";       // the program; plots are skipped if it cannot run
+  std::vector<BenchLimit> limits;        // raw Embree rates (the "limit" section), if measured
 };
 
 struct ReportResult {

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "accel/raw_throughput.h"
 #include "core/error.h"
 #include "core/image_compare.h"
 #include "core/mesh_generator.h"
@@ -164,6 +165,9 @@ BenchRow row_of(const Config& c, const std::string& method, const LmmSetting* s,
   row.total_s = median(t.total);
   row.rays = t.last.counters.rays_traced();
   row.segments = t.last.counters.segment_tests;
+  const RenderCounters& rc = t.last.counters;
+  row.intersect_rays = rc.primary_rays + rc.reflection_rays + rc.refraction_rays;
+  row.shadow_rays = rc.shadow_rays;
   if (reference) {
     const ImageComparison e = compare_images(t.last.image, *reference);
     row.rmse = e.rmse;
@@ -260,7 +264,7 @@ std::vector<std::string> bench_sweep_names() {
   return {"lights", "refracted", "resolution", "frontier", "triangles", "target"};
 }
 
-std::vector<BenchRow> run_bench(const BenchOptions& options) {
+BenchResult run_bench(const BenchOptions& options) {
   for (const std::string& s : options.sweeps) {
     const auto names = bench_sweep_names();
     if (std::find(names.begin(), names.end(), s) == names.end())
@@ -269,7 +273,8 @@ std::vector<BenchRow> run_bench(const BenchOptions& options) {
   }
   const Plan plan = plan_for(options.preset);
   const int repeats = options.repeats > 0 ? options.repeats : plan.repeats;
-  std::vector<BenchRow> rows;
+  BenchResult result;
+  std::vector<BenchRow>& rows = result.rows;
   const std::vector<Config> all = configs(options, plan);
   for (size_t i = 0; i < all.size(); ++i) {
     const Config& c = all[i];
@@ -280,7 +285,57 @@ std::vector<BenchRow> run_bench(const BenchOptions& options) {
                                    repeats));
     run_config(c, repeats, rows);
   }
-  return rows;
+  if (options.limits && options.preset != BenchPreset::Test) {
+    // The ceiling for the renderer's rates: the raw passes on the scenes with the most rays.
+    const Config* targets[2] = {nullptr, nullptr};
+    for (const Config& c : all) {
+      if (c.sweep == "lights" && (!targets[0] || c.scene.lights.size() > targets[0]->scene.lights.size()))
+        targets[0] = &c;
+      if (c.sweep == "triangles" &&
+          (!targets[1] || c.scene.triangle_count() > targets[1]->scene.triangle_count()))
+        targets[1] = &c;
+    }
+    for (const Config* c : targets) {
+      if (!c) continue;
+      if (options.progress) options.progress("raw Embree limit on " + c->label);
+      RawThroughputOptions raw;
+      raw.seconds_per_kind = 0.5;
+      for (const RawThroughputResult& r : measure_raw_throughput(c->scene, raw).results)
+        result.limits.push_back({c->label, r.kind, r.method, r.mrays_per_second()});
+    }
+  }
+  return result;
+}
+
+void write_limits_csv(const std::string& path, const std::vector<BenchLimit>& limits) {
+  std::ofstream out(path);
+  if (!out) throw IoError("cannot write " + path);
+  out << "scene,kind,method,mrays_per_s\n";
+  for (const BenchLimit& l : limits)
+    out << fmt::format("{},{},{},{:.6g}\n", l.scene, l.kind, l.method, l.mrays_per_s);
+}
+
+std::vector<BenchLimit> read_limits_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw IoError("cannot read " + path);
+  std::string line;
+  std::getline(in, line);
+  std::vector<BenchLimit> out;
+  int number = 1;
+  while (std::getline(in, line)) {
+    ++number;
+    // The method may hold commas ("M=256, kt filter"): scene and kind first, rate last.
+    const size_t a = line.find(','), b = line.find(',', a + 1), z = line.rfind(',');
+    if (a == std::string::npos || b == std::string::npos || z <= b)
+      throw Error(fmt::format("{}:{}: expected scene,kind,method,mrays_per_s", path, number));
+    try {
+      out.push_back({line.substr(0, a), line.substr(a + 1, b - a - 1),
+                     line.substr(b + 1, z - b - 1), std::stod(line.substr(z + 1))});
+    } catch (const std::exception&) {
+      throw Error(fmt::format("{}:{}: bad rate", path, number));
+    }
+  }
+  return out;
 }
 
 namespace {
@@ -288,7 +343,7 @@ namespace {
 const char* kColumns =
     "sweep,scene,method,shadows,triangles,lights,width,height,step,kl,load_s,build_s,"
     "preprocess_s,render_s,total_s,rays,segments,rmse,rel_mse,psnr_db,max_err,peak_rss_bytes,"
-    "repeats";
+    "repeats,intersect_rays,shadow_rays";
 
 }  // namespace
 
@@ -298,11 +353,11 @@ void write_bench_csv(const std::string& path, const std::vector<BenchRow>& rows)
   out << kColumns << "\n";
   for (const BenchRow& r : rows)
     out << fmt::format("{},{},{},{},{},{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},"
-                       "{:.6g},{:.6g},{:.6g},{:.6g},{},{}\n",
+                       "{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{}\n",
                        r.sweep, r.scene, r.method, r.shadows, r.triangles, r.lights, r.width,
                        r.height, r.step, r.kl, r.load_s, r.build_s, r.preprocess_s, r.render_s,
                        r.total_s, r.rays, r.segments, r.rmse, r.rel_mse, r.psnr_db, r.max_err,
-                       r.peak_rss_bytes, r.repeats);
+                       r.peak_rss_bytes, r.repeats, r.intersect_rays, r.shadow_rays);
   if (!out) throw IoError("cannot write " + path);
 }
 
@@ -319,7 +374,8 @@ void write_bench_json(const std::string& path, const std::vector<BenchRow>& rows
                     {"total_s", r.total_s}, {"rays", r.rays}, {"segments", r.segments},
                     {"rmse", r.rmse}, {"rel_mse", r.rel_mse}, {"psnr_db", psnr},
                     {"max_err", r.max_err}, {"peak_rss_bytes", r.peak_rss_bytes},
-                    {"repeats", r.repeats}});
+                    {"repeats", r.repeats}, {"intersect_rays", r.intersect_rays},
+                    {"shadow_rays", r.shadow_rays}});
   }
   std::ofstream out(path);
   if (!out) throw IoError("cannot write " + path);
@@ -340,7 +396,8 @@ std::vector<BenchRow> read_bench_csv(const std::string& path) {
     std::vector<std::string> f;
     std::stringstream ss(line);
     for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
-    if (f.size() != 23) throw Error(fmt::format("{}:{}: expected 23 columns, found {}", path, number, f.size()));
+    if (f.size() != 25)
+      throw Error(fmt::format("{}:{}: expected 25 columns, found {}", path, number, f.size()));
     try {
       BenchRow r;
       r.sweep = f[0];
@@ -366,6 +423,8 @@ std::vector<BenchRow> read_bench_csv(const std::string& path) {
       r.max_err = std::stod(f[20]);
       r.peak_rss_bytes = std::stoull(f[21]);
       r.repeats = std::stoi(f[22]);
+      r.intersect_rays = std::stoull(f[23]);
+      r.shadow_rays = std::stoull(f[24]);
       rows.push_back(std::move(r));
     } catch (const std::exception& e) {
       throw Error(fmt::format("{}:{}: bad number in bench row ({})", path, number, e.what()));

@@ -34,6 +34,16 @@ struct BenchRow {
   double rmse = 0.0, rel_mse = 0.0, psnr_db = 0.0, max_err = 0.0;  // against RRTA (RRTA: 0)
   uint64_t peak_rss_bytes = 0;  // peak resident memory during this method's runs (see below)
   int repeats = 0;              // runs the median is over
+  uint64_t intersect_rays = 0;  // closest-hit rays of the render: primary, reflected, refracted
+  uint64_t shadow_rays = 0;     // point-light shadow rays of the render (RRTA, LMM's fallback)
+};
+
+// The raw Embree rate of one ray kind on one bench scene (accel/raw_throughput.h).
+struct BenchLimit {
+  std::string scene;
+  std::string kind;    // primary, shadow, shadow+kt, segment
+  std::string method;  // the Embree call
+  double mrays_per_s = 0.0;
 };
 
 enum class BenchPreset {
@@ -50,17 +60,27 @@ struct BenchOptions {
   std::string scenes_dir = "scenes/paper";
   std::string work_dir = "out/bench";  // generated meshes go here
   std::function<void(const std::string&)> progress;  // one line per configuration
+  // Also measure the raw Embree limit on the largest scene of the lights and triangles sweeps
+  // (the presets other than test do).
+  bool limits = true;
+};
+
+struct BenchResult {
+  std::vector<BenchRow> rows;
+  std::vector<BenchLimit> limits;
 };
 
 std::vector<std::string> bench_sweep_names();
 
 // Runs the sweeps; rows come in sweep order, RRTA before LMM within a configuration.
-std::vector<BenchRow> run_bench(const BenchOptions& options);
+BenchResult run_bench(const BenchOptions& options);
 
 void write_bench_csv(const std::string& path, const std::vector<BenchRow>& rows);
 void write_bench_json(const std::string& path, const std::vector<BenchRow>& rows);
 // Reads what write_bench_csv wrote. Throws IoError, or Error naming the line of a bad row.
 std::vector<BenchRow> read_bench_csv(const std::string& path);
+void write_limits_csv(const std::string& path, const std::vector<BenchLimit>& limits);
+std::vector<BenchLimit> read_limits_csv(const std::string& path);
 
 // The process's peak resident set size in bytes since the last reset_peak_rss() (Linux:
 // VmHWM, reset through /proc/self/clear_refs; elsewhere the peak since start, 0 if unknown).

@@ -1,6 +1,7 @@
 // `lmm bench` and `lmm report` on the tiny test preset: the rows, their error reference, the CSV
 // round trip, the fitted exponents, the page and its plots.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -35,7 +36,7 @@ class TinyBench : public ::testing::Test {
     o.preset = BenchPreset::Test;
     o.scenes_dir = std::string(LMM_SOURCE_DIR) + "/scenes/paper";
     o.work_dir = dir->string();
-    rows = new std::vector<BenchRow>(run_bench(o));
+    rows = new std::vector<BenchRow>(run_bench(o).rows);
   }
   static void TearDownTestSuite() {
     delete rows;
@@ -141,6 +142,33 @@ TEST_F(TinyBench, ReportWritesThePageAndThePlots) {
     EXPECT_GT(fs::file_size(p), 1000u) << p;
     EXPECT_NE(text.find(fs::path(p).stem().string() + ".svg"), std::string::npos);
   }
+}
+
+TEST_F(TinyBench, ReportComparesWithTheRawEmbreeLimit) {
+  ReportOptions o;
+  o.out_dir = (*dir / "report_limits").string();
+  o.gnuplot = "false";  // no plots needed here
+  const BenchRow& rrta = (*rows)[0];
+  o.limits = {{rrta.scene, "primary", "rtcIntersect1", 10.0},
+              {rrta.scene, "shadow", "rtcOccluded1", 5.0},
+              {rrta.scene, "segment", "rtcOccluded1", 20.0}};
+  const ReportResult r = write_report(*rows, o);
+  EXPECT_EQ(r.plots.size(), 0u);
+  EXPECT_FALSE(r.warnings.empty());  // the plots that gnuplot "false" did not draw
+  std::ifstream in(r.markdown);
+  std::stringstream page;
+  page << in.rdbuf();
+  const double raw = double(rrta.intersect_rays) / 10e6 + double(rrta.shadow_rays) / 5e6 +
+                     double(rrta.segments) / 20e6;
+  const std::string expected = fmt::format("takes {:.2f}x the time", rrta.render_s / raw);
+  EXPECT_NE(page.str().find("## Against the raw Embree limit"), std::string::npos);
+  EXPECT_NE(page.str().find(expected), std::string::npos) << expected;
+  const std::string csv = (*dir / "limits.csv").string();
+  write_limits_csv(csv, {{"s", "shadow+kt", "rtcOccluded1M incoherent, M=256, kt filter", 3.5}});
+  const std::vector<BenchLimit> back = read_limits_csv(csv);
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].method, "rtcOccluded1M incoherent, M=256, kt filter");
+  EXPECT_EQ(back[0].mrays_per_s, 3.5);
 }
 
 TEST(BenchReport, FittedExponentRecoversPowerLaws) {

@@ -367,7 +367,9 @@ ReportResult write_report(const std::vector<BenchRow>& rows, const ReportOptions
           "(`lmm_embree_microbench`, the same passes as `lmm embree-limit`, measured by this "
           "bench on the same scene) needs for them: primary for closest-hit rays, shadow "
           "(with the kt filter where the scene has semitransparent meshes) for shadow rays, "
-          "segment for light-mesh segments. Raw rates per kind are in `limits.csv`.\n\n";
+          "segment for light-mesh segments. Raw rates per kind are in `limits.csv`. LMM's render "
+          "is bound by formula (5)'s arithmetic over the lights, not by its few rays, which its "
+          "large ratio shows.\n\n";
     md << "| scene | method | closest-hit rays | shadow rays | segments | Mrays/s | render s | "
           "raw Embree s | ratio |\n|---|---|---|---|---|---|---|---|---|\n"
        << limit_md.str() << "\n";

@@ -5,5 +5,6 @@ lmm_test(light_path_tests SOURCES
   sphere_paths_caustics_test.cpp
   light_paths_test.cpp
   light_paths_cases_test.cpp
+  light_paths_stiff_test.cpp
   test_scenes.cpp
   LIBS lmm_accel)

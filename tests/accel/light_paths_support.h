@@ -1,6 +1,9 @@
 #pragma once
 // Scenes and helpers for the light-path finder tests (accel/light_paths.h).
 
+#include <gtest/gtest.h>
+
+#include <cmath>
 #include <memory>
 #include <vector>
 
@@ -64,6 +67,45 @@ inline size_t refracted_count(const std::vector<LightPath>& paths) {
   size_t n = 0;
   for (const LightPath& p : paths) n += p.refractions > 0;
   return n;
+}
+
+// Every field of a path is usable: finite, unit directions, F finite and positive, T in [0, 1].
+inline void expect_sane(const LightPath& p) {
+  EXPECT_TRUE(is_finite(p.emission_direction));
+  EXPECT_TRUE(is_finite(p.arrival_direction));
+  EXPECT_NEAR(length(p.emission_direction), 1.0, 1e-9);
+  EXPECT_NEAR(length(p.arrival_direction), 1.0, 1e-9);
+  EXPECT_TRUE(std::isfinite(p.length));
+  EXPECT_GT(p.length, 0.0);
+  EXPECT_TRUE(std::isfinite(p.focusing));
+  EXPECT_GT(p.focusing, 0.0);
+  EXPECT_TRUE(std::isfinite(p.focusing_gain()));
+  EXPECT_GE(p.transmittance, 0.0);
+  EXPECT_LE(p.transmittance, 1.0);
+  EXPECT_TRUE(std::isfinite(p.weight(CausticWeight::Physical)));
+}
+
+inline void expect_sane(const std::vector<LightPath>& paths) {
+  for (const LightPath& p : paths) expect_sane(p);
+}
+
+// The work a query did stays bounded (no runaway Newton or re-tracing loop).
+inline void expect_bounded_work(const LightPathCounters& c, double max_traces_per_query) {
+  ASSERT_GT(c.queries, 0u);
+  EXPECT_LE(double(c.traces) / double(c.queries), max_traces_per_query);
+}
+
+// A coarser wavefront grid than the default 128: the build (most of it the refinement along
+// silhouettes and facet edges) dominates these tests' run time, and Newton makes the paths exact
+// whatever the grid.
+inline LightPathOptions grid(int resolution) {
+  LightPathOptions o;
+  o.wavefront_resolution = resolution;
+  return o;
+}
+
+inline double angle_between(const Vec3& a, const Vec3& b) {
+  return std::atan2(length(cross(a, b)), dot(a, b));
 }
 
 }  // namespace lmm::test

@@ -26,13 +26,28 @@ struct LmmSetting {
 };
 
 // One scene at one resolution and shadow mode: RRTA once, LMM at each setting.
+Scene at_resolution(Scene scene, std::pair<int, int> r);
+
 struct Config {
   std::string sweep;
   std::string label;
-  Scene scene;
+  Scene scene;             // empty until load() for scenes from files
+  std::string scene_file;  // generated scenes: loaded just before their runs, freed after, so
+  std::pair<int, int> resolution{0, 0};  // that one run's peak memory is its own scene's
+  size_t size = 0;         // lights (paper scenes) or triangles (generated): picks the limit runs
   double load_s = 0.0;
   ShadowMode shadows = ShadowMode::Straight;
   std::vector<LmmSetting> lmm;
+
+  Config loaded() const {
+    Config c = *this;
+    if (!scene_file.empty()) {
+      const Timer timer;
+      c.scene = at_resolution(load_scene(scene_file), resolution);
+      c.load_s = timer.seconds();
+    }
+    return c;
+  }
 };
 
 struct Plan {
@@ -112,6 +127,8 @@ Scene at_resolution(Scene scene, std::pair<int, int> r) {
   scene.camera.height = r.second;
   return scene;
 }
+
+std::string fs_stem(const std::string& path) { return std::filesystem::path(path).stem().string(); }
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -208,6 +225,7 @@ std::vector<Config> configs(const BenchOptions& o, const Plan& p) {
     c.sweep = sweep;
     c.scene = at_resolution(with_light_grid(paper, side), res);
     c.label = c.scene.name;
+    c.size = c.scene.lights.size();
     c.load_s = paper_load;
     c.shadows = shadows;
     c.lmm = std::move(lmm);
@@ -232,12 +250,12 @@ std::vector<Config> configs(const BenchOptions& o, const Plan& p) {
   auto generated = [&](const std::string& sweep, size_t n, int lights, std::pair<int, int> res) {
     const GeneratedScene g = write_generated_scene(o.work_dir + "/scenes",
                                                    GeneratedKind::SphereField, n, lights);
-    const Timer load;
     Config c;
     c.sweep = sweep;
-    c.scene = at_resolution(load_scene(g.scene_path), res);
-    c.load_s = load.seconds();
-    c.label = c.scene.name + fmt::format("_{}_lights", lights);
+    c.scene_file = g.scene_path;
+    c.resolution = res;
+    c.size = g.triangles;
+    c.label = fs_stem(g.scene_path) + fmt::format("_{}_lights", lights);
     // A step fixed against the unit spheres rather than the scene's own 1/100 of the diagonal,
     // which grows with the field and would blur the big scenes more than the small ones.
     c.lmm = {{p.triangle_step, 1.5}};
@@ -277,7 +295,7 @@ BenchResult run_bench(const BenchOptions& options) {
   std::vector<BenchRow>& rows = result.rows;
   const std::vector<Config> all = configs(options, plan);
   for (size_t i = 0; i < all.size(); ++i) {
-    const Config& c = all[i];
+    const Config c = all[i].loaded();
     if (options.progress)
       options.progress(fmt::format("[{}/{}] {} {} {}x{} {} ({} LMM settings, {} runs each)", i + 1,
                                    all.size(), c.sweep, c.label, c.scene.camera.width,
@@ -289,19 +307,17 @@ BenchResult run_bench(const BenchOptions& options) {
     // The ceiling for the renderer's rates: the raw passes on the scenes with the most rays.
     const Config* targets[2] = {nullptr, nullptr};
     for (const Config& c : all) {
-      if (c.sweep == "lights" && (!targets[0] || c.scene.lights.size() > targets[0]->scene.lights.size()))
-        targets[0] = &c;
-      if (c.sweep == "triangles" &&
-          (!targets[1] || c.scene.triangle_count() > targets[1]->scene.triangle_count()))
-        targets[1] = &c;
+      if (c.sweep == "lights" && (!targets[0] || c.size > targets[0]->size)) targets[0] = &c;
+      if (c.sweep == "triangles" && (!targets[1] || c.size > targets[1]->size)) targets[1] = &c;
     }
-    for (const Config* c : targets) {
-      if (!c) continue;
-      if (options.progress) options.progress("raw Embree limit on " + c->label);
+    for (const Config* target : targets) {
+      if (!target) continue;
+      if (options.progress) options.progress("raw Embree limit on " + target->label);
+      const Config c = target->loaded();
       RawThroughputOptions raw;
       raw.seconds_per_kind = 0.5;
-      for (const RawThroughputResult& r : measure_raw_throughput(c->scene, raw).results)
-        result.limits.push_back({c->label, r.kind, r.method, r.mrays_per_second()});
+      for (const RawThroughputResult& r : measure_raw_throughput(c.scene, raw).results)
+        result.limits.push_back({c.label, r.kind, r.method, r.mrays_per_second()});
     }
   }
   return result;

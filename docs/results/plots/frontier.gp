@@ -1,20 +1,30 @@
 $d0 << EOD
-0.0583 0.0309962
-0.0571808 0.0151009
-0.0658922 0.00808844
-0.105083 0.00543897
+0.220011 0.0308958
+0.207822 0.0150537
+0.214872 0.00813781
+0.261012 0.00530062
+0.323602 0.00415125
 EOD
 $d1 << EOD
-0.0913121 0.035205
-0.0834394 0.0145482
-0.0941978 0.00717585
-0.150804 0.00463581
+0.345944 0.0353044
+0.304909 0.0145123
+0.311895 0.00717626
+0.362114 0.0046154
+0.470173 0.00373266
 EOD
 $d2 << EOD
-0.261413 0.055769
-0.245561 0.0242383
-0.215162 0.0105116
-0.313799 0.00585518
+1.00017 0.0557829
+0.916422 0.0242436
+0.738678 0.0105378
+0.804248 0.00583352
+1.08447 0.00455379
+EOD
+$d3 << EOD
+3.47076 0.0734806
+3.02623 0.0421404
+2.30157 0.0178217
+2.31016 0.00837177
+2.73124 0.0060198
 EOD
 set grid
 set key top left
@@ -22,12 +32,12 @@ set xlabel 'LMM total time s'
 set ylabel 'RMSE against RRTA'
 set logscale x
 set logscale y
-set arrow from 0.111023, graph 0 to 0.111023, graph 1 nohead lw 2 dt 2
-set label 'RRTA time' at 0.111023, graph 0.95 offset 0.5,0
+set arrow from 0.440035, graph 0 to 0.440035, graph 1 nohead lw 2 dt 2
+set label 'RRTA time' at 0.440035, graph 0.95 offset 0.5,0
 set terminal svg size 720,450 dynamic font 'sans,12'
 set output 'docs/results/plots/frontier.svg'
-plot $d0 using 1:2 with linespoints lw 2 pt 7 title 'LMM, kl = 1', $d1 using 1:2 with linespoints lw 2 pt 7 title 'LMM, kl = 1.5', $d2 using 1:2 with linespoints lw 2 pt 7 title 'LMM, kl = 2.5'
+plot $d0 using 1:2 with linespoints lw 2 pt 7 title 'LMM, kl = 1', $d1 using 1:2 with linespoints lw 2 pt 7 title 'LMM, kl = 1.5', $d2 using 1:2 with linespoints lw 2 pt 7 title 'LMM, kl = 2.5', $d3 using 1:2 with linespoints lw 2 pt 7 title 'LMM, kl = 4'
 set terminal pngcairo size 720,450 font 'sans,10'
 set output 'docs/results/plots/frontier.png'
-plot $d0 using 1:2 with linespoints lw 2 pt 7 title 'LMM, kl = 1', $d1 using 1:2 with linespoints lw 2 pt 7 title 'LMM, kl = 1.5', $d2 using 1:2 with linespoints lw 2 pt 7 title 'LMM, kl = 2.5'
+plot $d0 using 1:2 with linespoints lw 2 pt 7 title 'LMM, kl = 1', $d1 using 1:2 with linespoints lw 2 pt 7 title 'LMM, kl = 1.5', $d2 using 1:2 with linespoints lw 2 pt 7 title 'LMM, kl = 2.5', $d3 using 1:2 with linespoints lw 2 pt 7 title 'LMM, kl = 4'
 set output

@@ -248,14 +248,16 @@ std::vector<Config> configs(const BenchOptions& o, const Plan& p) {
     out.push_back(paper_config("frontier", 4, p.base_resolution, ShadowMode::Straight, settings));
   }
   auto generated = [&](const std::string& sweep, size_t n, int lights, std::pair<int, int> res) {
-    const GeneratedScene g = write_generated_scene(o.work_dir + "/scenes",
-                                                   GeneratedKind::SphereField, n, lights);
+    // Named by size and lights: the target and the triangles sweep share a size.
+    const GeneratedScene g =
+        write_generated_scene(o.work_dir + "/scenes", GeneratedKind::SphereField, n, lights,
+                              fmt::format("spheres_{}_{}_lights", n, lights));
     Config c;
     c.sweep = sweep;
     c.scene_file = g.scene_path;
     c.resolution = res;
     c.size = g.triangles;
-    c.label = fs_stem(g.scene_path) + fmt::format("_{}_lights", lights);
+    c.label = fs_stem(g.scene_path);
     // A step fixed against the unit spheres rather than the scene's own 1/100 of the diagonal,
     // which grows with the field and would blur the big scenes more than the small ones.
     c.lmm = {{p.triangle_step, 1.5}};

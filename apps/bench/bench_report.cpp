@@ -89,6 +89,7 @@ bool plot(const ReportOptions& o, const std::string& name, const std::string& xl
                               "gnuplot-nox)");
     return false;
   }
+  fs::remove(log);  // gnuplot's chatter matters only when it fails
   result.plots.push_back(svg);
   result.plots.push_back(png);
   return true;

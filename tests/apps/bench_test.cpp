@@ -10,6 +10,8 @@
 #include <set>
 #include <sstream>
 
+#include <unistd.h>
+
 #include "apps/bench/bench_report.h"
 #include "apps/bench/bench_runner.h"
 #include "core/image_compare.h"
@@ -31,7 +33,8 @@ fs::path work_dir(const char* name) {
 class TinyBench : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir = new fs::path(work_dir("tiny"));
+    // One folder per process: ctest -j runs these tests as separate processes at once.
+    dir = new fs::path(work_dir(("tiny_" + std::to_string(::getpid())).c_str()));
     BenchOptions o;
     o.preset = BenchPreset::Test;
     o.scenes_dir = std::string(LMM_SOURCE_DIR) + "/scenes/paper";
@@ -40,6 +43,7 @@ class TinyBench : public ::testing::Test {
   }
   static void TearDownTestSuite() {
     delete rows;
+    fs::remove_all(*dir);
     delete dir;
   }
   static std::vector<BenchRow>* rows;

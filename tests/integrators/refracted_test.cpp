@@ -3,6 +3,7 @@
 // RRTA as h decreases, and a smooth glass mesh of more than 10k triangles.
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <cmath>
@@ -181,6 +182,34 @@ TEST(RefractedShadows, ArrivalDirectionsBringLmmCloserToRrta) {
   job.integrator.lmm_arrival_directions = true;
   const double along_arrival = rmse(run_render_job(scene, job).image, reference);
   EXPECT_LT(along_arrival, 0.6 * along_straight);
+}
+
+// Bit-identical images for any thread count, in both methods, with the exact solver and with the
+// wavefront (a glass mesh), whose build and tube tree run in parallel too.
+TEST(RefractedShadows, IdenticalForAnyThreadCount) {
+  for (int slices : {0, 48}) {
+    const Scene scene = glass_ball_scene(1.5, slices);
+    for (const char* method : {"rrta", "lmm"}) {
+      RenderJobOptions job;
+      job.method = method;
+      job.integrator.shadows = ShadowMode::Refracted;
+      job.integrator.caustic_weight = CausticWeight::Physical;
+      job.light_mesh = LightMeshSettings{0.2, 1.5};
+      Image one_thread;
+      {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+        one_thread = run_render_job(scene, job).image;
+      }
+      const Image all_threads = run_render_job(scene, job).image;
+      ASSERT_EQ(one_thread.width(), all_threads.width());
+      for (int y = 0; y < one_thread.height(); ++y)
+        for (int x = 0; x < one_thread.width(); ++x) {
+          const Rgb a = one_thread.rgb(x, y), b = all_threads.rgb(x, y);
+          ASSERT_TRUE(a.r == b.r && a.g == b.g && a.b == b.b)
+              << method << " slices " << slices << " pixel " << x << "," << y;
+        }
+    }
+  }
 }
 
 TEST(RefractedShadows, SmoothGlassMeshCastsARefractedShadowInBothMethods) {

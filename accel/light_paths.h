@@ -90,7 +90,7 @@ struct LightPathCounters {
   uint64_t singular_paths = 0;
   uint64_t culled_refractors = 0;       // (query, refractor) pairs skipped by the deviation bound
   uint64_t tube_candidates = 0;         // tubes containing x (Newton seeds)
-  uint64_t tube_nodes = 0;              // quadtree nodes whose bound was tested
+  uint64_t tube_nodes = 0;              // tube-tree nodes whose bound was tested
   uint64_t tube_tests = 0;              // tube triangles tested for containing x
   uint64_t newton_solves = 0;
   uint64_t newton_iterations = 0;

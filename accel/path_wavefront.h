@@ -2,9 +2,10 @@
 // Private to accel/: the wavefront of one light through one refractor (light_paths.h explains
 // the method). A grid of emission directions over the cone from the light onto the refractor's
 // bounding sphere is traced once; cells whose corner rays share a crossing sequence are ray
-// tubes, bounded level by level in a quadtree of ray cones (origin ball + direction cone), so
-// that a receiver visits only the tubes that can hold it. Seeds from the tubes containing x are
-// made exact by Newton's method on the emission direction.
+// tubes (cells where the sequence changes are refined into finer ones), kept per segment index
+// in a tree of ray cones (accel/path_tubes.h) so that a receiver visits only the tubes that can
+// hold it. Seeds from the tubes containing x are made exact by Newton's method on the emission
+// direction.
 
 #include <cstdint>
 #include <vector>

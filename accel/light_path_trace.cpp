@@ -91,64 +91,50 @@ void RefractiveTracer::closer_sphere(const Ray& ray, int skip, SurfaceHit& hit) 
 bool RefractiveTracer::locate(const Ray& ray, const SurfaceHit& hit, Crossing& c) const {
   const Vec3& o = ray.origin;
   const Vec3& d = ray.direction;
+  // The tracer's float hit only picked the primitive: t and the barycentrics are recomputed in
+  // double, then the scene builds the frame (normals, their orientation, the error scale).
+  SurfaceHit exact = hit;
   if (hit.kind == ShapeKind::Sphere) {
     const Sphere& s = scene_.spheres[hit.shape];
     double t0 = 0, t1 = 0;
-    c.t = hit.t;
     if (sphere_line_roots(o, d, s.centre, s.radius, t0, t1)) {
       if (t0 > ray.tmin)
-        c.t = t0;
+        exact.t = t0;
       else if (t1 > ray.tmin)
-        c.t = t1;
+        exact.t = t1;
     }
-    const Vec3 n = normalize(o + d * c.t - s.centre);
-    c.position = s.centre + n * s.radius;
-    c.geometric_normal = c.shading_normal = n;
-    c.material = s.material;
-    c.error_scale = max_abs_component(s.centre) + s.radius;
-    return true;
-  }
-  const TriangleMesh& mesh = scene_.meshes[hit.shape];
-  const uint32_t* tri = &mesh.indices[3 * size_t(hit.primitive)];
-  const Vec3 p0 = mesh.vertex(tri[0]), p1 = mesh.vertex(tri[1]), p2 = mesh.vertex(tri[2]);
-  const Vec3 e1 = p1 - p0, e2 = p2 - p0;
-  const Vec3 n = cross(e1, e2);
-  const double denom = dot(d, n);
-  // The plane intersection in double; the tracer's float t only picked the triangle.
-  c.t = denom != 0.0 ? dot(p0 - o, n) / denom : hit.t;
-  if (!std::isfinite(c.t)) c.t = hit.t;
-  const Vec3 p = o + d * c.t;
-  // Barycentrics of the plane point, clamped into the triangle: a float hit on an edge may lie a
-  // rounding error outside the triangle it reported.
-  const Vec3 w = p - p0;
-  const double d00 = dot(e1, e1), d01 = dot(e1, e2), d11 = dot(e2, e2);
-  const double d20 = dot(w, e1), d21 = dot(w, e2);
-  const double det = d00 * d11 - d01 * d01;
-  double u = hit.u, v = hit.v;
-  if (det > 0.0) {
-    u = (d11 * d20 - d01 * d21) / det;
-    v = (d00 * d21 - d01 * d20) / det;
-  }
-  u = std::clamp(u, 0.0, 1.0);
-  v = std::clamp(v, 0.0, 1.0 - u);
-  c.position = p;
-  c.geometric_normal = normalize(n);
-  c.shading_normal = c.geometric_normal;
-  c.faceted = !mesh.has_normals();
-  if (mesh.has_normals()) {
-    auto normal = [&](uint32_t i) {
-      return Vec3{mesh.normals[3 * i], mesh.normals[3 * i + 1], mesh.normals[3 * i + 2]};
-    };
-    const Vec3 ns = normal(tri[0]) * (1.0 - u - v) + normal(tri[1]) * u + normal(tri[2]) * v;
-    const double len = length(ns);
-    if (len > 0.0 && std::isfinite(len)) {
-      c.shading_normal = ns / len;
-      if (dot(c.shading_normal, c.geometric_normal) < 0.0) c.geometric_normal = -c.geometric_normal;
+  } else {
+    const TriangleMesh& mesh = scene_.meshes[hit.shape];
+    const uint32_t* tri = &mesh.indices[3 * size_t(hit.primitive)];
+    const Vec3 p0 = mesh.vertex(tri[0]), p1 = mesh.vertex(tri[1]), p2 = mesh.vertex(tri[2]);
+    const Vec3 e1 = p1 - p0, e2 = p2 - p0;
+    const Vec3 n = cross(e1, e2);
+    const double denom = dot(d, n);
+    exact.t = denom != 0.0 ? dot(p0 - o, n) / denom : hit.t;
+    if (!std::isfinite(exact.t)) exact.t = hit.t;
+    // Barycentrics of the plane point, clamped into the triangle: a float hit on an edge may
+    // lie a rounding error outside the triangle it reported.
+    const Vec3 w = o + d * exact.t - p0;
+    const double d00 = dot(e1, e1), d01 = dot(e1, e2), d11 = dot(e2, e2);
+    const double d20 = dot(w, e1), d21 = dot(w, e2);
+    const double det = d00 * d11 - d01 * d01;
+    if (det > 0.0) {
+      exact.u = (d11 * d20 - d01 * d21) / det;
+      exact.v = (d00 * d21 - d01 * d20) / det;
     }
+    exact.u = std::clamp(exact.u, 0.0, 1.0);
+    exact.v = std::clamp(exact.v, 0.0, 1.0 - exact.u);
+    c.faceted = !mesh.has_normals();
   }
-  c.material = mesh.material;
-  c.error_scale = std::max({max_abs_component(p0), max_abs_component(p1), max_abs_component(p2),
-                            length(e1), length(e2)});
+  const SurfacePoint sp = scene_.surface_at(ray, exact);
+  c.t = exact.t;
+  // On a triangle the point stays on the ray (smooth in the emission direction, for Newton's
+  // finite differences), not at the clamped barycentrics; a sphere point is projected on it.
+  c.position = hit.kind == ShapeKind::Sphere ? sp.position : o + d * exact.t;
+  c.geometric_normal = sp.geometric_normal;
+  c.shading_normal = sp.shading_normal;
+  c.material = sp.material;
+  c.error_scale = sp.error_scale;
   return std::isfinite(c.position.x + c.position.y + c.position.z);
 }
 

@@ -21,6 +21,8 @@
 namespace lmm {
 namespace {
 
+using test::rmse;
+
 struct Rendered {
   Image image;
   RenderCounters counters;
@@ -48,16 +50,6 @@ Rendered render(const Scene& scene, const std::string& method, double step, doub
   const Prepared p = prepare(scene, method, step, kl);
   TileRenderResult r = render_tiles(scene, *p.tracer, p.integrator->direct_lighting(), options);
   return {std::move(r.image), r.counters};
-}
-
-double rmse(const Image& a, const Image& b) {
-  double sum = 0;
-  for (int y = 0; y < a.height(); ++y)
-    for (int x = 0; x < a.width(); ++x) {
-      const Rgb d = a.rgb(x, y) - b.rgb(x, y);
-      sum += d.r * d.r + d.g * d.g + d.b * d.b;
-    }
-  return std::sqrt(sum / (3.0 * a.width() * a.height()));
 }
 
 // P1: where the straight-segment visibility of the light is the same over the whole ball of

@@ -19,6 +19,8 @@
 namespace lmm {
 namespace {
 
+using test::rmse;
+
 // A floor, a glass ball of radius 1 at (0, 2, 0) and a light up and to the left: the ball's
 // shadow falls to the right, where rays straight down see the floor.
 Scene glass_ball_scene(double eta, int slices = 0) {
@@ -133,16 +135,6 @@ TEST(RefractedShadows, EtaNearOneApproachesStraightMode) {
     previous = mean;
   }
   EXPECT_LT(previous, 0.05 * *std::max_element(straight.values.begin(), straight.values.end()));
-}
-
-double rmse(const Image& a, const Image& b) {
-  double sum = 0;
-  for (int y = 0; y < a.height(); ++y)
-    for (int x = 0; x < a.width(); ++x) {
-      const Rgb d = a.rgb(x, y) - b.rgb(x, y);
-      sum += d.r * d.r + d.g * d.g + d.b * d.b;
-    }
-  return std::sqrt(sum / (3.0 * a.width() * a.height()));
 }
 
 TEST(RefractedShadows, LmmConvergesToRrtaAsTheStepShrinks) {

@@ -1,8 +1,10 @@
 #pragma once
 // Small scenes built in code, so integrator tests do not depend on the scene loader.
 
+#include <cmath>
 #include <string>
 
+#include "core/image.h"
 #include "core/scene.h"
 
 namespace lmm::test {
@@ -75,6 +77,17 @@ inline Scene paper_scene(double scale = 1.0, int width = 160, int height = 120) 
   add_sphere(scene, Vec3{-2, 1, 0} * scale, 1.0 * scale, o);
   add_sphere(scene, Vec3{2, 2, 0} * scale, 2.0 * scale, g);
   return scene;
+}
+
+// Root mean square difference over pixels and R, G, B.
+inline double rmse(const Image& a, const Image& b) {
+  double sum = 0;
+  for (int y = 0; y < a.height(); ++y)
+    for (int x = 0; x < a.width(); ++x) {
+      const Rgb d = a.rgb(x, y) - b.rgb(x, y);
+      sum += d.r * d.r + d.g * d.g + d.b * d.b;
+    }
+  return std::sqrt(sum / (3.0 * a.width() * a.height()));
 }
 
 }  // namespace lmm::test

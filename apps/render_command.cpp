@@ -36,6 +36,7 @@ struct RenderArgs {
   int path_grid = LightPathOptions{}.wavefront_resolution;
   bool wavefront_spheres = false;
   std::string lmm_directions = "arrival";
+  std::string lattice_points = "auto";
   std::string resolution;
   int spp = 0;
   int threads = 0;
@@ -85,6 +86,13 @@ void run_render(const RenderArgs& args) {
     throw UsageError("unknown --lmm-directions '" + args.lmm_directions +
                      "' (expected 'arrival' or 'straight')");
   job.integrator.lmm_arrival_directions = args.lmm_directions == "arrival";
+  using LatticePoints = IntegratorSettings::LatticePoints;
+  if (args.lattice_points == "auto") job.integrator.lattice_points = LatticePoints::Auto;
+  else if (args.lattice_points == "view") job.integrator.lattice_points = LatticePoints::View;
+  else if (args.lattice_points == "all") job.integrator.lattice_points = LatticePoints::All;
+  else
+    throw UsageError("unknown --lattice-points '" + args.lattice_points +
+                     "' (expected auto, view or all)");
   job.integrator.light_mesh_cache = args.light_mesh_cache;
   job.integrator.progress = progress;
   job.tiles.progress = progress;
@@ -195,6 +203,11 @@ CLI::App* add_render_command(CLI::App& root) {
       ->check(positive_number());
   cmd->add_option("--light-mesh-cache", args->light_mesh_cache,
                   "Read the preprocessed light mesh from this file when it matches, else write it");
+  cmd->add_option("--lattice-points", args->lattice_points,
+                  "LMM: preprocess only the lattice points and lights this frame reads (view: a "
+                  "first pass finds them; the image is the same), every point near a surface "
+                  "(all; always so with --light-mesh-cache), or view where it saves time (auto)")
+      ->capture_default_str();
   cmd->add_option("--reference", args->reference,
                   "Reference EXR (e.g. the RRTA render): report RMSE, PSNR and max error against it")
       ->check(CLI::ExistingFile);

@@ -59,6 +59,12 @@ struct IntegratorSettings {
   // Refracted LMM: the refracted part of the lattice values is seen along its mean arrival
   // direction (true), or along the straight direction to the light as in formula (5) (false).
   bool lmm_arrival_directions = true;
+  // LMM without a cache file: preprocess only the lattice points (and lights) this frame's
+  // shaded points read (lightmesh/lattice_use.h), found by a pass of the Whitted tree before the
+  // render (View), or every point near a surface (All); the image is the same. Auto chooses View
+  // when the values it may save outweigh the pass.
+  enum class LatticePoints { Auto, View, All };
+  LatticePoints lattice_points = LatticePoints::Auto;
   bool progress = false;            // progress lines for long preprocessing
 };
 

@@ -7,12 +7,30 @@
 #include "core/error.h"
 #include "core/stats.h"
 #include "integrators/light_path_setup.h"
+#include "integrators/tile_renderer.h"
+#include "lightmesh/lattice_use.h"
 #include "lightmesh/light_mesh_cache.h"
 #include "lightmesh/value_source.h"
 
 namespace lmm {
 
 namespace {
+
+// The first pass of a view's light mesh: the Whitted tree of every pixel, which does not depend
+// on the lighting, with a direct lighting that only notes what Psi will read.
+class LatticeUseRecorder final : public DirectLighting {
+ public:
+  explicit LatticeUseRecorder(LatticeUse& use) : use_(use) {}
+  Rgb shade(const ShadingPoint& sp, RenderCounters&) const override {
+    // The same early exit as LightMeshLighting::shade: such points never interpolate.
+    if (!reflects_no_direct_light(*sp.material))
+      use_.record(sp.surface.position, sp.geometric_normal, sp.normal);
+    return {};
+  }
+
+ private:
+  LatticeUse& use_;
+};
 
 class LmmIntegrator final : public Integrator {
  public:
@@ -35,8 +53,12 @@ class LmmIntegrator final : public Integrator {
         refracted ? static_cast<const LatticeValueSource&>(*refracted) : straight;
     const bool cache_existed = !settings_.light_mesh_cache.empty() &&
                                std::filesystem::exists(settings_.light_mesh_cache);
+    // A cache serves other views too, so it always holds every point.
+    bool view_points = false;
     LightMeshLoad load =
-        load_or_build_light_mesh(scene_, lattice_, source, settings_.light_mesh_cache);
+        settings_.light_mesh_cache.empty()
+            ? build_without_cache(source, stats, view_points)
+            : load_or_build_light_mesh(scene_, lattice_, source, settings_.light_mesh_cache);
     const bool computed = !load.from_cache;
     std::string cache_state = "off";
     if (!settings_.light_mesh_cache.empty())
@@ -54,7 +76,12 @@ class LmmIntegrator final : public Integrator {
     section.set("radius_factor", lattice_.radius_factor());
     section.set("radius", lattice_.radius());
     section.set("cache", cache_state);
+    section.set("points", std::string(view_points ? "view" : "all"));
     section.set("needed_points", s.needed_points);
+    if (view_points) {
+      section.set("scene_points", s.scene_points);
+      section.set("masked_values", s.masked_values);
+    }
     section.set("dense_points", s.dense_points);
     section.set("bytes", s.bytes);
     section.set("search_s", computed ? s.search_seconds : 0.0);
@@ -74,6 +101,39 @@ class LmmIntegrator final : public Integrator {
   }
 
  private:
+  LightMeshLoad build_without_cache(const LatticeValueSource& source, Stats& stats,
+                                    bool& view_points) const {
+    using Choice = IntegratorSettings::LatticePoints;
+    LightMeshData d = LightMesh::find_points(scene_, lattice_);
+    // The pass costs about a Whitted tree and a sphere query per sample; a value costs a segment
+    // (or a path search). The factor is measured (docs/results/notes.md): the pass pays off once
+    // the values outnumber the samples about eightfold.
+    const double samples = double(scene_.camera.width) * double(scene_.camera.height) *
+                           double(scene_.render.samples_per_pixel);
+    const double values = double(d.points.point_count()) * double(d.light_count);
+    view_points = settings_.lattice_points == Choice::View ||
+                  (settings_.lattice_points == Choice::Auto && values > 8.0 * samples);
+    if (!view_points) {
+      compute_light_mesh_values(d, source);
+      return {LightMesh(std::move(d)), false, ""};
+    }
+    // Which lights a point's shaded points weigh is known only for formula (5) as written: the
+    // refracted channels are seen along other directions.
+    const bool one_channel = source.channels() == 1;
+    LatticeUse use(d.points, d.lattice,
+                   one_channel ? std::span<const PointLight>(scene_.lights)
+                               : std::span<const PointLight>());
+    const LatticeUseRecorder recorder(use);
+    const TileRenderResult pass = render_tiles(scene_, tracer_, recorder, TileRenderOptions{});
+    const LightMask mask = keep_used_points(d, use);
+    Stats& section = stats.section("light_mesh_view_pass");
+    section.set("seconds", pass.seconds);
+    section.set("rays", pass.counters.rays_traced());
+    section.set("shading_points", use.recorded());
+    compute_light_mesh_values(d, source, &mask);
+    return {LightMesh(std::move(d)), false, ""};
+  }
+
   const Scene& scene_;
   const RayTracer& tracer_;
   IntegratorSettings settings_;

@@ -9,5 +9,6 @@ add_library(lmm_lightmesh STATIC
   value_source.cpp
   light_mesh.cpp
   interpolation.cpp
+  lattice_use.cpp
   light_mesh_cache.cpp)
 target_link_libraries(lmm_lightmesh PUBLIC lmm_accel TBB::tbb)

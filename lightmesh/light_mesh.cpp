@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "lightmesh/lattice_use.h"
 
 namespace lmm {
 namespace {
@@ -34,7 +35,8 @@ void check_value(float v, double bound) {
 
 }  // namespace
 
-void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& source) {
+void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& source,
+                               const LightMask* mask) {
   const auto start = std::chrono::steady_clock::now();
   const size_t lights = mesh.light_count;
   const size_t channels = source.channels();
@@ -46,6 +48,9 @@ void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& so
   if (bound && !(std::isfinite(*bound) && *bound > 0.0))
     throw Error("light mesh value source has a max_value() that is not a positive number");
 
+  if (mask && !mask->empty() &&
+      (mask->bits.size() != n * mask->words_per_point || mask->words_per_point * 64 < lights))
+    throw Error("internal: the light mask does not fit the light mesh's points and lights");
   mesh.values.assign(n * columns, 0);
   mesh.scale.assign(columns, bound ? *bound : 1.0);
   mesh.palette.clear();
@@ -57,34 +62,45 @@ void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& so
   std::span<const Brick> bricks = mesh.points.bricks();
   const size_t per_brick = bricks.empty() ? 1 : std::max<size_t>(1, n / bricks.size());
   const size_t grain = std::max<size_t>(1, 2 * kBatchPoints / per_brick);
-  std::atomic<uint64_t> segments{0};
+  std::atomic<uint64_t> segments{0}, masked{0};
 
   tbb::parallel_for(
       tbb::blocked_range<size_t>(0, bricks.size(), grain),
       [&](const tbb::blocked_range<size_t>& range) {
         std::vector<Vec3> positions;
+        std::vector<uint32_t> indices;  // of the block's points, into the mesh
         const uint32_t first = bricks[range.begin()].first;
         for (size_t b = range.begin(); b != range.end(); ++b)
           SparseLattice::for_each_point_in(bricks[b], [&](uint32_t, const LatticeCoord& k) {
             positions.push_back(mesh.lattice.point(k));
           });
+        std::vector<Vec3> chosen;  // the positions of the points this light is evaluated at
         std::vector<float> out(kBatchPoints * channels);
-        uint64_t traced = 0;
+        uint64_t traced = 0, skipped = 0;
         for (size_t light = 0; light < lights; ++light) {
-          for (size_t begin = 0; begin < positions.size(); begin += kBatchPoints) {
-            const size_t count = std::min(kBatchPoints, positions.size() - begin);
+          chosen.clear();
+          indices.clear();
+          for (uint32_t k = 0; k < positions.size(); ++k)
+            if (!mask || mask->test(first + k, light)) {
+              chosen.push_back(positions[k]);
+              indices.push_back(first + k);
+            }
+          skipped += positions.size() - chosen.size();
+          for (size_t begin = 0; begin < chosen.size(); begin += kBatchPoints) {
+            const size_t count = std::min(kBatchPoints, chosen.size() - begin);
             std::span<float> batch(out.data(), count * channels);
-            traced += source.evaluate(std::span<const Vec3>(positions).subspan(begin, count), light,
+            traced += source.evaluate(std::span<const Vec3>(chosen).subspan(begin, count), light,
                                       batch);
             for (size_t k = 0; k < count; ++k)
               for (size_t c = 0; c < channels; ++c) {
                 const float v = batch[k * channels + c];
                 check_value(v, limit);
-                const size_t slot = (first + begin + k) * columns + light * channels + c;
+                const size_t slot = size_t(indices[begin + k]) * columns + light * channels + c;
                 raw[slot] = bound ? float(std::min(double(v), *bound)) : v;
               }
           }
         }
+        masked += skipped;
         segments += traced;
       });
 
@@ -126,6 +142,7 @@ void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& so
     });
   }
   mesh.stats.preprocessing_segments = segments.load();
+  mesh.stats.masked_values = masked.load();
   mesh.stats.preprocessing_seconds = seconds_since(start);
 }
 
@@ -144,6 +161,13 @@ LightMesh::LightMesh(LightMeshData data) : d_(std::move(data)) {
   }
   if (!(d_.near_distance >= d_.lattice.radius()))
     throw Error("light mesh near distance is smaller than the interpolation radius");
+  if (!d_.palette.empty()) {
+    palette_offset_ = d_.palette[0];
+    palette_step_ = d_.palette.size() > 1 ? double(d_.palette[1]) - double(d_.palette[0]) : 0.0;
+    palette_affine_ = true;
+    for (size_t q = 0; q < d_.palette.size(); ++q)
+      if (double(d_.palette[q]) != palette_offset_ + double(q) * palette_step_) palette_affine_ = false;
+  }
   d_.stats.needed_points = n;
   d_.stats.bricks = d_.points.brick_count();
   d_.stats.sole_surface_points = sole_points;
@@ -153,8 +177,7 @@ LightMesh::LightMesh(LightMeshData data) : d_(std::move(data)) {
                    d_.scale.size() * sizeof(double) + sizeof(LightMesh);
 }
 
-LightMesh LightMesh::build(const Scene& scene, const Lattice& lattice,
-                           const LatticeValueSource& source) {
+LightMeshData LightMesh::find_points(const Scene& scene, const Lattice& lattice) {
   NeededPoints needed = find_needed_points(scene, lattice);
   LightMeshData d{lattice};
   d.points = SparseLattice(needed.keys);
@@ -165,6 +188,12 @@ LightMesh LightMesh::build(const Scene& scene, const Lattice& lattice,
   d.near_distance = near_distance(scene, lattice);
   d.stats.dense_points = lattice.dense_point_count(scene.bounds());
   d.stats.search_seconds = needed.seconds;
+  return d;
+}
+
+LightMesh LightMesh::build(const Scene& scene, const Lattice& lattice,
+                           const LatticeValueSource& source) {
+  LightMeshData d = find_points(scene, lattice);
   compute_light_mesh_values(d, source);
   return LightMesh(std::move(d));
 }

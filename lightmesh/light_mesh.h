@@ -34,6 +34,10 @@ struct LightMeshStats {
   double search_seconds = 0.0;       // finding the needed points
   double preprocessing_seconds = 0.0;   // computing the values
   uint64_t preprocessing_segments = 0;  // segments traced by the value source
+  // A view's mesh (LatticeUse): the needed points before keeping the used ones (0: not a view's
+  // mesh), and the (point, light) values left at 0 because no shaded point weighs them.
+  uint64_t scene_points = 0;
+  uint64_t masked_values = 0;
 };
 
 // Everything a light mesh holds; what the cache file stores.
@@ -85,6 +89,8 @@ class LightMesh {
   // The needed points of `scene`, their values from `source` (in parallel), and statistics.
   static LightMesh build(const Scene& scene, const Lattice& lattice,
                          const LatticeValueSource& source);
+  // The first half of build(): the needed points, their sole surfaces, no values yet.
+  static LightMeshData find_points(const Scene& scene, const Lattice& lattice);
 
   const Lattice& lattice() const { return d_.lattice; }
   size_t light_count() const { return d_.light_count; }
@@ -126,12 +132,19 @@ class LightMesh {
   bool provably_visible(uint32_t point, const Vec3& x, const Vec3& origin) const;
 
   LightMeshData d_;
+  // Set when palette[q] == palette_offset_ + q * palette_step_ exactly for every code (the {0, 1}
+  // palette of an opaque scene): Psi then averages codes in integers.
+  bool palette_affine_ = false;
+  double palette_offset_ = 0.0, palette_step_ = 0.0;
 };
 
 // The values of `mesh` (points and light_count set) from `source`, in parallel over blocks of
 // bricks; fills scale, values and the preprocessing statistics. The result does not depend on
 // the thread count. Throws Error if the source returns a negative or non-finite value, or one
-// above its own max_value().
-void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& source);
+// above its own max_value(). With a mask (keep_used_points), a (point, light) whose bit is clear
+// is not evaluated and stores 0.
+struct LightMask;
+void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& source,
+                               const LightMask* mask = nullptr);
 
 }  // namespace lmm

@@ -3,4 +3,5 @@ lmm_test(integrators_tests SOURCES
   render_invariants_test.cpp
   lmm_test.cpp
   refracted_test.cpp
+  view_points_test.cpp
   LIBS lmm_integrators)

@@ -21,10 +21,7 @@ Image render(const Scene& scene, TileRenderOptions options = {}) {
   return render_tiles(scene, *tracer, integrator->direct_lighting(), options).image;
 }
 
-bool bit_identical(const Image& a, const Image& b) {
-  const auto da = a.beauty().data(), db = b.beauty().data();
-  return da.size() == db.size() && std::memcmp(da.data(), db.data(), da.size_bytes()) == 0;
-}
+using test::bit_identical;
 
 TEST(RenderInvariants, IdenticalForAnyThreadCount) {
   Scene scene = test::paper_scene(1.0, 96, 72);

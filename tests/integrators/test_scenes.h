@@ -2,6 +2,7 @@
 // Small scenes built in code, so integrator tests do not depend on the scene loader.
 
 #include <cmath>
+#include <cstring>
 #include <string>
 
 #include "core/image.h"
@@ -88,6 +89,12 @@ inline double rmse(const Image& a, const Image& b) {
       sum += d.r * d.r + d.g * d.g + d.b * d.b;
     }
   return std::sqrt(sum / (3.0 * a.width() * a.height()));
+}
+
+// Same beauty samples, bit for bit.
+inline bool bit_identical(const Image& a, const Image& b) {
+  const auto da = a.beauty().data(), db = b.beauty().data();
+  return da.size() == db.size() && std::memcmp(da.data(), db.data(), da.size_bytes()) == 0;
 }
 
 }  // namespace lmm::test

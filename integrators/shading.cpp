@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/simd.h"
+
 namespace lmm {
 
 ShadingPoint make_shading_point(const Scene& scene, const Ray& ray, const SurfaceHit& hit) {
@@ -67,8 +69,8 @@ double phong_power(double x, double exponent) {
   return std::pow(x, exponent);
 }
 
-Rgb weighted_local_illumination(const ShadingPoint& sp, const LightTable& lights,
-                                std::span<const double> weights) {
+LMM_VECTOR_CLONES Rgb weighted_local_illumination(const ShadingPoint& sp, const LightTable& lights,
+                                                  std::span<const double> weights) {
   const Material& m = *sp.material;
   const size_t count = lights.size();
   thread_local std::vector<float> lane_weight, lane_n_dot_l, lane_inv_d;
@@ -110,23 +112,62 @@ Rgb weighted_local_illumination(const ShadingPoint& sp, const LightTable& lights
   Rgb result = Rgb(dr, dg, db) * m.colour * m.kd;
   if (m.ks <= 0.0) return result;
 
-  // Specular term, only where it can be non-zero: r.v with r = reflect(-l, n) = 2 (n.l) n - l.
-  const Vec3 v = sp.to_viewer;
-  const double n_dot_v = dot(sp.normal, v);
-  double sr = 0, sg = 0, sb = 0;
+  // Specular term, branch-free in float like the diffuse one: r.v with r = reflect(-l, n) =
+  // 2 (n.l) n - l, clamped at 0, so a light with weight 0, behind the surface or reflecting away
+  // contributes an exact 0.
+  thread_local std::vector<float> lane_power;
+  lane_power.resize(count);
+  float* __restrict power = lane_power.data();
+  const float vx = float(sp.to_viewer.x), vy = float(sp.to_viewer.y), vz = float(sp.to_viewer.z);
+  const float n_dot_v = nx * vx + ny * vy + nz * vz;
+#pragma omp simd
   for (size_t i = 0; i < count; ++i) {
-    if (!(w[i] > 0.0f && ndl_out[i] > 0.0f)) continue;
-    const double inv_d = inv_d_out[i];
-    const double l_dot_v = ((X[i] - px) * v.x + (Y[i] - py) * v.y + (Z[i] - pz) * v.z) * inv_d;
-    const double r_dot_v = 2.0 * ndl_out[i] * n_dot_v - l_dot_v;
-    if (r_dot_v <= 0.0) continue;
-    const double falloff = square[i] * (inv_d * inv_d) + (1.0 - square[i]);
-    const double specular = w[i] * falloff * phong_power(r_dot_v, m.exponent);
+    const float l_dot_v = ((X[i] - px) * vx + (Y[i] - py) * vy + (Z[i] - pz) * vz) * inv_d_out[i];
+    const float r_dot_v = 2.0f * ndl_out[i] * n_dot_v - l_dot_v;
+    power[i] = ndl_out[i] > 0.0f ? std::max(0.0f, r_dot_v) : 0.0f;
+  }
+  phong_power_in_place(std::span<float>(power, count), m.exponent);
+  float sr = 0, sg = 0, sb = 0;
+#pragma omp simd reduction(+ : sr, sg, sb)
+  for (size_t i = 0; i < count; ++i) {
+    const float inv_d = inv_d_out[i];
+    const float falloff = square[i] * (inv_d * inv_d) + (1.0f - square[i]);
+    const float specular = w[i] * falloff * power[i];
     sr += specular * R[i];
     sg += specular * G[i];
     sb += specular * B[i];
   }
   return result + Rgb(sr, sg, sb) * m.ks;
+}
+
+LMM_VECTOR_CLONES void phong_power_in_place(std::span<float> x, double exponent) {
+  float* __restrict v = x.data();
+  const size_t n = x.size();
+  if (!(exponent >= 1.0 && exponent <= 4096.0 && exponent == std::floor(exponent))) {
+    for (size_t i = 0; i < n; ++i) v[i] = float(std::pow(double(v[i]), exponent));
+    return;
+  }
+  // Square-and-multiply with the exponent's bits outside and the lanes inside, so each step is a
+  // loop that vectorises. Uses x^1 = x: the first set bit starts the product.
+  unsigned e = unsigned(exponent);
+  thread_local std::vector<float> base_storage;
+  base_storage.assign(v, v + n);
+  float* __restrict base = base_storage.data();
+  while (!(e & 1u)) {
+#pragma omp simd
+    for (size_t i = 0; i < n; ++i) base[i] *= base[i];
+    e >>= 1;
+  }
+#pragma omp simd
+  for (size_t i = 0; i < n; ++i) v[i] = base[i];
+  for (e >>= 1; e; e >>= 1) {
+#pragma omp simd
+    for (size_t i = 0; i < n; ++i) base[i] *= base[i];
+    if (e & 1u) {
+#pragma omp simd
+      for (size_t i = 0; i < n; ++i) v[i] *= base[i];
+    }
+  }
 }
 
 }  // namespace lmm

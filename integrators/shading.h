@@ -52,6 +52,9 @@ bool reflects_no_direct_light(const Material& m);
 // sum_i weights[i] * Q(i,P) over lights with weights[i] > 0: formula (1) with weights = V(i,P)
 // and formula (5) with weights = the interpolated lattice values. Equal to summing
 // local_illumination() up to floating-point rounding.
+// x[i] = x[i]^exponent for every lane (x >= 0), as phong_power() but in float and vectorised.
+void phong_power_in_place(std::span<float> x, double exponent);
+
 Rgb weighted_local_illumination(const ShadingPoint& sp, const LightTable& lights,
                                 std::span<const double> weights);
 

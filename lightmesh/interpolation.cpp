@@ -8,6 +8,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "core/simd.h"
 #include "lightmesh/candidates.h"
 #include "lightmesh/light_mesh.h"
 
@@ -17,6 +18,19 @@ namespace {
 constexpr size_t kInlineCandidates = 320;
 
 }  // namespace
+
+namespace detail {
+
+// One survivor's row added to the sums; the loops of steps 4-5 (core/simd.h).
+LMM_VECTOR_CLONES void add_row(const uint16_t* __restrict row, uint32_t* __restrict sums,
+                               size_t n) {
+  for (size_t i = 0; i < n; ++i) sums[i] += row[i];
+}
+LMM_VECTOR_CLONES void add_row(const float* __restrict row, double* __restrict sums, size_t n) {
+  for (size_t i = 0; i < n; ++i) sums[i] += double(row[i]);
+}
+
+}  // namespace detail
 
 bool LightMesh::provably_visible(uint32_t point, const Vec3& x, const Vec3& origin) const {
   const uint16_t id = d_.sole[point];
@@ -111,7 +125,11 @@ InterpolationResult LightMesh::interpolate(const Vec3& position, const Vec3& sid
   if (result.m > 0) {
     const uint16_t* values = d_.values.data();
     const double inv_m = 1.0 / double(result.m);
-    if (!d_.palette.empty() && !palette_affine_) {
+    if (!decoded_.empty()) {
+      for (size_t j = 0; j < visible.size(); ++j)
+        detail::add_row(decoded_.data() + size_t(visible[j]) * lights, mean_values.data(), lights);
+      for (size_t i = 0; i < lights; ++i) mean_values[i] *= inv_m;
+    } else if (!d_.palette.empty() && !palette_affine_) {
       const float* palette = d_.palette.data();
       for (size_t j = 0; j < visible.size(); ++j) {
         const uint16_t* row = values + size_t(visible[j]) * lights;
@@ -119,15 +137,13 @@ InterpolationResult LightMesh::interpolate(const Vec3& position, const Vec3& sid
       }
       for (size_t i = 0; i < lights; ++i) mean_values[i] *= inv_m;
     } else {
-      // Sums of the codes in integers, which vectorise (a palette lookup per value does not):
-      // at most a few hundred survivors of 16 bits each fit 32 bits, and the sums are exact.
+      // Sums of the codes in integers: at most a few hundred survivors of 16 bits each fit 32
+      // bits, and the sums are exact.
       thread_local std::vector<uint32_t> sums;
       sums.assign(lights, 0);
-      uint32_t* __restrict acc = sums.data();
-      for (size_t j = 0; j < visible.size(); ++j) {
-        const uint16_t* __restrict row = values + size_t(visible[j]) * lights;
-        for (size_t i = 0; i < lights; ++i) acc[i] += row[i];
-      }
+      for (size_t j = 0; j < visible.size(); ++j)
+        detail::add_row(values + size_t(visible[j]) * lights, sums.data(), lights);
+      const uint32_t* acc = sums.data();
       if (palette_affine_) {
         // palette[q] = offset + q * step exactly, so the mean is offset + step * mean(q).
         const double step = palette_step_ * inv_m;

@@ -2,6 +2,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include <algorithm>
 #include <unordered_set>
@@ -19,6 +20,9 @@ namespace {
 // Segments per value-source call: large enough for the tracer's stream batches to pay off,
 // small enough for the buffers to stay in L1/L2.
 constexpr size_t kBatchPoints = 256;
+
+// The most memory a mesh spends on float copies of palette-coded values (LightMesh::decoded_).
+constexpr size_t kMaxDecodedBytes = size_t(512) << 20;
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -162,11 +166,25 @@ LightMesh::LightMesh(LightMeshData data) : d_(std::move(data)) {
   if (!(d_.near_distance >= d_.lattice.radius()))
     throw Error("light mesh near distance is smaller than the interpolation radius");
   if (!d_.palette.empty()) {
+    const size_t codes = d_.palette.size();
+    const bool valid = tbb::parallel_reduce(
+        tbb::blocked_range<size_t>(0, d_.values.size()), true,
+        [&](const tbb::blocked_range<size_t>& r, bool ok) {
+          for (size_t i = r.begin(); ok && i != r.end(); ++i) ok = d_.values[i] < codes;
+          return ok;
+        },
+        [](bool a, bool b) { return a && b; });
+    if (!valid) throw Error("light mesh value outside its palette");
     palette_offset_ = d_.palette[0];
     palette_step_ = d_.palette.size() > 1 ? double(d_.palette[1]) - double(d_.palette[0]) : 0.0;
     palette_affine_ = true;
     for (size_t q = 0; q < d_.palette.size(); ++q)
       if (double(d_.palette[q]) != palette_offset_ + double(q) * palette_step_) palette_affine_ = false;
+    if (!palette_affine_ && d_.values.size() * sizeof(float) <= kMaxDecodedBytes) {
+      decoded_.resize(d_.values.size());
+      tbb::parallel_for(size_t(0), d_.values.size(),
+                        [&](size_t i) { decoded_[i] = d_.palette[d_.values[i]]; });
+    }
   }
   d_.stats.needed_points = n;
   d_.stats.bricks = d_.points.brick_count();
@@ -174,7 +192,8 @@ LightMesh::LightMesh(LightMeshData data) : d_(std::move(data)) {
   // Sizes rather than capacities, so a mesh read from a cache reports the same number.
   d_.stats.bytes = d_.points.bytes() + d_.values.size() * sizeof(uint16_t) +
                    d_.sole.size() * sizeof(uint16_t) + d_.surfaces.size() * sizeof(SoleSurface) +
-                   d_.scale.size() * sizeof(double) + sizeof(LightMesh);
+                   d_.scale.size() * sizeof(double) + decoded_.size() * sizeof(float) +
+                   sizeof(LightMesh);
 }
 
 LightMeshData LightMesh::find_points(const Scene& scene, const Lattice& lattice) {

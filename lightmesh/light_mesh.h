@@ -136,6 +136,9 @@ class LightMesh {
   // palette of an opaque scene): Psi then averages codes in integers.
   bool palette_affine_ = false;
   double palette_offset_ = 0.0, palette_step_ = 0.0;
+  // The values as floats, for a palette that is not affine (semitransparent surfaces), when they
+  // fit kMaxDecodedBytes: a palette lookup per value is a gather, which does not vectorise.
+  std::vector<float> decoded_;
 };
 
 // The values of `mesh` (points and light_count set) from `source`, in parallel over blocks of

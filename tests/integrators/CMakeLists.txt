@@ -4,4 +4,5 @@ lmm_test(integrators_tests SOURCES
   lmm_test.cpp
   refracted_test.cpp
   view_points_test.cpp
+  shading_test.cpp
   LIBS lmm_integrators)

@@ -1,6 +1,7 @@
 # apps: thin CLI mains. Only code here exits the process.
 # The benchmark sweeps and their report, a library so that tests can run a tiny sweep.
-add_library(lmm_bench STATIC bench/bench_runner.cpp bench/bench_report.cpp)
+add_library(lmm_bench STATIC bench/bench_runner.cpp bench/bench_io.cpp bench/bench_report.cpp
+            bench/bench_sheets.cpp)
 target_link_libraries(lmm_bench PUBLIC lmm_integrators fmt::fmt nlohmann_json::nlohmann_json)
 target_include_directories(lmm_bench PUBLIC ${PROJECT_SOURCE_DIR})
 

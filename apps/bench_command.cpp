@@ -25,6 +25,7 @@ struct BenchArgs {
   int repeats = 0;
   std::string out_dir = "out/bench";
   std::string scenes_dir = "scenes/paper";
+  std::string model_scene = "scenes/models/wuson.json";
   bool quiet = false;
 };
 
@@ -36,6 +37,7 @@ void run_bench_command(const BenchArgs& args) {
   o.sweeps = args.sweeps;
   o.repeats = args.repeats;
   o.scenes_dir = args.scenes_dir;
+  o.model_scene = args.model_scene;
   o.work_dir = args.out_dir;
   if (!args.quiet) o.progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   std::filesystem::create_directories(args.out_dir);
@@ -46,9 +48,13 @@ void run_bench_command(const BenchArgs& args) {
   write_bench_csv(csv, rows);
   write_bench_json(json, rows);
   if (!result.limits.empty()) write_limits_csv(args.out_dir + "/limits.csv", result.limits);
+  // Even when quiet: a skipped sweep is missing from the page, and this says why.
+  for (const std::string& note : result.notes)
+    std::fprintf(stderr, "lmm: note: %s\n", note.c_str());
   if (!args.quiet)
-    std::printf("%zu rows in %.1f s -> %s, %s\n", rows.size(), timer.seconds(), csv.c_str(),
-                json.c_str());
+    std::printf("%zu rows in %.1f s -> %s, %s; %zu contact sheets in %s/sheets\n", rows.size(),
+                timer.seconds(), csv.c_str(), json.c_str(), result.sheets.size(),
+                args.out_dir.c_str());
 }
 
 struct ReportArgs {
@@ -58,13 +64,17 @@ struct ReportArgs {
   bool quiet = false;
 };
 
-void run_report_command(const ReportArgs& args) {
+void run_report_command(ReportArgs args) {
+  // The bench's output folder stands for the bench.csv in it (`lmm report -i out/bench`).
+  if (std::filesystem::is_directory(args.input))
+    args.input = (std::filesystem::path(args.input) / "bench.csv").string();
   const std::vector<BenchRow> rows = read_bench_csv(args.input);
   ReportOptions o;
   const std::filesystem::path limits =
       std::filesystem::path(args.input).parent_path() / "limits.csv";
   if (std::filesystem::exists(limits)) o.limits = read_limits_csv(limits.string());
   o.out_dir = args.out_dir;
+  o.sheets_dir = (std::filesystem::path(args.input).parent_path() / "sheets").string();
   o.source = "`" + args.input + "` (" + std::to_string(rows.size()) + " rows)";
   o.gnuplot = args.gnuplot;
   const ReportResult r = write_report(rows, o);
@@ -80,7 +90,9 @@ void run_report_command(const ReportArgs& args) {
     std::filesystem::copy_file(limits, limits_copy,
                                std::filesystem::copy_options::overwrite_existing);
   for (const std::string& w : r.warnings) std::fprintf(stderr, "lmm: warning: %s\n", w.c_str());
-  if (!args.quiet) std::printf("%s (%zu plot files)\n", r.markdown.c_str(), r.plots.size());
+  if (!args.quiet)
+    std::printf("%s (%zu plot files, %zu contact sheets)\n", r.markdown.c_str(), r.plots.size(),
+                r.sheets.size());
 }
 
 }  // namespace
@@ -88,22 +100,27 @@ void run_report_command(const ReportArgs& args) {
 CLI::App* add_bench_command(CLI::App& root) {
   auto args = std::make_shared<BenchArgs>();
   CLI::App* cmd = root.add_subcommand(
-      "bench", "Time RRTA against LMM over sweeps of lights, triangles, resolution and (h, kl); "
-               "write bench.csv and bench.json");
+      "bench", "Time RRTA against LMM over sweeps of lights, triangles, resolution and (h, kl), "
+               "a real model and the targets; write bench.csv, bench.json and contact sheets");
   cmd->add_flag("--quick", args->quick, "The quick preset (under 5 minutes on 2 cores; default)");
   cmd->add_flag("--full", args->full, "The full preset (the committed results)");
   cmd->add_option("--preset", args->preset, "test, quick or full");
   cmd->add_option("--sweep", args->sweeps,
-                  "Only these sweeps: lights, refracted, resolution, frontier, triangles")
+                  "Only these sweeps: lights, refracted, resolution, frontier, triangles, model, "
+                  "target, target_closeup (the targets: --full only)")
       ->delimiter(',');
   cmd->add_option("--repeats", args->repeats, "Runs per timing (the median is reported)")
       ->check(CLI::Range(1, 1000));
-  cmd->add_option("-o,--output-dir", args->out_dir, "Where bench.csv, bench.json and generated "
-                                                    "scenes go")
+  cmd->add_option("-o,--output-dir", args->out_dir,
+                  "Where bench.csv, bench.json, generated scenes, sheets/ and images/ go")
       ->capture_default_str();
   cmd->add_option("--scenes", args->scenes_dir, "Folder of the paper's scenes")
       ->capture_default_str()
       ->check(CLI::ExistingDirectory);
+  cmd->add_option("--model-scene", args->model_scene,
+                  "The real model of the model sweep (skipped with a note if its files are "
+                  "missing)")
+      ->capture_default_str();
   cmd->add_flag("-q,--quiet", args->quiet, "No progress lines");
   cmd->callback([args] { run_bench_command(*args); });
   return cmd;
@@ -112,9 +129,13 @@ CLI::App* add_bench_command(CLI::App& root) {
 CLI::App* add_report_command(CLI::App& root) {
   auto args = std::make_shared<ReportArgs>();
   CLI::App* cmd = root.add_subcommand(
-      "report", "Turn bench.csv into docs/results/README.md with tables and plots (gnuplot)");
-  cmd->add_option("-i,--input", args->input, "The bench rows")->capture_default_str();
-  cmd->add_option("-o,--output-dir", args->out_dir, "Where README.md and plots/ go")
+      "report", "Turn bench.csv into docs/results/README.md with tables, plots (gnuplot) and the "
+                "bench's contact sheets");
+  cmd->add_option("-i,--input", args->input,
+                  "The bench rows, or the bench's output folder holding them")
+      ->capture_default_str();
+  cmd->add_option("-o,--output-dir", args->out_dir,
+                  "Where README.md, plots/ and sheets/ (copied from the input's folder) go")
       ->capture_default_str();
   cmd->add_option("--gnuplot", args->gnuplot, "The gnuplot program")->capture_default_str();
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");

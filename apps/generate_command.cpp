@@ -1,5 +1,6 @@
-// lmm generate: procedural benchmark scenes (a field of tessellated spheres on a floor, or a
-// terrain) with a chosen triangle count, written as a binary PLY and a scene file beside it.
+// lmm generate: procedural benchmark scenes (a field of tessellated spheres on a floor seen from
+// afar, a terrain, or a close-up of 16 finely tessellated spheres) with a chosen triangle count,
+// written as a binary PLY and a scene file beside it.
 
 #include <cstdio>
 #include <memory>
@@ -36,7 +37,9 @@ CLI::App* add_generate_command(CLI::App& root) {
   auto args = std::make_shared<GenerateArgs>();
   CLI::App* cmd = root.add_subcommand(
       "generate", "Write a procedural benchmark scene: a binary PLY mesh and a scene file");
-  cmd->add_option("kind", args->kind, "spheres (tessellated spheres on a floor) or terrain")
+  cmd->add_option("kind", args->kind,
+                  "spheres (a field of ~1k-triangle spheres on a floor, seen from afar), terrain, "
+                  "or closeup (4 x 4 finely tessellated spheres filling the frame)")
       ->capture_default_str();
   cmd->add_option("-t,--triangles", args->triangles, "Target triangle count (100 .. 1e8)")
       ->capture_default_str();

@@ -4,7 +4,9 @@
 #include <OpenImageIO/imagebufalgo.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 
 #include "core/image_io.h"
@@ -84,6 +86,48 @@ ImageComparison compare_files(const std::filesystem::path& a_path,
   const Image a = read_exr(a_path);
   const Image b = read_exr(b_path);
   return compare_images(a, b);
+}
+
+namespace {
+
+// The inverse of the sRGB transfer function: the ramp is designed in display values.
+double srgb_to_linear(double v) {
+  return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+}
+
+}  // namespace
+
+Rgb heat_map_colour(double t) {
+  // Display (sRGB) stops close to matplotlib's "inferno", evenly spaced in t.
+  static constexpr double kStops[][3] = {{0.0, 0.0, 0.0},
+                                         {0.34, 0.06, 0.43},
+                                         {0.73, 0.21, 0.33},
+                                         {0.98, 0.55, 0.04},
+                                         {0.99, 1.0, 0.64}};
+  constexpr int kLast = int(std::size(kStops)) - 1;
+  const double x = std::isfinite(t) ? std::clamp(t, 0.0, 1.0) * kLast : kLast;
+  const int i = std::min(int(x), kLast - 1);
+  const double f = x - i;
+  double c[3];
+  for (int k = 0; k < 3; ++k)
+    c[k] = srgb_to_linear(kStops[i][k] + (kStops[i + 1][k] - kStops[i][k]) * f);
+  return {c[0], c[1], c[2]};
+}
+
+Image difference_heat_map(const Image& a, const Image& b, double full_scale) {
+  if (a.width() != b.width() || a.height() != b.height())
+    throw ImageSizeMismatch(a.width(), a.height(), b.width(), b.height());
+  if (!(full_scale > 0.0))
+    throw Error(fmt::format("a heat map's full scale must be positive, found {}", full_scale));
+  Image map(a.width(), a.height());
+  for (int y = 0; y < a.height(); ++y)
+    for (int x = 0; x < a.width(); ++x) {
+      const Rgb d = a.rgb(x, y) - b.rgb(x, y);
+      const double lum =
+          0.2126 * std::abs(d.r) + 0.7152 * std::abs(d.g) + 0.0722 * std::abs(d.b);
+      map.set_rgb(x, y, heat_map_colour(std::isfinite(lum) ? lum / full_scale : 1.0));
+    }
+  return map;
 }
 
 std::string format_psnr(double psnr, int decimals) {

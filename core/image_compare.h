@@ -48,6 +48,19 @@ ImageComparison compare_images(const Image& a, const Image& b);
 ImageComparison compare_files(const std::filesystem::path& a_path,
                               const std::filesystem::path& b_path);
 
+// A false-colour picture of where two images differ: per pixel the Rec. 709 luminance of the
+// per-channel absolute difference |a - b| (so a change of hue counts, not only of brightness),
+// divided by full_scale and clamped to [0, 1], through heat_map_colour(). Non-finite samples
+// show as full scale: they are the worst error there is. Throws ImageSizeMismatch, and Error
+// unless full_scale > 0.
+Image difference_heat_map(const Image& a, const Image& b, double full_scale);
+
+// The heat map's colour at t in [0, 1] (clamped): black at 0, then purple, red, orange, to pale
+// yellow at 1, an inferno-like ramp whose brightness rises monotonically so that it also reads
+// in grey. Returned as linear RGB, so that the sRGB encoding of PNGs and contact sheets shows the
+// ramp's stops as designed.
+Rgb heat_map_colour(double t);
+
 // "inf" for +infinity, otherwise fixed-point with the given number of decimals (for PSNR).
 std::string format_psnr(double psnr, int decimals = 2);
 

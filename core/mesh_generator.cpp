@@ -10,10 +10,6 @@
 
 namespace lmm {
 
-namespace {
-constexpr double kBenchmarkCameraPullIn = 0.6;
-}  // namespace
-
 namespace fs = std::filesystem;
 
 namespace {
@@ -127,29 +123,29 @@ TriangleMesh make_uv_sphere(const Vec3& centre, double radius, int slices, int s
   return mesh;
 }
 
-TriangleMesh generate_sphere_field(size_t target_triangles) {
-  check_target(target_triangles);
-  const double target = static_cast<double>(target_triangles);
-  const int n = std::max(1, static_cast<int>(std::lround(std::sqrt(target / 1000.0))));
+namespace {
+
+constexpr double kSphereRadius = 1.0, kSphereGap = 0.25;
+
+// An n x n grid of UV spheres, each of about `budget` triangles, centres `spacing` apart and
+// kSphereGap above a square floor of half-width floor_half at y = 0 (its four vertices last).
+TriangleMesh sphere_grid_on_floor(const char* name, int n, double budget, double spacing,
+                                  double floor_half) {
   // Per sphere 2 S (T - 1) triangles; S about 2 T keeps the quads square-ish, then S absorbs the
   // rounding of T.
-  const double budget = (target - 2.0) / (static_cast<double>(n) * n);
   const int stacks =
       std::max(3, static_cast<int>(std::lround((1.0 + std::sqrt(1.0 + budget)) / 2.0)));
   const int slices = std::max(3, static_cast<int>(std::lround(budget / (2.0 * (stacks - 1)))));
-
-  constexpr double kSpacing = 3.0, kRadius = 1.0, kGap = 0.25;
   TriangleMesh field;
-  field.name = "sphere_field";
+  field.name = name;
   const size_t per_sphere = 2 * static_cast<size_t>(slices) * static_cast<size_t>(stacks - 1);
   field.indices.reserve(3 * (per_sphere * static_cast<size_t>(n) * n + 2));
-  const double half = 0.5 * (n - 1) * kSpacing;
+  const double half = 0.5 * (n - 1) * spacing;
   for (int row = 0; row < n; ++row)
     for (int col = 0; col < n; ++col)
-      append_mesh(field,
-                  make_uv_sphere({col * kSpacing - half, kRadius + kGap, row * kSpacing - half},
-                                 kRadius, slices, stacks));
-  const double floor_half = half + kSpacing;
+      append_mesh(field, make_uv_sphere({col * spacing - half, kSphereRadius + kSphereGap,
+                                         row * spacing - half},
+                                        kSphereRadius, slices, stacks));
   TriangleMesh floor;
   for (const Vec3& p : {Vec3{-floor_half, 0, -floor_half}, Vec3{-floor_half, 0, floor_half},
                         Vec3{floor_half, 0, floor_half}, Vec3{floor_half, 0, -floor_half}}) {
@@ -161,6 +157,35 @@ TriangleMesh generate_sphere_field(size_t target_triangles) {
   floor.indices = {0, 1, 2, 0, 2, 3};  // normal (+z) x (+x) = +y
   append_mesh(field, floor);
   return field;
+}
+
+constexpr int kCloseUpGrid = 4;
+constexpr double kCloseUpSpacing = 2.2;
+// The camera's distance as a fraction of frame_bounds()' for the spheres: the closest at which
+// all 16 centres stay in a 16:9 frame, where the spheres cover about 65 % of it (the rest is the
+// floor between them; tests/core/mesh_generator_test.cpp measures both).
+constexpr double kCloseUpCameraPullIn = 0.44;
+
+}  // namespace
+
+TriangleMesh generate_sphere_field(size_t target_triangles) {
+  check_target(target_triangles);
+  const double target = static_cast<double>(target_triangles);
+  const int n = std::max(1, static_cast<int>(std::lround(std::sqrt(target / 1000.0))));
+  constexpr double kSpacing = 3.0;
+  const double half = 0.5 * (n - 1) * kSpacing;
+  return sphere_grid_on_floor("sphere_field", n, (target - 2.0) / (static_cast<double>(n) * n),
+                              kSpacing, half + kSpacing);
+}
+
+TriangleMesh generate_closeup_spheres(size_t target_triangles) {
+  check_target(target_triangles);
+  const double target = static_cast<double>(target_triangles);
+  // The floor reaches far past the spheres: seen from 25 degrees above the horizontal, the top of
+  // the frame meets the ground tens of radii away, and background there would be a hole in it.
+  return sphere_grid_on_floor("closeup_spheres", kCloseUpGrid,
+                              (target - 2.0) / (kCloseUpGrid * kCloseUpGrid), kCloseUpSpacing,
+                              100.0);
 }
 
 TriangleMesh generate_terrain(size_t target_triangles) {
@@ -202,17 +227,27 @@ TriangleMesh generate_terrain(size_t target_triangles) {
 GeneratedKind parse_generated_kind(std::string_view name) {
   if (name == "spheres") return GeneratedKind::SphereField;
   if (name == "terrain") return GeneratedKind::Terrain;
+  if (name == "closeup") return GeneratedKind::CloseUpSpheres;
   throw UsageError("unknown generated scene kind '" + std::string(name) +
-                   "' (expected 'spheres' or 'terrain')");
+                   "' (expected 'spheres', 'terrain' or 'closeup')");
 }
 
 std::string_view generated_kind_name(GeneratedKind kind) {
-  return kind == GeneratedKind::SphereField ? "spheres" : "terrain";
+  switch (kind) {
+    case GeneratedKind::SphereField: return "spheres";
+    case GeneratedKind::Terrain: return "terrain";
+    case GeneratedKind::CloseUpSpheres: return "closeup";
+  }
+  return "spheres";
 }
 
 TriangleMesh generate_mesh(GeneratedKind kind, size_t target_triangles) {
-  return kind == GeneratedKind::SphereField ? generate_sphere_field(target_triangles)
-                                            : generate_terrain(target_triangles);
+  switch (kind) {
+    case GeneratedKind::SphereField: return generate_sphere_field(target_triangles);
+    case GeneratedKind::Terrain: return generate_terrain(target_triangles);
+    case GeneratedKind::CloseUpSpheres: return generate_closeup_spheres(target_triangles);
+  }
+  return generate_sphere_field(target_triangles);
 }
 
 JsonValue mesh_scene_json(const MeshSceneSpec& spec) {
@@ -231,10 +266,8 @@ JsonValue mesh_scene_json(const MeshSceneSpec& spec) {
     return a;
   };
 
-  // Benchmark scenes are flat (a floor or a terrain): framing the whole bounding sphere would leave
-  // most pixels on the background, so the camera moves in until the content fills the frame.
   Camera camera = frame_bounds(spec.bounds);
-  camera.eye = camera.look_at + (camera.eye - camera.look_at) * kBenchmarkCameraPullIn;
+  camera.eye = camera.look_at + (camera.eye - camera.look_at) * spec.camera_pull_in;
   const PointLight key = key_light(camera, spec.bounds, 1.0 / spec.light_count);
   const Vec3 centre = spec.bounds.centre();
   const Vec3 offset = key.position - centre;
@@ -324,7 +357,11 @@ GeneratedScene write_generated_scene(const std::string& directory, GeneratedKind
   MeshSceneSpec spec;
   spec.name = name;
   spec.mesh_file = name + ".ply";
-  for (uint32_t i = 0; i < mesh.vertex_count; ++i) spec.bounds.extend(mesh.vertex(i));
+  // The close-up frames its spheres alone; the floor (the last four vertices) reaches far past.
+  const auto framed = static_cast<uint32_t>(
+      kind == GeneratedKind::CloseUpSpheres ? mesh.vertex_count - 4 : mesh.vertex_count);
+  for (uint32_t i = 0; i < framed; ++i) spec.bounds.extend(mesh.vertex(i));
+  if (kind == GeneratedKind::CloseUpSpheres) spec.camera_pull_in = kCloseUpCameraPullIn;
   spec.light_count = light_count;
   spec.material.name = "white";
   write_json_file(out.scene_path, mesh_scene_json(spec));

@@ -28,9 +28,17 @@ TriangleMesh generate_sphere_field(size_t target_triangles);
 // smooth value noise (amplitude about 8), with smooth normals. Same limits as above.
 TriangleMesh generate_terrain(size_t target_triangles);
 
-enum class GeneratedKind { SphereField, Terrain };
+// A close-up of few finely tessellated spheres: a 4 x 4 grid of UV spheres (radius 1, centres 2.2
+// apart, 0.25 above the floor), each a sixteenth of the target, on a floor quad at y = 0 that
+// reaches 100 radii out. Its scene (write_generated_scene) frames the spheres rather than the
+// floor, close enough that they fill most of a 16:9 frame: the opposite of the sphere field's
+// far view, with many pixels per lattice point. Above about 1e4 triangles the count is within a
+// few percent of the target. Same limits as above.
+TriangleMesh generate_closeup_spheres(size_t target_triangles);
 
-// "spheres" or "terrain"; anything else is a UsageError listing both.
+enum class GeneratedKind { SphereField, Terrain, CloseUpSpheres };
+
+// "spheres", "terrain" or "closeup"; anything else is a UsageError listing them.
 GeneratedKind parse_generated_kind(std::string_view name);
 std::string_view generated_kind_name(GeneratedKind kind);
 TriangleMesh generate_mesh(GeneratedKind kind, size_t target_triangles);
@@ -42,11 +50,16 @@ struct MeshSceneSpec {
   Bounds3 bounds;         // of the mesh: frames the camera and places the lights
   int light_count = 1;    // >= 1
   Material material;      // used by the mesh; material.name is its key
+  // The camera's distance from the bounds' centre as a fraction of frame_bounds()': benchmark
+  // scenes are flat (a floor or a terrain), so framing the whole bounding sphere would leave most
+  // pixels on the background.
+  double camera_pull_in = 0.6;
 };
 
-// The scene JSON for `spec`: the camera of frame_bounds(), light_count lights on a circle above
-// the scene (the first towards the camera) whose intensities sum to one key_light(), the
-// material, the mesh, and a light-mesh step of 1/100 of the bounds' diagonal.
+// The scene JSON for `spec`: the camera of frame_bounds() moved in by camera_pull_in,
+// light_count lights on a circle above the scene (the first towards the camera) whose
+// intensities sum to one key_light(), the material, the mesh, and a light-mesh step of 1/100 of
+// the bounds' diagonal.
 JsonValue mesh_scene_json(const MeshSceneSpec& spec);
 
 // Writes a JSON tree, indented, with a final newline. Throws IoError.

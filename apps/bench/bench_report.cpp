@@ -14,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "apps/bench/bench_sheets.h"
 #include "core/error.h"
 
 namespace lmm {
@@ -126,6 +127,46 @@ void lights_section(std::ostream& md, const std::vector<Pair>& pairs, const std:
                               true, true, {rrta, lmm}, "", result));
 }
 
+// What the single-configuration sweeps render, for the page's readers.
+std::string single_description(const BenchRow& r) {
+  if (r.sweep == "target")
+    return "The target, far view: a field of about a thousand ~1k-triangle unit spheres seen "
+           "from afar, about one lattice point per lit pixel (LMM's worst case)";
+  if (r.sweep == "target_closeup")
+    return "The target, close-up: 16 unit spheres of ~62k triangles each filling the frame, many "
+           "pixels per lattice point";
+  if (r.scene == "wuson")
+    return fmt::format("A real model: Wuson from Debian's assimp-testmodels, {} triangles with "
+                       "the floor, in glass", r.triangles);
+  return fmt::format("A real model: {}, {} triangles", r.scene, r.triangles);
+}
+
+void single_section(std::ostream& md, const std::vector<BenchRow>& rows) {
+  std::ostringstream table;
+  bool model = false, target = false;
+  for (const char* sweep : {"model", "target", "target_closeup"})
+    for (const Pair& p : pairs_of(rows, sweep)) {
+      if (p.lmm.empty()) continue;
+      (p.rrta->sweep == "model" ? model : target) = true;
+      const BenchRow& l = *p.lmm.front();
+      table << fmt::format("| {} | {} | {} | {}x{} | {} | {} | {} | {:.2f} | {:.3g} | {:.4f} | {} "
+                           "| {} / {} |\n",
+                           single_description(*p.rrta), p.rrta->triangles, p.rrta->lights,
+                           p.rrta->width, p.rrta->height, seconds(p.rrta->total_s),
+                           seconds(l.total_s), seconds(l.preprocess_s), speedup(p), l.step,
+                           l.rmse, psnr(l.psnr_db), megabytes(p.rrta->peak_rss_bytes),
+                           megabytes(l.peak_rss_bytes));
+    }
+  if (table.str().empty()) return;
+  md << "## "
+     << (target && model ? "The targets and a real model" : target ? "The targets" : "A real model")
+     << "\n\n";
+  md << "| configuration | triangles | lights | resolution | RRTA s | LMM s | LMM preprocess s | "
+        "speed-up | LMM h | LMM RMSE | PSNR dB | peak RSS MB (RRTA / LMM) |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|\n"
+     << table.str() << "\n";
+}
+
 }  // namespace
 
 double fitted_exponent(const std::vector<double>& x, const std::vector<double>& y) {
@@ -232,16 +273,23 @@ ReportResult write_report(const std::vector<BenchRow>& rows, const ReportOptions
     md << fmt::format("- LMM's error over its (h, kl) settings: RMSE {:.4f} to {:.4f} (table "
                       "below).\n", best, worst);
   }
-  for (const Pair& p : pairs_of(rows, "target"))
+  for (const Pair& p : pairs_of(rows, "model"))
     if (!p.lmm.empty())
-      md << fmt::format("- The target scene ({} triangles, {} lights, {}x{}): RRTA {} s, LMM {} s "
-                        "({} s preprocessing), speed-up {:.2f} (the target is 8), LMM RMSE {:.4f}, "
-                        "peak memory {} MB (LMM) / {} MB (RRTA).\n",
-                        p.rrta->triangles, p.rrta->lights, p.rrta->width, p.rrta->height,
-                        seconds(p.rrta->total_s), seconds(p.lmm.front()->total_s),
-                        seconds(p.lmm.front()->preprocess_s), speedup(p), p.lmm.front()->rmse,
-                        megabytes(p.lmm.front()->peak_rss_bytes),
-                        megabytes(p.rrta->peak_rss_bytes));
+      md << fmt::format("- {}. {} lights, {}x{}: speed-up {:.2f}, LMM RMSE {:.4f} (h {:.3g}).\n",
+                        single_description(*p.rrta), p.rrta->lights, p.rrta->width,
+                        p.rrta->height, speedup(p), p.lmm.front()->rmse, p.lmm.front()->step);
+  for (const char* sweep : {"target", "target_closeup"})
+    for (const Pair& p : pairs_of(rows, sweep))
+      if (!p.lmm.empty())
+        md << fmt::format("- {}. {} triangles, {} lights, {}x{}: RRTA {} s, LMM {} s ({} s "
+                          "preprocessing), speed-up {:.2f} (the target is 8), LMM RMSE {:.4f}, "
+                          "peak memory {} MB (LMM) / {} MB (RRTA).\n",
+                          single_description(*p.rrta), p.rrta->triangles, p.rrta->lights,
+                          p.rrta->width, p.rrta->height, seconds(p.rrta->total_s),
+                          seconds(p.lmm.front()->total_s), seconds(p.lmm.front()->preprocess_s),
+                          speedup(p), p.lmm.front()->rmse,
+                          megabytes(p.lmm.front()->peak_rss_bytes),
+                          megabytes(p.rrta->peak_rss_bytes));
   // Against the raw Embree limit: the time the same rays take in Embree's own best loops.
   std::ostringstream limit_md;
   for (const std::string& scene : [&] {
@@ -338,6 +386,7 @@ ReportResult write_report(const std::vector<BenchRow>& rows, const ReportOptions
     md << "\n" << image_line("resolution", plot(o, "resolution", "pixels", "total time s", true,
                                                   true, {rrta, lmm}, "", result));
   }
+  single_section(md, rows);
   if (!frontier.empty() && !frontier.front().lmm.empty()) {
     const Pair& p = frontier.front();
     md << fmt::format("## LMM's error against time over (h, kl) ({}, {}x{}; RRTA {} s)\n\n",
@@ -375,6 +424,7 @@ ReportResult write_report(const std::vector<BenchRow>& rows, const ReportOptions
           "raw Embree s | ratio |\n|---|---|---|---|---|---|---|---|---|\n"
        << limit_md.str() << "\n";
   }
+  md << sheets_section(rows, o.sheets_dir, o.out_dir, result.sheets);
   md << "## Raw rows\n\nThe rows behind this page, one per configuration and method, are in "
         "`bench.csv` beside it (columns: sweep, scene, method, shadows, triangles, lights, width, "
         "height, step, kl, load_s, build_s, preprocess_s, render_s, total_s, rays, segments, rmse, "

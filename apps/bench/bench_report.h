@@ -1,7 +1,8 @@
 #pragma once
 // `lmm report`: bench rows (bench_runner.h) into a Markdown page with the answers in numbers
-// (crossover light count, speed-ups, fitted growth exponents, LMM's error per setting), a table
-// per sweep, and plots drawn by gnuplot (Debian's gnuplot-nox) as SVG and PNG.
+// (crossover light count, speed-ups, fitted growth exponents, LMM's error per setting, the two
+// targets), a table per sweep, plots drawn by gnuplot (Debian's gnuplot-nox) as SVG and PNG,
+// and the bench's contact sheets (bench_sheets.h).
 
 #include <string>
 #include <vector>
@@ -15,11 +16,13 @@ struct ReportOptions {
   std::string source;                    // what produced the rows (quoted in the page)
   std::string gnuplot = "gnuplot";       // the program; plots are skipped if it cannot run
   std::vector<BenchLimit> limits;        // raw Embree rates (the "limit" section), if measured
+  std::string sheets_dir;                // the bench's sheets/ folder; copied into out_dir/sheets
 };
 
 struct ReportResult {
   std::string markdown;             // path of the page
   std::vector<std::string> plots;   // paths of the SVG and PNG files written
+  std::vector<std::string> sheets;  // paths of the contact sheets copied beside the page
   std::vector<std::string> warnings;
 };
 

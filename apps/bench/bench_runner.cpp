@@ -1,19 +1,22 @@
 #include "apps/bench/bench_runner.h"
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <sys/resource.h>
 
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "accel/raw_throughput.h"
+#include "apps/bench/bench_sheets.h"
 #include "core/error.h"
 #include "core/image_compare.h"
+#include "core/json.h"
 #include "core/mesh_generator.h"
 #include "core/scene_loader.h"
+#include "core/shapes.h"
 #include "core/stats.h"
 #include "integrators/render_job.h"
 
@@ -38,6 +41,7 @@ struct Config {
   double load_s = 0.0;
   ShadowMode shadows = ShadowMode::Straight;
   std::vector<LmmSetting> lmm;
+  bool sheet = false;      // a representative configuration: keep its images in a contact sheet
 
   Config loaded() const {
     Config c = *this;
@@ -61,8 +65,10 @@ struct Plan {
   int repeats = 3;
   int triangle_lights = 16;    // lights of the generated scenes
   double triangle_step = 0.3;  // LMM's step there (the spheres have radius 1)
-  // The target configuration (full preset): 1M triangles, 256 lights, 1080p.
+  // The target configuration (full preset): 1M triangles, 256 lights, 1080p, as a far
+  // view of a sphere field and as a close-up of 16 finely tessellated spheres.
   bool target = false;
+  bool model = true;  // the real model (BenchOptions::model_scene) at the base resolution
 };
 
 Plan plan_for(BenchPreset preset) {
@@ -79,6 +85,7 @@ Plan plan_for(BenchPreset preset) {
       p.step = 0.3;
       p.repeats = 1;
       p.triangle_lights = 2;
+      p.model = false;  // tested on its own (tests/apps/model_scene_test.cpp)
       break;
     case BenchPreset::Quick:
       p.light_grid_sides = {1, 2, 4, 8, 16};
@@ -197,7 +204,8 @@ BenchRow row_of(const Config& c, const std::string& method, const LmmSetting* s,
   return row;
 }
 
-void run_config(const Config& c, int repeats, std::vector<BenchRow>& rows) {
+void run_config(const Config& c, int repeats, const BenchOptions& o, BenchResult& result) {
+  std::vector<BenchRow>& rows = result.rows;
   Timings rrta;
   std::vector<Timings> lmm(c.lmm.size());
   for (int r = 0; r < repeats; ++r) {
@@ -209,21 +217,55 @@ void run_config(const Config& c, int repeats, std::vector<BenchRow>& rows) {
   rows.push_back(row_of(c, "rrta", nullptr, rrta, &rrta.last.image));
   for (size_t i = 0; i < c.lmm.size(); ++i)
     rows.push_back(row_of(c, "lmm", &c.lmm[i], lmm[i], &rrta.last.image));
+  if (c.sheet && !c.lmm.empty()) {
+    std::string warning;
+    const BenchRow& r = rows[rows.size() - 1 - c.lmm.size()];
+    const BenchRow& l = rows[rows.size() - c.lmm.size()];
+    result.sheets.push_back(
+        write_bench_sheet(o.work_dir, r, l, rrta.last.image, lmm[0].last.image, &warning)
+            .string());
+    if (!warning.empty()) result.notes.push_back(result.sheets.back() + ": " + warning);
+  }
 }
 
-std::vector<Config> configs(const BenchOptions& o, const Plan& p) {
+// The first mesh file a scene names that does not exist (or the scene file itself), else "".
+std::string missing_file(const std::string& scene_path) {
+  std::ifstream in(scene_path);
+  if (!in) return scene_path;
+  std::stringstream text;
+  text << in.rdbuf();
+  const JsonValue root = parse_json(text.str(), scene_path);
+  const JsonValue* shapes = root.find("shapes");
+  if (!shapes || !shapes->is_array()) return {};
+  const std::string dir = std::filesystem::path(scene_path).parent_path().string();
+  for (const JsonValue& shape : shapes->items()) {
+    const JsonValue* file = shape.is_object() ? shape.find("file") : nullptr;
+    if (!file || !file->is_string()) continue;
+    const std::string path = resolve_scene_path(dir.empty() ? "." : dir, file->as_string());
+    if (!std::filesystem::is_regular_file(path)) return path;
+  }
+  return {};
+}
+
+std::vector<Config> configs(const BenchOptions& o, const Plan& p,
+                            std::vector<std::string>& notes) {
   const auto wanted = [&](const std::string& sweep) {
     return o.sweeps.empty() || std::find(o.sweeps.begin(), o.sweeps.end(), sweep) != o.sweeps.end();
   };
   std::vector<Config> out;
-  const Timer timer;
-  const Scene paper = load_scene((std::filesystem::path(o.scenes_dir) / "spheres.json").string());
-  const double paper_load = timer.seconds();
+  // Read only when a paper sweep is wanted, so that `--sweep model` needs no scenes folder.
+  std::optional<Scene> paper;
+  double paper_load = 0.0;
   auto paper_config = [&](const std::string& sweep, int side, std::pair<int, int> res,
                           ShadowMode shadows, std::vector<LmmSetting> lmm) {
     Config c;
     c.sweep = sweep;
-    c.scene = at_resolution(with_light_grid(paper, side), res);
+    if (!paper) {
+      const Timer timer;
+      paper = load_scene((std::filesystem::path(o.scenes_dir) / "spheres.json").string());
+      paper_load = timer.seconds();
+    }
+    c.scene = at_resolution(with_light_grid(*paper, side), res);
     c.label = c.scene.name;
     c.size = c.scene.lights.size();
     c.load_s = paper_load;
@@ -247,11 +289,23 @@ std::vector<Config> configs(const BenchOptions& o, const Plan& p) {
       for (double kl : p.frontier_kls) settings.push_back({h, kl});
     out.push_back(paper_config("frontier", 4, p.base_resolution, ShadowMode::Straight, settings));
   }
-  auto generated = [&](const std::string& sweep, size_t n, int lights, std::pair<int, int> res) {
-    // Named by size and lights: the target and the triangles sweep share a size.
+  // The representative configurations, whose images go into contact sheets: the most lights of
+  // each shadow mode (the sweeps list them in growing order).
+  for (const char* sweep : {"lights", "refracted"})
+    for (auto it = out.rbegin(); it != out.rend(); ++it)
+      if (it->sweep == sweep) {
+        it->sheet = true;
+        break;
+      }
+  auto generated = [&](const std::string& sweep, size_t n, int lights, std::pair<int, int> res,
+                       GeneratedKind kind = GeneratedKind::SphereField) {
+    // Named by kind, size and lights: the target and the triangles sweep share a size.
+    const std::string prefix = kind == GeneratedKind::SphereField
+                                   ? std::string("spheres")
+                                   : std::string(generated_kind_name(kind));
     const GeneratedScene g =
-        write_generated_scene(o.work_dir + "/scenes", GeneratedKind::SphereField, n, lights,
-                              fmt::format("spheres_{}_{}_lights", n, lights));
+        write_generated_scene(o.work_dir + "/scenes", kind, n, lights,
+                              fmt::format("{}_{}_{}_lights", prefix, n, lights));
     Config c;
     c.sweep = sweep;
     c.scene_file = g.scene_path;
@@ -266,8 +320,37 @@ std::vector<Config> configs(const BenchOptions& o, const Plan& p) {
   if (wanted("triangles"))
     for (size_t n : p.triangles)
       out.push_back(generated("triangles", n, p.triangle_lights, p.base_resolution));
-  if (p.target && wanted("target"))
+  if (p.model && wanted("model")) {
+    const std::string missing = missing_file(o.model_scene);
+    if (!missing.empty()) {
+      notes.push_back("model sweep skipped: " + missing +
+                      " not found (Debian's assimp-testmodels installs the Wuson model)");
+    } else {
+      Config c;
+      c.sweep = "model";
+      const Timer load;
+      c.scene = at_resolution(load_scene(o.model_scene), p.base_resolution);
+      c.load_s = load.seconds();
+      c.label = c.scene.name;
+      c.size = c.scene.triangle_count();
+      // The scene's own step: chosen for the model's features, not for the unit spheres.
+      c.lmm = {{c.scene.light_mesh.step, c.scene.light_mesh.radius_factor}};
+      c.sheet = true;
+      out.push_back(std::move(c));
+    }
+  }
+  if (p.target && wanted("target")) {
     out.push_back(generated("target", 1000000, 256, {1920, 1080}));
+    out.back().sheet = true;
+  }
+  // The same target seen close: few spheres of many triangles fill the frame, so that many
+  // pixels share each lattice point (the far view's lattice has about one per lit pixel). Unit
+  // spheres again, so the same step.
+  if (p.target && wanted("target_closeup")) {
+    out.push_back(
+        generated("target_closeup", 1000000, 256, {1920, 1080}, GeneratedKind::CloseUpSpheres));
+    out.back().sheet = true;
+  }
   return out;
 }
 
@@ -281,21 +364,22 @@ BenchPreset parse_bench_preset(const std::string& name) {
 }
 
 std::vector<std::string> bench_sweep_names() {
-  return {"lights", "refracted", "resolution", "frontier", "triangles", "target"};
+  return {"lights", "refracted", "resolution", "frontier", "triangles", "model", "target",
+          "target_closeup"};
 }
 
 BenchResult run_bench(const BenchOptions& options) {
-  for (const std::string& s : options.sweeps) {
-    const auto names = bench_sweep_names();
-    if (std::find(names.begin(), names.end(), s) == names.end())
-      throw UsageError("unknown sweep '" + s +
-                       "' (known: lights, refracted, resolution, frontier, triangles, target)");
-  }
+  const auto names = bench_sweep_names();
+  for (const std::string& s : options.sweeps)
+    if (std::find(names.begin(), names.end(), s) == names.end()) {
+      std::string known;
+      for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
+      throw UsageError("unknown sweep '" + s + "' (known: " + known + ")");
+    }
   const Plan plan = plan_for(options.preset);
   const int repeats = options.repeats > 0 ? options.repeats : plan.repeats;
   BenchResult result;
-  std::vector<BenchRow>& rows = result.rows;
-  const std::vector<Config> all = configs(options, plan);
+  const std::vector<Config> all = configs(options, plan, result.notes);
   for (size_t i = 0; i < all.size(); ++i) {
     const Config c = all[i].loaded();
     if (options.progress)
@@ -303,7 +387,7 @@ BenchResult run_bench(const BenchOptions& options) {
                                    all.size(), c.sweep, c.label, c.scene.camera.width,
                                    c.scene.camera.height, to_string(c.shadows), c.lmm.size(),
                                    repeats));
-    run_config(c, repeats, rows);
+    run_config(c, repeats, options, result);
   }
   if (options.limits && options.preset != BenchPreset::Test) {
     // The ceiling for the renderer's rates: the raw passes on the scenes with the most rays.
@@ -323,132 +407,6 @@ BenchResult run_bench(const BenchOptions& options) {
     }
   }
   return result;
-}
-
-void write_limits_csv(const std::string& path, const std::vector<BenchLimit>& limits) {
-  std::ofstream out(path);
-  if (!out) throw IoError("cannot write " + path);
-  out << "scene,kind,method,mrays_per_s\n";
-  for (const BenchLimit& l : limits)
-    out << fmt::format("{},{},{},{:.6g}\n", l.scene, l.kind, l.method, l.mrays_per_s);
-}
-
-std::vector<BenchLimit> read_limits_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw IoError("cannot read " + path);
-  std::string line;
-  std::getline(in, line);
-  std::vector<BenchLimit> out;
-  int number = 1;
-  while (std::getline(in, line)) {
-    ++number;
-    // The method may hold commas ("M=256, kt filter"): scene and kind first, rate last.
-    const size_t a = line.find(','), b = line.find(',', a + 1), z = line.rfind(',');
-    if (a == std::string::npos || b == std::string::npos || z <= b)
-      throw Error(fmt::format("{}:{}: expected scene,kind,method,mrays_per_s", path, number));
-    try {
-      out.push_back({line.substr(0, a), line.substr(a + 1, b - a - 1),
-                     line.substr(b + 1, z - b - 1), std::stod(line.substr(z + 1))});
-    } catch (const std::exception&) {
-      throw Error(fmt::format("{}:{}: bad rate", path, number));
-    }
-  }
-  return out;
-}
-
-namespace {
-
-const char* kColumns =
-    "sweep,scene,method,shadows,triangles,lights,width,height,step,kl,load_s,build_s,"
-    "preprocess_s,render_s,total_s,rays,segments,rmse,rel_mse,psnr_db,max_err,peak_rss_bytes,"
-    "repeats,intersect_rays,shadow_rays";
-
-}  // namespace
-
-void write_bench_csv(const std::string& path, const std::vector<BenchRow>& rows) {
-  std::ofstream out(path);
-  if (!out) throw IoError("cannot write " + path);
-  out << kColumns << "\n";
-  for (const BenchRow& r : rows)
-    out << fmt::format("{},{},{},{},{},{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},"
-                       "{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{}\n",
-                       r.sweep, r.scene, r.method, r.shadows, r.triangles, r.lights, r.width,
-                       r.height, r.step, r.kl, r.load_s, r.build_s, r.preprocess_s, r.render_s,
-                       r.total_s, r.rays, r.segments, r.rmse, r.rel_mse, r.psnr_db, r.max_err,
-                       r.peak_rss_bytes, r.repeats, r.intersect_rays, r.shadow_rays);
-  if (!out) throw IoError("cannot write " + path);
-}
-
-void write_bench_json(const std::string& path, const std::vector<BenchRow>& rows) {
-  nlohmann::json list = nlohmann::json::array();
-  for (const BenchRow& r : rows) {
-    // A PSNR of +inf (identical images) is not JSON: null.
-    const nlohmann::json psnr = std::isfinite(r.psnr_db) ? nlohmann::json(r.psnr_db) : nullptr;
-    list.push_back({{"sweep", r.sweep}, {"scene", r.scene}, {"method", r.method},
-                    {"shadows", r.shadows}, {"triangles", r.triangles}, {"lights", r.lights},
-                    {"width", r.width}, {"height", r.height}, {"step", r.step}, {"kl", r.kl},
-                    {"load_s", r.load_s}, {"build_s", r.build_s},
-                    {"preprocess_s", r.preprocess_s}, {"render_s", r.render_s},
-                    {"total_s", r.total_s}, {"rays", r.rays}, {"segments", r.segments},
-                    {"rmse", r.rmse}, {"rel_mse", r.rel_mse}, {"psnr_db", psnr},
-                    {"max_err", r.max_err}, {"peak_rss_bytes", r.peak_rss_bytes},
-                    {"repeats", r.repeats}, {"intersect_rays", r.intersect_rays},
-                    {"shadow_rays", r.shadow_rays}});
-  }
-  std::ofstream out(path);
-  if (!out) throw IoError("cannot write " + path);
-  out << list.dump(1) << "\n";
-}
-
-std::vector<BenchRow> read_bench_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw IoError("cannot read " + path);
-  std::string line;
-  if (!std::getline(in, line) || line != kColumns)
-    throw Error(path + ":1: not a bench CSV (expected the header '" + std::string(kColumns) + "')");
-  std::vector<BenchRow> rows;
-  int number = 1;
-  while (std::getline(in, line)) {
-    ++number;
-    if (line.empty()) continue;
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
-    if (f.size() != 25)
-      throw Error(fmt::format("{}:{}: expected 25 columns, found {}", path, number, f.size()));
-    try {
-      BenchRow r;
-      r.sweep = f[0];
-      r.scene = f[1];
-      r.method = f[2];
-      r.shadows = f[3];
-      r.triangles = std::stoull(f[4]);
-      r.lights = std::stoull(f[5]);
-      r.width = std::stoi(f[6]);
-      r.height = std::stoi(f[7]);
-      r.step = std::stod(f[8]);
-      r.kl = std::stod(f[9]);
-      r.load_s = std::stod(f[10]);
-      r.build_s = std::stod(f[11]);
-      r.preprocess_s = std::stod(f[12]);
-      r.render_s = std::stod(f[13]);
-      r.total_s = std::stod(f[14]);
-      r.rays = std::stoull(f[15]);
-      r.segments = std::stoull(f[16]);
-      r.rmse = std::stod(f[17]);
-      r.rel_mse = std::stod(f[18]);
-      r.psnr_db = std::stod(f[19]);
-      r.max_err = std::stod(f[20]);
-      r.peak_rss_bytes = std::stoull(f[21]);
-      r.repeats = std::stoi(f[22]);
-      r.intersect_rays = std::stoull(f[23]);
-      r.shadow_rays = std::stoull(f[24]);
-      rows.push_back(std::move(r));
-    } catch (const std::exception& e) {
-      throw Error(fmt::format("{}:{}: bad number in bench row ({})", path, number, e.what()));
-    }
-  }
-  return rows;
 }
 
 uint64_t peak_rss_bytes() {

@@ -1,6 +1,7 @@
 #pragma once
 // `lmm bench`: sweeps that time RRTA against LMM as the problem grows (lights, triangles,
-// resolution), LMM's error-against-time frontier over (h, kl), in both shadow modes. Every LMM
+// resolution), LMM's error-against-time frontier over (h, kl), in both shadow modes, a real model
+// and the target configurations. Every LMM
 // row carries its error against the RRTA render of the same scene, lights, resolution and shadow
 // mode. Timings are medians of several runs in one process, the two methods interleaved (and
 // their order alternated) so that drift of the machine hits both.
@@ -16,7 +17,7 @@ namespace lmm {
 
 // One row of the bench output (CSV and JSON columns in this order).
 struct BenchRow {
-  std::string sweep;   // lights, triangles, resolution, frontier
+  std::string sweep;   // one of bench_sweep_names()
   std::string scene;
   std::string method;  // rrta, lmm
   std::string shadows; // straight, refracted
@@ -58,7 +59,12 @@ struct BenchOptions {
   std::vector<std::string> sweeps;  // empty: every sweep of the preset
   int repeats = 0;                  // 0: the preset's
   std::string scenes_dir = "scenes/paper";
-  std::string work_dir = "out/bench";  // generated meshes go here
+  // The real model of the `model` sweep (Wuson from Debian's assimp-testmodels); the sweep is
+  // skipped with a note when the scene or a mesh file it names is missing.
+  std::string model_scene = "scenes/models/wuson.json";
+  // Generated meshes go here, and the contact sheets of the representative configurations
+  // (sheets/*.png, apps/bench/bench_sheets.h) with their renders (images/*.exr).
+  std::string work_dir = "out/bench";
   std::function<void(const std::string&)> progress;  // one line per configuration
   // Also measure the raw Embree limit on the largest scene of the lights and triangles sweeps
   // (the presets other than test do).
@@ -68,6 +74,8 @@ struct BenchOptions {
 struct BenchResult {
   std::vector<BenchRow> rows;
   std::vector<BenchLimit> limits;
+  std::vector<std::string> sheets;  // paths of the contact sheets written
+  std::vector<std::string> notes;   // one line per skipped sweep or unlabelled sheet
 };
 
 std::vector<std::string> bench_sweep_names();

@@ -1,5 +1,5 @@
 // `lmm bench` and `lmm report` on the tiny test preset: the rows, their error reference, the CSV
-// round trip, the fitted exponents, the page and its plots.
+// round trip, the fitted exponents, the contact sheets, the page with its plots and sheets.
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -14,7 +14,9 @@
 
 #include "apps/bench/bench_report.h"
 #include "apps/bench/bench_runner.h"
+#include "apps/bench/bench_sheets.h"
 #include "core/image_compare.h"
+#include "core/image_io.h"
 #include "core/scene_loader.h"
 #include "integrators/render_job.h"
 
@@ -39,16 +41,19 @@ class TinyBench : public ::testing::Test {
     o.preset = BenchPreset::Test;
     o.scenes_dir = std::string(LMM_SOURCE_DIR) + "/scenes/paper";
     o.work_dir = dir->string();
-    rows = new std::vector<BenchRow>(run_bench(o).rows);
+    result = new BenchResult(run_bench(o));
+    rows = &result->rows;
   }
   static void TearDownTestSuite() {
-    delete rows;
+    delete result;
     fs::remove_all(*dir);
     delete dir;
   }
+  static BenchResult* result;
   static std::vector<BenchRow>* rows;
   static fs::path* dir;
 };
+BenchResult* TinyBench::result = nullptr;
 std::vector<BenchRow>* TinyBench::rows = nullptr;
 fs::path* TinyBench::dir = nullptr;
 
@@ -103,6 +108,91 @@ TEST_F(TinyBench, TheErrorReferenceIsTheRrtaRender) {
   EXPECT_GT(lmm.rmse, 0.0);
   EXPECT_NEAR(lmm.rmse, e.rmse, 1e-6 * e.rmse);
   EXPECT_NEAR(lmm.max_err, e.max_abs_diff, 1e-6);
+}
+
+TEST_F(TinyBench, TheLargestLightCountOfEachShadowModeGetsAContactSheet) {
+  // The test preset has no model or target: the 4-light straight and the 1-light refracted runs.
+  ASSERT_EQ(result->sheets.size(), 2u);
+  EXPECT_TRUE(result->notes.empty()) << result->notes.front();
+  const BenchRow* with_sheet[] = {&(*rows)[2], &(*rows)[4]};
+  EXPECT_EQ(with_sheet[0]->lights, 4u);
+  EXPECT_EQ(with_sheet[1]->shadows, "refracted");
+  for (size_t i = 0; i < 2; ++i) {
+    const BenchRow& r = *with_sheet[i];
+    const BenchRow& l = *(with_sheet[i] + 1);
+    const fs::path sheet = *dir / "sheets" / bench_sheet_name(r);
+    EXPECT_EQ(result->sheets[i], sheet.string());
+    ASSERT_TRUE(fs::exists(sheet)) << sheet;
+    EXPECT_GT(fs::file_size(sheet), 1000u);
+    std::ifstream png(sheet, std::ios::binary);
+    char magic[8] = {};
+    png.read(magic, 8);
+    EXPECT_EQ(std::string(magic + 1, 3), "PNG");
+    // The saved renders are the ones the row's error was measured on.
+    const std::string stem = sheet.stem().string();
+    const Image rrta = read_exr(*dir / "images" / (stem + "_rrta.exr"));
+    const Image lmm = read_exr(*dir / "images" / (stem + "_lmm.exr"));
+    EXPECT_EQ(rrta.width(), r.width);
+    EXPECT_EQ(rrta.height(), r.height);
+    EXPECT_NEAR(compare_images(lmm, rrta).rmse, l.rmse, 1e-5 * l.rmse + 1e-12);
+  }
+}
+
+TEST_F(TinyBench, ReportEmbedsAndCopiesTheSheets) {
+  ReportOptions o;
+  o.out_dir = (*dir / "report_sheets").string();
+  o.gnuplot = "false";
+  o.sheets_dir = (*dir / "sheets").string();
+  const ReportResult r = write_report(*rows, o);
+  std::ifstream in(r.markdown);
+  std::stringstream page;
+  page << in.rdbuf();
+  EXPECT_NE(page.str().find("## Images"), std::string::npos);
+  ASSERT_EQ(r.sheets.size(), 2u);
+  for (const std::string& source : result->sheets) {
+    const std::string name = fs::path(source).filename().string();
+    EXPECT_NE(page.str().find("](sheets/" + name + ")"), std::string::npos) << name;
+    const fs::path copy = fs::path(o.out_dir) / "sheets" / name;
+    ASSERT_TRUE(fs::exists(copy)) << copy;
+    EXPECT_EQ(fs::file_size(copy), fs::file_size(source));
+  }
+  // Without sheets there is no Images section rather than broken links.
+  o.out_dir = (*dir / "report_no_sheets").string();
+  o.sheets_dir = (*dir / "nowhere").string();
+  const ReportResult bare = write_report(*rows, o);
+  std::ifstream in2(bare.markdown);
+  std::stringstream page2;
+  page2 << in2.rdbuf();
+  EXPECT_EQ(page2.str().find("## Images"), std::string::npos);
+  EXPECT_TRUE(bare.sheets.empty());
+}
+
+TEST_F(TinyBench, ReportStatesBothTargetsWithTheirScenes) {
+  // The full preset's target rows, imitated by relabelled test rows with distinct times.
+  std::vector<BenchRow> with_targets = *rows;
+  const char* sweeps[] = {"target", "target_closeup"};
+  for (int k = 0; k < 2; ++k) {
+    BenchRow r = (*rows)[0], l = (*rows)[1];
+    r.sweep = l.sweep = sweeps[k];
+    r.scene = l.scene = std::string(sweeps[k]) + "_scene";
+    r.total_s = 10.0 * (k + 1);
+    l.total_s = 2.0;
+    with_targets.push_back(r);
+    with_targets.push_back(l);
+  }
+  ReportOptions o;
+  o.out_dir = (*dir / "report_targets").string();
+  o.gnuplot = "false";
+  std::ifstream in(write_report(with_targets, o).markdown);
+  std::stringstream page;
+  page << in.rdbuf();
+  const std::string text = page.str();
+  const std::string answers = text.substr(0, text.find("\n## ", text.find("## The answers")));
+  for (const char* expected :
+       {"The target, far view: a field of", "The target, close-up: 16 unit",
+        "speed-up 5.00 (the target is 8)", "speed-up 10.00 (the target is 8)"})
+    EXPECT_NE(answers.find(expected), std::string::npos) << expected;
+  EXPECT_NE(text.find("## The targets\n"), std::string::npos);
 }
 
 TEST_F(TinyBench, CsvRoundTrips) {

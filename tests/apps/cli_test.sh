@@ -133,7 +133,25 @@ expect_error "unknown shadow mode" "shadow mode 'bent'" -- "$LMM" render "$scene
 expect_error "max crossings out of range" "max-crossings" -- "$LMM" render "$scenes/paper/spheres.json" --shadows refracted --max-crossings 0 -q
 expect_error "unknown lmm directions" "lmm-directions 'sideways'" -- "$LMM" render "$scenes/paper/spheres.json" --method lmm --shadows refracted --lmm-directions sideways -q
 
-# 9. Every command has a --help.
+# 9. bench -> report through the bench's folder: the contact sheet travels with the page; a
+# missing real model is a one-line note, not a failure.
+if "$LMM" bench --preset test --sweep lights -o bench -q --scenes "$scenes/paper" &&
+   "$LMM" report -i bench -o report -q --gnuplot false 2>/dev/null &&
+   [ -s report/sheets/lights_spheres_4_lights_48x27.png ] &&
+   grep -q '](sheets/lights_spheres_4_lights_48x27.png)' report/README.md; then
+  ok "report -i FOLDER copies and embeds the bench's contact sheets"
+else
+  fail "report -i FOLDER copies and embeds the bench's contact sheets"
+fi
+note=$("$LMM" bench --quick --sweep model --model-scene absent.json -o bench_none -q 2>&1 >/dev/null)
+if [ "$(printf '%s\n' "$note" | wc -l)" -eq 1 ] &&
+   printf '%s' "$note" | grep -q "note: model sweep skipped: absent.json"; then
+  ok "model sweep without its model is skipped with a note"
+else
+  fail "model sweep without its model: $note"
+fi
+
+# 10. Every command has a --help.
 for cmd in render compare generate embree-limit figures bench report; do
   "$LMM" "$cmd" --help | grep -q "Usage" && ok "$cmd --help" || fail "$cmd --help"
 done

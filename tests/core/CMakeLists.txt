@@ -3,6 +3,7 @@ lmm_test(core_scene_tests SOURCES
   scene_loader_test.cpp
   shapes_test.cpp
   mesh_loader_test.cpp
+  mesh_generator_test.cpp
   LIBS lmm_core)
 lmm_test(core_image_tests SOURCES
   image_io_test.cpp

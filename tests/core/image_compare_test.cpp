@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -172,6 +173,62 @@ TEST(ImageCompareTest, FormatsPsnr) {
   EXPECT_EQ(format_psnr(std::numeric_limits<double>::infinity()), "inf");
   EXPECT_EQ(format_psnr(38.12345), "38.12");
   EXPECT_EQ(format_psnr(38.12346, 4), "38.1235");
+}
+
+// The sRGB code a PNG or contact sheet stores for a heat-map colour.
+std::array<int, 3> display(const Rgb& c) {
+  return {linear_to_srgb8(float(c.r)), linear_to_srgb8(float(c.g)), linear_to_srgb8(float(c.b))};
+}
+
+TEST(HeatMapTest, IdenticalImagesGiveTheZeroColourEverywhere) {
+  const Image a = gradient_image(7, 5);
+  const Image map = difference_heat_map(a, a, 0.1);
+  ASSERT_EQ(map.width(), 7);
+  ASSERT_EQ(map.height(), 5);
+  EXPECT_EQ(heat_map_colour(0.0), Rgb(0.0));
+  for (int y = 0; y < 5; ++y)
+    for (int x = 0; x < 7; ++x) EXPECT_EQ(map.rgb(x, y), Rgb(0.0)) << x << "," << y;
+}
+
+TEST(HeatMapTest, AKnownDifferenceMapsToItsColour) {
+  // Grey 0.05 against black: luminance difference 0.05, half of the full scale 0.1, which is
+  // the ramp's middle stop (sRGB 0.73, 0.21, 0.33). Grey 0.3 is past full scale: the last stop.
+  Image a = constant_image(4, 2, Rgb(0.0));
+  const Image b = constant_image(4, 2, Rgb(0.0));
+  a.set_rgb(1, 0, Rgb(0.05));
+  a.set_rgb(2, 1, Rgb(0.3));
+  const Image map = difference_heat_map(a, b, 0.1);
+  EXPECT_EQ(display(map.rgb(1, 0)), (std::array<int, 3>{186, 54, 84}));
+  EXPECT_EQ(display(map.rgb(2, 1)), (std::array<int, 3>{252, 255, 163}));
+  EXPECT_EQ(map.rgb(0, 0), Rgb(0.0));
+  // The sign of the difference does not matter, and a hue change counts: pure red against pure
+  // green of the same luminance weight still differs.
+  EXPECT_EQ(difference_heat_map(b, a, 0.1).rgb(1, 0), map.rgb(1, 0));
+  const Image red = constant_image(1, 1, Rgb(0.1, 0.0, 0.0));
+  const Image green = constant_image(1, 1, Rgb(0.0, 0.1 * 0.2126 / 0.7152, 0.0));
+  EXPECT_NE(difference_heat_map(red, green, 0.1).rgb(0, 0), Rgb(0.0));
+  // A non-finite sample is the worst error: full scale.
+  a.set_rgb(3, 0, Rgb(std::numeric_limits<double>::quiet_NaN()));
+  EXPECT_EQ(display(difference_heat_map(a, b, 0.1).rgb(3, 0)), display(heat_map_colour(1.0)));
+}
+
+TEST(HeatMapTest, TheRampBrightensMonotonically) {
+  double previous = -1.0;
+  for (int i = 0; i <= 100; ++i) {
+    const Rgb c = heat_map_colour(i / 100.0);
+    const double lum = 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b;
+    EXPECT_GT(lum, previous) << "t = " << i / 100.0;
+    previous = lum;
+  }
+  EXPECT_EQ(heat_map_colour(-1.0), heat_map_colour(0.0));
+  EXPECT_EQ(heat_map_colour(7.0), heat_map_colour(1.0));
+}
+
+TEST(HeatMapTest, RejectsMismatchedSizesAndABadScale) {
+  const Image a = gradient_image(3, 3), b = gradient_image(4, 3);
+  EXPECT_THROW(difference_heat_map(a, b, 0.1), ImageSizeMismatch);
+  EXPECT_THROW(difference_heat_map(a, a, 0.0), Error);
+  EXPECT_THROW(difference_heat_map(a, a, std::numeric_limits<double>::quiet_NaN()), Error);
 }
 
 }  // namespace

@@ -72,8 +72,9 @@ TEST(ViewLatticePoints, SeveralSamplesPerPixelAndRefractedShadowsGiveTheSameImag
     EXPECT_LT(light_mesh_number(view.stats, "needed_points"),
               light_mesh_number(all.stats, "needed_points"));
     // Refracted values are seen along their arrival directions: no light is masked there.
-    if (shadows == ShadowMode::Refracted)
+    if (shadows == ShadowMode::Refracted) {
       EXPECT_EQ(light_mesh_number(view.stats, "masked_values"), 0.0);
+    }
   }
 }
 

@@ -9,6 +9,7 @@
 #include "integrators/light_path_setup.h"
 #include "integrators/tile_renderer.h"
 #include "lightmesh/lattice_use.h"
+#include "lightmesh/needed_points.h"
 #include "lightmesh/light_mesh_cache.h"
 #include "lightmesh/value_source.h"
 
@@ -79,7 +80,7 @@ class LmmIntegrator final : public Integrator {
     section.set("points", std::string(view_points ? "view" : "all"));
     section.set("needed_points", s.needed_points);
     if (view_points) {
-      section.set("scene_points", s.scene_points);
+      section.set("view_points", s.view_points);
       section.set("masked_values", s.masked_values);
     }
     section.set("dense_points", s.dense_points);
@@ -104,32 +105,35 @@ class LmmIntegrator final : public Integrator {
   LightMeshLoad build_without_cache(const LatticeValueSource& source, Stats& stats,
                                     bool& view_points) const {
     using Choice = IntegratorSettings::LatticePoints;
-    LightMeshData d = LightMesh::find_points(scene_, lattice_);
     // The pass costs about a Whitted tree and a sphere query per sample; a value costs a segment
-    // (or a path search). The factor is measured (docs/results/notes.md): the pass pays off once
-    // the values outnumber the samples about eightfold.
+    // (or a path search). Auto takes the pass when the lattice over the scene's surfaces holds
+    // eight times more values than there are samples (docs/results/notes.md).
     const double samples = double(scene_.camera.width) * double(scene_.camera.height) *
                            double(scene_.render.samples_per_pixel);
-    const double values = double(d.points.point_count()) * double(d.light_count);
-    view_points = settings_.lattice_points == Choice::View ||
-                  (settings_.lattice_points == Choice::Auto && values > 8.0 * samples);
+    view_points = settings_.lattice_points == Choice::View;
+    if (settings_.lattice_points == Choice::Auto) {
+      const double points = estimated_needed_points(scene_, lattice_);
+      view_points = points * double(scene_.lights.size()) > 8.0 * samples;
+    }
     if (!view_points) {
+      LightMeshData d = LightMesh::find_points(scene_, lattice_);
       compute_light_mesh_values(d, source);
       return {LightMesh(std::move(d)), false, ""};
     }
     // Which lights a point's shaded points weigh is known only for formula (5) as written: the
     // refracted channels are seen along other directions.
     const bool one_channel = source.channels() == 1;
-    LatticeUse use(d.points, d.lattice,
-                   one_channel ? std::span<const PointLight>(scene_.lights)
-                               : std::span<const PointLight>());
+    LatticeUse use(lattice_, one_channel ? std::span<const PointLight>(scene_.lights)
+                                         : std::span<const PointLight>());
     const LatticeUseRecorder recorder(use);
     const TileRenderResult pass = render_tiles(scene_, tracer_, recorder, TileRenderOptions{});
-    const LightMask mask = keep_used_points(d, use);
+    const LatticeUse::Points used = use.take();
+    LightMeshData d = LightMesh::find_points(scene_, lattice_, &used.points);
+    const LightMask mask = used.mask_for(d.points);
     Stats& section = stats.section("light_mesh_view_pass");
     section.set("seconds", pass.seconds);
     section.set("rays", pass.counters.rays_traced());
-    section.set("shading_points", use.recorded());
+    section.set("shading_points", used.recorded);
     compute_light_mesh_values(d, source, &mask);
     return {LightMesh(std::move(d)), false, ""};
   }

@@ -53,10 +53,11 @@ class InlineBuffer {
 };
 
 // Calls visit(index, k, x, d) for every lattice point k with |x - P| < r (x its position,
-// d = x - P), index being its stored index or SparseLattice::kAbsent, in a fixed order. Returns
-// false (visiting nothing) far outside the packable range, where nothing is stored.
+// d = x - P), index being its index in `points` or SparseLattice::kAbsent (always, without
+// points), in a fixed order. Returns false (visiting nothing) far outside the packable range,
+// where nothing is stored.
 template <class Visit>
-bool for_each_candidate(const SparseLattice& points, const Lattice& lattice, const Vec3& position,
+bool for_each_candidate(const SparseLattice* points, const Lattice& lattice, const Vec3& position,
                         Visit&& visit) {
   const double r = lattice.radius();
   const double r2 = r * r;
@@ -75,13 +76,14 @@ bool for_each_candidate(const SparseLattice& points, const Lattice& lattice, con
     brick_count[axis] = (hi[axis] >> kBrickShift) - brick_lo[axis] + 1;
   }
   InlineBuffer<const Brick*, 64> bricks;
-  for (int64_t i = 0; i < brick_count[0]; ++i)
+  if (points)
+    for (int64_t i = 0; i < brick_count[0]; ++i)
     for (int64_t j = 0; j < brick_count[1]; ++j)
       for (int64_t k = 0; k < brick_count[2]; ++k) {
         const LatticeCoord corner{int32_t((brick_lo[0] + i) << kBrickShift),
                                   int32_t((brick_lo[1] + j) << kBrickShift),
                                   int32_t((brick_lo[2] + k) << kBrickShift)};
-        bricks.push_back(points.find_brick(brick_key_of(corner)));
+        bricks.push_back(points->find_brick(brick_key_of(corner)));
       }
 
   // Rows are clipped to the sphere before the exact test, which leaves about half the cube's
@@ -115,7 +117,8 @@ bool for_each_candidate(const SparseLattice& points, const Lattice& lattice, con
         const Vec3 x = lattice.point(k);
         const Vec3 d = x - position;
         if (length_squared(d) >= r2) continue;
-        const Brick* brick = bricks[row + size_t((c >> kBrickShift) - brick_lo[2])];
+        const Brick* brick =
+            points ? bricks[row + size_t((c >> kBrickShift) - brick_lo[2])] : nullptr;
         const uint32_t index =
             brick ? SparseLattice::index_in(*brick, local_index_of(k)) : SparseLattice::kAbsent;
         visit(index, k, x, d);

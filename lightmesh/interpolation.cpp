@@ -89,7 +89,7 @@ InterpolationResult LightMesh::interpolate(const Vec3& position, const Vec3& sid
 
   // Steps 1-2 of Psi: D(P) = stored points with |x - P| < r, then drop dot(n, x - P) < 0.
   const bool inside = for_each_candidate(
-      d_.points, d_.lattice, position,
+      &d_.points, d_.lattice, position,
       [&](uint32_t index, const LatticeCoord&, const Vec3& x, const Vec3& d) {
         if (index == SparseLattice::kAbsent) {
           ++result.unstored;

@@ -196,8 +196,9 @@ LightMesh::LightMesh(LightMeshData data) : d_(std::move(data)) {
                    sizeof(LightMesh);
 }
 
-LightMeshData LightMesh::find_points(const Scene& scene, const Lattice& lattice) {
-  NeededPoints needed = find_needed_points(scene, lattice);
+LightMeshData LightMesh::find_points(const Scene& scene, const Lattice& lattice,
+                                     const SparseLattice* only) {
+  NeededPoints needed = find_needed_points(scene, lattice, only);
   LightMeshData d{lattice};
   d.points = SparseLattice(needed.keys);
   std::vector<PointKey>().swap(needed.keys);  // the bricks hold the same information
@@ -207,6 +208,7 @@ LightMeshData LightMesh::find_points(const Scene& scene, const Lattice& lattice)
   d.near_distance = near_distance(scene, lattice);
   d.stats.dense_points = lattice.dense_point_count(scene.bounds());
   d.stats.search_seconds = needed.seconds;
+  if (only) d.stats.view_points = only->point_count();
   return d;
 }
 

@@ -34,9 +34,9 @@ struct LightMeshStats {
   double search_seconds = 0.0;       // finding the needed points
   double preprocessing_seconds = 0.0;   // computing the values
   uint64_t preprocessing_segments = 0;  // segments traced by the value source
-  // A view's mesh (LatticeUse): the needed points before keeping the used ones (0: not a view's
+  // A view's mesh (lattice_use.h): the lattice points its shaded points read (0: not a view's
   // mesh), and the (point, light) values left at 0 because no shaded point weighs them.
-  uint64_t scene_points = 0;
+  uint64_t view_points = 0;
   uint64_t masked_values = 0;
 };
 
@@ -89,8 +89,10 @@ class LightMesh {
   // The needed points of `scene`, their values from `source` (in parallel), and statistics.
   static LightMesh build(const Scene& scene, const Lattice& lattice,
                          const LatticeValueSource& source);
-  // The first half of build(): the needed points, their sole surfaces, no values yet.
-  static LightMeshData find_points(const Scene& scene, const Lattice& lattice);
+  // The first half of build(): the needed points (among `only`, if given), their sole surfaces,
+  // no values yet.
+  static LightMeshData find_points(const Scene& scene, const Lattice& lattice,
+                                   const SparseLattice* only = nullptr);
 
   const Lattice& lattice() const { return d_.lattice; }
   size_t light_count() const { return d_.light_count; }

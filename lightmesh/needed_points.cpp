@@ -12,6 +12,7 @@
 #include "core/error.h"
 #include "lightmesh/distance.h"
 #include "lightmesh/sole_surfaces.h"
+#include "lightmesh/sparse_lattice.h"
 
 namespace lmm {
 namespace {
@@ -128,9 +129,10 @@ struct WorkItem {
 
 class Searcher {
  public:
-  Searcher(const Scene& scene, const Lattice& lattice)
+  Searcher(const Scene& scene, const Lattice& lattice, const SparseLattice* only)
       : scene_(scene),
         lattice_(lattice),
+        only_(only),
         need2_(sq(needed_distance(lattice))),
         near_(near_distance(scene, lattice)),
         near2_(sq(near_)) {
@@ -180,6 +182,7 @@ class Searcher {
 
   void search(const WorkItem& item, ItemPoints& out) const {
     for (uint32_t prim = item.first; prim < item.last; ++prim) {
+      if (only_ && !near_given_points(prim)) continue;
       if (prim < triangle_count_)
         search_triangle(prim, item.slab_lo, item.slab_hi, out);
       else
@@ -189,6 +192,30 @@ class Searcher {
 
  private:
   static double sq(double x) { return x * x; }
+
+  // False if no brick of `only_` meets the primitive's near box (then none of its points is
+  // wanted); true for a box of many bricks, which is cheaper to walk than to test.
+  bool near_given_points(uint32_t prim) const {
+    int64_t lo[3], hi[3];
+    int axis;
+    ranges(prim, lo, hi, axis);
+    int64_t b_lo[3], b_hi[3];
+    int64_t bricks = 1;
+    for (int a = 0; a < 3; ++a) {
+      b_lo[a] = lo[a] >> kBrickShift;
+      b_hi[a] = hi[a] >> kBrickShift;
+      bricks *= b_hi[a] - b_lo[a] + 1;
+    }
+    if (bricks > 64) return true;
+    for (int64_t i = b_lo[0]; i <= b_hi[0]; ++i)
+      for (int64_t j = b_lo[1]; j <= b_hi[1]; ++j)
+        for (int64_t k = b_lo[2]; k <= b_hi[2]; ++k) {
+          const LatticeCoord corner{int32_t(i << kBrickShift), int32_t(j << kBrickShift),
+                                    int32_t(k << kBrickShift)};
+          if (only_->find_brick(brick_key_of(corner))) return true;
+        }
+    return false;
+  }
 
   void triangle(uint32_t global, Vec3 v[3]) const {
     const size_t m = size_t(std::upper_bound(mesh_first_.begin(), mesh_first_.end(), global) -
@@ -204,6 +231,7 @@ class Searcher {
   template <class Distance>
   void consider(const LatticeCoord& k, uint32_t group, ItemPoints& out,
                 Distance&& squared_distance) const {
+    if (only_ && only_->find(k) == SparseLattice::kAbsent) return;
     const PointKey key = point_key_of(k);
     if (out.settled(key, group)) return;
     const double d2 = squared_distance();
@@ -323,6 +351,7 @@ class Searcher {
 
   const Scene& scene_;
   const Lattice& lattice_;
+  const SparseLattice* only_;
   double need2_, near_, near2_;
   uint32_t triangle_count_ = 0;
   std::vector<uint32_t> mesh_first_;
@@ -366,9 +395,23 @@ double near_distance(const Scene& scene, const Lattice& lattice) {
   return lattice.radius() * (1.0 + 1.0 / 1024.0) + 2.0 * spawn_offset;
 }
 
-NeededPoints find_needed_points(const Scene& scene, const Lattice& lattice) {
+double estimated_needed_points(const Scene& scene, const Lattice& lattice) {
+  double area = 0.0;
+  for (const TriangleMesh& mesh : scene.meshes)
+    for (size_t t = 0; t < mesh.triangle_count(); ++t) {
+      const uint32_t* i = &mesh.indices[3 * t];
+      const Vec3 a = mesh.vertex(i[0]), b = mesh.vertex(i[1]), c = mesh.vertex(i[2]);
+      area += 0.5 * length(cross(b - a, c - a));
+    }
+  for (const Sphere& s : scene.spheres) area += 4.0 * kPi * s.radius * s.radius;
+  const double h = lattice.step();
+  return area * 2.0 * lattice.radius() / (h * h * h);
+}
+
+NeededPoints find_needed_points(const Scene& scene, const Lattice& lattice,
+                                const SparseLattice* only) {
   const auto start = std::chrono::steady_clock::now();
-  Searcher searcher(scene, lattice);
+  Searcher searcher(scene, lattice, only);
   const std::vector<WorkItem> items = plan_work(searcher);
 
   // One output per work item, reduced within the item, so the result is the same whatever

@@ -47,9 +47,19 @@ inline double needed_distance(const Lattice& lattice) { return lattice.radius() 
 // segment tested by Psi starts at the spawn origin, not at the surface point) plus r/1024.
 double near_distance(const Scene& scene, const Lattice& lattice);
 
+// About how many points find_needed_points() would find, from the surface area alone (a slab of
+// width 2r around each surface, h^3 per point), in time linear in the primitives and without
+// any lattice work: for choosing whether a frame's mesh (lattice_use.h) pays.
+double estimated_needed_points(const Scene& scene, const Lattice& lattice);
+
 // Finds the needed points of every triangle and sphere of the scene, in parallel over
 // primitives (large primitives are split into slabs); the result does not depend on the thread
-// count. Throws UsageError if the lattice coordinates of the scene overflow the packed key.
-NeededPoints find_needed_points(const Scene& scene, const Lattice& lattice);
+// count. With `only`, just the needed points among those (a view's, lattice_use.h), each with the
+// same sole surface as in the whole search: every primitive near it still reports, and points
+// outside cost no distance. Throws UsageError if the lattice coordinates of the scene overflow
+// the packed key.
+class SparseLattice;
+NeededPoints find_needed_points(const Scene& scene, const Lattice& lattice,
+                                const SparseLattice* only = nullptr);
 
 }  // namespace lmm

@@ -54,7 +54,8 @@ TEST(ViewLatticePoints, StraightShadowsGiveTheSameImageWithFewerValues) {
   const ViewRender view = render(scene, LatticePoints::View, ShadowMode::Straight, 0.15);
   EXPECT_TRUE(bit_identical(all.image, view.image));
   const double kept = light_mesh_number(view.stats, "needed_points");
-  EXPECT_EQ(light_mesh_number(view.stats, "scene_points"), light_mesh_number(all.stats, "needed_points"));
+  // Every point the view reads is near a surface: the view's search keeps them all.
+  EXPECT_EQ(light_mesh_number(view.stats, "view_points"), kept);
   EXPECT_LT(kept, 0.7 * light_mesh_number(all.stats, "needed_points"));
   // The light under the floor: at least the floor's kept points need none of its values.
   EXPECT_GT(light_mesh_number(view.stats, "masked_values"), 0.1 * kept);

@@ -49,7 +49,7 @@ namespace {
 const char* kColumns =
     "sweep,scene,method,shadows,triangles,lights,width,height,step,kl,load_s,build_s,"
     "preprocess_s,render_s,total_s,rays,segments,rmse,rel_mse,psnr_db,max_err,peak_rss_bytes,"
-    "repeats,intersect_rays,shadow_rays";
+    "repeats,intersect_rays,shadow_rays,lattice_points";
 
 }  // namespace
 
@@ -59,11 +59,12 @@ void write_bench_csv(const std::string& path, const std::vector<BenchRow>& rows)
   out << kColumns << "\n";
   for (const BenchRow& r : rows)
     out << fmt::format("{},{},{},{},{},{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},"
-                       "{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{}\n",
+                       "{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{},{}\n",
                        r.sweep, r.scene, r.method, r.shadows, r.triangles, r.lights, r.width,
                        r.height, r.step, r.kl, r.load_s, r.build_s, r.preprocess_s, r.render_s,
                        r.total_s, r.rays, r.segments, r.rmse, r.rel_mse, r.psnr_db, r.max_err,
-                       r.peak_rss_bytes, r.repeats, r.intersect_rays, r.shadow_rays);
+                       r.peak_rss_bytes, r.repeats, r.intersect_rays, r.shadow_rays,
+                       r.lattice_points);
   if (!out) throw IoError("cannot write " + path);
 }
 
@@ -81,7 +82,7 @@ void write_bench_json(const std::string& path, const std::vector<BenchRow>& rows
                     {"rmse", r.rmse}, {"rel_mse", r.rel_mse}, {"psnr_db", psnr},
                     {"max_err", r.max_err}, {"peak_rss_bytes", r.peak_rss_bytes},
                     {"repeats", r.repeats}, {"intersect_rays", r.intersect_rays},
-                    {"shadow_rays", r.shadow_rays}});
+                    {"shadow_rays", r.shadow_rays}, {"lattice_points", r.lattice_points}});
   }
   std::ofstream out(path);
   if (!out) throw IoError("cannot write " + path);
@@ -102,8 +103,8 @@ std::vector<BenchRow> read_bench_csv(const std::string& path) {
     std::vector<std::string> f;
     std::stringstream ss(line);
     for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
-    if (f.size() != 25)
-      throw Error(fmt::format("{}:{}: expected 25 columns, found {}", path, number, f.size()));
+    if (f.size() != 26)
+      throw Error(fmt::format("{}:{}: expected 26 columns, found {}", path, number, f.size()));
     try {
       BenchRow r;
       r.sweep = f[0];
@@ -131,6 +132,7 @@ std::vector<BenchRow> read_bench_csv(const std::string& path) {
       r.repeats = std::stoi(f[22]);
       r.intersect_rays = std::stoull(f[23]);
       r.shadow_rays = std::stoull(f[24]);
+      r.lattice_points = std::stoull(f[25]);
       rows.push_back(std::move(r));
     } catch (const std::exception& e) {
       throw Error(fmt::format("{}:{}: bad number in bench row ({})", path, number, e.what()));

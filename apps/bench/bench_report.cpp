@@ -339,10 +339,11 @@ ReportResult write_report(const std::vector<BenchRow>& rows, const ReportOptions
                       triangles.front().lmm.empty() ? 0.0 : triangles.front().lmm.front()->step);
     md << "Peak memory is the resident set's peak during the run; the marginal bytes per "
           "triangle compare it with the smallest scene's run (the libraries' own ~130 MB "
-          "cancel).\n\n";
+          "cancel), the bytes per lattice point LMM's peak with RRTA's on the same scene.\n\n";
     md << "| triangles | load s | load s per M | RRTA s | LMM s | speed-up | LMM h | LMM RMSE | "
-          "RRTA peak MB | LMM peak MB | RRTA bytes per triangle | LMM bytes per triangle |\n"
-          "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+          "RRTA peak MB | LMM peak MB | RRTA bytes per triangle | LMM bytes per triangle | "
+          "lattice points | LMM bytes per lattice point |\n"
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     Series rrta{"RRTA", {}}, lmm{"LMM", {}};
     const Pair* smallest = nullptr;
     for (const Pair& p : triangles)
@@ -356,13 +357,19 @@ ReportResult write_report(const std::vector<BenchRow>& rows, const ReportOptions
     for (const Pair& p : triangles) {
       if (p.lmm.empty()) continue;
       const BenchRow& l = *p.lmm.front();
+      const std::string per_point =
+          l.lattice_points > 0 && l.peak_rss_bytes > p.rrta->peak_rss_bytes
+              ? fmt::format("{:.0f}", double(l.peak_rss_bytes - p.rrta->peak_rss_bytes) /
+                                          double(l.lattice_points))
+              : std::string("-");
       md << fmt::format("| {} | {} | {:.3f} | {} | {} | {:.2f} | {:.3g} | {:.4f} | {} | {} | {} | "
-                        "{} |\n",
+                        "{} | {} | {} |\n",
                         p.rrta->triangles, seconds(p.rrta->load_s),
                         p.rrta->load_s / (double(p.rrta->triangles) * 1e-6),
                         seconds(p.rrta->total_s), seconds(l.total_s), speedup(p), l.step, l.rmse,
                         megabytes(p.rrta->peak_rss_bytes), megabytes(l.peak_rss_bytes),
-                        marginal(*p.rrta, *smallest->rrta), marginal(l, *smallest->lmm.front()));
+                        marginal(*p.rrta, *smallest->rrta), marginal(l, *smallest->lmm.front()),
+                        l.lattice_points, per_point);
       rrta.points.push_back({double(p.rrta->triangles), p.rrta->total_s});
       lmm.points.push_back({double(l.triangles), l.total_s});
     }
@@ -428,7 +435,8 @@ ReportResult write_report(const std::vector<BenchRow>& rows, const ReportOptions
   md << "## Raw rows\n\nThe rows behind this page, one per configuration and method, are in "
         "`bench.csv` beside it (columns: sweep, scene, method, shadows, triangles, lights, width, "
         "height, step, kl, load_s, build_s, preprocess_s, render_s, total_s, rays, segments, rmse, "
-        "rel_mse, psnr_db, max_err, peak_rss_bytes, repeats).\n";
+        "rel_mse, psnr_db, max_err, peak_rss_bytes, repeats, intersect_rays, shadow_rays, "
+        "lattice_points).\n";
 
   result.markdown = (fs::path(o.out_dir) / "README.md").string();
   std::ofstream out(result.markdown);

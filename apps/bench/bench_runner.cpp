@@ -192,6 +192,8 @@ BenchRow row_of(const Config& c, const std::string& method, const LmmSetting* s,
   const RenderCounters& rc = t.last.counters;
   row.intersect_rays = rc.primary_rays + rc.reflection_rays + rc.refraction_rays;
   row.shadow_rays = rc.shadow_rays;
+  if (const Stats* mesh = t.last.stats.find_section("light_mesh"))
+    row.lattice_points = uint64_t(mesh->number("needed_points"));
   if (reference) {
     const ImageComparison e = compare_images(t.last.image, *reference);
     row.rmse = e.rmse;

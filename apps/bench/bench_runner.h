@@ -37,6 +37,7 @@ struct BenchRow {
   int repeats = 0;              // runs the median is over
   uint64_t intersect_rays = 0;  // closest-hit rays of the render: primary, reflected, refracted
   uint64_t shadow_rays = 0;     // point-light shadow rays of the render (RRTA, LMM's fallback)
+  uint64_t lattice_points = 0;  // LMM: the light mesh's stored points (0 for RRTA)
 };
 
 // The raw Embree rate of one ray kind on one bench scene (accel/raw_throughput.h).

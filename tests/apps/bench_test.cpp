@@ -78,6 +78,8 @@ TEST_F(TinyBench, EverySweepHasItsRowsWithRrtaFirst) {
     EXPECT_GT(r.rays, 0u);
     EXPECT_GT(l.segments, 0u);
     EXPECT_GT(l.peak_rss_bytes, 0u);
+    EXPECT_EQ(r.lattice_points, 0u);
+    EXPECT_GT(l.lattice_points, 0u);
   }
   EXPECT_EQ(sweeps.count("lights"), 2u);
   EXPECT_EQ(sweeps.count("refracted"), 1u);

@@ -12,6 +12,7 @@ set(CORE_SCENE_SOURCES
   scene_loader.cpp
   transform.cpp
   shapes.cpp
+  mesh_shapes.cpp
   obj_loader.cpp
   ply_loader.cpp
   ply_writer.cpp

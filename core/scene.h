@@ -1,7 +1,7 @@
 #pragma once
 // The scene description every module shares: camera, point lights, Whitted materials, and the
-// geometry in a backend-neutral form (triangle meshes and analytic spheres). Boxes and quads are
-// triangle meshes by the time a Scene exists.
+// geometry in a backend-neutral form (triangle meshes, instances of shared meshes, and analytic
+// spheres). Boxes and quads are triangle meshes by the time a Scene exists.
 
 #include <cstdint>
 #include <string>
@@ -10,6 +10,7 @@
 #include "core/colour.h"
 #include "core/error.h"
 #include "core/math.h"
+#include "core/transform.h"
 
 namespace lmm {
 
@@ -89,15 +90,25 @@ struct Sphere {
   SourceLocation where;
 };
 
-enum class ShapeKind : uint8_t { Mesh, Sphere };
+// One placement of a shared mesh: the prototype's triangles are stored once and traced through
+// the transform (a two-level BVH), so a scene repeating a mesh costs its triangles once.
+struct MeshInstance {
+  std::string name;
+  uint32_t prototype = 0;  // index into Scene::prototypes
+  uint32_t material = 0;
+  Transform object_to_world;  // invertible; a mirror (negative determinant) keeps faces outward
+  SourceLocation where;
+};
+
+enum class ShapeKind : uint8_t { Mesh, Sphere, Instance };
 
 // What a ray hit, in the scene's terms. accel/ fills it; core turns it into a SurfacePoint.
 struct SurfaceHit {
   bool hit = false;
   double t = 0.0;
   ShapeKind kind = ShapeKind::Mesh;
-  uint32_t shape = 0;      // index into Scene::meshes or Scene::spheres
-  uint32_t primitive = 0;  // triangle index within the mesh
+  uint32_t shape = 0;      // index into Scene::meshes, Scene::spheres or Scene::instances
+  uint32_t primitive = 0;  // triangle index within the mesh (an instance's: its prototype's)
   double u = 0.0, v = 0.0;  // barycentrics of vertices 1 and 2 (triangles only)
 };
 
@@ -124,15 +135,41 @@ struct Scene {
   std::vector<Material> materials;
   std::vector<TriangleMesh> meshes;
   std::vector<Sphere> spheres;
+  // Meshes placed only through instances, in object space; their `material` is unused (each
+  // instance has its own).
+  std::vector<TriangleMesh> prototypes;
+  std::vector<MeshInstance> instances;
   RenderSettings render;
   LightMeshSettings light_mesh;
 
   Bounds3 bounds() const;
-  size_t triangle_count() const;
+  size_t triangle_count() const;         // as rendered: every instance counts its prototype's
+  size_t stored_triangle_count() const;  // as stored: meshes and prototypes, each once
   bool has_semitransparent_surfaces() const;
   const Material& material_of(const SurfaceHit& hit) const;
+  // The stored mesh holding a triangle hit (kind Mesh or Instance): for an instance, its prototype.
+  const TriangleMesh& mesh_of(const SurfaceHit& hit) const;
+  // World-space corners of a triangle hit (kind Mesh or Instance), in the stored winding: an
+  // instance's corners are its prototype's, transformed (in double), not re-ordered by a mirror.
+  void triangle_corners(const SurfaceHit& hit, Vec3 corners[3]) const;
   // Exact hit geometry: triangle points from barycentrics, sphere points projected on the sphere.
   SurfacePoint surface_at(const Ray& ray, const SurfaceHit& hit) const;
+};
+
+// Every triangle the scene renders under one global index: the meshes' in scene order, then
+// each instance's (its prototype's triangles in world space). Corners are computed on demand, so
+// a scene of many instances is never expanded into world-space copies.
+class SceneTriangles {
+ public:
+  explicit SceneTriangles(const Scene& scene);
+  size_t size() const { return count_; }
+  // The world-space corners of triangle `global` (< size()), in stored winding.
+  void corners(size_t global, Vec3 v[3]) const;
+
+ private:
+  const Scene& scene_;
+  std::vector<size_t> first_;  // first global index of each mesh, then of each instance
+  size_t count_ = 0;
 };
 
 // Relative distance a spawned ray origin is moved off its surface, times SurfacePoint::error_scale.

@@ -1,12 +1,12 @@
 #include "core/shapes.h"
-#include "core/mesh_generator.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <filesystem>
-#include <map>
 #include <optional>
+
+#include "core/mesh_generator.h"
+#include "core/shape_reading.h"
 
 namespace lmm {
 
@@ -88,13 +88,7 @@ std::string resolve_scene_path(const std::string& base_dir, const std::string& f
 
 // ---------------------------------------------------------------------------- shape reading
 
-namespace {
-
-constexpr std::string_view kShapeTypes[] = {"sphere", "box", "quad", "mesh"};
-
-[[noreturn]] void fail(const JsonValue& at, const std::string& message) {
-  throw SceneError(at.where(), message);
-}
+namespace shape_reading {
 
 uint32_t material_index(const JsonValue& value, const ShapeContext& context) {
   const std::string& name = json_string(value, "material");
@@ -126,6 +120,14 @@ void check_finite(const TriangleMesh& mesh, const JsonValue& at, const std::stri
       fail(at, what + " has a non-finite vertex position (vertex " + std::to_string(i / 3) +
                    "; check the transform)");
 }
+
+}  // namespace shape_reading
+
+namespace {
+
+using namespace shape_reading;
+
+constexpr std::string_view kShapeTypes[] = {"sphere", "box", "quad", "mesh", "instances"};
 
 void read_sphere(const JsonObjectReader& reader, ShapeContext& context, Scene& scene) {
   Sphere sphere;
@@ -206,106 +208,15 @@ void read_quad(const JsonObjectReader& reader, ShapeContext& context, Scene& sce
   scene.meshes.push_back(std::move(mesh));
 }
 
-std::string lowercase_extension(const std::string& path) {
-  std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return std::tolower(c); });
-  return ext;
-}
-
-void read_mesh(const JsonObjectReader& reader, ShapeContext& context, Scene& scene) {
-  const JsonValue& file_value = reader.require("file");
-  const std::string& file = json_string(file_value, "file");
-  const std::string path = resolve_scene_path(context.base_dir, file);
-  const std::string ext = lowercase_extension(file);
-  if (ext != ".ply" && ext != ".obj")
-    fail(file_value, "unsupported mesh file type '" + ext + "' in " + json_quote(file) +
-                         " (expected .obj or .ply)");
-  const JsonValue* material_value = reader.find("material");
-  if (ext == ".ply" && !material_value)
-    fail(reader.object(),
-         "missing key 'material' in mesh (only OBJ files carry their own materials)");
-  const bool smooth = reader.find("smooth") ? json_bool(*reader.find("smooth"), "smooth") : true;
-  const Transform transform = optional_transform(reader);
-  const bool has_material = material_value != nullptr;
-  const uint32_t material = has_material ? material_index(*material_value, context) : 0;
-
-  // A preloaded model is taken, not copied: a second shape naming the file reads it again.
-  std::optional<ObjModel> preloaded;
-  if (context.preloaded) {
-    const auto it = context.preloaded->find(path);
-    if (it != context.preloaded->end()) {
-      preloaded = std::move(it->second);
-      context.preloaded->erase(it);
-    }
-  }
-  std::error_code ec;
-  if (!preloaded && !fs::is_regular_file(path, ec))
-    fail(file_value, "mesh file " + json_quote(file) + " not found (looked for " + path + ")");
-
-  ObjModel model;
-  try {
-    if (ext == ".ply") {
-      model.meshes.push_back(load_ply(path));
-    } else if (preloaded) {
-      model = std::move(*preloaded);
-    } else {
-      model = load_obj(path);
-    }
-  } catch (const SceneError& e) {
-    throw SceneError(e.where(), e.message() + "\n" + file_value.where().to_string() +
-                                    ": note: mesh file named here");
-  }
-  for (const std::string& w : model.warnings)
-    if (context.warn) context.warn({path, 0, 0}, w);
-
-  if (!has_material && !model.missing_material_libraries.empty())
-    fail(file_value, "material library " + json_quote(model.missing_material_libraries.front()) +
-                         " of " + json_quote(file) + " not found; give the mesh a 'material'");
-
-  // MTL materials join the scene's list once per shape, in the order the meshes use them.
-  std::map<uint32_t, uint32_t> scene_material_of;
-
-  size_t triangles = 0, dropped = 0;
-  for (TriangleMesh& mesh : model.meshes) {
-    if (has_material) {
-      mesh.material = material;
-    } else {
-      const auto [it, inserted] = scene_material_of.try_emplace(mesh.material, 0);
-      if (inserted) {
-        it->second = static_cast<uint32_t>(scene.materials.size());
-        scene.materials.push_back(model.materials[mesh.material]);
-      }
-      mesh.material = it->second;
-    }
-    if (!smooth) mesh.normals.clear();
-    transform_mesh(mesh, transform);
-    check_finite(mesh, file_value, "mesh " + json_quote(file));
-    triangles += mesh.triangle_count();
-    dropped += remove_degenerate_triangles(mesh);
-    mesh.where = reader.object().where();
-  }
-  if (triangles == dropped)
-    fail(file_value,
-         "mesh " + json_quote(file) + " has no triangles of non-zero area" +
-             (dropped ? " (" + std::to_string(dropped) + " degenerate triangles dropped)"
-                      : std::string(" (the file has no faces)")));
-  if (dropped && context.warn)
-    context.warn(file_value.where(), "dropped " + std::to_string(dropped) +
-                                         " zero-area triangles of " + std::to_string(triangles) +
-                                         " in mesh " + json_quote(file));
-  for (TriangleMesh& mesh : model.meshes)
-    if (mesh.triangle_count() > 0) scene.meshes.push_back(std::move(mesh));
-}
-
 }  // namespace
 
 void read_shape(const JsonValue& shape, ShapeContext& context, Scene& scene) {
   if (!shape.is_object()) fail(shape, "expected an object for a shape, found " + shape.describe());
   const JsonValue* type_value = shape.find("type");
-  if (!type_value) fail(shape, "missing key 'type' in shape (sphere, box, quad or mesh)");
+  if (!type_value)
+    fail(shape, "missing key 'type' in shape (sphere, box, quad, mesh or instances)");
   const std::string& type = json_string(*type_value, "type");
-  const size_t first_mesh = scene.meshes.size();
+  const size_t first_mesh = scene.meshes.size(), first_instance = scene.instances.size();
   if (type == "sphere") {
     read_sphere(
         JsonObjectReader(shape, "sphere", {"type", "material", "transform", "centre", "radius",
@@ -324,16 +235,22 @@ void read_shape(const JsonValue& shape, ShapeContext& context, Scene& scene) {
     read_mesh(JsonObjectReader(shape, "mesh",
                                {"type", "name", "material", "transform", "file", "smooth"}),
               context, scene);
+  } else if (type == "instances") {
+    read_instances(JsonObjectReader(shape, "instances",
+                                    {"type", "name", "material", "transform", "transforms", "file",
+                                     "smooth"}),
+                   context, scene);
   } else {
     const std::string suggestion =
         closest_match(type, std::span<const std::string_view>(kShapeTypes));
     fail(*type_value, "unknown shape type " + json_quote(type) +
-                          (suggestion.empty() ? " (expected sphere, box, quad or mesh)"
+                          (suggestion.empty() ? " (expected sphere, box, quad, mesh or instances)"
                                               : " (did you mean " + json_quote(suggestion) + "?)"));
   }
   if (const JsonValue* name = shape.find("name")) {
     const std::string& n = json_string(*name, "name");
     for (size_t i = first_mesh; i < scene.meshes.size(); ++i) scene.meshes[i].name = n;
+    for (size_t i = first_instance; i < scene.instances.size(); ++i) scene.instances[i].name = n;
   }
 }
 

@@ -37,6 +37,14 @@ std::string resolve_scene_path(const std::string& base_dir, const std::string& f
 
 using WarningHandler = std::function<void(const SourceLocation& where, const std::string& message)>;
 
+// The prototypes an "instances" shape read from a file, for later shapes naming the same file.
+struct LoadedPrototypes {
+  uint32_t first = 0;                  // the file's first part in Scene::prototypes
+  std::vector<uint32_t> file_material;  // per part: index into `materials`
+  std::vector<Material> materials;      // the file's own (MTL) materials
+  std::vector<std::string> missing_material_libraries;
+};
+
 // What reading shapes needs from the rest of the scene.
 struct ShapeContext {
   std::string base_dir;
@@ -44,10 +52,14 @@ struct ShapeContext {
   std::map<std::string, ObjModel>* preloaded =
       nullptr;  // OBJ models read already, by resolved path
   WarningHandler warn;
+  // By resolved path and "smooth": a file placed by several "instances" shapes (in other
+  // materials, say) is stored once.
+  std::map<std::string, LoadedPrototypes> prototypes;
 };
 
-// Reads one entry of "shapes" into the scene: spheres into Scene::spheres, everything else into
-// Scene::meshes. MTL materials of OBJ meshes without "material" are appended to Scene::materials.
+// Reads one entry of "shapes" into the scene: spheres into Scene::spheres, "instances" into
+// Scene::prototypes (each file once) and Scene::instances, everything else into Scene::meshes.
+// MTL materials of OBJ meshes without "material" are appended to Scene::materials.
 void read_shape(const JsonValue& shape, ShapeContext& context, Scene& scene);
 
 }  // namespace lmm

@@ -1,0 +1,243 @@
+// The shapes that name a mesh file: "mesh" (the file's triangles transformed into the scene) and
+// "instances" (the file stored once as prototypes, placed by a list of transforms).
+
+#include <algorithm>
+#include <cctype>
+#include <cfloat>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <optional>
+
+#include "core/shape_reading.h"
+
+namespace lmm::shape_reading {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string lowercase_extension(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+// The file a "mesh" or "instances" shape names, and how it asks for it to be read.
+struct MeshFile {
+  const JsonValue* file_value = nullptr;
+  std::string file;  // as written in the scene
+  std::string path;  // resolved against the scene's directory
+  std::string ext;   // lower case, with the dot
+  bool smooth = true;
+  const JsonValue* material_value = nullptr;
+};
+
+MeshFile mesh_file_of(const JsonObjectReader& reader, const ShapeContext& context) {
+  MeshFile f;
+  f.file_value = &reader.require("file");
+  f.file = json_string(*f.file_value, "file");
+  f.path = resolve_scene_path(context.base_dir, f.file);
+  f.ext = lowercase_extension(f.file);
+  if (f.ext != ".ply" && f.ext != ".obj")
+    fail(*f.file_value, "unsupported mesh file type '" + f.ext + "' in " + json_quote(f.file) +
+                            " (expected .obj or .ply)");
+  f.material_value = reader.find("material");
+  if (f.ext == ".ply" && !f.material_value)
+    fail(reader.object(), "missing key 'material' in " + reader.context() +
+                              " (only OBJ files carry their own materials)");
+  if (const JsonValue* smooth = reader.find("smooth")) f.smooth = json_bool(*smooth, "smooth");
+  return f;
+}
+
+// The file's parts, untransformed, each with material = its index into the model's materials,
+// and without vertex normals unless the shape is smooth.
+ObjModel load_model(const MeshFile& f, ShapeContext& context) {
+  // A preloaded model is taken, not copied: a second shape naming the file reads it again.
+  std::optional<ObjModel> preloaded;
+  if (context.preloaded) {
+    const auto it = context.preloaded->find(f.path);
+    if (it != context.preloaded->end()) {
+      preloaded = std::move(it->second);
+      context.preloaded->erase(it);
+    }
+  }
+  std::error_code ec;
+  if (!preloaded && !fs::is_regular_file(f.path, ec))
+    fail(*f.file_value,
+         "mesh file " + json_quote(f.file) + " not found (looked for " + f.path + ")");
+
+  ObjModel model;
+  try {
+    if (f.ext == ".ply") {
+      model.meshes.push_back(load_ply(f.path));
+    } else if (preloaded) {
+      model = std::move(*preloaded);
+    } else {
+      model = load_obj(f.path);
+    }
+  } catch (const SceneError& e) {
+    throw SceneError(e.where(), e.message() + "\n" + f.file_value->where().to_string() +
+                                    ": note: mesh file named here");
+  }
+  for (const std::string& w : model.warnings)
+    if (context.warn) context.warn({f.path, 0, 0}, w);
+  if (!f.smooth)
+    for (TriangleMesh& mesh : model.meshes) mesh.normals.clear();
+  return model;
+}
+
+// The scene material of each part: the shape's "material" for all, or else the file's own
+// materials, which join the scene's list once per shape, in the order the parts use them.
+std::vector<uint32_t> part_materials(const MeshFile& f, const ShapeContext& context,
+                                     const std::vector<uint32_t>& file_material,
+                                     const std::vector<Material>& file_materials,
+                                     const std::vector<std::string>& missing_libraries,
+                                     Scene& scene) {
+  if (f.material_value)
+    return std::vector<uint32_t>(file_material.size(), material_index(*f.material_value, context));
+  if (!missing_libraries.empty())
+    fail(*f.file_value, "material library " + json_quote(missing_libraries.front()) + " of " +
+                            json_quote(f.file) + " not found; give the mesh a 'material'");
+  std::map<uint32_t, uint32_t> scene_material_of;
+  std::vector<uint32_t> out;
+  for (uint32_t m : file_material) {
+    const auto [it, inserted] = scene_material_of.try_emplace(m, 0);
+    if (inserted) {
+      it->second = static_cast<uint32_t>(scene.materials.size());
+      scene.materials.push_back(file_materials[m]);
+    }
+    out.push_back(it->second);
+  }
+  return out;
+}
+
+// Drops zero-area triangles of every part (warning how many); no triangle left is an error.
+void drop_degenerate(std::vector<TriangleMesh>& parts, const MeshFile& f,
+                     const ShapeContext& context) {
+  size_t triangles = 0, dropped = 0;
+  for (TriangleMesh& mesh : parts) {
+    triangles += mesh.triangle_count();
+    dropped += remove_degenerate_triangles(mesh);
+  }
+  if (triangles == dropped)
+    fail(*f.file_value,
+         "mesh " + json_quote(f.file) + " has no triangles of non-zero area" +
+             (dropped ? " (" + std::to_string(dropped) + " degenerate triangles dropped)"
+                      : std::string(" (the file has no faces)")));
+  if (dropped && context.warn)
+    context.warn(f.file_value->where(), "dropped " + std::to_string(dropped) +
+                                            " zero-area triangles of " +
+                                            std::to_string(triangles) + " in mesh " +
+                                            json_quote(f.file));
+}
+
+// The prototypes of the file, read (and stored in the scene) by the first shape naming it.
+const LoadedPrototypes& prototypes_of(const MeshFile& f, ShapeContext& context, Scene& scene) {
+  const std::string key = f.path + (f.smooth ? "\n1" : "\n0");
+  if (const auto it = context.prototypes.find(key); it != context.prototypes.end())
+    return it->second;
+  ObjModel model = load_model(f, context);
+  // Zero area is judged in object space: a transform that flattens a triangle of non-zero area
+  // is singular, and singular transforms are refused.
+  drop_degenerate(model.meshes, f, context);
+  LoadedPrototypes loaded;
+  loaded.first = static_cast<uint32_t>(scene.prototypes.size());
+  loaded.materials = std::move(model.materials);
+  loaded.missing_material_libraries = std::move(model.missing_material_libraries);
+  for (TriangleMesh& mesh : model.meshes) {
+    if (mesh.triangle_count() == 0) continue;
+    loaded.file_material.push_back(mesh.material);
+    mesh.material = 0;  // unused: each instance has its own
+    scene.prototypes.push_back(std::move(mesh));
+  }
+  return context.prototypes.emplace(key, std::move(loaded)).first->second;
+}
+
+// The placement of one "transforms" entry after the shape's "transform". Embree applies it in
+// single precision, so it must be finite and invertible there, and must keep the prototype's
+// bounds finite.
+Transform read_placement(const JsonValue& steps, const Transform& outer,
+                         const Bounds3& object_bounds) {
+  const Transform t = outer * parse_transform(steps);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c)
+      if (!std::isfinite(float(t.m(r, c))))
+        fail(steps, "the transform is not finite in single precision (entry [" +
+                        std::to_string(r) + "][" + std::to_string(c) + "] is " +
+                        std::to_string(t.m(r, c)) + ")");
+  const double det = t.determinant();
+  if (!(std::abs(det) >= FLT_MIN) || !std::isfinite(float(det)))
+    fail(steps, "the transform is singular or not finite (determinant " + std::to_string(det) +
+                    ")");
+  for (int corner = 0; corner < 8; ++corner) {
+    const Vec3 p{corner & 1 ? object_bounds.hi.x : object_bounds.lo.x,
+                 corner & 2 ? object_bounds.hi.y : object_bounds.lo.y,
+                 corner & 4 ? object_bounds.hi.z : object_bounds.lo.z};
+    const Vec3 q = t.point(p);
+    for (int k = 0; k < 3; ++k)
+      if (!(std::abs(q[k]) <= FLT_MAX))
+        fail(steps, "the transform moves the mesh out of single-precision range");
+  }
+  return t;
+}
+
+}  // namespace
+
+void read_mesh(const JsonObjectReader& reader, ShapeContext& context, Scene& scene) {
+  const MeshFile f = mesh_file_of(reader, context);
+  const Transform transform = optional_transform(reader);
+  // The material is checked before the file is read: a misspelt name fails fast.
+  if (f.material_value) material_index(*f.material_value, context);
+  ObjModel model = load_model(f, context);
+  std::vector<uint32_t> file_material;
+  for (const TriangleMesh& mesh : model.meshes) file_material.push_back(mesh.material);
+  const std::vector<uint32_t> materials = part_materials(
+      f, context, file_material, model.materials, model.missing_material_libraries, scene);
+  for (size_t i = 0; i < model.meshes.size(); ++i) {
+    TriangleMesh& mesh = model.meshes[i];
+    mesh.material = materials[i];
+    transform_mesh(mesh, transform);
+    check_finite(mesh, *f.file_value, "mesh " + json_quote(f.file));
+    mesh.where = reader.object().where();
+  }
+  drop_degenerate(model.meshes, f, context);
+  for (TriangleMesh& mesh : model.meshes)
+    if (mesh.triangle_count() > 0) scene.meshes.push_back(std::move(mesh));
+}
+
+void read_instances(const JsonObjectReader& reader, ShapeContext& context, Scene& scene) {
+  const MeshFile f = mesh_file_of(reader, context);
+  const Transform outer = optional_transform(reader);
+  const JsonValue& transforms = reader.require("transforms");
+  json_array(transforms, "transforms");
+  if (transforms.items().empty())
+    fail(transforms, "'transforms' must list at least one placement (a list of transform "
+                     "steps each), found []");
+  if (f.material_value) material_index(*f.material_value, context);
+  const LoadedPrototypes& loaded = prototypes_of(f, context, scene);
+  const std::vector<uint32_t> materials =
+      part_materials(f, context, loaded.file_material, loaded.materials,
+                     loaded.missing_material_libraries, scene);
+  const size_t parts = loaded.file_material.size();
+  Bounds3 object_bounds;
+  for (size_t p = 0; p < parts; ++p) {
+    const TriangleMesh& mesh = scene.prototypes[loaded.first + p];
+    for (uint32_t v = 0; v < mesh.vertex_count; ++v) object_bounds.extend(mesh.vertex(v));
+  }
+  for (const JsonValue& steps : transforms.items()) {
+    const Transform placement = read_placement(steps, outer, object_bounds);
+    for (size_t p = 0; p < parts; ++p) {
+      MeshInstance instance;
+      instance.prototype = static_cast<uint32_t>(loaded.first + p);
+      instance.name = scene.prototypes[instance.prototype].name;
+      instance.material = materials[p];
+      instance.object_to_world = placement;
+      instance.where = steps.where();
+      scene.instances.push_back(std::move(instance));
+    }
+  }
+}
+
+}  // namespace lmm::shape_reading

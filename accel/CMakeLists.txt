@@ -2,6 +2,7 @@
 add_library(lmm_accel STATIC
   ray_tracer.cpp
   embree_tracer.cpp
+  embree_scene.cpp
   embree_filters.cpp
   brute_force_tracer.cpp
   raw_throughput.cpp

@@ -12,10 +12,14 @@ namespace lmm {
 
 namespace {
 
+// A triangle in world space; an instance's are its prototype's, transformed here in double and
+// kept in the prototype's winding (so barycentrics are the prototype triangle's, as Embree's).
 struct Triangle {
   Vec3 p0, e1, e2;
-  uint32_t mesh;
+  ShapeKind kind;
+  uint32_t shape;  // mesh or instance
   uint32_t primitive;
+  uint32_t material;
 };
 
 struct TriangleHit {
@@ -61,18 +65,30 @@ bool hit_sphere(const Sphere& s, const Vec3& o, const Vec3& d, double& t0, doubl
 class BruteForceTracer final : public RayTracer {
  public:
   explicit BruteForceTracer(const Scene& scene) : scene_(scene) {
-    for (uint32_t m = 0; m < scene.meshes.size(); ++m) {
-      const TriangleMesh& mesh = scene.meshes[m];
-      if (mesh.material >= scene.materials.size())
-        throw SceneError(mesh.where, "mesh material index out of range");
+    auto add = [&](const TriangleMesh& mesh, const Transform* to_world, ShapeKind kind,
+                   uint32_t shape, uint32_t material, const SourceLocation& where) {
+      if (material >= scene.materials.size())
+        throw SceneError(where, "mesh material index out of range");
       for (uint32_t i = 0; i < mesh.triangle_count(); ++i) {
         const uint32_t* idx = &mesh.indices[3 * size_t(i)];
-        for (int k = 0; k < 3; ++k)
-          if (idx[k] >= mesh.vertex_count)
-            throw SceneError(mesh.where, "vertex index out of range");
-        const Vec3 p0 = mesh.vertex(idx[0]), p1 = mesh.vertex(idx[1]), p2 = mesh.vertex(idx[2]);
-        triangles_.push_back({p0, p1 - p0, p2 - p0, m, i});
+        Vec3 p[3];
+        for (int k = 0; k < 3; ++k) {
+          if (idx[k] >= mesh.vertex_count) throw SceneError(where, "vertex index out of range");
+          p[k] = to_world ? to_world->point(mesh.vertex(idx[k])) : mesh.vertex(idx[k]);
+        }
+        triangles_.push_back({p[0], p[1] - p[0], p[2] - p[0], kind, shape, i, material});
       }
+    };
+    for (uint32_t m = 0; m < scene.meshes.size(); ++m) {
+      const TriangleMesh& mesh = scene.meshes[m];
+      add(mesh, nullptr, ShapeKind::Mesh, m, mesh.material, mesh.where);
+    }
+    for (uint32_t i = 0; i < scene.instances.size(); ++i) {
+      const MeshInstance& instance = scene.instances[i];
+      if (instance.prototype >= scene.prototypes.size())
+        throw SceneError(instance.where, "instance prototype index out of range");
+      add(scene.prototypes[instance.prototype], &instance.object_to_world, ShapeKind::Instance, i,
+          instance.material, instance.where);
     }
     for (const Sphere& s : scene.spheres)
       if (s.material >= scene.materials.size())
@@ -87,7 +103,7 @@ class BruteForceTracer final : public RayTracer {
       if (!hit_triangle(tri, ray.origin, ray.direction, h)) continue;
       if (!(h.t > ray.tmin && h.t <= t_best)) continue;
       t_best = h.t;
-      best = {true, h.t, ShapeKind::Mesh, tri.mesh, tri.primitive, h.u, h.v};
+      best = {true, h.t, tri.kind, tri.shape, tri.primitive, h.u, h.v};
     }
     for (uint32_t i = 0; i < scene_.spheres.size(); ++i) {
       double t0, t1;
@@ -129,24 +145,35 @@ class BruteForceTracer final : public RayTracer {
     if (d == Vec3{}) return result;
     auto inside = [](double t) { return t > 0.0 && t < 1.0; };
 
-    std::vector<std::pair<uint32_t, double>> mesh_hits;  // (mesh, t)
+    struct MeshHit {
+      ShapeKind kind;
+      uint32_t shape;
+      double t;
+      double kt;
+      bool operator<(const MeshHit& o) const {
+        return kind != o.kind ? kind < o.kind : shape != o.shape ? shape < o.shape : t < o.t;
+      }
+    };
+    std::vector<MeshHit> mesh_hits;
     for (const Triangle& tri : triangles_) {
       TriangleHit h;
       if (!hit_triangle(tri, o, d, h) || !inside(h.t)) continue;
-      const double k = kt(scene_.meshes[tri.mesh].material);
+      const double k = kt(tri.material);
       if (stop_at_first || !(k > 0.0)) {
         result.blocked = true;
         return result;
       }
-      mesh_hits.emplace_back(tri.mesh, h.t);
+      mesh_hits.push_back({tri.kind, tri.shape, h.t, k});
     }
-    // Triangles of one mesh hit at the same point (shared edge or vertex) are one crossing.
+    // Triangles of one mesh (or instance) hit at the same point (shared edge or vertex) are one
+    // crossing.
     std::sort(mesh_hits.begin(), mesh_hits.end());
     constexpr double kSameCrossing = 1e-6;  // in t, i.e. relative to the segment length
     for (size_t i = 0; i < mesh_hits.size(); ++i) {
-      const bool repeat = i > 0 && mesh_hits[i].first == mesh_hits[i - 1].first &&
-                          mesh_hits[i].second - mesh_hits[i - 1].second <= kSameCrossing;
-      if (!repeat) result.transmittance *= kt(scene_.meshes[mesh_hits[i].first].material);
+      const bool repeat = i > 0 && mesh_hits[i].kind == mesh_hits[i - 1].kind &&
+                          mesh_hits[i].shape == mesh_hits[i - 1].shape &&
+                          mesh_hits[i].t - mesh_hits[i - 1].t <= kSameCrossing;
+      if (!repeat) result.transmittance *= mesh_hits[i].kt;
     }
 
     for (const Sphere& s : scene_.spheres) {

@@ -103,10 +103,13 @@ inline constexpr float kSameCrossingT = 1e-6f;
 // exactly at `to` must not count.
 inline constexpr float kSegmentTfar = 1.0f - 0x1p-24f;
 
-// Geometry user data of a triangle mesh.
+// Geometry user data of a triangle mesh, in the top-level scene or in a prototype's scene.
 struct MeshData {
-  uint32_t mesh;  // index into Scene::meshes
-  double kt;
+  uint32_t mesh;  // index into Scene::meshes, or into Scene::prototypes
+  double kt;      // a scene mesh's
+  // A prototype's: kt by top-level geomID (the instance's), since every instance of the
+  // prototype shares this geometry and its user data. Null for scene meshes.
+  const double* kt_by_geometry = nullptr;
 };
 
 // Geometry user data of the single user geometry holding every sphere (primID = sphere index).
@@ -153,11 +156,13 @@ enum class FilterPolicy {
 
 struct GeometryRef {
   ShapeKind kind;
-  uint32_t shape;  // mesh index; unused for the sphere geometry (primID is the sphere)
+  uint32_t shape;  // mesh or instance index; unused for the sphere geometry (primID is the sphere)
 };
 
 // The committed RTCScene of a lmm::Scene: meshes share the scene's buffers, spheres are one double
-// precision user geometry.
+// precision user geometry, and instances are RTC_GEOMETRY_TYPE_INSTANCE geometries over one
+// RTCScene per prototype (two where a prototype has both opaque and semitransparent instances:
+// the filter stays off the opaque ones), which share the prototype's buffers too.
 class SceneBvh {
  public:
   SceneBvh(const Scene& scene, const Device& device, FilterPolicy policy);
@@ -169,16 +174,24 @@ class SceneBvh {
   const GeometryRef& geometry(uint32_t geom_id) const { return geometries_[geom_id]; }
   size_t geometry_count() const { return geometries_.size(); }
   const std::vector<uint32_t>& filtered_meshes() const { return filtered_meshes_; }
+  const std::vector<uint32_t>& filtered_instances() const { return filtered_instances_; }
+  size_t prototype_scene_count() const { return prototype_scenes_.size(); }
   const SphereData::Entry& sphere(uint32_t index) const { return sphere_data_->spheres[index]; }
   double build_seconds() const { return build_seconds_; }
+  // The scene's terms for Embree's closest hit (rh.hit.geomID valid): which mesh, instance or
+  // sphere, and the triangle's barycentrics. t is Embree's float t.
+  SurfaceHit surface_hit(const RTCRayHit& rh) const;
 
  private:
   RTCScene scene_ = nullptr;
-  std::vector<GeometryRef> geometries_;  // by geomID
+  std::vector<GeometryRef> geometries_;  // by top-level geomID
   std::vector<MeshData> mesh_data_;      // stable addresses: reserved before geometries are made
   std::vector<std::vector<float>> padded_positions_;  // copies of meshes lacking the padding float
   std::unique_ptr<SphereData> sphere_data_;
+  std::vector<double> kt_by_geometry_;   // kt of each top-level geometry (instances' read it)
+  std::vector<RTCScene> prototype_scenes_;  // owned; instances hold their own references
   std::vector<uint32_t> filtered_meshes_;
+  std::vector<uint32_t> filtered_instances_;
   double build_seconds_ = 0.0;
 };
 

@@ -1,5 +1,5 @@
-// The per-hit code Embree calls back into: the kt occlusion filter of semitransparent meshes and
-// the double-precision sphere user geometry. Both run inside traversal, for every candidate hit,
+// The per-hit code Embree calls back into: the kt occlusion filter of semitransparent meshes
+// (instanced or not) and the double-precision sphere user geometry. Both run inside traversal, for every candidate hit,
 // so they touch only the ray, the context and their geometry's user data.
 
 #include <algorithm>
@@ -37,14 +37,20 @@ void mesh_transmittance_filter(const RTCFilterFunctionNArguments* args) {
   // occluded(): any surface ends the query, and leaving valid set accepts the hit.
   if (context->mode == QueryMode::AnyHit) return;
 
-  const double kt = static_cast<const MeshData*>(args->geometryUserPtr)->kt;
+  const auto* data = static_cast<const MeshData*>(args->geometryUserPtr);
   const unsigned n = args->N;
   RTCRayN* ray = args->ray;
   RTCHitN* hit = args->hit;
   for (unsigned i = 0; i < n; ++i) {
     if (args->valid[i] != -1) continue;
     RayState& state = context->states[RTCRayN_id(ray, n, i)];
-    const uint32_t geometry = RTCHitN_geomID(hit, n, i);
+    // A prototype's geometry is shared by its instances: the instance (its top-level geomID)
+    // names the crossing and has the material. Top-level geomIDs are unique across meshes and
+    // instances, so one ring serves both.
+    const uint32_t instance = RTCHitN_instID(hit, n, i, 0);
+    const bool instanced = instance != RTC_INVALID_GEOMETRY_ID && data->kt_by_geometry;
+    const uint32_t geometry = instanced ? instance : RTCHitN_geomID(hit, n, i);
+    const double kt = instanced ? data->kt_by_geometry[instance] : data->kt;
     const uint32_t primitive = RTCHitN_primID(hit, n, i);
     const float t = RTCRayN_tfar(ray, n, i);  // Embree puts the candidate's distance in tfar
     if (!state.counted_mesh_crossing(geometry, primitive, t)) {

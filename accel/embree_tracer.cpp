@@ -1,8 +1,7 @@
-// The Embree implementation of RayTracer: device and error handling, the BVH over a lmm::Scene,
-// and the single and batch queries.
+// The Embree implementation of RayTracer: device and error handling and the single and batch
+// queries (the BVH over a lmm::Scene is embree_scene.cpp).
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -93,121 +92,6 @@ void Device::check(const char* operation) const {
 
 namespace {
 
-void validate(const Scene& scene) {
-  const size_t materials = scene.materials.size();
-  for (const TriangleMesh& mesh : scene.meshes) {
-    const std::string name = "mesh \"" + mesh.name + "\": ";
-    if (mesh.material >= materials)
-      throw SceneError(mesh.where, name + "material index out of range");
-    if (mesh.indices.size() % 3 != 0)
-      throw SceneError(mesh.where, name + "index count is not a multiple of 3");
-    if (mesh.vertex_count > std::numeric_limits<uint32_t>::max() ||
-        mesh.triangle_count() > std::numeric_limits<uint32_t>::max())
-      throw SceneError(mesh.where, name + "more than 2^32 vertices or triangles");
-    if (mesh.positions.size() < 3 * mesh.vertex_count)
-      throw SceneError(mesh.where, name + "fewer positions than vertex_count");
-    // Embree reads whatever an index points at: check here rather than crash in traversal.
-    for (uint32_t index : mesh.indices)
-      if (index >= mesh.vertex_count)
-        throw SceneError(mesh.where, name + "vertex index out of range");
-  }
-  for (const Sphere& s : scene.spheres) {
-    if (s.material >= materials) throw SceneError(s.where, "sphere: material index out of range");
-    if (!is_finite(s.centre) || !(s.radius > 0.0) || !std::isfinite(s.radius))
-      throw SceneError(s.where, "sphere: centre must be finite and radius positive");
-  }
-}
-
-// Releases an Embree handle unless ownership was passed on.
-template <class Handle, void (*Release)(Handle)>
-struct Owned {
-  Handle handle;
-  ~Owned() {
-    if (handle) Release(handle);
-  }
-};
-
-}  // namespace
-
-SceneBvh::SceneBvh(const Scene& scene, const Device& device, FilterPolicy policy) {
-  validate(scene);
-  const auto start = std::chrono::steady_clock::now();
-  const RTCDevice dev = device.handle();
-  Owned<RTCScene, rtcReleaseScene> owned_scene{rtcNewScene(dev)};
-  device.check("rtcNewScene");
-  RTCScene rtc_scene = owned_scene.handle;
-  rtcSetSceneBuildQuality(rtc_scene,
-                          RTC_BUILD_QUALITY_MEDIUM);  // HIGH: 3.5x the build, <6 % faster
-
-  auto attach = [&](RTCGeometry geometry, GeometryRef ref) {
-    rtcCommitGeometry(geometry);
-    const unsigned id = rtcAttachGeometry(rtc_scene, geometry);
-    device.check("attaching a geometry");
-    if (id >= geometries_.size()) geometries_.resize(id + 1, GeometryRef{ShapeKind::Mesh, 0});
-    geometries_[id] = ref;
-  };
-
-  mesh_data_.reserve(scene.meshes.size());  // geometry user pointers point into it
-  for (uint32_t m = 0; m < scene.meshes.size(); ++m) {
-    const TriangleMesh& mesh = scene.meshes[m];
-    if (mesh.triangle_count() == 0 || mesh.vertex_count == 0) continue;
-    const float* positions = mesh.positions.data();
-    if (mesh.positions.size() < 3 * mesh.vertex_count + 1) {
-      // Without the padding float Embree's 16-byte load of the last vertex reads past the buffer.
-      std::vector<float>& copy = padded_positions_.emplace_back(mesh.positions);
-      copy.resize(3 * mesh.vertex_count + 1, 0.0f);
-      positions = copy.data();
-    }
-    const double material_kt = scene.materials[mesh.material].kt;
-    const bool filtered = policy == FilterPolicy::AllMeshes ||
-                          (policy == FilterPolicy::Semitransparent && material_kt > 0.0);
-    const double kt = policy == FilterPolicy::AllMeshes && !(material_kt > 0.0) ? 0.5 : material_kt;
-    MeshData& data = mesh_data_.emplace_back(MeshData{m, kt});
-
-    Owned<RTCGeometry, rtcReleaseGeometry> geometry{
-        rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE)};
-    device.check("rtcNewGeometry");
-    rtcSetSharedGeometryBuffer(geometry.handle, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                               positions, 0, 3 * sizeof(float), mesh.vertex_count);
-    rtcSetSharedGeometryBuffer(geometry.handle, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                               mesh.indices.data(), 0, 3 * sizeof(uint32_t), mesh.triangle_count());
-    rtcSetGeometryUserData(geometry.handle, &data);
-    if (filtered) {
-      // Occlusion only: closest-hit queries never need kt, and a filter there would slow them.
-      rtcSetGeometryOccludedFilterFunction(geometry.handle, &mesh_transmittance_filter);
-      filtered_meshes_.push_back(m);
-    }
-    attach(geometry.handle, {ShapeKind::Mesh, m});
-  }
-
-  if (!scene.spheres.empty()) {
-    sphere_data_ = std::make_unique<SphereData>();
-    for (const Sphere& s : scene.spheres)
-      sphere_data_->spheres.push_back(
-          {s.centre.x, s.centre.y, s.centre.z, s.radius, scene.materials[s.material].kt});
-    Owned<RTCGeometry, rtcReleaseGeometry> geometry{rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_USER)};
-    device.check("rtcNewGeometry");
-    rtcSetGeometryUserPrimitiveCount(geometry.handle, unsigned(scene.spheres.size()));
-    rtcSetGeometryUserData(geometry.handle, sphere_data_.get());
-    rtcSetGeometryBoundsFunction(geometry.handle, &sphere_bounds, nullptr);
-    rtcSetGeometryIntersectFunction(geometry.handle, &sphere_intersect);
-    rtcSetGeometryOccludedFunction(geometry.handle, &sphere_occluded);
-    attach(geometry.handle, {ShapeKind::Sphere, 0});
-  }
-
-  rtcCommitScene(rtc_scene);
-  device.check("building the BVH (rtcCommitScene)");
-  scene_ = owned_scene.handle;
-  owned_scene.handle = nullptr;
-  build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-SceneBvh::~SceneBvh() {
-  if (scene_) rtcReleaseScene(scene_);
-}
-
-namespace {
-
 // Largest float <= x and smallest float >= x: the float interval never admits a t the double
 // interval excludes.
 float float_below(double x) {
@@ -290,19 +174,9 @@ class EmbreeTracer final : public RayTracer {
     rtcInitIntersectContext(&context);
     rtcIntersect1(bvh_.handle(), &context, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return result;
-    const GeometryRef& ref = bvh_.geometry(rh.hit.geomID);
-    result.hit = true;
-    result.t = rh.ray.tfar;
-    result.kind = ref.kind;
-    if (ref.kind == ShapeKind::Mesh) {
-      result.shape = ref.shape;
-      result.primitive = rh.hit.primID;
-      result.u = rh.hit.u;
-      result.v = rh.hit.v;
-    } else {
-      result.shape = rh.hit.primID;
-      result.t = refined_sphere_t(bvh_.sphere(rh.hit.primID), ray, result.t);
-    }
+    result = bvh_.surface_hit(rh);
+    if (result.kind == ShapeKind::Sphere)
+      result.t = refined_sphere_t(bvh_.sphere(result.shape), ray, result.t);
     return result;
   }
 
@@ -336,7 +210,10 @@ class EmbreeTracer final : public RayTracer {
 
   std::string name() const override { return "embree"; }
 
-  Stats stats() const override { return {bvh_.geometry_count(), bvh_.filtered_meshes()}; }
+  Stats stats() const override {
+    return {bvh_.geometry_count(), bvh_.filtered_meshes(), bvh_.filtered_instances(),
+            bvh_.prototype_scene_count()};
+  }
 
  private:
   // Runs the segments through the configured batch method; emit(i, occluded, state) per segment.

@@ -104,9 +104,9 @@ bool RefractiveTracer::locate(const Ray& ray, const SurfaceHit& hit, Crossing& c
         exact.t = t1;
     }
   } else {
-    const TriangleMesh& mesh = scene_.meshes[hit.shape];
-    const uint32_t* tri = &mesh.indices[3 * size_t(hit.primitive)];
-    const Vec3 p0 = mesh.vertex(tri[0]), p1 = mesh.vertex(tri[1]), p2 = mesh.vertex(tri[2]);
+    Vec3 corners[3];  // an instance's in world space, in the winding its barycentrics refer to
+    scene_.triangle_corners(hit, corners);
+    const Vec3 p0 = corners[0], p1 = corners[1], p2 = corners[2];
     const Vec3 e1 = p1 - p0, e2 = p2 - p0;
     const Vec3 n = cross(e1, e2);
     const double denom = dot(d, n);
@@ -124,7 +124,7 @@ bool RefractiveTracer::locate(const Ray& ray, const SurfaceHit& hit, Crossing& c
     }
     exact.u = std::clamp(exact.u, 0.0, 1.0);
     exact.v = std::clamp(exact.v, 0.0, 1.0 - exact.u);
-    c.faceted = !mesh.has_normals();
+    c.faceted = !scene_.mesh_of(hit).has_normals();
   }
   const SurfacePoint sp = scene_.surface_at(ray, exact);
   c.t = exact.t;
@@ -175,7 +175,7 @@ void RefractiveTracer::trace(const Vec3& origin, const Vec3& direction, LightRay
     }
     closer_sphere(ray, left_sphere ? int(last.shape) : -1, hit);
     if (!hit.hit) return finish(kInfinity, TraceEnd::Escaped);
-    if (have_last && hit.kind == ShapeKind::Mesh && last.kind == ShapeKind::Mesh &&
+    if (have_last && hit.kind != ShapeKind::Sphere && hit.kind == last.kind &&
         hit.shape == last.shape && hit.primitive == last.primitive) {
       ray.tmin = std::nextafter(std::max(hit.t, ray.tmin), kInfinity);
       continue;

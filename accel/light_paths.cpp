@@ -104,21 +104,34 @@ struct LightPathFinder::Impl {
 };
 
 void LightPathFinder::Impl::collect_refractors() {
-  for (uint32_t i = 0; i < scene.meshes.size(); ++i) {
-    const TriangleMesh& mesh = scene.meshes[i];
-    if (!refracts(scene.materials[mesh.material]) || mesh.vertex_count == 0) continue;
+  // A refracting instance is a refractor like a mesh: the tracer's hits and Scene::surface_at
+  // give its world-space triangles, so only its bounding ball is computed here.
+  auto add_mesh = [&](const TriangleMesh& mesh, const Transform* to_world, RefractorId id,
+                      uint32_t material, const std::string& name) {
+    if (!refracts(scene.materials[material]) || mesh.vertex_count == 0) return;
+    auto vertex = [&](uint32_t v) {
+      return to_world ? to_world->point(mesh.vertex(v)) : mesh.vertex(v);
+    };
     Bounds3 b;
-    for (uint32_t v = 0; v < mesh.vertex_count; ++v) b.extend(mesh.vertex(v));
+    for (uint32_t v = 0; v < mesh.vertex_count; ++v) b.extend(vertex(v));
     Refractor r;
-    r.id = {ShapeKind::Mesh, i};
+    r.id = id;
     r.centre = b.centre();
     for (uint32_t v = 0; v < mesh.vertex_count; ++v)
-      r.radius = std::max(r.radius, length(mesh.vertex(v) - r.centre));
+      r.radius = std::max(r.radius, length(vertex(v) - r.centre));
     r.radius = r.radius * (1.0 + 1e-6) + 1e-9 * tracer.scale();
-    r.eta = scene.materials[mesh.material].eta;
-    r.name = mesh.name;
+    r.eta = scene.materials[material].eta;
+    r.name = name;
     r.faceted = !mesh.has_normals();
     refractors.push_back(r);
+  };
+  for (uint32_t i = 0; i < scene.meshes.size(); ++i)
+    add_mesh(scene.meshes[i], nullptr, {ShapeKind::Mesh, i}, scene.meshes[i].material,
+             scene.meshes[i].name);
+  for (uint32_t i = 0; i < scene.instances.size(); ++i) {
+    const MeshInstance& instance = scene.instances[i];
+    add_mesh(scene.prototypes[instance.prototype], &instance.object_to_world,
+             {ShapeKind::Instance, i}, instance.material, instance.name);
   }
   for (uint32_t i = 0; i < scene.spheres.size(); ++i) {
     const Sphere& s = scene.spheres[i];
@@ -376,9 +389,11 @@ double LightPathFinder::build_seconds() const { return impl_->build_seconds; }
 const LightPathOptions& LightPathFinder::options() const { return impl_->options; }
 
 std::vector<std::string> LightPathFinder::faceted_refractors() const {
+  // Once per name: the instances of one faceted mesh are one warning, not one per placement.
   std::vector<std::string> names;
   for (const Refractor& r : impl_->refractors)
-    if (r.faceted) names.push_back(r.name);
+    if (r.faceted && std::find(names.begin(), names.end(), r.name) == names.end())
+      names.push_back(r.name);
   return names;
 }
 

@@ -179,12 +179,7 @@ class Harness {
           RTCRayHit rh = camera_.ray(x, y);
           rtcIntersect1(plain_.handle(), &context, &rh);
           if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
-          const embree::GeometryRef& g = plain_.geometry(rh.hit.geomID);
-          SurfaceHit& s = hits[size_t(y) * w + x];
-          s = {true,          rh.ray.tfar,
-               g.kind,        g.kind == ShapeKind::Mesh ? g.shape : rh.hit.primID,
-               rh.hit.primID, rh.hit.u,
-               rh.hit.v};
+          hits[size_t(y) * w + x] = plain_.surface_hit(rh);
         }
     });
     device_.check("tracing primary rays");

@@ -49,11 +49,16 @@ class RayTracer {
 
   // How the tracer mapped the scene; for tests and diagnostics.
   struct Stats {
-    size_t geometries =
-        0;  // backend geometries (Embree: one per non-empty mesh, one for all spheres)
+    // Backend top-level geometries (Embree: one per non-empty mesh, one for all spheres, one per
+    // instance).
+    size_t geometries = 0;
     // Meshes carrying the kt occlusion filter. Only semitransparent meshes may: a filter slows the
     // packet kernels of the whole scene. Spheres handle kt in their own callbacks.
     std::vector<uint32_t> filtered_meshes;
+    std::vector<uint32_t> filtered_instances;  // instances traced through a filtered prototype
+    // Prototype BVHs built (Embree: one per instanced mesh, two if it has instances both opaque
+    // and semitransparent).
+    size_t prototype_scenes = 0;
   };
   virtual Stats stats() const { return {}; }
 };
@@ -83,10 +88,11 @@ struct AccelOptions {
   std::string embree_config;
 };
 
-// One BVH (build quality MEDIUM) over all meshes and spheres of the scene. Spheres are exact
-// analytic spheres in double precision, also for rays that start inside. Occlusion filters that
-// multiply kt are installed on semitransparent geometry only. The scene must outlive the tracer
-// (vertex and index buffers are shared, not copied).
+// One BVH (build quality MEDIUM) over all meshes, instances and spheres of the scene; instances
+// are a two-level BVH (each prototype's BVH built once, placed by its transforms). Spheres are
+// exact analytic spheres in double precision, also for rays that start inside. Occlusion filters
+// that multiply kt are installed on semitransparent geometry only. The scene must outlive the
+// tracer (vertex and index buffers are shared, not copied).
 std::unique_ptr<RayTracer> make_embree_tracer(const Scene& scene, const AccelOptions& options = {});
 
 // Tests every primitive for every ray, in double precision. The oracle for tests.

@@ -198,13 +198,26 @@ uint64_t light_mesh_key(const Scene& scene, const Lattice& lattice, std::string_
   };
   h.value(uint64_t(scene.lights.size()));
   for (const PointLight& l : scene.lights) h.value(l.position);
-  h.value(uint64_t(scene.meshes.size()));
-  for (const TriangleMesh& m : scene.meshes) {
+  auto geometry = [&](const TriangleMesh& m) {
     h.value(uint64_t(m.vertex_count));
     h.bytes(m.positions.data(), std::min(m.positions.size(), 3 * m.vertex_count) * sizeof(float));
     h.value(uint64_t(m.indices.size()));
     h.bytes(m.indices.data(), m.indices.size() * sizeof(uint32_t));
+  };
+  h.value(uint64_t(scene.meshes.size()));
+  for (const TriangleMesh& m : scene.meshes) {
+    geometry(m);
     material(m.material);
+  }
+  // Each prototype once, then each placement: a thousand instances hash a thousand transforms.
+  h.value(uint64_t(scene.prototypes.size()));
+  for (const TriangleMesh& m : scene.prototypes) geometry(m);
+  h.value(uint64_t(scene.instances.size()));
+  for (const MeshInstance& instance : scene.instances) {
+    h.value(instance.prototype);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c) h.value(instance.object_to_world.m(r, c));
+    material(instance.material);
   }
   h.value(uint64_t(scene.spheres.size()));
   for (const Sphere& s : scene.spheres) {

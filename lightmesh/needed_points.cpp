@@ -133,11 +133,11 @@ class Searcher {
         lattice_(lattice),
         need2_(sq(needed_distance(lattice))),
         near_(near_distance(scene, lattice)),
-        near2_(sq(near_)) {
-    for (const TriangleMesh& mesh : scene.meshes) {
-      mesh_first_.push_back(triangle_count_);
-      triangle_count_ += uint32_t(mesh.triangle_count());
-    }
+        near2_(sq(near_)),
+        triangles_(scene) {
+    if (triangles_.size() + scene.spheres.size() >= UINT32_MAX)
+      throw UsageError("light mesh: the scene renders 2^32 primitives or more");
+    triangle_count_ = uint32_t(triangles_.size());
     groups_ = group_surfaces(scene);
   }
 
@@ -190,14 +190,8 @@ class Searcher {
  private:
   static double sq(double x) { return x * x; }
 
-  void triangle(uint32_t global, Vec3 v[3]) const {
-    const size_t m = size_t(std::upper_bound(mesh_first_.begin(), mesh_first_.end(), global) -
-                            mesh_first_.begin()) -
-                     1;
-    const TriangleMesh& mesh = scene_.meshes[m];
-    const uint32_t* idx = &mesh.indices[3 * size_t(global - mesh_first_[m])];
-    for (int i = 0; i < 3; ++i) v[i] = mesh.vertex(idx[i]);
-  }
+  // Instances' triangles are transformed here, one at a time, never copied for the scene.
+  void triangle(uint32_t global, Vec3 v[3]) const { triangles_.corners(global, v); }
 
   // Reports lattice point k for a primitive of `group`; squared_distance() is called only if
   // the report can change the point.
@@ -324,8 +318,8 @@ class Searcher {
   const Scene& scene_;
   const Lattice& lattice_;
   double need2_, near_, near2_;
+  SceneTriangles triangles_;
   uint32_t triangle_count_ = 0;
-  std::vector<uint32_t> mesh_first_;
   SurfaceGroups groups_;
 };
 

@@ -48,30 +48,6 @@ TrianglePlane plane_of(const Vec3 v[3], double scale) {
   return p;
 }
 
-// The triangles of all meshes under one global index, in scene order.
-class Triangles {
- public:
-  explicit Triangles(const Scene& scene) : scene_(scene) {
-    for (const TriangleMesh& mesh : scene.meshes) {
-      first_.push_back(count_);
-      count_ += mesh.triangle_count();
-    }
-  }
-  size_t count() const { return count_; }
-  void get(size_t global, Vec3 v[3]) const {
-    const size_t m =
-        size_t(std::upper_bound(first_.begin(), first_.end(), global) - first_.begin()) - 1;
-    const TriangleMesh& mesh = scene_.meshes[m];
-    const uint32_t* idx = &mesh.indices[3 * (global - first_[m])];
-    for (int i = 0; i < 3; ++i) v[i] = mesh.vertex(idx[i]);
-  }
-
- private:
-  const Scene& scene_;
-  std::vector<size_t> first_;
-  size_t count_ = 0;
-};
-
 double max_deviation(const Vec3 v[3], const Vec3& normal, double offset) {
   double dev = 0.0;
   for (int i = 0; i < 3; ++i) dev = std::max(dev, std::abs(dot(normal, v[i]) - offset));
@@ -95,17 +71,17 @@ double coordinate_scale(const Scene& scene) {
 SurfaceGroups group_surfaces(const Scene& scene) {
   const double scale = coordinate_scale(scene);
   const double deviation_limit = scale * std::ldexp(1.0, -20);
-  const Triangles tris(scene);
+  const SceneTriangles tris(scene);
 
   // (bucket, index) pairs, 16 bytes per triangle, sorted: each bucket's triangles in order.
   struct Entry {
     uint64_t bucket;
     uint32_t index;
   };
-  std::vector<Entry> entries(tris.count());
-  tbb::parallel_for(size_t(0), tris.count(), [&](size_t t) {
+  std::vector<Entry> entries(tris.size());
+  tbb::parallel_for(size_t(0), tris.size(), [&](size_t t) {
     Vec3 v[3];
-    tris.get(t, v);
+    tris.corners(t, v);
     const TrianglePlane p = plane_of(v, scale);
     entries[t] = {p.valid ? p.bucket : UINT64_MAX, uint32_t(t)};
   });
@@ -148,7 +124,7 @@ SurfaceGroups group_surfaces(const Scene& scene) {
         }
       }
       Vec3 v[3];
-      tris.get(entries[k].index, v);
+      tris.corners(entries[k].index, v);
       const TrianglePlane p = plane_of(v, scale);
       if (!p.valid) continue;  // the degenerate triangles' bucket
       for (size_t g = 0; g < bucket_groups.size() && local[k] == kNoGroup; ++g) {
@@ -175,7 +151,7 @@ SurfaceGroups group_surfaces(const Scene& scene) {
     throw UsageError("scene has too many distinct triangle planes (>= 2^32)");
   out.planes.reserve(offset[chunks]);
   for (auto& p : chunk_planes) out.planes.insert(out.planes.end(), p.begin(), p.end());
-  out.triangle.assign(tris.count(), kNoGroup);
+  out.triangle.assign(tris.size(), kNoGroup);
   tbb::parallel_for(size_t(0), chunks, [&](size_t c) {
     for (size_t k = starts[c]; k < starts[c + 1]; ++k)
       if (local[k] != kNoGroup) out.triangle[entries[k].index] = uint32_t(offset[c] + local[k]);
@@ -188,7 +164,7 @@ SoleSurfaceTable number_sole_surfaces(const Scene& scene, const SurfaceGroups& g
                                       std::span<const uint32_t> used) {
   const double scale = coordinate_scale(scene);
   const size_t triangles = groups.triangle.size();
-  const Triangles tris(scene);
+  const SceneTriangles tris(scene);
   // Area and tolerance of each used plane group, computing those of single-triangle groups
   // exactly as group_surfaces() would have.
   std::vector<SurfaceGroups::Plane> plane(used.size());
@@ -197,7 +173,7 @@ SoleSurfaceTable number_sole_surfaces(const Scene& scene, const SurfaceGroups& g
     plane[i] = groups.planes[used[i]];
     if (plane[i].area == SurfaceGroups::kSingle) {
       Vec3 v[3];
-      tris.get(plane[i].first, v);
+      tris.corners(plane[i].first, v);
       const TrianglePlane p = plane_of(v, scale);
       plane[i].tolerance = max_deviation(v, p.normal, p.offset);
       plane[i].area = p.area;
@@ -227,7 +203,7 @@ SoleSurfaceTable number_sole_surfaces(const Scene& scene, const SurfaceGroups& g
     SoleSurface s;
     if (g < groups.planes.size()) {
       Vec3 v[3];
-      tris.get(groups.planes[g].first, v);
+      tris.corners(groups.planes[g].first, v);
       const TrianglePlane p = plane_of(v, scale);  // the group's reference plane
       s.kind = SoleSurface::Kind::Plane;
       s.normal = p.normal;

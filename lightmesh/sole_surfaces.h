@@ -30,7 +30,7 @@ struct SurfaceGroups {
   // The area of a group of one triangle, nearly every group of a fine mesh: its area and
   // tolerance are those of that triangle and its own plane, computed only if the group is used.
   static constexpr double kSingle = -1.0;
-  std::vector<uint32_t> triangle;  // group per triangle (meshes in scene order), or kNoGroup
+  std::vector<uint32_t> triangle;  // group per SceneTriangles index, or kNoGroup
   std::vector<Plane> planes;       // group ids [0, planes.size())
   size_t sphere_count = 0;         // group id planes.size() + i is sphere i
 

@@ -40,7 +40,10 @@ RenderJobResult run_render_job(const Scene& scene, const RenderJobOptions& optio
   record("min_weight", scene.render.min_weight);
   record("threads", int64_t(tbb::global_control::active_value(
                         tbb::global_control::max_allowed_parallelism)));
+  // As rendered, and as stored: instancing stores a repeated mesh once.
   record("triangles", uint64_t(scene.triangle_count()));
+  record("stored_triangles", uint64_t(scene.stored_triangle_count()));
+  if (!scene.instances.empty()) record("instances", uint64_t(scene.instances.size()));
   record("spheres", uint64_t(scene.spheres.size()));
   record("lights", uint64_t(scene.lights.size()));
   if (options.method == "lmm") {

@@ -161,23 +161,23 @@ const LoadedPrototypes& prototypes_of(const MeshFile& f, ShapeContext& context, 
 Transform read_placement(const JsonValue& steps, const Transform& outer,
                          const Bounds3& object_bounds) {
   const Transform t = outer * parse_transform(steps);
+  auto in_float_range = [](double x) { return std::abs(x) <= FLT_MAX; };  // false for NaN
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 4; ++c)
-      if (!std::isfinite(float(t.m(r, c))))
-        fail(steps, "the transform is not finite in single precision (entry [" +
-                        std::to_string(r) + "][" + std::to_string(c) + "] is " +
-                        std::to_string(t.m(r, c)) + ")");
+      if (!in_float_range(t.m(r, c)))
+        fail(steps, "the transform is not finite in single precision (row " + std::to_string(r) +
+                        ", column " + std::to_string(c) + ")");
   const double det = t.determinant();
-  if (!(std::abs(det) >= FLT_MIN) || !std::isfinite(float(det)))
-    fail(steps, "the transform is singular or not finite (determinant " + std::to_string(det) +
-                    ")");
+  if (!(std::abs(det) >= FLT_MIN) || !in_float_range(det))
+    fail(steps, "the transform is singular or not finite in single precision (determinant " +
+                    std::to_string(det) + ")");
   for (int corner = 0; corner < 8; ++corner) {
     const Vec3 p{corner & 1 ? object_bounds.hi.x : object_bounds.lo.x,
                  corner & 2 ? object_bounds.hi.y : object_bounds.lo.y,
                  corner & 4 ? object_bounds.hi.z : object_bounds.lo.z};
     const Vec3 q = t.point(p);
     for (int k = 0; k < 3; ++k)
-      if (!(std::abs(q[k]) <= FLT_MAX))
+      if (!in_float_range(q[k]))
         fail(steps, "the transform moves the mesh out of single-precision range");
   }
   return t;

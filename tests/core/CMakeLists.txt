@@ -2,6 +2,7 @@ lmm_test(core_scene_tests SOURCES
   json_test.cpp
   scene_loader_test.cpp
   shapes_test.cpp
+  instances_test.cpp
   mesh_loader_test.cpp
   LIBS lmm_core)
 lmm_test(core_image_tests SOURCES

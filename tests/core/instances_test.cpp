@@ -1,0 +1,188 @@
+// The "instances" shape: loading, its errors, and instance geometry against transformed copies.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "core/mesh_generator.h"
+#include "core/shapes.h"
+#include "core/transform.h"
+#include "tests/core/scene_test_support.h"
+
+namespace lmm {
+namespace {
+
+using namespace lmm::test;
+
+std::string instances_shape(const std::string& rest) {
+  return one_shape(R"({"type": "instances", "file": "quad.ply", )" + rest + "}");
+}
+
+TEST(Instances, ParseIntoOnePrototypeAndOneInstancePerTransform) {
+  TempDir tmp;
+  tmp.write("quad.ply", small_ply());
+  std::vector<std::string> warnings;
+  SceneLoadOptions options;
+  options.on_warning = [&](const SourceLocation& where, const std::string& message) {
+    warnings.push_back(where.to_string() + ": " + message);
+  };
+  const std::string text = instances_shape(R"("material": "glass", "name": "tiles",
+      "transforms": [[{"translate": [0, 0, 7]}],
+                     [{"scale": [-1, 1, 1]}, {"translate": [3, 0, 0]}],
+                     []],
+      "transform": [{"translate": [0, 1, 0]}])");
+  const Scene s = parse(text, tmp.dir(), options);
+  EXPECT_TRUE(s.meshes.empty());
+  ASSERT_EQ(s.prototypes.size(), 1u);
+  ASSERT_EQ(s.instances.size(), 3u);
+  EXPECT_EQ(s.prototypes[0].triangle_count(), 2u);  // the zero-area triangle is dropped once
+  EXPECT_EQ(s.stored_triangle_count(), 2u);
+  EXPECT_EQ(s.triangle_count(), 6u);
+  EXPECT_TRUE(s.has_semitransparent_surfaces());
+  for (const MeshInstance& instance : s.instances) {
+    EXPECT_EQ(instance.name, "tiles");
+    EXPECT_EQ(instance.material, 1u);
+    EXPECT_EQ(instance.prototype, 0u);
+  }
+  // Each placement's steps, then the shape's "transform".
+  EXPECT_EQ(s.instances[0].object_to_world.point({1, 1, 0}), Vec3(1, 2, 7));
+  EXPECT_EQ(s.instances[1].object_to_world.point({1, 1, 0}), Vec3(2, 2, 0));
+  EXPECT_TRUE(s.instances[1].object_to_world.flips_orientation());
+  EXPECT_EQ(s.instances[2].object_to_world.point({1, 1, 0}), Vec3(1, 2, 0));
+  const Bounds3 b = s.bounds();
+  EXPECT_EQ(b.lo, Vec3(0, 1, 0));
+  EXPECT_EQ(b.hi, Vec3(3, 2, 7));
+  // An instance's place in the file is its own transform list.
+  const auto [line, column] = locate(text, "[{\"scale\"");
+  EXPECT_EQ(s.instances[1].where.line, line);
+  EXPECT_EQ(s.instances[1].where.column, column);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("dropped 1 zero-area triangles of 3 in mesh \"quad.ply\""),
+            std::string::npos);
+}
+
+TEST(Instances, ShapesNamingOneFileShareItsPrototype) {
+  TempDir tmp;
+  tmp.write("quad.ply", small_ply());
+  const std::string one =
+      R"({"type": "instances", "file": "quad.ply", "material": "white", "transforms": [[]]})";
+  const std::string other =
+      R"({"type": "instances", "file": "./quad.ply", "material": "glass", "transforms": [[], []]})";
+  const std::string flat =
+      R"({"type": "instances", "file": "quad.ply", "material": "glass", "smooth": false, "transforms": [[]]})";
+  const Scene s = parse(scene_with(kWhite + "\n\"shapes\": [" + one + ", " + other + ", " + flat +
+                                   "]"),
+                        tmp.dir());
+  // "smooth": false is other geometry (no vertex normals), so it is a prototype of its own.
+  EXPECT_EQ(s.prototypes.size(), 2u);
+  ASSERT_EQ(s.instances.size(), 4u);
+  EXPECT_EQ(s.instances[0].material, 0u);
+  EXPECT_EQ(s.instances[1].material, 1u);
+  EXPECT_EQ(s.instances[1].prototype, 0u);
+  EXPECT_EQ(s.instances[3].prototype, 1u);
+  EXPECT_EQ(s.stored_triangle_count(), 4u);
+  EXPECT_EQ(s.triangle_count(), 8u);
+}
+
+TEST(Instances, ErrorsPointAtTheOffendingValue) {
+  TempDir tmp;
+  tmp.write("quad.ply", small_ply());
+  auto error = [&](const std::string& rest, const std::string& message, const std::string& at) {
+    expect_error(instances_shape(rest), message, at, tmp.dir());
+  };
+  error(R"("material": "white", "transfroms": [[]])",
+        "unknown key 'transfroms' in instances (did you mean 'transforms'?)", "\"transfroms\"");
+  error(R"("material": "white", "transforms": [])", "'transforms' must list at least one placement",
+        "[]}");
+  error(R"("material": "white")", "missing key 'transforms' in instances",
+        "{\"type\": \"instances\"");
+  error(R"("transforms": [[]])", "missing key 'material' in instances", "{\"type\": \"instances\"");
+  error(R"("material": "white", "transforms": [[], [{"scale": [1, 0, 1]}]])",
+        "'scale' must be non-zero on every axis", "[1, 0, 1]");
+  error(R"("material": "white", "transforms": [[{"matrix": [1,0,0,0, 0,1,0,0, 1,0,0,0, 0,0,0,1]}]])",
+        "'matrix' is singular", "[1,0,0,0,");
+  // Each step is invertible in double, the whole placement is singular in float.
+  error(R"("material": "white", "transforms": [[{"scale": 1e-15}, {"scale": 1e-1}]])",
+        "the transform is singular or not finite", "[{\"scale\": 1e-15}");
+  error(R"("material": "white", "transforms": [[], [{"translate": [0, 1e39, 0]}]])",
+        "the transform is not finite in single precision", "[{\"translate\"");
+  error(R"("material": "white", "transforms": [[{"scale": [3e38, 1e-38, 1]}, {"translate": [2e38, 0, 0]}]])",
+        "moves the mesh out of single-precision range", "[{\"scale\": [3e38");
+  error(R"("material": "white", "transforms": [{"translate": [1, 0, 0]}])",
+        "expected an array for 'transform'", "{\"translate\"");
+  expect_error(one_shape(R"({"type": "instances", "file": "none.ply", "material": "white",
+                         "transforms": [[]]})"),
+               "mesh file \"none.ply\" not found", "\"none.ply\"", tmp.dir());
+}
+
+// A transform with rotation, non-uniform scale and (optionally) a mirror.
+Transform placement(bool mirrored) {
+  return Transform::translate({0.3, -1.2, 4}) * Transform::rotate({1, 2, 0.5}, 37) *
+         Transform::scale({mirrored ? -1.7 : 1.7, 0.6, 1.1});
+}
+
+// An instance's surface points are those of the mesh transformed into a copy (transform_mesh,
+// which re-winds mirrored copies), at the same hit point.
+TEST(Instances, SurfacePointsMatchTheTransformedCopy) {
+  for (const bool smooth : {true, false}) {
+    for (const bool mirrored : {false, true}) {
+      Scene scene;
+      scene.materials.push_back(Material{});
+      TriangleMesh mesh = make_uv_sphere({0.2, 0.1, -0.3}, 0.8, 9, 5);
+      if (!smooth) mesh.normals.clear();
+      scene.prototypes.push_back(mesh);
+      scene.instances.push_back({"i", 0, 0, placement(mirrored), {}});
+      transform_mesh(mesh, placement(mirrored));
+      scene.meshes.push_back(mesh);
+      std::mt19937_64 rng(7);
+      std::uniform_real_distribution<double> unit(0.0, 1.0);
+      for (uint32_t t = 0; t < mesh.triangle_count(); ++t) {
+        double u = unit(rng), v = unit(rng);
+        if (u + v > 1.0) u = 1.0 - u, v = 1.0 - v;
+        const SurfaceHit instance_hit{true, 1.0, ShapeKind::Instance, 0, t, u, v};
+        // The copy's triangle has corners 1 and 2 swapped when mirrored.
+        const SurfaceHit copy_hit{true, 1.0, ShapeKind::Mesh, 0, t, mirrored ? v : u,
+                                  mirrored ? u : v};
+        const Ray ray{{0, 0, -10}, {0, 0, 1}};
+        const SurfacePoint a = scene.surface_at(ray, instance_hit);
+        const SurfacePoint b = scene.surface_at(ray, copy_hit);
+        ASSERT_LT(length(a.position - b.position), 1e-6) << t;
+        ASSERT_GT(dot(a.geometric_normal, b.geometric_normal), 1.0 - 1e-9) << t;
+        ASSERT_GT(dot(a.shading_normal, b.shading_normal), 1.0 - 1e-9) << t;
+        ASSERT_NEAR(a.error_scale, b.error_scale, 1e-6);
+        // Outward: away from the sphere's centre.
+        const Vec3 centre = placement(mirrored).point({0.2, 0.1, -0.3});
+        ASSERT_GT(dot(a.geometric_normal, a.position - centre), 0.0) << t;
+      }
+    }
+  }
+}
+
+TEST(Instances, SceneTrianglesListMeshesThenInstancesInWorldSpace) {
+  Scene scene;
+  scene.materials.push_back(Material{});
+  scene.meshes.push_back(make_quad({0, 0, 0}, {1, 0, 0}, {0, 1, 0}));
+  scene.prototypes.push_back(make_box({0, 0, 0}, {1, 1, 1}));
+  for (int i = 0; i < 3; ++i)
+    scene.instances.push_back({"box", 0, 0, Transform::translate({10.0 * (i + 1), 0, 0}), {}});
+  const SceneTriangles triangles(scene);
+  ASSERT_EQ(triangles.size(), 2u + 3u * 12u);
+  EXPECT_EQ(triangles.size(), scene.triangle_count());
+  Vec3 v[3];
+  triangles.corners(1, v);
+  EXPECT_EQ(v[2], Vec3(0, 1, 0));
+  for (int i = 0; i < 3; ++i) {
+    triangles.corners(2 + 12 * size_t(i) + 5, v);
+    Vec3 w[3];
+    scene.triangle_corners({true, 0, ShapeKind::Instance, uint32_t(i), 5, 0, 0}, w);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(v[k], w[k]);
+      EXPECT_GE(v[k].x, 10.0 * (i + 1));
+      EXPECT_LE(v[k].x, 10.0 * (i + 1) + 1);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace lmm

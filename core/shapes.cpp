@@ -80,6 +80,21 @@ size_t remove_degenerate_triangles(TriangleMesh& mesh) {
   return count - kept;
 }
 
+void flatten_instances(Scene& scene) {
+  scene.meshes.reserve(scene.meshes.size() + scene.instances.size());
+  for (const MeshInstance& instance : scene.instances) {
+    TriangleMesh mesh = scene.prototypes[instance.prototype];
+    mesh.name = instance.name;
+    mesh.material = instance.material;
+    mesh.where = instance.where;
+    transform_mesh(mesh, instance.object_to_world);
+    remove_degenerate_triangles(mesh);
+    if (mesh.triangle_count() > 0) scene.meshes.push_back(std::move(mesh));
+  }
+  scene.instances.clear();
+  scene.prototypes.clear();
+}
+
 std::string resolve_scene_path(const std::string& base_dir, const std::string& file) {
   const fs::path p(file);
   const fs::path full = p.is_absolute() ? p : fs::path(base_dir) / p;

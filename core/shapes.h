@@ -32,6 +32,12 @@ void transform_mesh(TriangleMesh& mesh, const Transform& transform);
 // ray tracer sees) and returns how many were removed. Vertices are left as they are.
 size_t remove_degenerate_triangles(TriangleMesh& mesh);
 
+// Replaces every instance by a transformed copy of its prototype, appended to Scene::meshes
+// (with the instance's name, material and location; zero-area triangles dropped, as the loader
+// drops a transformed mesh's), and removes the prototypes: the scene as it would be without
+// instancing, for comparisons of memory, time and images.
+void flatten_instances(Scene& scene);
+
 // A path from a scene file made absolute against the scene's directory, lexically normalised.
 std::string resolve_scene_path(const std::string& base_dir, const std::string& file);
 

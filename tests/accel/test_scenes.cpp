@@ -121,6 +121,31 @@ Scene random_scene(uint64_t seed, int triangles, int spheres, double semitranspa
   return scene;
 }
 
+Scene random_instanced_scene(uint64_t seed, int prototype_triangles, int placements, int spheres,
+                             double semitransparent_fraction) {
+  Scene scene = random_scene(seed, prototype_triangles, spheres, semitransparent_fraction);
+  std::mt19937_64 rng(seed + 1000);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const std::vector<uint32_t> materials = [&] {
+    std::vector<uint32_t> m;
+    for (const TriangleMesh& mesh : scene.meshes) m.push_back(mesh.material);
+    return m;
+  }();
+  scene.prototypes = std::move(scene.meshes);
+  scene.meshes.clear();
+  for (uint32_t p = 0; p < scene.prototypes.size(); ++p)
+    for (int k = 0; k < placements; ++k) {
+      const Vec3 scale{0.3 + 0.4 * u(rng), 0.3 + 0.4 * u(rng), 0.3 + 0.4 * u(rng)};
+      const Transform t = Transform::translate(random_in_box(rng, {-1, -1, -1}, {1, 1, 1})) *
+                          Transform::rotate(random_unit(rng), 360.0 * u(rng)) *
+                          Transform::scale(k % 2 ? Vec3{-scale.x, scale.y, scale.z} : scale);
+      const uint32_t material = materials[(p + size_t(k)) % materials.size()];
+      scene.instances.push_back({numbered("instance", scene.instances.size()), p, material, t, {}});
+    }
+  add_quad(scene, {-1.2, -1.1, -1.3}, {2.5, 0.1, 0}, {0, 0.2, 2.4}, materials[0]);
+  return scene;
+}
+
 Scene scaled(const Scene& scene, double s) {
   Scene out = scene;
   for (TriangleMesh& mesh : out.meshes)

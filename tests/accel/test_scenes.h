@@ -33,6 +33,13 @@ uint32_t add_sphere(Scene& scene, const Vec3& centre, double radius, uint32_t ma
 // the shapes is semitransparent with kt in [0.2, 0.9].
 Scene random_scene(uint64_t seed, int triangles, int spheres, double semitransparent_fraction);
 
+// random_scene(seed, prototype_triangles, spheres, ...) with its meshes turned into prototypes,
+// each placed `placements` times by a random transform (rotation, non-uniform scale 0.3-0.7,
+// translation in [-1, 1]^3; every other placement mirrored), each instance with a material
+// picked as random_scene picks them. One more mesh stays a plain mesh.
+Scene random_instanced_scene(uint64_t seed, int prototype_triangles, int placements, int spheres,
+                             double semitransparent_fraction);
+
 // Every coordinate and radius multiplied by s.
 Scene scaled(const Scene& scene, double s);
 

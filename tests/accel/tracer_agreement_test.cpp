@@ -32,7 +32,7 @@ bool same_distance(const Ray& ray, double a, double b, double tolerance = 1e-5) 
 // relative perpendicular distance (sphere silhouettes): near a boundary float and double may
 // legitimately disagree on hit versus miss.
 bool near_boundary(const Scene& scene, const Ray& ray, const SurfaceHit& h) {
-  if (h.kind == ShapeKind::Mesh) return std::min({h.u, h.v, 1.0 - h.u - h.v}) < 1e-5;
+  if (h.kind != ShapeKind::Sphere) return std::min({h.u, h.v, 1.0 - h.u - h.v}) < 1e-5;
   const Sphere& s = scene.spheres[h.shape];
   const Vec3 d = normalize(ray.direction);
   const Vec3 f = ray.origin - s.centre;
@@ -68,7 +68,8 @@ Agreement compare(const Scene& scene, const std::vector<Ray>& rays) {
       ++a.ties;  // same distance, another primitive: a shared edge or an intersection line
       continue;
     }
-    if (e.kind == ShapeKind::Mesh && (std::abs(e.u - b.u) > 1e-4 || std::abs(e.v - b.v) > 1e-4))
+    if (e.kind != ShapeKind::Sphere &&
+        (std::abs(e.u - b.u) > 1e-4 || std::abs(e.v - b.v) > 1e-4))
       ++a.bad;
   }
   return a;
@@ -88,6 +89,26 @@ TEST(TracerAgreement, ClosestHitsMatchBruteForceOnSpheresAndTriangles) {
   EXPECT_GT(a.hits, 8000);
   EXPECT_EQ(a.bad, 0);
   EXPECT_LT(a.boundary + a.ties, 20);
+}
+
+// Instances (rotated, scaled non-uniformly, half of them mirrored) through Embree's two-level BVH
+// against the oracle's world-space copies: same instance, same prototype triangle, same
+// barycentrics.
+TEST(TracerAgreement, ClosestHitsMatchBruteForceOnInstances) {
+  const Scene scene = test::random_instanced_scene(5, 400, 6, 40, 0.5);
+  ASSERT_EQ(scene.instances.size(), 30u);
+  const Agreement a = compare(scene, test::random_rays(6, 20000));
+  EXPECT_GT(a.hits, 5000);
+  EXPECT_EQ(a.bad, 0);
+  EXPECT_LT(a.boundary + a.ties, 20);
+  // The hits are spread over the instances, not all on one.
+  const auto tracer = make_embree_tracer(scene);
+  std::vector<int> per_instance(scene.instances.size(), 0);
+  for (const Ray& ray : test::random_rays(7, 5000)) {
+    const SurfaceHit h = tracer->intersect(ray);
+    if (h.hit && h.kind == ShapeKind::Instance) ++per_instance[h.shape];
+  }
+  for (size_t i = 0; i < per_instance.size(); ++i) EXPECT_GT(per_instance[i], 0) << i;
 }
 
 TEST(TracerAgreement, ReportsSphereIndexAndMeshLocalPrimitive) {

@@ -5,4 +5,5 @@ lmm_test(integrators_tests SOURCES
   refracted_test.cpp
   view_points_test.cpp
   shading_test.cpp
+  instancing_test.cpp
   LIBS lmm_integrators)

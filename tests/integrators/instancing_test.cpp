@@ -1,0 +1,104 @@
+// A scene written with instances renders as the same scene with transformed copies, in RRTA and
+// LMM, straight and refracted: opaque ellipsoids (non-uniform scale: normals by the inverse
+// transpose), a semitransparent non-refracting instance (the kt filter), and faceted glass, once
+// mirrored (negative determinant: the faces must stay outward, or refraction turns inside out).
+
+#include <gtest/gtest.h>
+
+#include "core/mesh_generator.h"
+#include "core/shapes.h"
+#include "integrators/render_job.h"
+#include "test_scenes.h"
+
+namespace lmm {
+namespace {
+
+using test::rmse;
+
+Scene instanced_scene() {
+  Scene scene;
+  scene.name = "instances";
+  scene.camera.eye = {0, 5, -9};
+  scene.camera.look_at = {0, 0.8, 0};
+  scene.camera.vertical_fov_degrees = 40;
+  scene.camera.width = 72;
+  scene.camera.height = 54;
+  scene.lights.push_back({{-3, 9, -2}, Rgb(110.0), Falloff::InverseSquare});
+  scene.lights.push_back({{4, 6, -5}, Rgb(40.0), Falloff::InverseSquare});
+  const uint32_t floor = test::add_material(scene, Material{"floor", Rgb(1.0), 0.8});
+  const uint32_t red = test::add_material(scene, Material{"red", Rgb(0.9, 0.3, 0.2), 0.7, 0.3, 40});
+  const uint32_t veil = test::add_material(
+      scene, Material{"veil", Rgb(0.6, 0.9, 0.6), 0.3, 0.2, 30, 0.0, 0.6, 1.0});
+  const uint32_t glass = test::add_material(
+      scene, Material{"glass", Rgb(0.9, 0.95, 1.0), 0.1, 0.4, 80, 0.1, 0.7, 1.5});
+  test::add_box(scene, {-6, -0.5, -6}, {6, 0, 6}, floor);
+
+  scene.prototypes.push_back(make_uv_sphere({0, 0, 0}, 1.0, 24, 12));  // smooth
+  // Faceted and lopsided (the pole is off-centre), so a mirror image differs from the original.
+  TriangleMesh gem = make_uv_sphere({0.3, 0, 0}, 0.8, 7, 4);
+  gem.normals.clear();
+  for (size_t i = 0; i < gem.vertex_count; ++i)
+    if (gem.positions[3 * i + 1] > 0.5f) gem.positions[3 * i] += 0.35f;
+  scene.prototypes.push_back(std::move(gem));
+
+  auto place = [&](uint32_t prototype, uint32_t material, const Transform& t) {
+    scene.instances.push_back(
+        {"instance" + std::to_string(scene.instances.size()), prototype, material, t, {}});
+  };
+  place(0, red, Transform::translate({-2.5, 0.6, 1}) * Transform::rotate({0, 0, 1}, 25) *
+                    Transform::scale({1.0, 0.6, 0.8}));
+  place(0, red, Transform::translate({2.6, 0.8, 2}) * Transform::rotate({1, 1, 0}, 60) *
+                    Transform::scale({0.5, 0.8, 1.2}));
+  place(0, veil, Transform::translate({0, 1.1, -1.5}) * Transform::scale({1.4, 0.7, 0.7}));
+  place(1, glass, Transform::translate({-0.9, 1.0, 1.8}) * Transform::rotate({0, 1, 0}, 40));
+  place(1, glass, Transform::translate({1.2, 1.0, 0.2}) * Transform::rotate({0, 1, 0}, 40) *
+                      Transform::scale({-1, 1, 1}));
+  return scene;
+}
+
+double instanced_vs_flattened(const Scene& scene, const RenderJobOptions& job) {
+  Scene flat = scene;
+  flatten_instances(flat);
+  const RenderJobResult a = run_render_job(scene, job), b = run_render_job(flat, job);
+  EXPECT_EQ(a.stats.number("triangles"), b.stats.number("triangles"));
+  EXPECT_LT(a.stats.number("stored_triangles"), b.stats.number("stored_triangles"));
+  return rmse(a.image, b.image);
+}
+
+TEST(Instancing, RendersAsTransformedCopiesInRrtaAndLmm) {
+  const Scene scene = instanced_scene();
+  ASSERT_TRUE(scene.instances[4].object_to_world.flips_orientation());
+  for (const char* method : {"rrta", "lmm"}) {
+    RenderJobOptions job;
+    job.method = method;
+    job.light_mesh = LightMeshSettings{0.2, 1.5};
+    const double e = instanced_vs_flattened(scene, job);
+    EXPECT_LT(e, 1e-4) << method;
+    // The comparison can tell: the mirror image of the glass gem is another picture.
+    Scene unmirrored = scene;
+    unmirrored.instances[4].object_to_world =
+        scene.instances[4].object_to_world * Transform::scale({-1, 1, 1});
+    const double mirror = rmse(run_render_job(scene, job).image,
+                               run_render_job(unmirrored, job).image);
+    EXPECT_GT(mirror, 1e-3) << method;
+  }
+}
+
+TEST(Instancing, RendersAsTransformedCopiesWithRefractedShadows) {
+  Scene scene = instanced_scene();
+  scene.camera.width = 48;
+  scene.camera.height = 36;
+  for (const char* method : {"rrta", "lmm"}) {
+    RenderJobOptions job;
+    job.method = method;
+    job.light_mesh = LightMeshSettings{0.3, 1.5};
+    job.integrator.shadows = ShadowMode::Refracted;
+    job.integrator.light_paths.wavefront_resolution = 24;
+    job.integrator.light_paths.max_crossings = 2;
+    const double e = instanced_vs_flattened(scene, job);
+    EXPECT_LT(e, 1e-4) << method;
+  }
+}
+
+}  // namespace
+}  // namespace lmm

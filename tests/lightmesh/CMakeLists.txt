@@ -4,4 +4,5 @@ lmm_test(lightmesh_tests SOURCES
   preprocessing_test.cpp
   interpolation_test.cpp
   cache_test.cpp
+  instancing_test.cpp
   LIBS lmm_lightmesh)

@@ -20,14 +20,17 @@ struct GenerateArgs {
   int lights = 1;
   std::string directory = "out/generated";
   std::string name;
+  bool instanced = false;
 };
 
 void run_generate(const GenerateArgs& args) {
   const Timer timer;
   const GeneratedScene made = write_generated_scene(args.directory, parse_generated_kind(args.kind),
-                                                    args.triangles, args.lights, args.name);
-  std::printf("wrote %s (%zu triangles) and %s in %.2f s\n", made.mesh_path.c_str(),
-              made.triangles, made.scene_path.c_str(), timer.seconds());
+                                                    args.triangles, args.lights, args.name,
+                                                    args.instanced);
+  std::printf("wrote %s and %s (%zu triangles%s) in %.2f s\n", made.mesh_path.c_str(),
+              made.scene_path.c_str(), made.triangles, args.instanced ? " rendered" : "",
+              timer.seconds());
 }
 
 }  // namespace
@@ -46,6 +49,9 @@ CLI::App* add_generate_command(CLI::App& root) {
   cmd->add_option("-o,--output-dir", args->directory, "Directory for NAME.ply and NAME.json")
       ->capture_default_str();
   cmd->add_option("--name", args->name, "File stem (default: <kind>_<triangles>)");
+  cmd->add_flag("--instanced", args->instanced,
+                "spheres: write one sphere and place it by an \"instances\" shape (the same "
+                "scene, its triangles stored once)");
   cmd->callback([args] { run_generate(*args); });
   return cmd;
 }

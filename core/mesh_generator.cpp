@@ -127,7 +127,7 @@ TriangleMesh make_uv_sphere(const Vec3& centre, double radius, int slices, int s
   return mesh;
 }
 
-TriangleMesh generate_sphere_field(size_t target_triangles) {
+SphereFieldLayout sphere_field_layout(size_t target_triangles) {
   check_target(target_triangles);
   const double target = static_cast<double>(target_triangles);
   const int n = std::max(1, static_cast<int>(std::lround(std::sqrt(target / 1000.0))));
@@ -139,20 +139,33 @@ TriangleMesh generate_sphere_field(size_t target_triangles) {
   const int slices = std::max(3, static_cast<int>(std::lround(budget / (2.0 * (stacks - 1)))));
 
   constexpr double kSpacing = 3.0, kRadius = 1.0, kGap = 0.25;
-  TriangleMesh field;
-  field.name = "sphere_field";
-  const size_t per_sphere = 2 * static_cast<size_t>(slices) * static_cast<size_t>(stacks - 1);
-  field.indices.reserve(3 * (per_sphere * static_cast<size_t>(n) * n + 2));
+  SphereFieldLayout layout;
+  layout.slices = slices;
+  layout.stacks = stacks;
+  layout.radius = kRadius;
   const double half = 0.5 * (n - 1) * kSpacing;
   for (int row = 0; row < n; ++row)
     for (int col = 0; col < n; ++col)
-      append_mesh(field,
-                  make_uv_sphere({col * kSpacing - half, kRadius + kGap, row * kSpacing - half},
-                                 kRadius, slices, stacks));
+      layout.centres.push_back({col * kSpacing - half, kRadius + kGap, row * kSpacing - half});
   const double floor_half = half + kSpacing;
+  layout.floor_corner = {-floor_half, 0, -floor_half};
+  layout.floor_edge1 = {0, 0, 2 * floor_half};  // edge1 x edge2 = +y
+  layout.floor_edge2 = {2 * floor_half, 0, 0};
+  return layout;
+}
+
+TriangleMesh generate_sphere_field(size_t target_triangles) {
+  const SphereFieldLayout layout = sphere_field_layout(target_triangles);
+  TriangleMesh field;
+  field.name = "sphere_field";
+  const size_t per_sphere =
+      2 * static_cast<size_t>(layout.slices) * static_cast<size_t>(layout.stacks - 1);
+  field.indices.reserve(3 * (per_sphere * layout.centres.size() + 2));
+  for (const Vec3& centre : layout.centres)
+    append_mesh(field, make_uv_sphere(centre, layout.radius, layout.slices, layout.stacks));
   TriangleMesh floor;
-  for (const Vec3& p : {Vec3{-floor_half, 0, -floor_half}, Vec3{-floor_half, 0, floor_half},
-                        Vec3{floor_half, 0, floor_half}, Vec3{floor_half, 0, -floor_half}}) {
+  const Vec3 c = layout.floor_corner, e1 = layout.floor_edge1, e2 = layout.floor_edge2;
+  for (const Vec3& p : {c, c + e1, c + e1 + e2, c + e2}) {
     push(floor.positions, p);
     push(floor.normals, {0, 1, 0});
   }
@@ -283,11 +296,33 @@ JsonValue mesh_scene_json(const MeshSceneSpec& spec) {
   materials.set(m.name, std::move(material), where);
   root.set("materials", std::move(materials), where);
 
+  JsonValue shapes = JsonValue::make_array(where);
   JsonValue shape = JsonValue::make_object(where);
-  shape.set("type", JsonValue::make_string("mesh", where), where);
+  if (spec.placements.empty()) {
+    shape.set("type", JsonValue::make_string("mesh", where), where);
+  } else {
+    JsonValue floor = JsonValue::make_object(where);
+    floor.set("type", JsonValue::make_string("quad", where), where);
+    floor.set("corner", vec3(spec.floor[0]), where);
+    floor.set("edge1", vec3(spec.floor[1]), where);
+    floor.set("edge2", vec3(spec.floor[2]), where);
+    floor.set("material", JsonValue::make_string(m.name, where), where);
+    shapes.append(std::move(floor));
+    shape.set("type", JsonValue::make_string("instances", where), where);
+  }
   shape.set("file", JsonValue::make_string(spec.mesh_file, where), where);
   shape.set("material", JsonValue::make_string(m.name, where), where);
-  JsonValue shapes = JsonValue::make_array(where);
+  if (!spec.placements.empty()) {
+    JsonValue transforms = JsonValue::make_array(where);
+    for (const Vec3& t : spec.placements) {
+      JsonValue step = JsonValue::make_object(where);
+      step.set("translate", vec3(t), where);
+      JsonValue steps = JsonValue::make_array(where);
+      steps.append(std::move(step));
+      transforms.append(std::move(steps));
+    }
+    shape.set("transforms", std::move(transforms), where);
+  }
   shapes.append(std::move(shape));
   root.set("shapes", std::move(shapes), where);
 
@@ -307,10 +342,32 @@ void write_json_file(const std::string& path, const JsonValue& root) {
 }
 
 GeneratedScene write_generated_scene(const std::string& directory, GeneratedKind kind,
-                                     size_t target_triangles, int light_count, std::string name) {
+                                     size_t target_triangles, int light_count, std::string name,
+                                     bool instanced) {
+  if (instanced && kind != GeneratedKind::SphereField)
+    throw UsageError("only sphere fields can be generated instanced, not " +
+                     std::string(generated_kind_name(kind)));
   if (name.empty())
-    name = std::string(generated_kind_name(kind)) + "_" + std::to_string(target_triangles);
-  TriangleMesh mesh = generate_mesh(kind, target_triangles);
+    name = std::string(generated_kind_name(kind)) + "_" + std::to_string(target_triangles) +
+           (instanced ? "_instanced" : "");
+  MeshSceneSpec spec;
+  TriangleMesh mesh;
+  size_t triangles = 0;
+  if (instanced) {
+    const SphereFieldLayout layout = sphere_field_layout(target_triangles);
+    mesh = make_uv_sphere({0, 0, 0}, layout.radius, layout.slices, layout.stacks);
+    spec.placements = layout.centres;
+    spec.floor = {layout.floor_corner, layout.floor_edge1, layout.floor_edge2};
+    triangles = mesh.triangle_count() * layout.centres.size() + 2;
+    const Vec3 c = layout.floor_corner, e1 = layout.floor_edge1, e2 = layout.floor_edge2;
+    for (const Vec3& p : {c, c + e1 + e2}) spec.bounds.extend(p);
+    for (const Vec3& centre : layout.centres)
+      spec.bounds.extend(centre + Vec3{layout.radius, layout.radius, layout.radius});
+  } else {
+    mesh = generate_mesh(kind, target_triangles);
+    triangles = mesh.triangle_count();
+    for (uint32_t i = 0; i < mesh.vertex_count; ++i) spec.bounds.extend(mesh.vertex(i));
+  }
   std::error_code ec;
   fs::create_directories(directory, ec);
   if (ec) throw IoError("cannot create directory '" + directory + "': " + ec.message());
@@ -318,13 +375,11 @@ GeneratedScene write_generated_scene(const std::string& directory, GeneratedKind
   GeneratedScene out;
   out.mesh_path = (fs::path(directory) / (name + ".ply")).string();
   out.scene_path = (fs::path(directory) / (name + ".json")).string();
-  out.triangles = mesh.triangle_count();
+  out.triangles = triangles;
   write_ply_binary(out.mesh_path, mesh);
 
-  MeshSceneSpec spec;
   spec.name = name;
   spec.mesh_file = name + ".ply";
-  for (uint32_t i = 0; i < mesh.vertex_count; ++i) spec.bounds.extend(mesh.vertex(i));
   spec.light_count = light_count;
   spec.material.name = "white";
   write_json_file(out.scene_path, mesh_scene_json(spec));

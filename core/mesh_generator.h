@@ -2,7 +2,9 @@
 // Procedural meshes for benchmark scenes, hitting a target triangle count (about 1e3 .. 1e7), and
 // the scene files that render them (`lmm generate`). Output depends only on the arguments.
 
+#include <array>
 #include <string>
+#include <vector>
 #include <string_view>
 
 #include "core/json.h"
@@ -24,6 +26,16 @@ TriangleMesh make_uv_sphere(const Vec3& centre, double radius, int slices, int s
 // of the target. Throws UsageError outside [kMinGeneratedTriangles, kMaxGeneratedTriangles].
 TriangleMesh generate_sphere_field(size_t target_triangles);
 
+// generate_sphere_field(target_triangles) taken apart: its spheres' tessellation, where they
+// stand, and its floor, the parallelogram corner + s edge1 + t edge2.
+struct SphereFieldLayout {
+  int slices = 3, stacks = 2;
+  double radius = 1.0;
+  std::vector<Vec3> centres;
+  Vec3 floor_corner, floor_edge1, floor_edge2;
+};
+SphereFieldLayout sphere_field_layout(size_t target_triangles);
+
 // A 100 x 100 heightfield centred on the origin in the xz plane, heights from a deterministic
 // smooth value noise (amplitude about 8), with smooth normals. Same limits as above.
 TriangleMesh generate_terrain(size_t target_triangles);
@@ -42,6 +54,11 @@ struct MeshSceneSpec {
   Bounds3 bounds;         // of the mesh: frames the camera and places the lights
   int light_count = 1;    // >= 1
   Material material;      // used by the mesh; material.name is its key
+  // Non-empty: the mesh file is placed by one "instances" shape, translated to each of these,
+  // and `floor` (corner, edge1, edge2) is a quad of the same material. `bounds` is then the
+  // whole scene's.
+  std::vector<Vec3> placements;
+  std::array<Vec3, 3> floor{};
 };
 
 // The scene JSON for `spec`: the camera of frame_bounds(), light_count lights on a circle above
@@ -59,9 +76,12 @@ struct GeneratedScene {
 };
 
 // Generates a mesh and writes DIRECTORY/NAME.ply and DIRECTORY/NAME.json (creating the
-// directory). An empty name becomes "<kind>_<target>", e.g. "terrain_1000000".
+// directory). An empty name becomes "<kind>_<target>", e.g. "terrain_1000000". `instanced`
+// (sphere fields only, else UsageError): NAME.ply is one sphere and the scene places it by an
+// "instances" shape, beside a floor quad; it renders as the scene written without `instanced`
+// (triangles counts the rendered ones, NAME "<kind>_<target>_instanced" by default).
 GeneratedScene write_generated_scene(const std::string& directory, GeneratedKind kind,
                                      size_t target_triangles, int light_count,
-                                     std::string name = {});
+                                     std::string name = {}, bool instanced = false);
 
 }  // namespace lmm

@@ -116,6 +116,74 @@ TEST(Instances, ErrorsPointAtTheOffendingValue) {
                "mesh file \"none.ply\" not found", "\"none.ply\"", tmp.dir());
 }
 
+// Written once with instances and once as mesh shapes with the same transforms, the scene loads
+// to the same triangles, bit for bit, once the instances are flattened.
+TEST(Instances, FlattenedTheyAreTheMeshShapesWithTheSameTransforms) {
+  TempDir tmp;
+  tmp.write("quad.ply", small_ply());
+  const std::string a = R"([{"rotate": {"axis": [1, 2, 3], "degrees": 33}}, {"translate": [0, 1, 0]}])";
+  const std::string b = R"([{"scale": [-2, 1, 0.5]}])";
+  const Scene instanced = parse(
+      scene_with(kWhite + "\n\"shapes\": [{\"type\": \"instances\", \"file\": \"quad.ply\", "
+                          "\"material\": \"glass\", \"name\": \"q\", \"transforms\": [" +
+                 a + ", " + b + "]}]"),
+      tmp.dir());
+  auto mesh = [](const std::string& t) {
+    return R"({"type": "mesh", "file": "quad.ply", "material": "glass", "name": "q", "transform": )" +
+           t + "}";
+  };
+  const Scene meshes =
+      parse(scene_with(kWhite + "\n\"shapes\": [" + mesh(a) + ", " + mesh(b) + "]"), tmp.dir());
+  Scene flat = instanced;
+  flatten_instances(flat);
+  ASSERT_EQ(flat.meshes.size(), meshes.meshes.size());
+  EXPECT_TRUE(flat.prototypes.empty() && flat.instances.empty());
+  for (size_t i = 0; i < meshes.meshes.size(); ++i) {
+    EXPECT_EQ(flat.meshes[i].positions, meshes.meshes[i].positions);
+    EXPECT_EQ(flat.meshes[i].indices, meshes.meshes[i].indices);  // the mirror re-winds both
+    EXPECT_EQ(flat.meshes[i].material, meshes.meshes[i].material);
+    EXPECT_EQ(flat.meshes[i].name, "q");
+  }
+  EXPECT_EQ(instanced.triangle_count(), meshes.triangle_count());
+  // Instances transform in double, copies hold floats.
+  EXPECT_LT(length(instanced.bounds().lo - meshes.bounds().lo), 1e-6);
+  EXPECT_LT(length(instanced.bounds().hi - meshes.bounds().hi), 1e-6);
+}
+
+// `lmm generate spheres --instanced` is the generated sphere field, stored as one sphere.
+TEST(Instances, GeneratedInstancedSphereFieldIsTheSphereField) {
+  TempDir tmp;
+  const GeneratedScene plain =
+      write_generated_scene(tmp.dir(), GeneratedKind::SphereField, 20000, 2);
+  const GeneratedScene instanced =
+      write_generated_scene(tmp.dir(), GeneratedKind::SphereField, 20000, 2, "", true);
+  EXPECT_EQ(instanced.triangles, plain.triangles);
+  const Scene a = load_scene(plain.scene_path), b = load_scene(instanced.scene_path);
+  EXPECT_EQ(b.name, "spheres_20000_instanced");
+  ASSERT_EQ(a.meshes.size(), 1u);
+  ASSERT_EQ(b.prototypes.size(), 1u);
+  EXPECT_EQ(b.instances.size(), 16u);  // 4 x 4 spheres of about 1250 triangles
+  EXPECT_EQ(b.triangle_count(), a.triangle_count());
+  EXPECT_EQ(b.stored_triangle_count(), b.prototypes[0].triangle_count() + 2);
+  EXPECT_EQ(b.camera.eye, a.camera.eye);
+  EXPECT_EQ(b.lights[1].position, a.lights[1].position);
+  EXPECT_EQ(b.light_mesh.step, a.light_mesh.step);
+  // Sphere k of the field is instance k; the field's last four vertices are the floor's.
+  const TriangleMesh& field = a.meshes[0];
+  const TriangleMesh& sphere = b.prototypes[0];
+  double worst = 0.0;
+  for (uint32_t k = 0; k < b.instances.size(); ++k)
+    for (uint32_t v = 0; v < sphere.vertex_count; ++v)
+      worst = std::max(worst, length(field.vertex(uint32_t(k * sphere.vertex_count + v)) -
+                                     b.instances[k].object_to_world.point(sphere.vertex(v))));
+  EXPECT_LT(worst, 1e-5);  // float rounding of coordinates up to ~30
+  ASSERT_EQ(b.meshes.size(), 1u);
+  for (uint32_t v = 0; v < 4; ++v)
+    EXPECT_EQ(b.meshes[0].vertex(v), field.vertex(uint32_t(field.vertex_count - 4 + v)));
+  EXPECT_THROW(write_generated_scene(tmp.dir(), GeneratedKind::Terrain, 20000, 1, "", true),
+               UsageError);
+}
+
 // A transform with rotation, non-uniform scale and (optionally) a mirror.
 Transform placement(bool mirrored) {
   return Transform::translate({0.3, -1.2, 4}) * Transform::rotate({1, 2, 0.5}, 37) *

@@ -133,6 +133,21 @@ expect_error "unknown shadow mode" "shadow mode 'bent'" -- "$LMM" render "$scene
 expect_error "max crossings out of range" "max-crossings" -- "$LMM" render "$scenes/paper/spheres.json" --shadows refracted --max-crossings 0 -q
 expect_error "unknown lmm directions" "lmm-directions 'sideways'" -- "$LMM" render "$scenes/paper/spheres.json" --method lmm --shadows refracted --lmm-directions sideways -q
 
+# 8b. The instancing example renders, its summary naming the stored triangles beside the rendered.
+if "$LMM" render "$scenes/instancing/sphere_grid.json" -o out/i.exr --res 80x45 -q --stats-json i.json &&
+   grep -q '"triangles": 61654' i.json && grep -q '"stored_triangles": 1270' i.json &&
+   grep -q '"instances": 49' i.json; then
+  ok "instanced example renders and counts rendered and stored triangles"
+else
+  fail "instanced example: $(head -c 600 i.json)"
+fi
+cp "$scenes/instancing/sphere.ply" .
+bad_scene empty_instances '{"format": 1,
+ "camera": {"eye": [0,0,-5], "look_at": [0,0,0]},
+ "materials": {"m": {}},
+ "shapes": [{"type": "instances", "file": "sphere.ply", "material": "m", "transforms": []}]}'
+expect_error "empty instances" 'bad_empty_instances\.json:4:[0-9]+: .*transforms' -- "$LMM" render bad_empty_instances.json -q
+
 # 9. Every command has a --help.
 for cmd in render compare generate embree-limit figures bench report; do
   "$LMM" "$cmd" --help | grep -q "Usage" && ok "$cmd --help" || fail "$cmd --help"

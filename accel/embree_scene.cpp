@@ -3,6 +3,7 @@
 // geometries in the top-level scene), so a repeated mesh is stored and built once.
 
 #include <array>
+#include <cfloat>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -44,12 +45,13 @@ void validate(const Scene& scene) {
       throw SceneError(instance.where, name + "prototype index out of range");
     if (instance.material >= materials)
       throw SceneError(instance.where, name + "material index out of range");
+    // Embree keeps the transform, and inverts it, in float.
     const Transform& t = instance.object_to_world;
-    bool finite = true;
+    auto in_float_range = [](double x) { return std::abs(x) <= FLT_MAX; };  // false for NaN
+    bool ok = std::abs(t.determinant()) >= FLT_MIN && in_float_range(t.determinant());
     for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 4; ++c) finite = finite && std::isfinite(float(t.m(r, c)));
-    if (!finite || !(std::abs(float(t.determinant())) > 0.0f))
-      throw SceneError(instance.where, name + "transform not finite and invertible in float");
+      for (int c = 0; c < 4; ++c) ok = ok && in_float_range(t.m(r, c));
+    if (!ok) throw SceneError(instance.where, name + "transform not finite and invertible in float");
   }
   for (const Sphere& s : scene.spheres) {
     if (s.material >= materials) throw SceneError(s.where, "sphere: material index out of range");

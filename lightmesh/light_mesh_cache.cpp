@@ -210,14 +210,18 @@ uint64_t light_mesh_key(const Scene& scene, const Lattice& lattice, std::string_
     material(m.material);
   }
   // Each prototype once, then each placement: a thousand instances hash a thousand transforms.
-  h.value(uint64_t(scene.prototypes.size()));
-  for (const TriangleMesh& m : scene.prototypes) geometry(m);
-  h.value(uint64_t(scene.instances.size()));
-  for (const MeshInstance& instance : scene.instances) {
-    h.value(instance.prototype);
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 4; ++c) h.value(instance.object_to_world.m(r, c));
-    material(instance.material);
+  // Only scenes with instances hash them, so caches written before instancing stay valid.
+  if (!scene.instances.empty()) {
+    h.string("instances");
+    h.value(uint64_t(scene.prototypes.size()));
+    for (const TriangleMesh& m : scene.prototypes) geometry(m);
+    h.value(uint64_t(scene.instances.size()));
+    for (const MeshInstance& instance : scene.instances) {
+      h.value(instance.prototype);
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 4; ++c) h.value(instance.object_to_world.m(r, c));
+      material(instance.material);
+    }
   }
   h.value(uint64_t(scene.spheres.size()));
   for (const Sphere& s : scene.spheres) {

@@ -1,6 +1,6 @@
 // The per-hit code Embree calls back into: the kt occlusion filter of semitransparent meshes
-// (instanced or not) and the double-precision sphere user geometry. Both run inside traversal, for every candidate hit,
-// so they touch only the ray, the context and their geometry's user data.
+// (instanced or not) and the double-precision sphere user geometry. Both run inside traversal,
+// for every candidate hit, so they touch only the ray, the context and their geometry's user data.
 
 #include <algorithm>
 #include <cmath>

@@ -26,7 +26,8 @@ void validate_mesh(const TriangleMesh& mesh, const std::string& name) {
     throw SceneError(mesh.where, name + "fewer positions than vertex_count");
   // Embree reads whatever an index points at: check here rather than crash in traversal.
   for (uint32_t index : mesh.indices)
-    if (index >= mesh.vertex_count) throw SceneError(mesh.where, name + "vertex index out of range");
+    if (index >= mesh.vertex_count)
+      throw SceneError(mesh.where, name + "vertex index out of range");
 }
 
 void validate(const Scene& scene) {
@@ -51,7 +52,8 @@ void validate(const Scene& scene) {
     bool ok = std::abs(t.determinant()) >= FLT_MIN && in_float_range(t.determinant());
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 4; ++c) ok = ok && in_float_range(t.m(r, c));
-    if (!ok) throw SceneError(instance.where, name + "transform not finite and invertible in float");
+    if (!ok)
+      throw SceneError(instance.where, name + "transform not finite and invertible in float");
   }
   for (const Sphere& s : scene.spheres) {
     if (s.material >= materials) throw SceneError(s.where, "sphere: material index out of range");

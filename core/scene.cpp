@@ -33,7 +33,8 @@ Bounds3 Scene::bounds() const {
 size_t Scene::triangle_count() const {
   size_t n = 0;
   for (const TriangleMesh& mesh : meshes) n += mesh.triangle_count();
-  for (const MeshInstance& instance : instances) n += prototypes[instance.prototype].triangle_count();
+  for (const MeshInstance& instance : instances)
+    n += prototypes[instance.prototype].triangle_count();
   return n;
 }
 

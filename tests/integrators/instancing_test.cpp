@@ -100,5 +100,32 @@ TEST(Instancing, RendersAsTransformedCopiesWithRefractedShadows) {
   }
 }
 
+// 1000 placements of a 9,940-triangle sphere render within a 48 MiB BVH budget (copies of a
+// tenth of them exceed it: tests/accel/instancing_test.cpp).
+TEST(Instancing, TenMillionRenderedTrianglesRenderInASmallBvhBudget) {
+  Scene scene;
+  scene.camera.eye = {4.5, 14, -9};
+  scene.camera.look_at = {4.5, 0, 4.5};
+  scene.camera.width = 64;
+  scene.camera.height = 36;
+  scene.lights.push_back({{4.5, 30, -10}, Rgb(900.0), Falloff::InverseSquare});
+  const uint32_t white = test::add_material(scene, Material{"white", Rgb(1.0), 0.8});
+  scene.prototypes.push_back(make_uv_sphere({0, 0, 0}, 0.4, 71, 71));
+  for (int i = 0; i < 1000; ++i)
+    scene.instances.push_back(
+        {"sphere", 0, white,
+         Transform::translate({double(i % 10), double(i / 100), double(i / 10 % 10)}), {}});
+  RenderJobOptions job;
+  job.accel.memory_limit_bytes = size_t(48) << 20;
+  const RenderJobResult r = run_render_job(scene, job);
+  EXPECT_EQ(r.stats.number("triangles"), 9'940'000.0);
+  EXPECT_EQ(r.stats.number("stored_triangles"), 9'940.0);
+  int lit = 0;
+  for (int y = 0; y < r.image.height(); ++y)
+    for (int x = 0; x < r.image.width(); ++x) lit += r.image.rgb(x, y).r > 0.01;
+  EXPECT_GT(lit, r.image.width() * r.image.height() / 4);
+  EXPECT_GT(r.counters.shadow_rays, 0u);
+}
+
 }  // namespace
 }  // namespace lmm

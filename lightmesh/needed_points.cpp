@@ -135,11 +135,11 @@ class Searcher {
         only_(only),
         need2_(sq(needed_distance(lattice))),
         near_(near_distance(scene, lattice)),
-        near2_(sq(near_)) {
-    for (const TriangleMesh& mesh : scene.meshes) {
-      mesh_first_.push_back(triangle_count_);
-      triangle_count_ += uint32_t(mesh.triangle_count());
-    }
+        near2_(sq(near_)),
+        triangles_(scene) {
+    if (triangles_.size() + scene.spheres.size() >= UINT32_MAX)
+      throw UsageError("light mesh: the scene renders 2^32 primitives or more");
+    triangle_count_ = uint32_t(triangles_.size());
     groups_ = group_surfaces(scene);
   }
 
@@ -217,14 +217,8 @@ class Searcher {
     return false;
   }
 
-  void triangle(uint32_t global, Vec3 v[3]) const {
-    const size_t m = size_t(std::upper_bound(mesh_first_.begin(), mesh_first_.end(), global) -
-                            mesh_first_.begin()) -
-                     1;
-    const TriangleMesh& mesh = scene_.meshes[m];
-    const uint32_t* idx = &mesh.indices[3 * size_t(global - mesh_first_[m])];
-    for (int i = 0; i < 3; ++i) v[i] = mesh.vertex(idx[i]);
-  }
+  // Instances' triangles are transformed here, one at a time, never copied for the scene.
+  void triangle(uint32_t global, Vec3 v[3]) const { triangles_.corners(global, v); }
 
   // Reports lattice point k for a primitive of `group`; squared_distance() is called only if
   // the report can change the point.
@@ -353,8 +347,8 @@ class Searcher {
   const Lattice& lattice_;
   const SparseLattice* only_;
   double need2_, near_, near2_;
+  SceneTriangles triangles_;
   uint32_t triangle_count_ = 0;
-  std::vector<uint32_t> mesh_first_;
   SurfaceGroups groups_;
 };
 
@@ -397,12 +391,12 @@ double near_distance(const Scene& scene, const Lattice& lattice) {
 
 double estimated_needed_points(const Scene& scene, const Lattice& lattice) {
   double area = 0.0;
-  for (const TriangleMesh& mesh : scene.meshes)
-    for (size_t t = 0; t < mesh.triangle_count(); ++t) {
-      const uint32_t* i = &mesh.indices[3 * t];
-      const Vec3 a = mesh.vertex(i[0]), b = mesh.vertex(i[1]), c = mesh.vertex(i[2]);
-      area += 0.5 * length(cross(b - a, c - a));
-    }
+  const SceneTriangles triangles(scene);
+  for (size_t t = 0; t < triangles.size(); ++t) {
+    Vec3 v[3];
+    triangles.corners(t, v);
+    area += 0.5 * length(cross(v[1] - v[0], v[2] - v[0]));
+  }
   for (const Sphere& s : scene.spheres) area += 4.0 * kPi * s.radius * s.radius;
   const double h = lattice.step();
   return area * 2.0 * lattice.radius() / (h * h * h);

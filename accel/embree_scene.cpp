@@ -16,6 +16,13 @@ namespace lmm::embree {
 
 namespace {
 
+// Watertight traversal: without it a ray through a shared edge or vertex of a closed mesh slips
+// through about once per hundred such rays (tests/accel/watertight_test.cpp), and a camera ray
+// that does so shades the mesh's inside: black pixels on the close-up bench scene's finely
+// tessellated spheres (5 per 518k pixels). It costs 10-20 % of the rays' time here, on RRTA and
+// LMM alike, and the raw Embree limit is measured on the same scenes.
+constexpr RTCSceneFlags kSceneFlags = RTC_SCENE_FLAG_ROBUST;
+
 void validate_mesh(const TriangleMesh& mesh, const std::string& name) {
   if (mesh.indices.size() % 3 != 0)
     throw SceneError(mesh.where, name + "index count is not a multiple of 3");
@@ -96,6 +103,7 @@ SceneBvh::SceneBvh(const Scene& scene, const Device& device, FilterPolicy policy
   RTCScene rtc_scene = owned_scene.handle;
   rtcSetSceneBuildQuality(rtc_scene,
                           RTC_BUILD_QUALITY_MEDIUM);  // HIGH: 3.5x the build, <6 % faster
+  rtcSetSceneFlags(rtc_scene, kSceneFlags);
 
   // Top-level geomIDs are given, not taken from Embree, so that kt_by_geometry_ can be sized
   // (and its address handed to prototypes' filters) before any geometry exists.
@@ -168,6 +176,7 @@ SceneBvh::SceneBvh(const Scene& scene, const Device& device, FilterPolicy policy
     Owned<RTCScene, rtcReleaseScene> owned{rtcNewScene(dev)};
     device.check("rtcNewScene");
     rtcSetSceneBuildQuality(owned.handle, RTC_BUILD_QUALITY_MEDIUM);
+    rtcSetSceneFlags(owned.handle, kSceneFlags);
     MeshData& data = mesh_data_.emplace_back(
         MeshData{p, 0.0, filtered ? kt_by_geometry_.data() : nullptr});
     Owned<RTCGeometry, rtcReleaseGeometry> geometry{

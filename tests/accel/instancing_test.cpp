@@ -27,15 +27,9 @@ TEST(Instancing, TransmittanceMatchesBruteForce) {
   const auto oracle = make_brute_force_tracer(scene);
   ASSERT_FALSE(tracer->stats().filtered_instances.empty());
   const auto segments = test::random_segments(12, 20000, scene.bounds(), 0.05, 2.0);
-  int differ = 0, partial = 0;
-  for (const Segment& s : segments) {
-    const double e = tracer->transmittance(s), b = oracle->transmittance(s);
-    if (b > 0.0 && b < 1.0) ++partial;
-    if (std::abs(e - b) > 1e-12) ++differ;
-    if (tracer->occluded(s) != oracle->occluded(s)) ++differ;
-  }
-  EXPECT_GT(partial, 2000);  // many segments cross semitransparent instances
-  EXPECT_LE(differ, 5);      // only primitive-boundary cases may differ between float and double
+  const test::OracleAgreement agreement = test::agreement_with_oracle(*tracer, *oracle, segments);
+  EXPECT_GT(agreement.partial, 2000);  // many segments cross semitransparent instances
+  EXPECT_LE(agreement.differ, 5);  // only primitive-boundary cases may differ (float/double)
   // The batch (stream) form runs the same filter.
   std::vector<float> batch(segments.size());
   tracer->transmittance(segments, batch);

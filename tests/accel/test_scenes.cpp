@@ -263,4 +263,16 @@ std::vector<Segment> random_segments(uint64_t seed, int count, const Bounds3& bo
   return segments;
 }
 
+OracleAgreement agreement_with_oracle(const RayTracer& tracer, const RayTracer& oracle,
+                                      std::span<const Segment> segments) {
+  OracleAgreement a;
+  for (const Segment& s : segments) {
+    const double e = tracer.transmittance(s), b = oracle.transmittance(s);
+    if (b > 0.0 && b < 1.0) ++a.partial;
+    if (std::abs(e - b) > 1e-12) ++a.differ;
+    if (tracer.occluded(s) != oracle.occluded(s)) ++a.differ;
+  }
+  return a;
+}
+
 }  // namespace lmm::test

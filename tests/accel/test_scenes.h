@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <random>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -57,5 +58,14 @@ std::vector<Ray> random_rays(uint64_t seed, int count, double scale = 1.0);
 // Random segments inside `bounds`, of length in [min_length, max_length].
 std::vector<Segment> random_segments(uint64_t seed, int count, const Bounds3& bounds,
                                      double min_length, double max_length);
+
+// How often a tracer disagrees with the brute-force oracle on segments: transmittance beyond
+// 1e-12 or the occlusion bit (`differ`), and how many segments the oracle sees partly
+// transmitted (`partial`, so that a test can tell it exercised the kt filter).
+struct OracleAgreement {
+  int differ = 0, partial = 0;
+};
+OracleAgreement agreement_with_oracle(const RayTracer& tracer, const RayTracer& oracle,
+                                      std::span<const Segment> segments);
 
 }  // namespace lmm::test

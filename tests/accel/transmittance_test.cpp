@@ -154,15 +154,9 @@ TEST(Transmittance, MatchesBruteForceOnRandomScenes) {
   const auto tracer = make_embree_tracer(scene);
   const auto oracle = make_brute_force_tracer(scene);
   const auto segments = test::random_segments(22, 20000, scene.bounds(), 0.05, 2.0);
-  int differ = 0, partial = 0;
-  for (const Segment& s : segments) {
-    const double e = tracer->transmittance(s), b = oracle->transmittance(s);
-    if (b > 0.0 && b < 1.0) ++partial;
-    if (std::abs(e - b) > 1e-12) ++differ;
-    if (tracer->occluded(s) != oracle->occluded(s)) ++differ;
-  }
-  EXPECT_GT(partial, 2000);  // many segments cross semitransparent surfaces
-  EXPECT_LE(differ, 5);      // only primitive-boundary cases may differ between float and double
+  const test::OracleAgreement agreement = test::agreement_with_oracle(*tracer, *oracle, segments);
+  EXPECT_GT(agreement.partial, 2000);  // many segments cross semitransparent surfaces
+  EXPECT_LE(agreement.differ, 5);  // only primitive-boundary cases may differ (float/double)
 }
 
 class BatchMethods : public ::testing::TestWithParam<BatchMethod> {};

@@ -23,10 +23,7 @@ TEST(Instances, ParseIntoOnePrototypeAndOneInstancePerTransform) {
   TempDir tmp;
   tmp.write("quad.ply", small_ply());
   std::vector<std::string> warnings;
-  SceneLoadOptions options;
-  options.on_warning = [&](const SourceLocation& where, const std::string& message) {
-    warnings.push_back(where.to_string() + ": " + message);
-  };
+  const SceneLoadOptions options = collecting_warnings(warnings);
   const std::string text = instances_shape(R"("material": "glass", "name": "tiles",
       "transforms": [[{"translate": [0, 0, 7]}],
                      [{"scale": [-1, 1, 1]}, {"translate": [3, 0, 0]}],

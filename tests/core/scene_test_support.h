@@ -10,6 +10,7 @@
 #include <fstream>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "core/scene_loader.h"
 
@@ -83,6 +84,15 @@ inline void expect_error(const std::string& text, const std::string& message,
 // One shape on line 3 of a scene with materials "white" and "glass".
 inline std::string one_shape(const std::string& shape) {
   return scene_with(kWhite + "\n\"shapes\": [" + shape + "]");
+}
+
+// Load options that collect every warning as "file:line:col: message" into `warnings`.
+inline SceneLoadOptions collecting_warnings(std::vector<std::string>& warnings) {
+  SceneLoadOptions options;
+  options.on_warning = [&warnings](const SourceLocation& where, const std::string& message) {
+    warnings.push_back(where.to_string() + ": " + message);
+  };
+  return options;
 }
 
 // A unit square of two triangles plus one zero-area triangle, as ascii PLY.

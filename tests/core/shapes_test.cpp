@@ -204,10 +204,7 @@ TEST(SceneLoader, MeshShapesLoadTransformAndDropDegenerateTriangles) {
   TempDir tmp;
   tmp.write("quad.ply", small_ply());
   std::vector<std::string> warnings;
-  SceneLoadOptions options;
-  options.on_warning = [&](const SourceLocation& where, const std::string& message) {
-    warnings.push_back(where.to_string() + ": " + message);
-  };
+  const SceneLoadOptions options = collecting_warnings(warnings);
   const std::string text =
       one_shape(R"({"type": "mesh", "file": "quad.ply", "material": "glass", "name": "floor",
       "transform": [{"translate": [0, 0, 7]}]})");

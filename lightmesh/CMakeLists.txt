@@ -4,6 +4,7 @@ add_library(lmm_lightmesh STATIC
   lattice.cpp
   distance.cpp
   sole_surfaces.cpp
+  convex_meshes.cpp
   needed_points.cpp
   sparse_lattice.cpp
   value_source.cpp

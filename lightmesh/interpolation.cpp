@@ -32,7 +32,9 @@ LMM_VECTOR_CLONES void add_row(const float* __restrict row, double* __restrict s
 
 }  // namespace detail
 
-bool LightMesh::provably_visible(uint32_t point, const Vec3& x, const Vec3& origin) const {
+bool LightMesh::provably_visible(uint32_t point, const Vec3& x, const Vec3& origin,
+                                 const Vec3& position, const Vec3& side_normal,
+                                 bool face_normal) const {
   const uint16_t id = d_.sole[point];
   if (id == kNoSoleSurface) return false;
   // Every primitive within near_distance of x belongs to surface `id`. Any point of the segment
@@ -40,6 +42,17 @@ bool LightMesh::provably_visible(uint32_t point, const Vec3& x, const Vec3& orig
   // surface could block the segment ...
   if (length_squared(origin - x) >= d_.near_distance * d_.near_distance) return false;
   const SoleSurface& s = d_.surfaces[id];
+  if (s.kind == SoleSurface::Kind::ConvexMesh) {
+    // ... and a closed convex mesh K cannot when P is on its outer side: P lies on a face of K
+    // (its primitive is near x, so part of K) and the side normal, that face's normal, points
+    // away from K's centroid; K then lies behind the plane through P (within the rounding of its
+    // vertices), and a segment starting in front of that plane and ending in front of it by
+    // more than that rounding stays off K. Another normal (a tilted shading normal) proves
+    // nothing: K may reach in front of its plane.
+    if (!face_normal || !(dot(side_normal, s.centre - position) < -s.tolerance)) return false;
+    return dot(side_normal, origin - position) > 0.0 &&
+           dot(side_normal, x - position) > s.tolerance;
+  }
   if (s.kind == SoleSurface::Kind::Plane) {
     // ... and a plane cannot when the origin is strictly off its slab (of half-width the
     // triangles' rounding) and x is on the same side, at most touching it (a segment's end
@@ -69,14 +82,23 @@ bool LightMesh::provably_visible(uint32_t point, const Vec3& x, const Vec3& orig
 InterpolationResult LightMesh::interpolate(const SurfacePoint& sp, const Vec3& side_normal,
                                            const RayTracer& tracer, std::span<double> mean_values,
                                            const InterpolationOptions& options) const {
-  return interpolate(sp.position, side_normal, sp.spawn_point(side_normal), tracer, mean_values,
-                     options);
+  // The convex-mesh rule of provably_visible() needs the plane of P's own face.
+  const bool face_normal = std::abs(dot(side_normal, sp.geometric_normal)) > 1.0 - 1e-12;
+  return query(sp.position, side_normal, sp.spawn_point(side_normal), face_normal, tracer,
+               mean_values, options);
 }
 
 InterpolationResult LightMesh::interpolate(const Vec3& position, const Vec3& side_normal,
                                            const Vec3& spawn_origin, const RayTracer& tracer,
                                            std::span<double> mean_values,
                                            const InterpolationOptions& options) const {
+  return query(position, side_normal, spawn_origin, false, tracer, mean_values, options);
+}
+
+InterpolationResult LightMesh::query(const Vec3& position, const Vec3& side_normal,
+                                     const Vec3& spawn_origin, bool face_normal,
+                                     const RayTracer& tracer, std::span<double> mean_values,
+                                     const InterpolationOptions& options) const {
   if (mean_values.size() != d_.columns())
     throw UsageError("interpolate: mean_values must have one entry per light and channel");
   InterpolationResult result;
@@ -99,7 +121,8 @@ InterpolationResult LightMesh::interpolate(const Vec3& position, const Vec3& sid
         if (dot(side_normal, d) < 0.0) return;
         ++result.front;
         // Step 3: drop the points P cannot see, unless nothing can block the segment.
-        if (options.skip_provably_visible && provably_visible(index, x, spawn_origin)) {
+        if (options.skip_provably_visible &&
+            provably_visible(index, x, spawn_origin, position, side_normal, face_normal)) {
           visible.push_back(index);
         } else {
           tested.push_back(index);

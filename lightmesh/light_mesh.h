@@ -131,7 +131,13 @@ class LightMesh {
                                   const InterpolationOptions& options = {}) const;
 
  private:
-  bool provably_visible(uint32_t point, const Vec3& x, const Vec3& origin) const;
+  // `face_normal`: side_normal is the normal of the face P lies on (the SurfacePoint form).
+  bool provably_visible(uint32_t point, const Vec3& x, const Vec3& origin, const Vec3& position,
+                        const Vec3& side_normal, bool face_normal) const;
+  InterpolationResult query(const Vec3& position, const Vec3& side_normal,
+                            const Vec3& spawn_origin, bool face_normal, const RayTracer& tracer,
+                            std::span<double> mean_values,
+                            const InterpolationOptions& options) const;
 
   LightMeshData d_;
   // Set when palette[q] == palette_offset_ + q * palette_step_ exactly for every code (the {0, 1}

@@ -161,7 +161,7 @@ LightMesh decode_payload(const std::vector<unsigned char>& payload) {
   d.surfaces.resize(r.get_count(sizeof(SurfaceRecord)));
   for (SoleSurface& p : d.surfaces) {
     const SurfaceRecord rec = r.get<SurfaceRecord>();
-    if (rec.kind > uint64_t(SoleSurface::Kind::Sphere)) throw Error("unknown surface kind");
+    if (rec.kind > uint64_t(SoleSurface::Kind::ConvexMesh)) throw Error("unknown surface kind");
     p.kind = SoleSurface::Kind(rec.kind);
     p.normal = {rec.normal[0], rec.normal[1], rec.normal[2]};
     p.offset = rec.offset;

@@ -19,7 +19,9 @@ namespace lmm {
 inline constexpr uint16_t kNoSoleSurface = 0xFFFF;  // several surfaces, or a degenerate triangle
 
 struct SoleSurface {
-  enum class Kind : uint8_t { Plane, Sphere };
+  // ConvexMesh: a closed convex triangle mesh (centre: its centroid; tolerance: how far a vertex
+  // may lie in front of a neighbouring face's plane, their rounding).
+  enum class Kind : uint8_t { Plane, Sphere, ConvexMesh };
   Kind kind = Kind::Plane;
   // Plane: dot(normal, x) == offset, normal unit; tolerance = the largest distance of a vertex
   // of the plane's triangles from it (their float rounding).

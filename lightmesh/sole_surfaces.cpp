@@ -1,5 +1,7 @@
 #include "lightmesh/sole_surfaces.h"
 
+#include "lightmesh/convex_meshes.h"
+
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
@@ -157,6 +159,7 @@ SurfaceGroups group_surfaces(const Scene& scene) {
       if (local[k] != kNoGroup) out.triangle[entries[k].index] = uint32_t(offset[c] + local[k]);
   });
   out.sphere_count = scene.spheres.size();
+  mark_convex_meshes(scene, deviation_limit, out);
   return out;
 }
 
@@ -167,6 +170,7 @@ SoleSurfaceTable number_sole_surfaces(const Scene& scene, const SurfaceGroups& g
   const SceneTriangles tris(scene);
   // Area and tolerance of each used plane group, computing those of single-triangle groups
   // exactly as group_surfaces() would have.
+  const size_t first_convex = groups.planes.size() + groups.sphere_count;
   std::vector<SurfaceGroups::Plane> plane(used.size());
   for (size_t i = 0; i < used.size(); ++i) {
     if (used[i] >= groups.planes.size()) continue;
@@ -182,10 +186,12 @@ SoleSurfaceTable number_sole_surfaces(const Scene& scene, const SurfaceGroups& g
   auto area = [&](uint32_t i) {  // of used[i]
     const uint32_t g = used[i];
     if (g < groups.planes.size()) return plane[i].area;
+    if (g >= first_convex) return groups.convex[g - first_convex].area;
     const double r = scene.spheres[g - groups.planes.size()].radius;
     return 4.0 * kPi * r * r;
   };
   auto first = [&](uint32_t g) {
+    if (g >= first_convex) return size_t(groups.convex[g - first_convex].first);
     return g < groups.planes.size() ? size_t(groups.planes[g].first)
                                     : triangles + (g - groups.planes.size());
   };
@@ -209,6 +215,11 @@ SoleSurfaceTable number_sole_surfaces(const Scene& scene, const SurfaceGroups& g
       s.normal = p.normal;
       s.offset = p.offset;
       s.tolerance = plane[order[rank]].tolerance;
+    } else if (g >= first_convex) {
+      const SurfaceGroups::Convex& c = groups.convex[g - first_convex];
+      s.kind = SoleSurface::Kind::ConvexMesh;
+      s.centre = c.centroid;
+      s.tolerance = c.tolerance;
     } else {
       const Sphere& sphere = scene.spheres[g - groups.planes.size()];
       s.kind = SoleSurface::Kind::Sphere;

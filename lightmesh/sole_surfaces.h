@@ -33,8 +33,18 @@ struct SurfaceGroups {
   std::vector<uint32_t> triangle;  // group per SceneTriangles index, or kNoGroup
   std::vector<Plane> planes;       // group ids [0, planes.size())
   size_t sphere_count = 0;         // group id planes.size() + i is sphere i
+  // Closed convex meshes (connected parts of a scene mesh), whose triangles take this group
+  // instead of their planes': group id planes.size() + sphere_count + i is convex[i].
+  struct Convex {
+    uint32_t first = 0;  // its first triangle (global index)
+    Vec3 centroid;
+    double tolerance = 0.0;
+    double area = 0.0;
+  };
+  std::vector<Convex> convex;
 
   uint32_t sphere_group(size_t sphere) const { return uint32_t(planes.size() + sphere); }
+  uint32_t convex_group(size_t i) const { return uint32_t(planes.size() + sphere_count + i); }
 };
 
 // Groups coplanar triangles. Parallel; the result does not depend on the thread count. Throws

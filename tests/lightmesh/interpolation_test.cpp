@@ -10,6 +10,7 @@
 #include <random>
 
 #include "accel/ray_tracer.h"
+#include "core/mesh_generator.h"
 #include "lightmesh/light_mesh.h"
 #include "tests/lightmesh/test_scenes.h"
 
@@ -136,6 +137,50 @@ TEST_P(Psi, InterpolationSetEqualsBruteForceFilter) {
 // kl = 5 holds about 520 points per sphere: the candidate buffers move to the heap.
 INSTANTIATE_TEST_SUITE_P(RadiusFactors, Psi,
                          ::testing::Values(std::sqrt(3.0) / 2.0, 1.5, 2.5, 5.0));
+
+// Tessellated balls and a box (closed convex meshes) next to each other and above a floor: Psi
+// skips the segments the convex-mesh rule proves clear, and keeps exactly the brute-force set,
+// for face normals (as LMM shades) and for tilted ones (where the rule must not apply).
+TEST(PsiConvexMeshes, SkippedTestsKeepTheBruteForceSet) {
+  Scene scene;
+  const uint32_t m = add_material(scene, 0.0);
+  add_quad(scene, {-4, -4, 0}, {8, 0, 0}, {0, 8, 0}, m);
+  for (const Vec3& c : {Vec3{-0.9, 0, 1.1}, Vec3{0.9, 0.2, 1.0}, Vec3{0, 1.5, 0.6}}) {
+    TriangleMesh ball = make_uv_sphere(c, c.z == 0.6 ? 0.5 : 0.9, 40, 20);
+    ball.material = m;
+    scene.meshes.push_back(std::move(ball));
+  }
+  lmtest::add_box(scene, {-2.2, 1.2, 0.3}, {-1.4, 2.0, 1.1}, m);
+  scene.lights.push_back({Vec3{1, -2, 6}, Rgb(30.0), Falloff::InverseSquare});
+  const auto tracer = make_brute_force_tracer(scene);
+  const LightMesh mesh =
+      LightMesh::build(scene, Lattice(0.15, 1.5), StraightTransmittanceSource(scene, *tracer));
+  std::vector<double> means(1);
+  std::vector<ShadingPoint> points = shading_points(scene, *tracer, 500, 41);
+  const std::vector<ShadingPoint> tilted = shading_points(scene, *tracer, 300, 42, true);
+  points.insert(points.end(), tilted.begin(), tilted.end());
+  uint64_t skipped_face = 0, front_face = 0, skipped_tilted = 0;
+  for (size_t i = 0; i < points.size(); ++i) {
+    const ShadingPoint& p = points[i];
+    const std::vector<LatticeCoord> expected = brute_force_set(mesh, *tracer, p);
+    std::vector<LatticeCoord> got;
+    InterpolationOptions options;
+    options.survivors = &got;
+    const InterpolationResult r = mesh.interpolate(p.sp, p.side_normal, *tracer, means, options);
+    std::sort(got.begin(), got.end());
+    ASSERT_TRUE(got == expected) << "P = " << p.sp.position.x << " " << p.sp.position.y << " "
+                                 << p.sp.position.z << (i >= 500 ? " tilted" : "");
+    if (i < 500) {
+      skipped_face += r.skipped_tests;
+      front_face += r.front;
+    } else {
+      skipped_tilted += r.skipped_tests;
+    }
+  }
+  // Most front points of the balls, the box and the open floor need no segment.
+  EXPECT_GT(skipped_face, front_face / 2);
+  EXPECT_GT(skipped_tilted, 0u);  // the floor's plane rule still applies to tilted normals
+}
 
 TEST(PsiMeans, EqualTheMeanOfTheSurvivorsValues) {
   const Scene scene = reference_scene();

@@ -167,8 +167,8 @@ TEST(NeededPoints, StepTooSmallForTheSceneIsAUsageError) {
   EXPECT_THROW(find_needed_points(scene, Lattice(1e-7, 1.5)), UsageError);
 }
 
-// A point's sole surface is the one plane or sphere near it; points near two planes (a box's
-// edge), or a plane and a sphere, have none.
+// A point's sole surface is the one plane, sphere or closed convex mesh near it; points near two
+// (the box standing on the floor, or the floor and the sphere) have none.
 TEST(NeededPoints, SoleSurfaceClassification) {
   Scene scene;
   const uint32_t m = add_material(scene, 0.0);
@@ -178,14 +178,17 @@ TEST(NeededPoints, SoleSurfaceClassification) {
   const Lattice lattice(0.1, 1.5);
   const NeededPoints needed = find_needed_points(scene, lattice);
   const double near = near_distance(scene, lattice);
-  // The floor (merged with the box bottom), 5 box faces, the sphere; by decreasing area.
-  ASSERT_EQ(needed.surfaces.size(), 7u);
+  // The floor (an open quad: a plane), the box (closed and convex), the sphere; by decreasing
+  // area.
+  ASSERT_EQ(needed.surfaces.size(), 3u);
   EXPECT_EQ(needed.surfaces[0].kind, SoleSurface::Kind::Plane);
   EXPECT_EQ(needed.surfaces[0].normal, Vec3(0, 0, 1));
   EXPECT_EQ(needed.surfaces[0].offset, 0.0);
   EXPECT_EQ(needed.surfaces[0].tolerance, 0.0);
-  EXPECT_EQ(needed.surfaces[1].kind, SoleSurface::Kind::Sphere);  // area pi beats 1
-  EXPECT_EQ(needed.surfaces[1].centre, Vec3(-2, -2, 0.6));
+  EXPECT_EQ(needed.surfaces[1].kind, SoleSurface::Kind::ConvexMesh);  // area 6 beats pi
+  EXPECT_NEAR(length(needed.surfaces[1].centre - Vec3(1.5, 1.5, 0.5)), 0.0, 1e-9);
+  EXPECT_EQ(needed.surfaces[2].kind, SoleSurface::Kind::Sphere);
+  EXPECT_EQ(needed.surfaces[2].centre, Vec3(-2, -2, 0.6));
   // Distance from x to the face of the axis-aligned box [lo, hi] at hi or lo of `axis`.
   auto face_distance = [](const Vec3& x, const Vec3& lo, const Vec3& hi, int axis, bool high) {
     Vec3 c;
@@ -193,28 +196,26 @@ TEST(NeededPoints, SoleSurfaceClassification) {
     c[axis] = high ? hi[axis] : lo[axis];
     return length(x - c);
   };
-  size_t with_plane = 0, with_sphere = 0, with_none = 0;
+  size_t with_plane = 0, with_box = 0, with_sphere = 0, with_none = 0;
   for (size_t i = 0; i < needed.keys.size(); ++i) {
     const Vec3 x = lattice.point(coord_of(needed.keys[i]));
     const bool sphere_near = distance_to_sphere_surface(x, {-2, -2, 0.6}, 0.5) < near;
-    // The floor and the box bottom share the plane z = 0.
-    const bool z0_near = face_distance(x, {-4, -4, 0}, {4, 4, 0}, 2, false) < near ||
-                         face_distance(x, {1, 1, 0}, {2, 2, 1}, 2, false) < near;
-    int near_count = (z0_near ? 1 : 0) + (sphere_near ? 1 : 0);
+    const bool floor_near = face_distance(x, {-4, -4, 0}, {4, 4, 0}, 2, false) < near;
+    bool box_near = false;
     for (int axis = 0; axis < 3; ++axis)
       for (bool high : {false, true})
-        if (!(axis == 2 && !high) && face_distance(x, {1, 1, 0}, {2, 2, 1}, axis, high) < near)
-          ++near_count;
+        box_near |= face_distance(x, {1, 1, 0}, {2, 2, 1}, axis, high) < near;
+    const int near_count = int(floor_near) + int(box_near) + int(sphere_near);
     const uint16_t sole = needed.sole[i];
     ASSERT_EQ(sole != kNoSoleSurface, near_count == 1) << x.x << " " << x.y << " " << x.z;
-    if (near_count == 1) {
-      ASSERT_EQ(sole, z0_near ? 0 : (sphere_near ? 1 : sole));
-    }
-    with_plane += near_count == 1 && !sphere_near;
+    if (near_count == 1) ASSERT_EQ(sole, floor_near ? 0 : (box_near ? 1 : 2));
+    with_plane += near_count == 1 && floor_near;
+    with_box += near_count == 1 && box_near;
     with_sphere += near_count == 1 && sphere_near;
     with_none += near_count != 1;
   }
   EXPECT_GT(with_plane, needed.keys.size() / 2);
+  EXPECT_GT(with_box, 500u);  // box edges and corners included: one convex surface
   EXPECT_GT(with_sphere, 100u);
   EXPECT_GT(with_none, 100u);
 }

@@ -1,8 +1,10 @@
 #pragma once
 // The surfaces a lattice point can have as its sole surface (see needed_points.h): planes, each
-// a group of coplanar triangles, and spheres. Internal to the needed-point search.
+// a group of coplanar triangles, spheres, and closed convex meshes (convex_meshes.h). Internal to
+// the needed-point search.
 //
-// The search works with 32-bit group ids (one per plane group, then one per sphere). Only the
+// The search works with 32-bit group ids (one per plane group, then one per sphere, then one per
+// convex mesh). Only the
 // groups some stored point ends up with get a 16-bit sole-surface id and a SoleSurface record:
 // a fine mesh has one plane per triangle, and nearly all its points are near several.
 

@@ -78,30 +78,37 @@ void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& so
           SparseLattice::for_each_point_in(bricks[b], [&](uint32_t, const LatticeCoord& k) {
             positions.push_back(mesh.lattice.point(k));
           });
+        // With light bits, each light runs on the block's points that need it; without, on all
+        // of them, with no per-light copy.
+        const bool selective = mask && !mask->empty();
         std::vector<Vec3> chosen;  // the positions of the points this light is evaluated at
         std::vector<float> out(kBatchPoints * channels);
         uint64_t traced = 0, skipped = 0;
         for (size_t light = 0; light < lights; ++light) {
-          chosen.clear();
-          indices.clear();
-          for (uint32_t k = 0; k < positions.size(); ++k)
-            if (!mask || mask->test(first + k, light)) {
-              chosen.push_back(positions[k]);
-              indices.push_back(first + k);
-            }
-          skipped += positions.size() - chosen.size();
-          for (size_t begin = 0; begin < chosen.size(); begin += kBatchPoints) {
-            const size_t count = std::min(kBatchPoints, chosen.size() - begin);
+          if (selective) {
+            chosen.clear();
+            indices.clear();
+            for (uint32_t k = 0; k < positions.size(); ++k)
+              if (mask->test(first + k, light)) {
+                chosen.push_back(positions[k]);
+                indices.push_back(first + k);
+              }
+            skipped += positions.size() - chosen.size();
+          }
+          const std::span<const Vec3> at = selective ? chosen : positions;
+          for (size_t begin = 0; begin < at.size(); begin += kBatchPoints) {
+            const size_t count = std::min(kBatchPoints, at.size() - begin);
             std::span<float> batch(out.data(), count * channels);
-            traced += source.evaluate(std::span<const Vec3>(chosen).subspan(begin, count), light,
-                                      batch);
-            for (size_t k = 0; k < count; ++k)
+            traced += source.evaluate(at.subspan(begin, count), light, batch);
+            for (size_t k = 0; k < count; ++k) {
+              const size_t point = selective ? indices[begin + k] : first + begin + k;
               for (size_t c = 0; c < channels; ++c) {
                 const float v = batch[k * channels + c];
                 check_value(v, limit);
-                const size_t slot = size_t(indices[begin + k]) * columns + light * channels + c;
+                const size_t slot = point * columns + light * channels + c;
                 raw[slot] = bound ? float(std::min(double(v), *bound)) : v;
               }
+            }
           }
         }
         masked += skipped;

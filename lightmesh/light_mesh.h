@@ -152,7 +152,7 @@ class LightMesh {
 // The values of `mesh` (points and light_count set) from `source`, in parallel over blocks of
 // bricks; fills scale, values and the preprocessing statistics. The result does not depend on
 // the thread count. Throws Error if the source returns a negative or non-finite value, or one
-// above its own max_value(). With a mask (keep_used_points), a (point, light) whose bit is clear
+// above its own max_value(). With a mask (LatticeUse::Points::mask_for), a (point, light) whose bit is clear
 // is not evaluated and stores 0.
 struct LightMask;
 void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& source,

@@ -182,7 +182,6 @@ class Searcher {
 
   void search(const WorkItem& item, ItemPoints& out) const {
     for (uint32_t prim = item.first; prim < item.last; ++prim) {
-      if (only_ && !near_given_points(prim)) continue;
       if (prim < triangle_count_)
         search_triangle(prim, item.slab_lo, item.slab_hi, out);
       else
@@ -192,30 +191,6 @@ class Searcher {
 
  private:
   static double sq(double x) { return x * x; }
-
-  // False if no brick of `only_` meets the primitive's near box (then none of its points is
-  // wanted); true for a box of many bricks, which is cheaper to walk than to test.
-  bool near_given_points(uint32_t prim) const {
-    int64_t lo[3], hi[3];
-    int axis;
-    ranges(prim, lo, hi, axis);
-    int64_t b_lo[3], b_hi[3];
-    int64_t bricks = 1;
-    for (int a = 0; a < 3; ++a) {
-      b_lo[a] = lo[a] >> kBrickShift;
-      b_hi[a] = hi[a] >> kBrickShift;
-      bricks *= b_hi[a] - b_lo[a] + 1;
-    }
-    if (bricks > 64) return true;
-    for (int64_t i = b_lo[0]; i <= b_hi[0]; ++i)
-      for (int64_t j = b_lo[1]; j <= b_hi[1]; ++j)
-        for (int64_t k = b_lo[2]; k <= b_hi[2]; ++k) {
-          const LatticeCoord corner{int32_t(i << kBrickShift), int32_t(j << kBrickShift),
-                                    int32_t(k << kBrickShift)};
-          if (only_->find_brick(brick_key_of(corner))) return true;
-        }
-    return false;
-  }
 
   // Instances' triangles are transformed here, one at a time, never copied for the scene.
   void triangle(uint32_t global, Vec3 v[3]) const { triangles_.corners(global, v); }

@@ -208,7 +208,9 @@ TEST(NeededPoints, SoleSurfaceClassification) {
     const int near_count = int(floor_near) + int(box_near) + int(sphere_near);
     const uint16_t sole = needed.sole[i];
     ASSERT_EQ(sole != kNoSoleSurface, near_count == 1) << x.x << " " << x.y << " " << x.z;
-    if (near_count == 1) ASSERT_EQ(sole, floor_near ? 0 : (box_near ? 1 : 2));
+    if (near_count == 1) {
+      ASSERT_EQ(sole, floor_near ? 0 : (box_near ? 1 : 2));
+    }
     with_plane += near_count == 1 && floor_near;
     with_box += near_count == 1 && box_near;
     with_sphere += near_count == 1 && sphere_near;

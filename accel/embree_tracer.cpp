@@ -139,6 +139,38 @@ void set_lane(RTCRay16& p, unsigned j, const RTCRay& r) {
   p.flags[j] = r.flags;
 }
 
+void set_lane(RTCRayHit16& p, unsigned j, const RTCRayHit& r) {
+  p.ray.org_x[j] = r.ray.org_x;
+  p.ray.org_y[j] = r.ray.org_y;
+  p.ray.org_z[j] = r.ray.org_z;
+  p.ray.tnear[j] = r.ray.tnear;
+  p.ray.dir_x[j] = r.ray.dir_x;
+  p.ray.dir_y[j] = r.ray.dir_y;
+  p.ray.dir_z[j] = r.ray.dir_z;
+  p.ray.time[j] = r.ray.time;
+  p.ray.tfar[j] = r.ray.tfar;
+  p.ray.mask[j] = r.ray.mask;
+  p.ray.id[j] = r.ray.id;
+  p.ray.flags[j] = r.ray.flags;
+  p.hit.geomID[j] = r.hit.geomID;
+  p.hit.instID[0][j] = r.hit.instID[0];
+}
+
+// What surface_hit() reads of lane j.
+RTCRayHit lane(const RTCRayHit16& p, unsigned j) {
+  RTCRayHit r;
+  r.ray.tfar = p.ray.tfar[j];
+  r.hit.Ng_x = p.hit.Ng_x[j];
+  r.hit.Ng_y = p.hit.Ng_y[j];
+  r.hit.Ng_z = p.hit.Ng_z[j];
+  r.hit.u = p.hit.u[j];
+  r.hit.v = p.hit.v[j];
+  r.hit.primID = p.hit.primID[j];
+  r.hit.geomID = p.hit.geomID[j];
+  r.hit.instID[0] = p.hit.instID[0][j];
+  return r;
+}
+
 // Rays per rtcOccluded1M call. Measured on the 1M-triangle scene: 16 is about 20 % slower than
 // 64-1024, which agree within noise; 256 keeps a chunk's ray states (28 KiB) on the stack.
 constexpr size_t kStreamChunk = 256;
@@ -151,33 +183,34 @@ class EmbreeTracer final : public RayTracer {
         batch_(options.batch) {}
 
   SurfaceHit intersect(const Ray& ray) const override {
-    SurfaceHit result;
-    if (!is_finite(ray.origin) || !is_finite(ray.direction) || ray.direction == Vec3{})
-      return result;
     RTCRayHit rh;
-    rh.ray.org_x = float(ray.origin.x);
-    rh.ray.org_y = float(ray.origin.y);
-    rh.ray.org_z = float(ray.origin.z);
-    rh.ray.tnear = std::max(0.0f, float_above(ray.tmin));
-    rh.ray.dir_x = float(ray.direction.x);
-    rh.ray.dir_y = float(ray.direction.y);
-    rh.ray.dir_z = float(ray.direction.z);
-    rh.ray.time = 0.0f;
-    rh.ray.tfar = float_below(ray.tmax);
-    rh.ray.mask = std::numeric_limits<uint32_t>::max();
-    rh.ray.id = 0;
-    rh.ray.flags = 0;
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    if (!(rh.ray.tnear <= rh.ray.tfar)) return result;
+    if (!closest_hit_query(ray, rh)) return {};
     RTCIntersectContext context;  // closest hit: no filter or callback reads lmm's context
     rtcInitIntersectContext(&context);
     rtcIntersect1(bvh_.handle(), &context, &rh);
-    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return result;
-    result = bvh_.surface_hit(rh);
-    if (result.kind == ShapeKind::Sphere)
-      result.t = refined_sphere_t(bvh_.sphere(result.shape), ray, result.t);
-    return result;
+    return closest_hit_result(ray, rh);
+  }
+
+  void intersect_coherent(std::span<const Ray> rays, std::span<SurfaceHit> hits) const override {
+    if (rays.size() != hits.size())
+      throw Error("RayTracer::intersect_coherent: span sizes differ");
+    alignas(64) RTCRayHit16 packet;
+    alignas(64) int valid[16];
+    for (size_t base = 0; base < rays.size(); base += 16) {
+      const size_t m = std::min<size_t>(16, rays.size() - base);
+      for (unsigned j = 0; j < 16; ++j) {
+        RTCRayHit rh;
+        valid[j] = j < m && closest_hit_query(rays[base + j], rh) ? -1 : 0;
+        if (valid[j]) set_lane(packet, j, rh);
+      }
+      RTCIntersectContext context;
+      rtcInitIntersectContext(&context);
+      context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+      rtcIntersect16(valid, bvh_.handle(), &context, &packet);
+      for (unsigned j = 0; j < m; ++j)
+        hits[base + j] = valid[j] ? closest_hit_result(rays[base + j], lane(packet, j))
+                                  : SurfaceHit{};
+    }
   }
 
   bool occluded(const Segment& segment) const override {
@@ -216,6 +249,36 @@ class EmbreeTracer final : public RayTracer {
   }
 
  private:
+  // The float query of a closest-hit ray; false for a ray that cannot hit anything (non-finite,
+  // no direction, empty interval).
+  static bool closest_hit_query(const Ray& ray, RTCRayHit& rh) {
+    if (!is_finite(ray.origin) || !is_finite(ray.direction) || ray.direction == Vec3{})
+      return false;
+    rh.ray.org_x = float(ray.origin.x);
+    rh.ray.org_y = float(ray.origin.y);
+    rh.ray.org_z = float(ray.origin.z);
+    rh.ray.tnear = std::max(0.0f, float_above(ray.tmin));
+    rh.ray.dir_x = float(ray.direction.x);
+    rh.ray.dir_y = float(ray.direction.y);
+    rh.ray.dir_z = float(ray.direction.z);
+    rh.ray.time = 0.0f;
+    rh.ray.tfar = float_below(ray.tmax);
+    rh.ray.mask = std::numeric_limits<uint32_t>::max();
+    rh.ray.id = 0;
+    rh.ray.flags = 0;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    return rh.ray.tnear <= rh.ray.tfar;
+  }
+
+  SurfaceHit closest_hit_result(const Ray& ray, const RTCRayHit& rh) const {
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return {};
+    SurfaceHit result = bvh_.surface_hit(rh);
+    if (result.kind == ShapeKind::Sphere)
+      result.t = refined_sphere_t(bvh_.sphere(result.shape), ray, result.t);
+    return result;
+  }
+
   // Runs the segments through the configured batch method; emit(i, occluded, state) per segment.
   template <class Emit>
   void run_batch(QueryMode mode, std::span<const Segment> segments, Emit&& emit) const {

@@ -189,6 +189,13 @@ class Harness {
     std::mt19937_64 rng(options_.seed);
     std::normal_distribution<double> normal;
     const Vec3 eye = scene_.camera.eye;
+    uint64_t seen_hits = 0;
+    for (const SurfaceHit& hit : hits) seen_hits += hit.hit;
+    const uint64_t pairs = seen_hits * scene_.lights.size();
+    const uint64_t stride = std::max<uint64_t>(
+        1, (pairs + options_.max_shadow_rays - 1) / std::max<uint64_t>(1, options_.max_shadow_rays));
+    report_.shadow_ray_stride = stride;
+    uint64_t pair = 0;
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
         const SurfaceHit& hit = hits[size_t(y) * w + x];
@@ -197,7 +204,8 @@ class Harness {
         const Ray ray{eye, {d[0], d[1], d[2]}};
         const SurfacePoint p = scene_.surface_at(ray, hit);
         for (const PointLight& light : scene_.lights)
-          shadow_.push_back(
+          if (pair++ % stride == 0)
+            shadow_.push_back(
               embree::segment_ray({p.spawn_point(light.position - p.position), light.position}, 0));
         const Vec3 seen =
             dot(p.geometric_normal, ray.direction) < 0.0 ? p.geometric_normal : -p.geometric_normal;

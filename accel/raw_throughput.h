@@ -19,6 +19,9 @@ struct RawThroughputOptions {
   double seconds_per_kind = 1.0;   // each measurement repeats whole passes for at least this long
   double segment_fraction = 0.05;  // short segments: length as a fraction of the scene's extent
   int stream_size = 256;           // rays per rtcOccluded1M call
+  // At most this many shadow rays are stored (48 bytes each): beyond, every k-th (pixel, light)
+  // pair in pixel-then-light order is kept, so 256 lights at 1080p do not need 25 GB.
+  uint64_t max_shadow_rays = uint64_t(1) << 23;
   // Put the kt filter on every mesh (kt 0.5 where opaque) for the filtered shadow rays: the worst
   // case, and a filter measurement for scenes without semitransparent meshes.
   bool filter_all_meshes = false;
@@ -51,6 +54,7 @@ struct RawThroughputReport {
   double build_seconds = 0.0;   // BVH build (rtcCommitScene, quality MEDIUM) of the scene
   size_t primary_hits = 0;      // shadow rays and segments start at these hit points
   double segment_length = 0.0;  // absolute length of the short segments
+  uint64_t shadow_ray_stride = 1;  // every k-th (pixel, light) pair became a stored shadow ray
   std::vector<RawThroughputResult> results;
   double total_seconds = 0.0;
 };

@@ -31,6 +31,12 @@ class RayTracer {
   // refined to double.
   virtual SurfaceHit intersect(const Ray& ray) const = 0;
 
+  // intersect() of many rays at once; hits.size() must equal rays.size() (lmm::Error otherwise).
+  // For coherent rays (neighbouring camera rays), which the Embree tracer traces as 16-wide
+  // packets: each hit is the one intersect() finds, up to ties between surfaces at the same
+  // float t. Thread-safe.
+  virtual void intersect_coherent(std::span<const Ray> rays, std::span<SurfaceHit> hits) const;
+
   // Is any surface, opaque or semitransparent, on the segment?
   virtual bool occluded(const Segment& segment) const = 0;
 

@@ -35,8 +35,12 @@ void print_report(const RawThroughputReport& r) {
              r.scene, r.triangles, r.spheres, r.lights, r.width, r.height, r.threads);
   fmt::print("BVH build (quality MEDIUM): {:.3f} s; kt filter on {} meshes\n", r.build_seconds,
              r.filtered_meshes);
-  fmt::print("shadow rays and segments start at {} primary hits; segments are {:.4g} long\n\n",
+  fmt::print("shadow rays and segments start at {} primary hits; segments are {:.4g} long\n",
              r.primary_hits, r.segment_length);
+  if (r.shadow_ray_stride > 1)
+    fmt::print("shadow rays: every {}th (pixel, light) pair, to bound their memory\n",
+               r.shadow_ray_stride);
+  fmt::print("\n");
   // "idle est." scales the per-CPU-second rate to all threads: the wall-clock rate this machine
   // would give without other load (the two agree on an idle machine).
   fmt::print("{:<10} {:<46} {:>9} {:>10} {:>12} {:>6}\n", "rays", "Embree call", "Mrays/s",
@@ -69,6 +73,7 @@ void write_json(const RawThroughputReport& r, const std::string& path) {
                             {"build_seconds", r.build_seconds},
                             {"primary_hits", r.primary_hits},
                             {"segment_length", r.segment_length},
+                            {"shadow_ray_stride", r.shadow_ray_stride},
                             {"total_seconds", r.total_seconds},
                             {"results", results}};
   std::ofstream out(path);

@@ -12,9 +12,19 @@ Rgb WhittedWalker::trace_camera_ray(const Ray& ray, RenderCounters& counters,
   return trace(ray, 1, 1.0, counters, info);
 }
 
+Rgb WhittedWalker::trace_camera_ray(const Ray& ray, const SurfaceHit& hit,
+                                    RenderCounters& counters, PrimaryHitInfo* info) const {
+  ++counters.primary_rays;
+  return shade_hit(ray, hit, 1, 1.0, counters, info);
+}
+
 Rgb WhittedWalker::trace(const Ray& ray, int depth, double weight, RenderCounters& counters,
                          PrimaryHitInfo* info) const {
-  const SurfaceHit hit = tracer_.intersect(ray);
+  return shade_hit(ray, tracer_.intersect(ray), depth, weight, counters, info);
+}
+
+Rgb WhittedWalker::shade_hit(const Ray& ray, const SurfaceHit& hit, int depth, double weight,
+                             RenderCounters& counters, PrimaryHitInfo* info) const {
   if (!hit.hit) return scene_.render.background;
 
   const ShadingPoint sp = make_shading_point(scene_, ray, hit);

@@ -21,10 +21,15 @@ class WhittedWalker {
 
   // Radiance along a camera ray (unit direction).
   Rgb trace_camera_ray(const Ray& ray, RenderCounters& counters, PrimaryHitInfo* info) const;
+  // The same, given the ray's closest hit (traced with others, RayTracer::intersect_coherent).
+  Rgb trace_camera_ray(const Ray& ray, const SurfaceHit& hit, RenderCounters& counters,
+                       PrimaryHitInfo* info) const;
 
  private:
   Rgb trace(const Ray& ray, int depth, double weight, RenderCounters& counters,
             PrimaryHitInfo* info) const;
+  Rgb shade_hit(const Ray& ray, const SurfaceHit& hit, int depth, double weight,
+                RenderCounters& counters, PrimaryHitInfo* info) const;
 
   const Scene& scene_;
   const RayTracer& tracer_;

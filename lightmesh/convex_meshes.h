@@ -10,10 +10,15 @@
 
 namespace lmm {
 
-// Appends to groups.convex each connected part of a scene mesh or instance that is closed (every
-// edge shared by exactly two triangles of opposite winding), convex at every edge within
-// `tolerance` and has its centroid behind every face; its triangles' entries in groups.triangle
-// (SceneTriangles numbering) become that group.
-void mark_convex_meshes(const Scene& scene, double tolerance, SurfaceGroups& groups);
+struct ConvexParts {
+  std::vector<SurfaceGroups::Convex> parts;
+  std::vector<uint32_t> part_of;  // per SceneTriangles index: its index in `parts`, or kNoGroup
+};
+
+// Each connected part of a scene mesh or instance that is closed (every edge shared by exactly
+// two triangles of opposite winding), convex at every edge within `tolerance` and has its
+// centroid behind every face, in scene order. Parallel; the result does not depend on the
+// thread count.
+ConvexParts find_convex_parts(const Scene& scene, double tolerance);
 
 }  // namespace lmm

@@ -64,29 +64,36 @@ double coordinate_scale(const Scene& scene) {
   return std::max(max_abs_component(b.lo), max_abs_component(b.hi)) + b.extent();
 }
 
-// Triangles are bucketed by their plane rounded to 2^-16, then join the first group of their
-// bucket whose plane (its first triangle's) all three vertices lie within 2^-20 of the scene's
-// coordinate scale (the float rounding of vertex positions is 2^-24 of it). Nearly equal planes
-// that land in different buckets simply stay separate groups: that only costs skipped work,
-// never correctness. The group's tolerance records the largest vertex deviation, so that Psi
+// Triangles outside closed convex parts are bucketed by their plane rounded to 2^-16, then join
+// the first group of their bucket whose plane (its first triangle's) all three vertices lie within
+// 2^-20 of the scene's coordinate scale (the float rounding of vertex positions is 2^-24 of it).
+// Nearly equal planes that land in different buckets simply stay separate groups: that only
+// costs skipped work, never correctness. The group's tolerance records the largest vertex deviation, so that Psi
 // treats the group as a slab of that half-width.
 SurfaceGroups group_surfaces(const Scene& scene) {
   const double scale = coordinate_scale(scene);
   const double deviation_limit = scale * std::ldexp(1.0, -20);
   const SceneTriangles tris(scene);
+  // Closed convex parts first: their triangles take the part's group, so grouping them by plane
+  // too would be wasted (a tessellated ball has one plane per triangle).
+  ConvexParts convex = find_convex_parts(scene, deviation_limit);
+  std::vector<uint32_t> planar;  // the other triangles
+  for (uint32_t t = 0; t < tris.size(); ++t)
+    if (convex.part_of[t] == kNoGroup) planar.push_back(t);
 
   // (bucket, index) pairs, 16 bytes per triangle, sorted: each bucket's triangles in order.
   struct Entry {
     uint64_t bucket;
     uint32_t index;
   };
-  std::vector<Entry> entries(tris.size());
-  tbb::parallel_for(size_t(0), tris.size(), [&](size_t t) {
+  std::vector<Entry> entries(planar.size());
+  tbb::parallel_for(size_t(0), planar.size(), [&](size_t k) {
     Vec3 v[3];
-    tris.corners(t, v);
+    tris.corners(planar[k], v);
     const TrianglePlane p = plane_of(v, scale);
-    entries[t] = {p.valid ? p.bucket : UINT64_MAX, uint32_t(t)};
+    entries[k] = {p.valid ? p.bucket : UINT64_MAX, planar[k]};
   });
+  std::vector<uint32_t>().swap(planar);
   tbb::parallel_sort(entries.begin(), entries.end(), [](const Entry& x, const Entry& y) {
     return x.bucket != y.bucket ? x.bucket < y.bucket : x.index < y.index;
   });
@@ -149,7 +156,7 @@ SurfaceGroups group_surfaces(const Scene& scene) {
   SurfaceGroups out;
   std::vector<size_t> offset(chunks + 1, 0);
   for (size_t c = 0; c < chunks; ++c) offset[c + 1] = offset[c] + chunk_planes[c].size();
-  if (offset[chunks] + scene.spheres.size() >= kNoGroup)
+  if (offset[chunks] + scene.spheres.size() + convex.parts.size() >= kNoGroup)
     throw UsageError("scene has too many distinct triangle planes (>= 2^32)");
   out.planes.reserve(offset[chunks]);
   for (auto& p : chunk_planes) out.planes.insert(out.planes.end(), p.begin(), p.end());
@@ -159,7 +166,10 @@ SurfaceGroups group_surfaces(const Scene& scene) {
       if (local[k] != kNoGroup) out.triangle[entries[k].index] = uint32_t(offset[c] + local[k]);
   });
   out.sphere_count = scene.spheres.size();
-  mark_convex_meshes(scene, deviation_limit, out);
+  out.convex = std::move(convex.parts);
+  tbb::parallel_for(size_t(0), tris.size(), [&](size_t t) {
+    if (convex.part_of[t] != kNoGroup) out.triangle[t] = out.convex_group(convex.part_of[t]);
+  });
   return out;
 }
 

@@ -49,8 +49,8 @@ struct SurfaceGroups {
   uint32_t convex_group(size_t i) const { return uint32_t(planes.size() + sphere_count + i); }
 };
 
-// Groups coplanar triangles. Parallel; the result does not depend on the thread count. Throws
-// UsageError beyond 2^32 - 1 groups.
+// Groups the triangles of each closed convex part, then the other triangles by plane. Parallel;
+// the result does not depend on the thread count. Throws UsageError beyond 2^32 - 1 groups.
 SurfaceGroups group_surfaces(const Scene& scene);
 
 struct SoleSurfaceTable {

@@ -271,3 +271,46 @@ TEST(TracerAgreement, EmptySceneHasNoHits) {
 
 }  // namespace
 }  // namespace lmm
+
+namespace lmm {
+namespace {
+
+// Packets of 16 (and a partial last one) give each ray the hit a single query gives it: the same
+// primitive and barycentrics, t to float rounding. Rays that cannot hit (no direction, NaN, an
+// empty interval) are misses inside a packet too, without spoiling their neighbours.
+TEST(TracerAgreement, CoherentBatchesGiveTheSingleQueriesHits) {
+  Scene scene = test::random_instanced_scene(8, 300, 4, 30, 0.5);
+  const auto tracer = make_embree_tracer(scene);
+  std::vector<Ray> rays;
+  // A camera-like fan (coherent) and random rays, with bad rays mixed in.
+  for (int y = 0; y < 40; ++y)
+    for (int x = 0; x < 40; ++x)
+      rays.push_back({{0, 0, -3}, {(x - 20) * 0.03, (y - 20) * 0.03, 1.0}});
+  for (const Ray& r : test::random_rays(9, 3001)) rays.push_back(r);
+  rays[17].direction = {};
+  rays[18].origin.x = std::nan("");
+  rays[19].tmin = 5.0;
+  rays[19].tmax = 1.0;
+  std::vector<SurfaceHit> hits(rays.size());
+  tracer->intersect_coherent(rays, hits);
+  int hit_count = 0;
+  for (size_t i = 0; i < rays.size(); ++i) {
+    const SurfaceHit single = tracer->intersect(rays[i]);
+    ASSERT_EQ(hits[i].hit, single.hit) << i;
+    if (!single.hit) continue;
+    ++hit_count;
+    EXPECT_EQ(hits[i].kind, single.kind) << i;
+    EXPECT_EQ(hits[i].shape, single.shape) << i;
+    EXPECT_EQ(hits[i].primitive, single.primitive) << i;
+    EXPECT_TRUE(same_distance(rays[i], hits[i].t, single.t)) << i;
+    EXPECT_NEAR(hits[i].u, single.u, 1e-5) << i;
+    EXPECT_NEAR(hits[i].v, single.v, 1e-5) << i;
+  }
+  EXPECT_GT(hit_count, 1000);
+  for (int i = 17; i <= 19; ++i) EXPECT_FALSE(hits[size_t(i)].hit) << i;
+  std::vector<SurfaceHit> wrong(3);
+  EXPECT_THROW(tracer->intersect_coherent(rays, wrong), Error);
+}
+
+}  // namespace
+}  // namespace lmm

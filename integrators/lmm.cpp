@@ -126,7 +126,9 @@ class LmmIntegrator final : public Integrator {
     LatticeUse use(lattice_, one_channel ? std::span<const PointLight>(scene_.lights)
                                          : std::span<const PointLight>());
     const LatticeUseRecorder recorder(use);
-    const TileRenderResult pass = render_tiles(scene_, tracer_, recorder, TileRenderOptions{});
+    TileRenderOptions pass_options;
+    pass_options.keep_image = false;
+    const TileRenderResult pass = render_tiles(scene_, tracer_, recorder, pass_options);
     const LatticeUse::Points used = use.take();
     LightMeshData d = LightMesh::find_points(scene_, lattice_, &used.points);
     const LightMask mask = used.mask_for(d.points);

@@ -40,11 +40,13 @@ TileRenderResult render_tiles(const Scene& scene, const RayTracer& tracer,
   const int spp = scene.render.samples_per_pixel;
   const WhittedWalker walker(scene, tracer, lighting);
 
-  TileRenderResult result{Image(width, height), {}, 0.0};
+  TileRenderResult result{options.keep_image ? Image(width, height) : Image(), {}, 0.0};
   Image& image = result.image;
-  ImagePlane* depth = options.aov_depth ? &image.add_plane("depth", 1) : nullptr;
-  ImagePlane* normal = options.aov_normal ? &image.add_plane("normal", 3) : nullptr;
-  ImagePlane* traced = options.aov_shadow_rays ? &image.add_plane("shadow_rays", 1) : nullptr;
+  const bool keep = options.keep_image;
+  ImagePlane* depth = keep && options.aov_depth ? &image.add_plane("depth", 1) : nullptr;
+  ImagePlane* normal = keep && options.aov_normal ? &image.add_plane("normal", 3) : nullptr;
+  ImagePlane* traced =
+      keep && options.aov_shadow_rays ? &image.add_plane("shadow_rays", 1) : nullptr;
 
   const int tiles_x = (width + kTileSize - 1) / kTileSize;
   const int tiles_y = (height + kTileSize - 1) / kTileSize;
@@ -88,7 +90,7 @@ TileRenderResult render_tiles(const Scene& scene, const RayTracer& tracer,
                               }
                               for (int i = 0; i < n; ++i) {
                                 const int x = bx + i % bw, y = by + i / bw;
-                                image.set_rgb(x, y, sum[i] / double(spp));
+                                if (keep) image.set_rgb(x, y, sum[i] / double(spp));
                                 if (depth) depth->set(x, y, float(first[i].distance));
                                 if (normal) {
                                   for (int c = 0; c < 3; ++c)

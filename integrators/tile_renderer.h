@@ -9,6 +9,9 @@ namespace lmm {
 
 struct TileRenderOptions {
   bool progress = false;
+  // False for a pass run only for what its direct lighting records: no image is allocated (the
+  // result's is empty) and no AOV either.
+  bool keep_image = true;
   bool aov_depth = false;        // distance to the primary hit (0 on a miss), first sample
   bool aov_normal = false;       // shading normal at the primary hit, first sample
   bool aov_shadow_rays = false;  // shadow rays + light-mesh segment tests traced for the pixel

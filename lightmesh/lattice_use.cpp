@@ -1,38 +1,120 @@
 #include "lightmesh/lattice_use.h"
 
 #include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 
 #include "core/error.h"
 #include "lightmesh/candidates.h"
 
 namespace lmm {
+namespace {
 
-// One thread's records: an open-addressing map from point key to its light words. Neighbouring
-// shaded points share most of their candidates, so most marks find their key already there.
+// Shading normals are recorded by direction bin: the cells of a cube map, 3 x 3 per face, 54 in
+// all, one bit each. A bit is all record() has to merge per candidate (rather than a word per 64
+// lights), and a bin's cone, which holds every normal of the bin, bounds which lights any of
+// them can face.
+constexpr int kCellsPerSide = 3;
+constexpr int kBins = 6 * kCellsPerSide * kCellsPerSide;
+static_assert(kBins <= 64);
+
+struct Cone {
+  Vec3 axis;
+  double cos_half = 1.0, sin_half = 0.0;
+};
+
+int face_cell(double x) {  // x in [-1, 1] -> 0 .. kCellsPerSide - 1
+  return std::clamp(int((x + 1.0) * 0.5 * kCellsPerSide), 0, kCellsPerSide - 1);
+}
+
+// The bin of direction n (any length > 0): the face of its largest component (ties: the lower
+// axis), then the cell of the other two over it. A normal on a face's edge belongs to the cells
+// of both sides; the cones include their boundaries, so either bin is right.
+int direction_bin(const Vec3& n) {
+  int axis = 0;
+  for (int i = 1; i < 3; ++i)
+    if (std::abs(n[i]) > std::abs(n[axis])) axis = i;
+  const double major = std::abs(n[axis]);
+  const int face = 2 * axis + (n[axis] < 0.0 ? 1 : 0);
+  const int iu = face_cell(n[(axis + 1) % 3] / major), iv = face_cell(n[(axis + 2) % 3] / major);
+  return (face * kCellsPerSide + iu) * kCellsPerSide + iv;
+}
+
+// The cone of each bin: its axis through the middle of the cell's four corner directions, its
+// half-angle the largest to a corner (a cell is a geodesically convex quadrilateral on the
+// sphere, farthest from any inner point at a corner), widened by 1e-9 for rounding.
+const std::array<Cone, kBins>& bin_cones() {
+  static const std::array<Cone, kBins> cones = [] {
+    std::array<Cone, kBins> out{};
+    for (int axis = 0; axis < 3; ++axis)
+      for (int sign = 0; sign < 2; ++sign)
+        for (int iu = 0; iu < kCellsPerSide; ++iu)
+          for (int iv = 0; iv < kCellsPerSide; ++iv) {
+            Vec3 corners[4];
+            int c = 0;
+            for (int du = 0; du < 2; ++du)
+              for (int dv = 0; dv < 2; ++dv) {
+                Vec3 d;
+                d[axis] = sign ? -1.0 : 1.0;
+                d[(axis + 1) % 3] = -1.0 + 2.0 * double(iu + du) / kCellsPerSide;
+                d[(axis + 2) % 3] = -1.0 + 2.0 * double(iv + dv) / kCellsPerSide;
+                corners[c++] = normalize(d);
+              }
+            const Vec3 axis_dir = normalize(corners[0] + corners[1] + corners[2] + corners[3]);
+            double cos_half = 1.0;
+            for (const Vec3& corner : corners) cos_half = std::min(cos_half, dot(axis_dir, corner));
+            cos_half = std::max(-1.0, cos_half - 1e-9);
+            Cone& cone = out[size_t(((2 * axis + sign) * kCellsPerSide + iu) * kCellsPerSide + iv)];
+            cone = {axis_dir, cos_half, std::sqrt(std::max(0.0, 1.0 - cos_half * cos_half))};
+          }
+    return out;
+  }();
+  return cones;
+}
+
+// Whether a shading normal in `cone`, at a shaded point within r of x, may face the light at L:
+// max n.(L - P) <= max over the cone of n.(L - x) + r, and the cone's maximum of n.v is
+// |v| cos(max(0, angle(axis, v) - half)). Shading tests n.l > 0 in float, whose rounding is a
+// few ulps of the coordinates; lights within 1e-4 of the coordinates' size of facing away are
+// let through (far above that rounding), so no light shading might use is left out.
+bool may_face(const Cone& cone, const Vec3& v, double v_length, double r, double margin) {
+  if (!(v_length > 0.0)) return true;
+  const double cos_a = dot(cone.axis, v) / v_length;
+  double best = v_length;  // the axis' angle to v is within the cone
+  if (cos_a < cone.cos_half) {
+    const double sin_a = std::sqrt(std::max(0.0, 1.0 - cos_a * cos_a));
+    best = v_length * (cos_a * cone.cos_half + sin_a * cone.sin_half);
+  }
+  return best + r > -margin;
+}
+
+}  // namespace
+
+// One thread's records: an open-addressing map from point key to its direction bins.
+// Neighbouring shaded points share most of their candidates, so most marks find their key
+// already there.
 class LatticeUse::Local {
  public:
-  explicit Local(size_t words) : words_(words) {}
-
-  void mark(PointKey key, const uint64_t* bits) {
+  void mark(PointKey key, uint64_t bins) {
     if (2 * (keys_.size() + 1) > slots_.size()) grow();
     size_t s = hash(key) & (slots_.size() - 1);
     while (slots_[s] != kEmpty && keys_[slots_[s]] != key) s = (s + 1) & (slots_.size() - 1);
     if (slots_[s] == kEmpty) {
       slots_[s] = uint32_t(keys_.size());
       keys_.push_back(key);
-      lights_.insert(lights_.end(), bits, bits + words_);
+      bins_.push_back(bins);
       return;
     }
-    uint64_t* row = &lights_[size_t(slots_[s]) * words_];
-    for (size_t w = 0; w < words_; ++w) row[w] |= bits[w];
+    bins_[slots_[s]] |= bins;
   }
 
   std::vector<PointKey> keys_;
-  std::vector<uint64_t> lights_;  // words_ per key, in the order of keys_
+  std::vector<uint64_t> bins_;  // per key, in the order of keys_
   uint64_t recorded = 0;
 
  private:
@@ -51,136 +133,96 @@ class LatticeUse::Local {
     }
   }
 
-  size_t words_;
   std::vector<uint32_t> slots_;
 };
 
 struct LatticeUse::Threads {
-  explicit Threads(size_t words) : locals([words] { return Local(words); }) {}
   tbb::enumerable_thread_specific<Local> locals;
 };
 
 LatticeUse::LatticeUse(const Lattice& lattice, std::span<const PointLight> lights)
-    : lattice_(lattice), words_((lights.size() + 63) / 64) {
-  for (const PointLight& light : lights) {
-    light_x_.push_back(float(light.position.x));
-    light_y_.push_back(float(light.position.y));
-    light_z_.push_back(float(light.position.z));
-    light_norm_.push_back(float(length(light.position)));
-  }
-  for (size_t first = 0; first < lights.size(); first += 64) {
-    const size_t last = std::min(lights.size(), first + 64);
-    Bounds3 box;
-    double norm = 0.0;
-    for (size_t i = first; i < last; ++i) {
-      box.extend(lights[i].position);
-      norm = std::max(norm, length(lights[i].position));
-    }
-    const Vec3 centre = (box.lo + box.hi) * 0.5;
-    double radius = 0.0;
-    for (size_t i = first; i < last; ++i)
-      radius = std::max(radius, length(lights[i].position - centre));
-    block_centre_.push_back(centre);
-    block_radius_.push_back(radius);
-    block_norm_.push_back(norm);
-  }
-  threads_ = std::make_unique<Threads>(words_);
+    : lattice_(lattice), threads_(std::make_unique<Threads>()) {
+  for (const PointLight& light : lights) light_positions_.push_back(light.position);
 }
 
 LatticeUse::~LatticeUse() = default;
 
-void LatticeUse::record(const Vec3& position, const Vec3& side_normal,
-                        const Vec3& shading_normal) {
+void LatticeUse::record(const Vec3& position, const Vec3& side_normal, const Vec3& shading_normal) {
   Local& local = threads_->locals.local();
   ++local.recorded;
-  // The lights formula 5 can weigh by more than 0 here. Shading tests n.l > 0 in float, whose
-  // rounding is a few ulps of the coordinates; this test lets through every light within 1e-4 of
-  // the coordinates' size of the tangent plane (far above that rounding), so no light that
-  // shading might use is left out. A block of 64 lights wholly on one side is decided at once.
-  uint64_t bits[64];  // up to 4096 lights; beyond, every light counts
-  const bool per_light = words_ <= 64;
-  const double p_norm = length(position);
-  for (size_t w = 0; w < std::min<size_t>(words_, 64); ++w) {
-    const size_t first = 64 * w, count = std::min<size_t>(64, light_x_.size() - first);
-    const uint64_t all = count == 64 ? ~uint64_t(0) : (uint64_t(1) << count) - 1;
-    if (!per_light) {
-      bits[w] = all;
-      continue;
-    }
-    const double along = dot(shading_normal, block_centre_[w] - position);
-    const double margin = 2e-4 * (block_norm_[w] + p_norm);
-    if (along - block_radius_[w] > margin) {
-      bits[w] = all;
-      continue;
-    }
-    if (along + block_radius_[w] < -margin) {
-      bits[w] = 0;
-      continue;
-    }
-    const float px = float(position.x), py = float(position.y), pz = float(position.z);
-    const float nx = float(shading_normal.x), ny = float(shading_normal.y),
-                nz = float(shading_normal.z);
-    uint64_t word = 0;
-    for (size_t j = 0; j < count; ++j) {
-      const size_t i = first + j;
-      const float d = nx * (light_x_[i] - px) + ny * (light_y_[i] - py) + nz * (light_z_[i] - pz);
-      if (d > -1e-4f * (light_norm_[i] + float(p_norm))) word |= uint64_t(1) << j;
-    }
-    bits[w] = word;
+  uint64_t bins = 0;
+  if (!light_positions_.empty()) {
+    const bool usable = is_finite(shading_normal) && shading_normal != Vec3{};
+    bins = usable ? uint64_t(1) << direction_bin(shading_normal) : ~uint64_t(0);
   }
   for_each_candidate(nullptr, lattice_, position,
                      [&](uint32_t, const LatticeCoord& k, const Vec3&, const Vec3& d) {
                        // Psi's own test (step 2): the front points are the ones it may average.
-                       if (dot(side_normal, d) >= 0.0) local.mark(point_key_of(k), bits);
+                       if (dot(side_normal, d) >= 0.0) local.mark(point_key_of(k), bins);
                      });
 }
 
 LatticeUse::Points LatticeUse::take() {
   struct Entry {
     PointKey key;
-    const uint64_t* lights;
+    uint64_t bins;
   };
   std::vector<Entry> entries;
   uint64_t recorded = 0;
   for (Local& local : threads_->locals) {
     recorded += local.recorded;
     for (size_t i = 0; i < local.keys_.size(); ++i)
-      entries.push_back({local.keys_[i], local.lights_.data() + i * words_});
+      entries.push_back({local.keys_[i], local.bins_[i]});
   }
-  // OR is commutative: the merged words do not depend on the (unstable) order of equal keys.
+  // OR is commutative: the merged bins do not depend on the (unstable) order of equal keys.
   tbb::parallel_sort(entries.begin(), entries.end(),
                      [](const Entry& a, const Entry& b) { return a.key < b.key; });
   Points out;
-  out.words_per_point = words_;
   out.recorded = recorded;
+  out.light_positions = light_positions_;
+  out.lattice = &lattice_;
   std::vector<PointKey> keys;
   for (size_t i = 0; i < entries.size();) {
     keys.push_back(entries[i].key);
-    const size_t row = out.lights.size();
-    out.lights.insert(out.lights.end(), entries[i].lights, entries[i].lights + words_);
+    uint64_t bins = entries[i].bins;
     size_t j = i + 1;
-    for (; j < entries.size() && entries[j].key == entries[i].key; ++j)
-      for (size_t w = 0; w < words_; ++w) out.lights[row + w] |= entries[j].lights[w];
+    for (; j < entries.size() && entries[j].key == entries[i].key; ++j) bins |= entries[j].bins;
+    if (!light_positions_.empty()) out.directions.push_back(bins);
     i = j;
   }
   out.points = SparseLattice(keys);
-  threads_ = std::make_unique<Threads>(words_);
+  threads_ = std::make_unique<Threads>();
   return out;
 }
 
 LightMask LatticeUse::Points::mask_for(const SparseLattice& kept) const {
   LightMask mask;
-  mask.words_per_point = words_per_point;
-  if (words_per_point == 0) return mask;
-  mask.bits.reserve(kept.point_count() * words_per_point);
-  for (const Brick& brick : kept.bricks())
-    SparseLattice::for_each_point_in(brick, [&](uint32_t, const LatticeCoord& k) {
-      const uint32_t i = points.find(k);
-      if (i == SparseLattice::kAbsent)
-        throw Error("internal: a kept lattice point was not recorded by the view");
-      mask.bits.insert(mask.bits.end(), lights.begin() + std::ptrdiff_t(i * words_per_point),
-                       lights.begin() + std::ptrdiff_t((i + 1) * words_per_point));
-    });
+  if (light_positions.empty()) return mask;
+  const size_t lights = light_positions.size();
+  mask.words_per_point = (lights + 63) / 64;
+  mask.bits.assign(kept.point_count() * mask.words_per_point, 0);
+  const std::array<Cone, kBins>& cones = bin_cones();
+  // A shading normal need not be exactly unit: its dot with x - P stays below r by a margin.
+  const double r = lattice->radius() * (1.0 + 1e-6);
+  tbb::parallel_for(size_t(0), kept.point_count(), [&](size_t i) {
+    const LatticeCoord k = kept.coord(uint32_t(i));
+    const uint32_t j = points.find(k);
+    if (j == SparseLattice::kAbsent)
+      throw Error("internal: a kept lattice point was not recorded by the view");
+    const uint64_t bins = directions[j];
+    const Vec3 x = lattice->point(k);
+    const double x_norm = length(x) + r;
+    uint64_t* row = &mask.bits[i * mask.words_per_point];
+    for (size_t l = 0; l < lights; ++l) {
+      const Vec3 v = light_positions[l] - x;
+      const double v_length = length(v);
+      const double margin = 1e-4 * (length(light_positions[l]) + x_norm);
+      bool facing = false;
+      for (uint64_t rest = bins; rest && !facing; rest &= rest - 1)
+        facing = may_face(cones[size_t(std::countr_zero(rest))], v, v_length, r, margin);
+      if (facing) row[l / 64] |= uint64_t(1) << (l % 64);
+    }
+  });
   return mask;
 }
 

@@ -37,9 +37,10 @@ struct LightMask {
 
 class LatticeUse {
  public:
-  // `lattice` must outlive this. With lights, record() also notes which lights can reach each
-  // point's shaded points from their front (formula 5 weighs a light behind the shading normal
-  // by 0, whatever its value); without, every light counts.
+  // `lattice` must outlive this. With lights, record() also notes the directions of the shading
+  // normals that read each point, from which Points::mask_for() finds the lights some shaded
+  // point can see from its front (formula 5 weighs a light behind the shading normal by 0,
+  // whatever its value); without, every light counts.
   explicit LatticeUse(const Lattice& lattice, std::span<const PointLight> lights = {});
   ~LatticeUse();
 
@@ -48,12 +49,18 @@ class LatticeUse {
   void record(const Vec3& position, const Vec3& side_normal, const Vec3& shading_normal);
 
   struct Points {
-    SparseLattice points;          // every recorded lattice point, in key order
-    std::vector<uint64_t> lights;  // light words per point (words_per_point each)
-    size_t words_per_point = 0;
+    SparseLattice points;  // every recorded lattice point, in key order
+    // Per point, one bit per direction bin (cube-map cells, see lattice_use.cpp) of the shading
+    // normals that read it; empty without lights.
+    std::vector<uint64_t> directions;
     uint64_t recorded = 0;  // shaded points recorded
-    // The light bits of `kept` (a subset of `points`), in its order.
+    // The light bits of `kept` (a subset of `points`), in its order: a light counts for a point
+    // unless no normal of its bins, at no position within r of the point, faces it. A superset
+    // of the lights shading reads with a weight above 0, whatever the points' exact normals.
     LightMask mask_for(const SparseLattice& kept) const;
+
+    std::vector<Vec3> light_positions;  // empty: every light of every point counts
+    const Lattice* lattice = nullptr;   // the recorder's
   };
   // Everything recorded so far, merged over threads (the same whatever thread recorded what);
   // leaves this empty.
@@ -64,12 +71,7 @@ class LatticeUse {
   struct Threads;
 
   const Lattice& lattice_;
-  size_t words_ = 0;  // light words per point
-  // The lights as float columns, and per block of 64 a bounding sphere, so that a block wholly
-  // in front of or behind the tangent plane costs one test instead of 64.
-  std::vector<float> light_x_, light_y_, light_z_, light_norm_;
-  std::vector<Vec3> block_centre_;
-  std::vector<double> block_radius_, block_norm_;
+  std::vector<Vec3> light_positions_;
   std::unique_ptr<Threads> threads_;
 };
 

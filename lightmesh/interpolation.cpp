@@ -29,6 +29,10 @@ LMM_VECTOR_CLONES void add_row(const uint16_t* __restrict row, uint32_t* __restr
 LMM_VECTOR_CLONES void add_row(const float* __restrict row, double* __restrict sums, size_t n) {
   for (size_t i = 0; i < n; ++i) sums[i] += double(row[i]);
 }
+LMM_VECTOR_CLONES void affine_means(const uint32_t* __restrict sums, double step, double offset,
+                                    double* __restrict out, size_t n) {
+  for (size_t i = 0; i < n; ++i) out[i] = double(sums[i]) * step + offset;
+}
 
 }  // namespace detail
 
@@ -102,7 +106,6 @@ InterpolationResult LightMesh::query(const Vec3& position, const Vec3& side_norm
   if (mean_values.size() != d_.columns())
     throw UsageError("interpolate: mean_values must have one entry per light and channel");
   InterpolationResult result;
-  std::fill(mean_values.begin(), mean_values.end(), 0.0);
   if (options.survivors) options.survivors->clear();
 
   InlineBuffer<uint32_t, kInlineCandidates> visible;  // survivors known without a test
@@ -129,7 +132,10 @@ InterpolationResult LightMesh::query(const Vec3& position, const Vec3& side_norm
           segments.push_back({spawn_origin, x});
         }
       });
-  if (!inside) return result;
+  if (!inside) {
+    std::fill(mean_values.begin(), mean_values.end(), 0.0);
+    return result;
+  }
   result.skipped_tests = uint32_t(visible.size());
   result.segment_tests = uint32_t(segments.size());
 
@@ -145,6 +151,10 @@ InterpolationResult LightMesh::query(const Vec3& position, const Vec3& side_norm
   // light loop vectorises). Summation runs in survivor order, which is deterministic.
   const size_t lights = d_.columns();  // every channel of every light is averaged alike
   result.m = uint32_t(visible.size());
+  // Integer sums (an affine palette, as every straight-mode mesh has, or fixed point) write each
+  // mean; the float paths accumulate into it.
+  if (result.m == 0 || (!d_.palette.empty() && !palette_affine_))
+    std::fill(mean_values.begin(), mean_values.end(), 0.0);
   if (result.m > 0) {
     const uint16_t* values = d_.values.data();
     const double inv_m = 1.0 / double(result.m);
@@ -169,9 +179,8 @@ InterpolationResult LightMesh::query(const Vec3& position, const Vec3& side_norm
       const uint32_t* acc = sums.data();
       if (palette_affine_) {
         // palette[q] = offset + q * step exactly, so the mean is offset + step * mean(q).
-        const double step = palette_step_ * inv_m;
-        for (size_t i = 0; i < lights; ++i)
-          mean_values[i] = double(acc[i]) * step + palette_offset_;
+        detail::affine_means(acc, palette_step_ * inv_m, palette_offset_, mean_values.data(),
+                             lights);
       } else {
         for (size_t i = 0; i < lights; ++i)
           mean_values[i] = double(acc[i]) * (d_.scale[i] / (kQuantisationLevels * double(result.m)));

@@ -11,18 +11,16 @@
 
 #include "core/error.h"
 #include "lightmesh/distance.h"
+#include "lightmesh/needed_points_maps.h"
 #include "lightmesh/sole_surfaces.h"
 #include "lightmesh/sparse_lattice.h"
 
 namespace lmm {
 namespace {
 
-// A lattice point some primitive lies near, before the per-point reduction.
-struct Emit {
-  PointKey key;
-  uint32_t group;  // the group of every near primitive, or kNoGroup
-  uint8_t needed;
-};
+using needed_points_detail::BrickWindow;
+using needed_points_detail::Emit;
+using needed_points_detail::ItemPoints;
 
 // Reduces a key-sorted run of emits to one entry per key: needed if any primitive needs it; a
 // group only if every near primitive belongs to that same group.
@@ -40,84 +38,6 @@ void reduce_sorted(std::vector<Emit>& items) {
   }
   items.resize(out);
 }
-
-// The points one work item finds, merged in place as primitives report them. Collecting every
-// (point, primitive) pair and sorting would cost a fine mesh, whose points are each near a
-// hundred triangles, a hundred entries per point. And once a point is needed and its sole
-// group is settled as none (or as the reporting primitive's own), no primitive can change it:
-// its distance is not even computed.
-class ItemPoints {
- public:
-  // True if merging any report from a primitive of `group` cannot change the point.
-  bool settled(PointKey key, uint32_t group) const {
-    const Slot* s = find(key);
-    return s && s->needed && (s->group == kNoGroup || s->group == group);
-  }
-
-  void merge(PointKey key, uint32_t group, bool needed) {
-    if (2 * (used_.size() + 1) > slots_.size()) grow();
-    const size_t i = slot_of(key);
-    Slot& s = slots_[i];
-    if (!s.used) {
-      s = {key, group, uint8_t(needed), 1};
-      used_.push_back(uint32_t(i));
-      return;
-    }
-    s.needed |= uint8_t(needed);
-    if (s.group != group) s.group = kNoGroup;
-  }
-
-  // Appends the points sorted by key and empties the map (keeping its memory for the next item).
-  void take(std::vector<Emit>& out) {
-    const size_t first = out.size();
-    for (uint32_t i : used_) {
-      out.push_back({slots_[i].key, slots_[i].group, slots_[i].needed});
-      slots_[i].used = 0;
-    }
-    used_.clear();
-    std::sort(out.begin() + std::ptrdiff_t(first), out.end(),
-              [](const Emit& x, const Emit& y) { return x.key < y.key; });
-  }
-
- private:
-  struct Slot {
-    PointKey key = 0;
-    uint32_t group = 0;
-    uint8_t needed = 0;
-    uint8_t used = 0;
-  };
-
-  static size_t hash(PointKey x) {
-    x ^= x >> 31;
-    x *= 0x9E3779B97F4A7C15ull;
-    return size_t(x ^ (x >> 29));
-  }
-  // The slot holding key, or the empty slot where it would go.
-  size_t slot_of(PointKey key) const {
-    size_t i = hash(key) & (slots_.size() - 1);
-    while (slots_[i].used && slots_[i].key != key) i = (i + 1) & (slots_.size() - 1);
-    return i;
-  }
-  const Slot* find(PointKey key) const {
-    if (slots_.empty()) return nullptr;
-    const Slot& s = slots_[slot_of(key)];
-    return s.used ? &s : nullptr;
-  }
-  void grow() {
-    std::vector<Slot> old(std::max<size_t>(1024, 2 * slots_.size()));
-    old.swap(slots_);
-    std::vector<uint32_t> used;
-    used.swap(used_);
-    for (uint32_t i : used) {
-      const size_t j = slot_of(old[i].key);
-      slots_[j] = old[i];
-      used_.push_back(uint32_t(j));
-    }
-  }
-
-  std::vector<Slot> slots_;
-  std::vector<uint32_t> used_;  // slots in use, for take() without scanning the table
-};
 
 // One primitive's share of the search: the lattice columns [slab_lo, slab_hi] along its slab
 // axis. Small primitives are searched whole, large ones in several slabs so that two huge floor
@@ -181,11 +101,21 @@ class Searcher {
   }
 
   void search(const WorkItem& item, ItemPoints& out) const {
-    for (uint32_t prim = item.first; prim < item.last; ++prim) {
-      if (prim < triangle_count_)
-        search_triangle(prim, item.slab_lo, item.slab_hi, out);
-      else
+    const bool whole = item.slab_lo == INT64_MIN && item.slab_hi == INT64_MAX;
+    Cluster cluster;
+    for (uint32_t prim = item.first; prim < item.last;) {
+      if (prim >= triangle_count_) {
         search_sphere(prim - triangle_count_, item.slab_lo, item.slab_hi, out);
+        ++prim;
+        continue;
+      }
+      if (whole && gather_cluster(prim, item.last, cluster) > 1) {
+        search_cluster(cluster, out);
+        prim += uint32_t(cluster.size);
+        continue;
+      }
+      search_triangle(prim, item.slab_lo, item.slab_hi, out);
+      ++prim;
     }
   }
 
@@ -199,8 +129,9 @@ class Searcher {
   // the report can change the point.
   template <class Distance>
   void consider(const LatticeCoord& k, uint32_t group, ItemPoints& out,
-                Distance&& squared_distance) const {
-    if (only_ && only_->find(k) == SparseLattice::kAbsent) return;
+                Distance&& squared_distance, const BrickWindow* window = nullptr) const {
+    if (only_ && !(window ? window->contains(k) : only_->find(k) != SparseLattice::kAbsent))
+      return;
     const PointKey key = point_key_of(k);
     if (out.settled(key, group)) return;
     const double d2 = squared_distance();
@@ -214,6 +145,80 @@ class Searcher {
     if constexpr (U == 0) return {int32_t(iu), int32_t(iv), int32_t(iw)};
     if constexpr (U == 1) return {int32_t(iw), int32_t(iu), int32_t(iv)};
     if constexpr (U == 2) return {int32_t(iv), int32_t(iw), int32_t(iu)};
+  }
+
+  // Consecutive triangles of one group (a patch of a tessellated ball: mesh order keeps
+  // neighbours together) spanning at most 2h, searched as one: each lattice point near the patch
+  // is looked at once instead of once per triangle, and once one triangle makes it needed no
+  // other can change it. Merging per patch gives what merging per triangle gives (merges are
+  // idempotent and commutative).
+  struct Cluster {
+    static constexpr size_t kMax = 64;
+    size_t size = 0;
+    uint32_t group = kNoGroup;
+    Vec3 v[kMax][3];
+    Vec3 centre[kMax];
+    double bound2[kMax];  // (circumradius about the centroid + near)^2
+    Bounds3 box;
+  };
+
+  // Fills `c` with triangles from `first` on (before `last`); returns how many.
+  size_t gather_cluster(uint32_t first, uint32_t last, Cluster& c) const {
+    c.size = 0;
+    c.group = groups_.triangle[first];
+    c.box = Bounds3{};
+    if (c.group == kNoGroup) return 0;
+    const double limit = 2.0 * lattice_.step();
+    for (uint32_t t = first; t < last && t < triangle_count_ && c.size < Cluster::kMax; ++t) {
+      if (groups_.triangle[t] != c.group) break;
+      Vec3* v = c.v[c.size];
+      triangle(t, v);
+      Bounds3 grown = c.box;
+      for (int i = 0; i < 3; ++i) grown.extend(v[i]);
+      const Vec3 extent = grown.hi - grown.lo;
+      if (c.size > 0 && std::max({extent.x, extent.y, extent.z}) > limit) break;
+      c.box = grown;
+      const Vec3 centre = (v[0] + v[1] + v[2]) / 3.0;
+      const double radius =
+          std::sqrt(std::max({length_squared(v[0] - centre), length_squared(v[1] - centre),
+                              length_squared(v[2] - centre)})) +
+          near_;
+      c.centre[c.size] = centre;
+      c.bound2[c.size] = radius * radius;
+      ++c.size;
+    }
+    return c.size;
+  }
+
+  void search_cluster(const Cluster& c, ItemPoints& out) const {
+    int64_t lo[3], hi[3];
+    for (int axis = 0; axis < 3; ++axis) {
+      lo[axis] = lattice_.index_at_or_above(axis, c.box.lo[axis] - near_);
+      hi[axis] = lattice_.index_at_or_below(axis, c.box.hi[axis] + near_);
+    }
+    BrickWindow window;
+    const bool windowed = only_ && window.open(*only_, lo, hi);
+    if (windowed && !window.any()) return;
+    const Vec3 middle = (c.box.lo + c.box.hi) * 0.5;
+    const double reach = length(c.box.hi - middle) + near_;
+    const double reach2 = reach * reach;
+    for (int64_t a = lo[0]; a <= hi[0]; ++a)
+      for (int64_t b = lo[1]; b <= hi[1]; ++b)
+        for (int64_t k3 = lo[2]; k3 <= hi[2]; ++k3) {
+          const LatticeCoord k{int32_t(a), int32_t(b), int32_t(k3)};
+          const Vec3 x = lattice_.point(k);
+          if (length_squared(x - middle) >= reach2) continue;
+          if (only_ && !(windowed ? window.contains(k) : only_->find(k) != SparseLattice::kAbsent))
+            continue;
+          const PointKey key = point_key_of(k);
+          if (out.settled(key, c.group)) continue;
+          double best = INFINITY;
+          for (size_t t = 0; t < c.size && !(best < need2_); ++t) {
+            if (length_squared(x - c.centre[t]) >= c.bound2[t]) continue;
+            best = std::min(best, squared_distance_to_triangle(x, c.v[t][0], c.v[t][1], c.v[t][2]));
+          }
+          if (best < near2_) out.merge(key, c.group, best < need2_);
+        }
   }
 
   // Walks the columns along the dominant normal axis w; in each column only the few lattice
@@ -240,6 +245,9 @@ class Searcher {
     const Vec3 n = cross(v[1] - v[0], v[2] - v[0]);
     constexpr int w = (u + 2) % 3, vv = (u + 1) % 3;
     const int64_t u_lo = std::max(lo[u], slab_lo), u_hi = std::min(hi[u], slab_hi);
+    BrickWindow window;
+    const bool windowed = only_ && window.open(*only_, lo, hi);
+    if (windowed && !window.any()) return;  // no point of the set anywhere near
     const double nlen = length(n);
     const bool flat = nlen > 0.0 && std::isfinite(nlen);
     const Vec3 nn = flat ? n / nlen : Vec3{};
@@ -269,8 +277,9 @@ class Searcher {
           const LatticeCoord k = coord<u>(iu, iv, iw);
           const Vec3 x = lattice_.point(k);
           if (length_squared(x - centre) >= bound2) continue;
-          consider(k, group, out,
-                   [&] { return squared_distance_to_triangle(x, v[0], v[1], v[2]); });
+          consider(
+              k, group, out, [&] { return squared_distance_to_triangle(x, v[0], v[1], v[2]); },
+              windowed ? &window : nullptr);
         }
       }
     }

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/mesh_generator.h"
 #include "lightmesh/distance.h"
 #include "lightmesh/sparse_lattice.h"
 #include "tests/lightmesh/test_scenes.h"
@@ -286,6 +287,51 @@ TEST(NeededPoints, FineMeshesEqualDenseScanAndBruteForceSoleSurfaces) {
       EXPECT_GT(with_sole, 100u);
     }
   }
+}
+
+// Finely tessellated balls (closed convex meshes, triangles far smaller than h, searched in
+// patches) touching each other and a floor: the needed points are the dense scan's, and a point
+// has a sole surface exactly where the triangles within the near distance all belong to one ball
+// or all to the floor. The search among given points agrees.
+TEST(NeededPoints, FineBallsEqualDenseScanAndBruteForceSoleSurfaces) {
+  Scene scene;
+  const uint32_t m = add_material(scene, 0.0);
+  add_quad(scene, {-1.2, -0.7, 0.0}, {2.4, 0, 0}, {0, 1.4, 0}, m);
+  for (const Vec3& c : {Vec3{-0.45, 0.0, 0.42}, Vec3{0.42, 0.05, 0.4}}) {
+    TriangleMesh ball = make_uv_sphere(c, 0.4, 48, 24);
+    ball.material = m;
+    scene.meshes.push_back(std::move(ball));
+  }
+  const Lattice lattice(0.1, 1.5);
+  const NeededPoints needed = find_needed_points(scene, lattice);
+  ASSERT_TRUE(needed.keys == dense_scan(scene, lattice));
+  const double near2 = near_distance(scene, lattice) * near_distance(scene, lattice);
+  size_t sole_points = 0, shared_points = 0;
+  for (size_t i = 0; i < needed.keys.size(); ++i) {
+    const Vec3 x = lattice.point(coord_of(needed.keys[i]));
+    int surfaces = 0;
+    for (const TriangleMesh& mesh : scene.meshes) {
+      bool near = false;
+      for (size_t t = 0; t < mesh.triangle_count() && !near; ++t) {
+        const uint32_t* k = &mesh.indices[3 * t];
+        near = squared_distance_to_triangle(x, mesh.vertex(k[0]), mesh.vertex(k[1]),
+                                            mesh.vertex(k[2])) < near2;
+      }
+      surfaces += near;
+    }
+    ASSERT_EQ(needed.sole[i] != kNoSoleSurface, surfaces == 1) << "point " << i;
+    (surfaces == 1 ? sole_points : shared_points)++;
+  }
+  EXPECT_GT(sole_points, 500u);
+  EXPECT_GT(shared_points, 50u);
+
+  std::vector<PointKey> given;
+  for (size_t i = 0; i < needed.keys.size(); i += 2) given.push_back(needed.keys[i]);
+  const SparseLattice only(given);
+  const NeededPoints some = find_needed_points(scene, lattice, &only);
+  ASSERT_EQ(some.keys, given);
+  for (size_t j = 0; j < some.keys.size(); ++j)
+    ASSERT_EQ(some.sole[j] == kNoSoleSurface, needed.sole[2 * j] == kNoSoleSurface) << j;
 }
 
 }  // namespace

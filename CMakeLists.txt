@@ -23,6 +23,9 @@ target_compile_options(lmm_flags INTERFACE
   -fopenmp-simd
   # errno from sqrt/pow is never read; without this GCC keeps a scalar path in vector loops.
   -fno-math-errno
+  # No fused multiply-adds behind the code's back: the vector clones (core/simd.h) then round
+  # exactly as the scalar code does, lane by lane.
+  -ffp-contract=off
   $<$<CONFIG:Release>:-O3>
   $<$<BOOL:${LMM_NATIVE}>:-march=native>)
 target_include_directories(lmm_flags INTERFACE ${PROJECT_SOURCE_DIR})

@@ -174,6 +174,7 @@ RTCRayHit lane(const RTCRayHit16& p, unsigned j) {
 // Rays per rtcOccluded1M call. Measured on the 1M-triangle scene: 16 is about 20 % slower than
 // 64-1024, which agree within noise; 256 keeps a chunk's ray states (28 KiB) on the stack.
 constexpr size_t kStreamChunk = 256;
+constexpr size_t kSmallBatch = 8;
 
 class EmbreeTracer final : public RayTracer {
  public:
@@ -283,7 +284,10 @@ class EmbreeTracer final : public RayTracer {
   template <class Emit>
   void run_batch(QueryMode mode, std::span<const Segment> segments, Emit&& emit) const {
     const bool need_state = mode == QueryMode::Transmittance;
-    switch (batch_) {
+    // A handful of rays (a Psi query's segments) costs less as single rays than as a stream.
+    const BatchMethod method =
+        batch_ == BatchMethod::Stream && segments.size() < kSmallBatch ? BatchMethod::Single : batch_;
+    switch (method) {
       case BatchMethod::Stream: {
         RTCRay rays[kStreamChunk];
         RayState states[kStreamChunk];

@@ -30,15 +30,22 @@ struct PartChecks {
   std::atomic<uint64_t> violation_bits{0};  // a double >= 0: its bits order like its values
 
   void violate() { convex.store(false, std::memory_order_relaxed); }
-  void raise(double height) {  // the largest height of a far corner over a neighbour's plane
-    if (!(height > 0.0)) return;
-    const uint64_t bits = std::bit_cast<uint64_t>(height);
-    uint64_t seen = violation_bits.load(std::memory_order_relaxed);
-    while (seen < bits &&
-           !violation_bits.compare_exchange_weak(seen, bits, std::memory_order_relaxed)) {
+  // The largest height of a far corner over a neighbour's plane.
+  void raise(double height) { raise_bits(violation_bits, height); }
+  double violation() const { return std::bit_cast<double>(violation_bits.load()); }
+
+  std::atomic<uint64_t> radius_bits{0};  // the largest vertex distance from the centroid
+  void reach(double distance) { raise_bits(radius_bits, distance); }
+  double radius() const { return std::bit_cast<double>(radius_bits.load()); }
+
+ private:
+  static void raise_bits(std::atomic<uint64_t>& slot, double value) {
+    if (!(value > 0.0)) return;
+    const uint64_t bits = std::bit_cast<uint64_t>(value);
+    uint64_t seen = slot.load(std::memory_order_relaxed);
+    while (seen < bits && !slot.compare_exchange_weak(seen, bits, std::memory_order_relaxed)) {
     }
   }
-  double violation() const { return std::bit_cast<double>(violation_bits.load()); }
 };
 
 // `outward` is -1 for a mirrored placement, whose stored winding faces inward in world space.
@@ -151,9 +158,10 @@ void find_in_mesh(const TriangleMesh& mesh, Vertex&& vertex, double outward, siz
                       for (size_t t = r.begin(); t != r.end(); ++t) {
                         PartChecks& p = checks[part_of[t]];
                         if (!p.convex.load(std::memory_order_relaxed)) continue;
+                        const Vec3& c = centroid[part_of[t]];
                         const Vec3 v0 = vertex(index[3 * t]);
-                        if (!(dot(face_normal(t), centroid[part_of[t]] - v0) < -tolerance))
-                          p.violate();
+                        if (!(dot(face_normal(t), c - v0) < -tolerance)) p.violate();
+                        for (int k = 0; k < 3; ++k) p.reach(length(vertex(index[3 * t + k]) - c));
                       }
                     });
   std::vector<uint32_t> kept(parts.size(), kNoGroup);
@@ -161,7 +169,7 @@ void find_in_mesh(const TriangleMesh& mesh, Vertex&& vertex, double outward, siz
     if (!checks[k].convex.load()) continue;
     kept[k] = uint32_t(out.parts.size());
     out.parts.push_back({uint32_t(first_global + parts[k].first), centroid[k],
-                         checks[k].violation() + tolerance, parts[k].area});
+                         checks[k].violation() + tolerance, parts[k].area, checks[k].radius()});
   }
   for (size_t t = 0; t < n; ++t) out.part_of[first_global + t] = kept[part_of[t]];
 }

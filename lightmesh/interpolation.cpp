@@ -46,10 +46,25 @@ bool LightMesh::provably_visible(uint32_t point, const Vec3& x, const Vec3& orig
   // surface could block the segment ...
   if (length_squared(origin - x) >= d_.near_distance * d_.near_distance) return false;
   const SoleSurface& s = d_.surfaces[id];
+  if (s.kind != SoleSurface::Kind::Pair)
+    return clear_of(s, x, origin, position, side_normal, face_normal);
+  // ... or to one of a pair. A segment (and P, whose primitive is near x) wholly on one side of
+  // the pair's slab cannot meet the member beyond it: only the near member's rule remains.
+  const double o = dot(s.normal, origin), p = dot(s.normal, position), q = dot(s.normal, x);
+  if (o < s.second_min && p < s.second_min && q < s.second_min)
+    return clear_of(d_.surfaces[s.members[0]], x, origin, position, side_normal, face_normal);
+  if (o > s.first_max && p > s.first_max && q > s.first_max)
+    return clear_of(d_.surfaces[s.members[1]], x, origin, position, side_normal, face_normal);
+  return false;
+}
+
+// Whether surface s, the only one that could block the segment origin -> x, provably does not.
+bool LightMesh::clear_of(const SoleSurface& s, const Vec3& x, const Vec3& origin,
+                         const Vec3& position, const Vec3& side_normal, bool face_normal) const {
   if (s.kind == SoleSurface::Kind::ConvexMesh) {
-    // ... and a closed convex mesh K cannot when P is on its outer side: P lies on a face of K
-    // (its primitive is near x, so part of K) and the side normal, that face's normal, points
-    // away from K's centroid; K then lies behind the plane through P (within the rounding of its
+    // A closed convex mesh K cannot when P is on its outer side: P lies on a face of K (its
+    // primitive is near x, so part of K) and the side normal, that face's normal, points away
+    // from K's centroid; K then lies behind the plane through P (within the rounding of its
     // vertices), and a segment starting in front of that plane and ending in front of it by
     // more than that rounding stays off K. Another normal (a tilted shading normal) proves
     // nothing: K may reach in front of its plane.
@@ -58,17 +73,18 @@ bool LightMesh::provably_visible(uint32_t point, const Vec3& x, const Vec3& orig
            dot(side_normal, x - position) > s.tolerance;
   }
   if (s.kind == SoleSurface::Kind::Plane) {
-    // ... and a plane cannot when the origin is strictly off its slab (of half-width the
-    // triangles' rounding) and x is on the same side, at most touching it (a segment's end
-    // point does not count as a crossing).
+    // A plane cannot when the origin is strictly off its slab (of half-width the triangles'
+    // rounding) and x is on the same side, at most touching it (a segment's end point does not
+    // count as a crossing).
     const double so = dot(s.normal, origin) - s.offset;
     const double sx = dot(s.normal, x) - s.offset;
     if (std::abs(so) <= s.tolerance) return false;
     return (so > 0.0 ? sx : -sx) >= s.tolerance;
   }
-  // ... and a sphere cannot when f(t) = |origin + t (x - origin) - c|^2 - R^2 keeps one sign
-  // on [0, 1]: the segment stays outside the ball, or inside it (the ball is convex). A margin
-  // of 1e-9 R^2 leaves near-tangent segments to the tracer, whose rounding decides them.
+  if (s.kind != SoleSurface::Kind::Sphere) return false;
+  // A sphere cannot when f(t) = |origin + t (x - origin) - c|^2 - R^2 keeps one sign on [0, 1]:
+  // the segment stays outside the ball, or inside it (the ball is convex). A margin of 1e-9 R^2
+  // leaves near-tangent segments to the tracer, whose rounding decides them.
   const double margin = 1e-9 * s.radius * s.radius;
   const Vec3 d = x - origin;
   const Vec3 oc = origin - s.centre;

@@ -170,6 +170,12 @@ LightMesh::LightMesh(LightMeshData data) : d_(std::move(data)) {
     if (p >= d_.surfaces.size()) throw Error("light mesh surface id out of range");
     ++sole_points;
   }
+  for (const SoleSurface& s : d_.surfaces) {
+    if (s.kind != SoleSurface::Kind::Pair) continue;
+    for (uint16_t m : s.members)
+      if (m >= d_.surfaces.size() || d_.surfaces[m].kind == SoleSurface::Kind::Pair)
+        throw Error("light mesh pair surface with an invalid member");
+  }
   if (!(d_.near_distance >= d_.lattice.radius()))
     throw Error("light mesh near distance is smaller than the interpolation radius");
   if (!d_.palette.empty()) {

@@ -134,6 +134,8 @@ class LightMesh {
   // `face_normal`: side_normal is the normal of the face P lies on (the SurfacePoint form).
   bool provably_visible(uint32_t point, const Vec3& x, const Vec3& origin, const Vec3& position,
                         const Vec3& side_normal, bool face_normal) const;
+  bool clear_of(const SoleSurface& s, const Vec3& x, const Vec3& origin, const Vec3& position,
+                const Vec3& side_normal, bool face_normal) const;
   InterpolationResult query(const Vec3& position, const Vec3& side_normal,
                             const Vec3& spawn_origin, bool face_normal, const RayTracer& tracer,
                             std::span<double> mean_values,

@@ -89,6 +89,8 @@ struct SurfaceRecord {
   double tolerance;
   double centre[3];
   double radius;
+  uint64_t members;  // Pair: members[0] | members[1] << 16
+  double first_max, second_min;
 };
 
 uint64_t checksum(const std::vector<unsigned char>& bytes) {
@@ -122,7 +124,10 @@ std::vector<unsigned char> encode_payload(const LightMesh& mesh) {
                         p.offset,
                         p.tolerance,
                         {p.centre.x, p.centre.y, p.centre.z},
-                        p.radius});
+                        p.radius,
+                        uint64_t(p.members[0]) | uint64_t(p.members[1]) << 16,
+                        p.first_max,
+                        p.second_min});
   w.put(d.stats.dense_points);
   w.put(d.stats.search_seconds);
   w.put(d.stats.preprocessing_seconds);
@@ -161,13 +166,18 @@ LightMesh decode_payload(const std::vector<unsigned char>& payload) {
   d.surfaces.resize(r.get_count(sizeof(SurfaceRecord)));
   for (SoleSurface& p : d.surfaces) {
     const SurfaceRecord rec = r.get<SurfaceRecord>();
-    if (rec.kind > uint64_t(SoleSurface::Kind::ConvexMesh)) throw Error("unknown surface kind");
+    if (rec.kind > uint64_t(SoleSurface::Kind::Pair)) throw Error("unknown surface kind");
     p.kind = SoleSurface::Kind(rec.kind);
     p.normal = {rec.normal[0], rec.normal[1], rec.normal[2]};
     p.offset = rec.offset;
     p.tolerance = rec.tolerance;
     p.centre = {rec.centre[0], rec.centre[1], rec.centre[2]};
     p.radius = rec.radius;
+    if (rec.members >> 32) throw Error("pair members out of range");
+    p.members[0] = uint16_t(rec.members & 0xFFFF);
+    p.members[1] = uint16_t(rec.members >> 16);
+    p.first_max = rec.first_max;
+    p.second_min = rec.second_min;
   }
   d.stats.dense_points = r.get<uint64_t>();
   d.stats.search_seconds = r.get<double>();

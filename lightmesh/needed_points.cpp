@@ -31,7 +31,7 @@ void reduce_sorted(std::vector<Emit>& items) {
     size_t j = i + 1;
     for (; j < items.size() && items[j].key == merged.key; ++j) {
       merged.needed |= items[j].needed;
-      if (items[j].group != merged.group) merged.group = kNoGroup;
+      merged.groups.add(items[j].groups);
     }
     items[out++] = merged;
     i = j;
@@ -421,20 +421,35 @@ NeededPoints find_needed_points(const Scene& scene, const Lattice& lattice,
   for (const Emit& e : all) needed += e.needed;
   result.keys.reserve(needed);
   result.sole.reserve(needed);
-  std::vector<uint32_t> used;  // the groups stored points have
+  std::vector<uint32_t> used;  // the groups stored points have, alone or in a pair
+  std::vector<std::pair<uint32_t, uint32_t>> pairs;
   for (const Emit& e : all) {
     if (!e.needed) continue;
     result.keys.push_back(e.key);
-    if (e.group != kNoGroup) used.push_back(e.group);
+    if (e.groups.mixed()) continue;
+    used.push_back(e.groups.first);
+    if (e.groups.second == needed_points_detail::kNoSecondGroup) continue;
+    used.push_back(e.groups.second);
+    pairs.emplace_back(e.groups.first, e.groups.second);
   }
   std::sort(used.begin(), used.end());
   used.erase(std::unique(used.begin(), used.end()), used.end());
-  SoleSurfaceTable table = number_sole_surfaces(scene, searcher.groups(), used);
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  SoleSurfaceTable table = number_sole_surfaces(scene, searcher.groups(), used, pairs);
   for (const Emit& e : all) {
     if (!e.needed) continue;
     uint16_t id = kNoSoleSurface;
-    if (e.group != kNoGroup)
-      id = table.id[size_t(std::lower_bound(used.begin(), used.end(), e.group) - used.begin())];
+    if (!e.groups.mixed()) {
+      if (e.groups.second == needed_points_detail::kNoSecondGroup) {
+        id = table.id[size_t(std::lower_bound(used.begin(), used.end(), e.groups.first) -
+                             used.begin())];
+      } else {
+        const std::pair<uint32_t, uint32_t> key{e.groups.first, e.groups.second};
+        id = table.pair_id[size_t(std::lower_bound(pairs.begin(), pairs.end(), key) -
+                                  pairs.begin())];
+      }
+    }
     result.sole.push_back(id);
   }
   result.surfaces = std::move(table.surfaces);

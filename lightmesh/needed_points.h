@@ -21,8 +21,13 @@ inline constexpr uint16_t kNoSoleSurface = 0xFFFF;  // several surfaces, or a de
 
 struct SoleSurface {
   // ConvexMesh: a closed convex triangle mesh (centre: its centroid; tolerance: how far a vertex
-  // may lie in front of a neighbouring face's plane, their rounding).
-  enum class Kind : uint8_t { Plane, Sphere, ConvexMesh };
+  // may lie in front of a neighbouring face's plane, their rounding; radius: its vertices'
+  // largest distance from the centre).
+  // Pair: two of the others (`members`, ids of surfaces that are not pairs) split by a slab:
+  // members[0] lies in dot(normal, y) <= first_max and members[1] in dot(normal, y) >=
+  // second_min, so a segment wholly below second_min meets only members[0] and one wholly above
+  // first_max only members[1] (two balls, or a ball and a floor, that nearly touch).
+  enum class Kind : uint8_t { Plane, Sphere, ConvexMesh, Pair };
   Kind kind = Kind::Plane;
   // Plane: dot(normal, x) == offset, normal unit; tolerance = the largest distance of a vertex
   // of the plane's triangles from it (their float rounding).
@@ -32,6 +37,9 @@ struct SoleSurface {
   // Sphere.
   Vec3 centre;
   double radius = 0.0;
+  // Pair.
+  uint16_t members[2] = {0, 0};
+  double first_max = 0.0, second_min = 0.0;
 };
 
 struct NeededPoints {

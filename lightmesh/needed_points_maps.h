@@ -11,10 +11,41 @@
 
 namespace lmm::needed_points_detail {
 
+// The groups of the primitives near a point: one, two (a pair a sole surface can still describe,
+// as two balls or a ball and a floor that nearly touch), or more (`first` is kNoGroup: mixed).
+// Merging is a set union, so the order of the reports does not matter.
+inline constexpr uint32_t kNoSecondGroup = UINT32_MAX - 1;
+
+struct GroupSet {
+  uint32_t first = kNoGroup, second = kNoSecondGroup;
+
+  bool mixed() const { return first == kNoGroup; }
+  bool holds(uint32_t g) const { return g == first || g == second; }
+  void add(uint32_t g) {
+    if (mixed() || holds(g)) return;
+    if (g == kNoGroup || second != kNoSecondGroup) {
+      first = kNoGroup;
+      second = kNoSecondGroup;
+      return;
+    }
+    second = std::max(first, g);  // kept ascending: equal sets compare equal
+    first = std::min(first, g);
+  }
+  void add(const GroupSet& o) {
+    if (o.mixed()) {
+      first = kNoGroup;
+      second = kNoSecondGroup;
+      return;
+    }
+    add(o.first);
+    if (o.second != kNoSecondGroup) add(o.second);
+  }
+};
+
 // A lattice point some primitive lies near, before the per-point reduction.
 struct Emit {
   PointKey key;
-  uint32_t group;  // the group of every near primitive, or kNoGroup
+  GroupSet groups;  // of every near primitive
   uint8_t needed;
 };
 
@@ -28,7 +59,7 @@ class ItemPoints {
   // True if merging any report from a primitive of `group` cannot change the point.
   bool settled(PointKey key, uint32_t group) const {
     const Slot* s = find(key);
-    return s && s->needed && (s->group == kNoGroup || s->group == group);
+    return s && s->needed && (s->groups.mixed() || s->groups.holds(group));
   }
 
   void merge(PointKey key, uint32_t group, bool needed) {
@@ -36,19 +67,20 @@ class ItemPoints {
     const size_t i = slot_of(key);
     Slot& s = slots_[i];
     if (!s.used) {
-      s = {key, group, uint8_t(needed), 1};
+      s = {key, GroupSet{group, kNoSecondGroup}, uint8_t(needed), 1};
+      if (group == kNoGroup) s.groups = GroupSet{};
       used_.push_back(uint32_t(i));
       return;
     }
     s.needed |= uint8_t(needed);
-    if (s.group != group) s.group = kNoGroup;
+    s.groups.add(group);
   }
 
   // Appends the points sorted by key and empties the map (keeping its memory for the next item).
   void take(std::vector<Emit>& out) {
     const size_t first = out.size();
     for (uint32_t i : used_) {
-      out.push_back({slots_[i].key, slots_[i].group, slots_[i].needed});
+      out.push_back({slots_[i].key, slots_[i].groups, slots_[i].needed});
       slots_[i].used = 0;
     }
     used_.clear();
@@ -59,7 +91,7 @@ class ItemPoints {
  private:
   struct Slot {
     PointKey key = 0;
-    uint32_t group = 0;
+    GroupSet groups;
     uint8_t needed = 0;
     uint8_t used = 0;
   };

@@ -156,7 +156,8 @@ SurfaceGroups group_surfaces(const Scene& scene) {
   SurfaceGroups out;
   std::vector<size_t> offset(chunks + 1, 0);
   for (size_t c = 0; c < chunks; ++c) offset[c + 1] = offset[c] + chunk_planes[c].size();
-  if (offset[chunks] + scene.spheres.size() + convex.parts.size() >= kNoGroup)
+  // Two ids are reserved: kNoGroup and needed_points_detail::kNoSecondGroup.
+  if (offset[chunks] + scene.spheres.size() + convex.parts.size() >= kNoGroup - 1)
     throw UsageError("scene has too many distinct triangle planes (>= 2^32)");
   out.planes.reserve(offset[chunks]);
   for (auto& p : chunk_planes) out.planes.insert(out.planes.end(), p.begin(), p.end());
@@ -173,8 +174,52 @@ SurfaceGroups group_surfaces(const Scene& scene) {
   return out;
 }
 
+std::optional<SoleSurface> pair_surface(const SoleSurface& a, uint16_t a_id, const SoleSurface& b,
+                                        uint16_t b_id) {
+  using Kind = SoleSurface::Kind;
+  auto ball = [](const SoleSurface& s) {
+    return s.kind == Kind::Sphere || s.kind == Kind::ConvexMesh;
+  };
+  // A convex mesh's vertices lie within its radius of the centre, its faces within the hull.
+  auto ball_radius = [](const SoleSurface& s) {
+    return s.kind == Kind::Sphere ? s.radius : s.radius + s.tolerance;
+  };
+  SoleSurface p;
+  p.kind = Kind::Pair;
+  p.members[0] = a_id;
+  p.members[1] = b_id;
+  if (ball(a) && ball(b)) {
+    const Vec3 d = b.centre - a.centre;
+    const double len = length(d);
+    if (!(len > 0.0) || !std::isfinite(len)) return std::nullopt;
+    p.normal = d / len;
+    p.first_max = dot(p.normal, a.centre) + ball_radius(a);
+    p.second_min = dot(p.normal, b.centre) - ball_radius(b);
+  } else if (ball(a) && b.kind == Kind::Plane) {
+    // From the ball's side of the plane across it.
+    const double side = dot(b.normal, a.centre) - b.offset >= 0.0 ? 1.0 : -1.0;
+    p.normal = b.normal * -side;
+    p.first_max = dot(p.normal, a.centre) + ball_radius(a);
+    p.second_min = -side * b.offset - b.tolerance;
+  } else if (a.kind == Kind::Plane && ball(b)) {
+    const double side = dot(a.normal, b.centre) - a.offset >= 0.0 ? 1.0 : -1.0;
+    p.normal = a.normal * side;
+    p.first_max = side * a.offset + a.tolerance;
+    p.second_min = dot(p.normal, b.centre) - ball_radius(b);
+  } else {
+    return std::nullopt;
+  }
+  // Widened for the rounding of these sums: a narrower rule, never a wrong one.
+  const double slack = 1e-9 * (1.0 + std::abs(p.first_max) + std::abs(p.second_min));
+  p.first_max += slack;
+  p.second_min -= slack;
+  if (!std::isfinite(p.first_max) || !std::isfinite(p.second_min)) return std::nullopt;
+  return p;
+}
+
 SoleSurfaceTable number_sole_surfaces(const Scene& scene, const SurfaceGroups& groups,
-                                      std::span<const uint32_t> used) {
+                                      std::span<const uint32_t> used,
+                                      std::span<const std::pair<uint32_t, uint32_t>> pairs) {
   const double scale = coordinate_scale(scene);
   const size_t triangles = groups.triangle.size();
   const SceneTriangles tris(scene);
@@ -230,6 +275,7 @@ SoleSurfaceTable number_sole_surfaces(const Scene& scene, const SurfaceGroups& g
       s.kind = SoleSurface::Kind::ConvexMesh;
       s.centre = c.centroid;
       s.tolerance = c.tolerance;
+      s.radius = c.radius;
     } else {
       const Sphere& sphere = scene.spheres[g - groups.planes.size()];
       s.kind = SoleSurface::Kind::Sphere;
@@ -238,6 +284,18 @@ SoleSurfaceTable number_sole_surfaces(const Scene& scene, const SurfaceGroups& g
     }
     out.id[order[rank]] = uint16_t(rank);
     out.surfaces.push_back(s);
+  }
+  out.pair_id.assign(pairs.size(), kNoSoleSurface);
+  auto id_of = [&](uint32_t g) {
+    return out.id[size_t(std::lower_bound(used.begin(), used.end(), g) - used.begin())];
+  };
+  for (size_t i = 0; i < pairs.size() && out.surfaces.size() < kNoSoleSurface; ++i) {
+    const uint16_t a = id_of(pairs[i].first), b = id_of(pairs[i].second);
+    if (a == kNoSoleSurface || b == kNoSoleSurface) continue;
+    const std::optional<SoleSurface> p = pair_surface(out.surfaces[a], a, out.surfaces[b], b);
+    if (!p) continue;
+    out.pair_id[i] = uint16_t(out.surfaces.size());
+    out.surfaces.push_back(*p);
   }
   return out;
 }

@@ -9,6 +9,8 @@
 // a fine mesh has one plane per triangle, and nearly all its points are near several.
 
 #include <cstdint>
+#include <optional>
+#include <utility>
 #include <span>
 #include <vector>
 
@@ -42,6 +44,7 @@ struct SurfaceGroups {
     Vec3 centroid;
     double tolerance = 0.0;
     double area = 0.0;
+    double radius = 0.0;  // the largest distance of a vertex from the centroid
   };
   std::vector<Convex> convex;
 
@@ -54,14 +57,24 @@ struct SurfaceGroups {
 SurfaceGroups group_surfaces(const Scene& scene);
 
 struct SoleSurfaceTable {
-  std::vector<uint16_t> id;  // per entry of `used`: its sole-surface id, or kNoSoleSurface
+  std::vector<uint16_t> id;       // per entry of `used`: its sole-surface id, or kNoSoleSurface
+  std::vector<uint16_t> pair_id;  // per entry of `pairs`: its Pair surface's id, or none
   std::vector<SoleSurface> surfaces;
 };
 
 // Sole-surface ids for the groups in `used` (ascending, unique), by decreasing area (ties: the
 // earlier primitive first), so that if more than 65535 are used the ids go where they save most
 // (floors, walls, big spheres); the rest get kNoSoleSurface.
+// `pairs` (ascending, unique, each ascending, both groups in `used`) get Pair surfaces after
+// the single ones, where their members have ids and a slab separates them (pair_surface()).
 SoleSurfaceTable number_sole_surfaces(const Scene& scene, const SurfaceGroups& groups,
-                                      std::span<const uint32_t> used);
+                                      std::span<const uint32_t> used,
+                                      std::span<const std::pair<uint32_t, uint32_t>> pairs = {});
+
+// The Pair surface of two single surfaces (ids a and b), or nothing: two balls (spheres, or
+// convex meshes within their radius) with distinct centres, split along the line between them;
+// a ball and a plane, split by the plane. Two planes make no pair.
+std::optional<SoleSurface> pair_surface(const SoleSurface& a, uint16_t a_id, const SoleSurface& b,
+                                        uint16_t b_id);
 
 }  // namespace lmm

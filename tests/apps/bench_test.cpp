@@ -76,7 +76,8 @@ TEST_F(TinyBench, EverySweepHasItsRowsWithRrtaFirst) {
     EXPECT_GT(r.total_s, 0.0);
     EXPECT_NEAR(r.total_s, r.build_s + r.preprocess_s + r.render_s, 1e-6 + 1e-3 * r.total_s);
     EXPECT_GT(r.rays, 0u);
-    EXPECT_GT(l.segments, 0u);
+    // Psi's segment tests (most are proven clear) stay below RRTA's rays.
+    EXPECT_LT(l.segments, r.rays);
     EXPECT_GT(l.peak_rss_bytes, 0u);
     EXPECT_EQ(r.lattice_points, 0u);
     EXPECT_GT(l.lattice_points, 0u);

@@ -182,6 +182,56 @@ TEST(PsiConvexMeshes, SkippedTestsKeepTheBruteForceSet) {
   EXPECT_GT(skipped_tilted, 0u);  // the floor's plane rule still applies to tilted normals
 }
 
+// Where two balls nearly touch, and where a ball nearly touches the floor, the lattice points
+// have a Pair sole surface: Psi skips the segments that stay on one side of the pair's slab and
+// keeps exactly the brute-force set. Shaded points are taken in those contact zones, where a
+// wrong slab would let a segment through the other ball or the floor.
+TEST(PsiConvexMeshes, PairsOfNearlyTouchingSurfacesKeepTheBruteForceSet) {
+  Scene scene;
+  const uint32_t m = add_material(scene, 0.0);
+  add_quad(scene, {-3, -3, 0}, {6, 0, 0}, {0, 6, 0}, m);
+  const Vec3 a{-0.61, 0, 0.65}, b{0.61, 0.05, 0.7};  // radius 0.6: gaps of 0.02 to 0.05
+  for (const Vec3& c : {a, b}) {
+    TriangleMesh ball = make_uv_sphere(c, 0.6, 64, 32);
+    ball.material = m;
+    scene.meshes.push_back(std::move(ball));
+  }
+  scene.lights.push_back({Vec3{0.3, -2, 5}, Rgb(30.0), Falloff::InverseSquare});
+  const auto tracer = make_brute_force_tracer(scene);
+  const LightMesh mesh =
+      LightMesh::build(scene, Lattice(0.1, 1.5), StraightTransmittanceSource(scene, *tracer));
+  std::vector<double> means(1);
+  std::mt19937_64 rng(43);
+  uint64_t skipped = 0, front = 0, checked = 0;
+  // Rays at the contact zones: the gap between the balls, and under each ball.
+  const Vec3 targets[3] = {(a + b) * 0.5, a - Vec3{0, 0, 0.6}, b - Vec3{0, 0, 0.6}};
+  while (checked < 600) {
+    const Vec3 target = targets[checked % 3] + lmtest::random_in_box(rng, {-0.15, -0.3, -0.05},
+                                                                     {0.15, 0.3, 0.3});
+    Ray ray;
+    ray.origin = target + normalize(lmtest::random_unit(rng) + Vec3{0, -1.5, 0.5}) * 3.0;
+    ray.direction = normalize(target - ray.origin);
+    const SurfaceHit hit = tracer->intersect(ray);
+    if (!hit.hit) continue;
+    ShadingPoint p;
+    p.sp = scene.surface_at(ray, hit);
+    p.side_normal = p.sp.geometric_normal;
+    if (dot(p.side_normal, ray.direction) > 0.0) p.side_normal = -p.side_normal;
+    const std::vector<LatticeCoord> expected = brute_force_set(mesh, *tracer, p);
+    std::vector<LatticeCoord> got;
+    InterpolationOptions options;
+    options.survivors = &got;
+    const InterpolationResult r = mesh.interpolate(p.sp, p.side_normal, *tracer, means, options);
+    std::sort(got.begin(), got.end());
+    ASSERT_TRUE(got == expected) << "P = " << p.sp.position.x << " " << p.sp.position.y << " "
+                                 << p.sp.position.z;
+    skipped += r.skipped_tests;
+    front += r.front;
+    ++checked;
+  }
+  EXPECT_GT(skipped, front / 2);  // most segments in the contact zones need no test
+}
+
 TEST(PsiMeans, EqualTheMeanOfTheSurvivorsValues) {
   const Scene scene = reference_scene();
   const auto tracer = make_brute_force_tracer(scene);

@@ -169,7 +169,7 @@ TEST(NeededPoints, StepTooSmallForTheSceneIsAUsageError) {
 }
 
 // A point's sole surface is the one plane, sphere or closed convex mesh near it; points near two
-// (the box standing on the floor, or the floor and the sphere) have none.
+// (the box standing on the floor, or the floor and the sphere) have the pair of them.
 TEST(NeededPoints, SoleSurfaceClassification) {
   Scene scene;
   const uint32_t m = add_material(scene, 0.0);
@@ -181,7 +181,7 @@ TEST(NeededPoints, SoleSurfaceClassification) {
   const double near = near_distance(scene, lattice);
   // The floor (an open quad: a plane), the box (closed and convex), the sphere; by decreasing
   // area.
-  ASSERT_EQ(needed.surfaces.size(), 3u);
+  ASSERT_EQ(needed.surfaces.size(), 5u);  // and two pairs: floor and box, floor and sphere
   EXPECT_EQ(needed.surfaces[0].kind, SoleSurface::Kind::Plane);
   EXPECT_EQ(needed.surfaces[0].normal, Vec3(0, 0, 1));
   EXPECT_EQ(needed.surfaces[0].offset, 0.0);
@@ -208,9 +208,18 @@ TEST(NeededPoints, SoleSurfaceClassification) {
         box_near |= face_distance(x, {1, 1, 0}, {2, 2, 1}, axis, high) < near;
     const int near_count = int(floor_near) + int(box_near) + int(sphere_near);
     const uint16_t sole = needed.sole[i];
-    ASSERT_EQ(sole != kNoSoleSurface, near_count == 1) << x.x << " " << x.y << " " << x.z;
+    ASSERT_EQ(sole != kNoSoleSurface, near_count == 1 || near_count == 2)
+        << x.x << " " << x.y << " " << x.z;
     if (near_count == 1) {
       ASSERT_EQ(sole, floor_near ? 0 : (box_near ? 1 : 2));
+    }
+    if (near_count == 2) {
+      const SoleSurface& pair = needed.surfaces[sole];
+      ASSERT_EQ(pair.kind, SoleSurface::Kind::Pair);
+      const uint16_t other = box_near ? 1 : 2;
+      ASSERT_TRUE(floor_near);  // the box and the sphere are far apart
+      ASSERT_TRUE((pair.members[0] == 0 && pair.members[1] == other) ||
+                  (pair.members[0] == other && pair.members[1] == 0));
     }
     with_plane += near_count == 1 && floor_near;
     with_box += near_count == 1 && box_near;
@@ -221,6 +230,22 @@ TEST(NeededPoints, SoleSurfaceClassification) {
   EXPECT_GT(with_box, 500u);  // box edges and corners included: one convex surface
   EXPECT_GT(with_sphere, 100u);
   EXPECT_GT(with_none, 100u);
+  // Each pair's slab holds its members: every vertex of the box above (or below) its bound.
+  for (const SoleSurface& s : needed.surfaces) {
+    if (s.kind != SoleSurface::Kind::Pair) continue;
+    const uint16_t box_side = s.members[0] == 1 ? 0 : (s.members[1] == 1 ? 1 : 2);
+    if (box_side == 2) continue;
+    for (double bx : {1.0, 2.0})
+      for (double by : {1.0, 2.0})
+        for (double bz : {0.0, 1.0}) {
+          const double along = dot(s.normal, Vec3(bx, by, bz));
+          if (box_side == 0) {
+            EXPECT_LE(along, s.first_max);
+          } else {
+            EXPECT_GE(along, s.second_min);
+          }
+        }
+  }
 }
 
 // A grid of triangles much smaller than h (a fine mesh, each lattice point near many of them),
@@ -319,7 +344,11 @@ TEST(NeededPoints, FineBallsEqualDenseScanAndBruteForceSoleSurfaces) {
       }
       surfaces += near;
     }
-    ASSERT_EQ(needed.sole[i] != kNoSoleSurface, surfaces == 1) << "point " << i;
+    // One surface: its own; two (the balls, or a ball and the floor): their pair; three: none.
+    ASSERT_EQ(needed.sole[i] != kNoSoleSurface, surfaces == 1 || surfaces == 2) << "point " << i;
+    if (surfaces == 2) {
+      ASSERT_EQ(needed.surfaces[needed.sole[i]].kind, SoleSurface::Kind::Pair) << "point " << i;
+    }
     (surfaces == 1 ? sole_points : shared_points)++;
   }
   EXPECT_GT(sole_points, 500u);

@@ -58,7 +58,24 @@ class InlineBuffer {
 // where nothing is stored.
 template <class Visit>
 bool for_each_candidate(const SparseLattice* points, const Lattice& lattice, const Vec3& position,
-                        Visit&& visit) {
+                        Visit&& visit, const Vec3* front = nullptr);
+
+// The candidates k with dot(normal, x - P) >= 0 too (step 2 of Psi), visited as visit(k, d): rows
+// are clipped to the half-space as well as to the sphere, which halves the points looked at.
+template <class Visit>
+void for_each_front_candidate(const Lattice& lattice, const Vec3& position, const Vec3& normal,
+                              Visit&& visit) {
+  for_each_candidate(
+      nullptr, lattice, position,
+      [&](uint32_t, const LatticeCoord& k, const Vec3&, const Vec3& d) {
+        if (dot(normal, d) >= 0.0) visit(k, d);
+      },
+      &normal);
+}
+
+template <class Visit>
+bool for_each_candidate(const SparseLattice* points, const Lattice& lattice, const Vec3& position,
+                        Visit&& visit, const Vec3* front) {
   const double r = lattice.radius();
   const double r2 = r * r;
   int64_t lo[3], hi[3];
@@ -107,8 +124,19 @@ bool for_each_candidate(const SparseLattice* points, const Lattice& lattice, con
       // cost more than the rest of the query); one step of slack each way, the exact test
       // below decides.
       const double dz = std::sqrt(rest_b) * inv_h;
-      const int64_t c_lo = std::max(lo[2], int64_t(z_rel - dz) + int64_t(z_shift) - 1);
-      const int64_t c_hi = std::min(hi[2], int64_t(z_rel + dz) + int64_t(z_shift) + 1);
+      int64_t c_lo = std::max(lo[2], int64_t(z_rel - dz) + int64_t(z_shift) - 1);
+      int64_t c_hi = std::min(hi[2], int64_t(z_rel + dz) + int64_t(z_shift) + 1);
+      if (front && front->z != 0.0) {
+        // dot(n, d) >= 0 where z_rel + c_rel >= or <= this bound (in shifted steps), clamped
+        // to the positive range where truncation rounds down; one step of slack again.
+        const double bound =
+            std::clamp(z_rel - (front->x * dx + front->y * dy) / (front->z * h), 0.0,
+                       double(hi[2] - lo[2]) + 4.0);
+        if (front->z > 0.0)
+          c_lo = std::max(c_lo, int64_t(bound) + int64_t(z_shift) - 1);
+        else
+          c_hi = std::min(c_hi, int64_t(bound) + int64_t(z_shift) + 1);
+      }
       const size_t row = size_t((((a >> kBrickShift) - brick_lo[0]) * brick_count[1] +
                                  ((b >> kBrickShift) - brick_lo[1])) *
                                 brick_count[2]);

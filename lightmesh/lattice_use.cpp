@@ -137,7 +137,9 @@ class LatticeUse::Local {
 };
 
 struct LatticeUse::Threads {
-  tbb::enumerable_thread_specific<Local> locals;
+  // ets_key_per_instance: local() is a native TLS read rather than a hash of the thread id,
+  // once per shaded point.
+  tbb::enumerable_thread_specific<Local, tbb::cache_aligned_allocator<Local>, tbb::ets_key_per_instance> locals;
 };
 
 LatticeUse::LatticeUse(const Lattice& lattice, std::span<const PointLight> lights)
@@ -155,11 +157,11 @@ void LatticeUse::record(const Vec3& position, const Vec3& side_normal, const Vec
     const bool usable = is_finite(shading_normal) && shading_normal != Vec3{};
     bins = usable ? uint64_t(1) << direction_bin(shading_normal) : ~uint64_t(0);
   }
-  for_each_candidate(nullptr, lattice_, position,
-                     [&](uint32_t, const LatticeCoord& k, const Vec3&, const Vec3& d) {
-                       // Psi's own test (step 2): the front points are the ones it may average.
-                       if (dot(side_normal, d) >= 0.0) local.mark(point_key_of(k), bins);
-                     });
+  // Psi's own tests (steps 1-2): the front points are the ones it may average.
+  for_each_front_candidate(lattice_, position, side_normal,
+                           [&](const LatticeCoord& k, const Vec3&) {
+                             local.mark(point_key_of(k), bins);
+                           });
 }
 
 LatticeUse::Points LatticeUse::take() {

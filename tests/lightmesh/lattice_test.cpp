@@ -8,6 +8,7 @@
 #include <random>
 
 #include "core/error.h"
+#include "lightmesh/candidates.h"
 #include "lightmesh/distance.h"
 #include "lightmesh/sparse_lattice.h"
 #include "tests/lightmesh/test_scenes.h"
@@ -170,6 +171,36 @@ TEST(Distance, PointTriangleMatchesDenseSampling) {
               1e-15);
   EXPECT_DOUBLE_EQ(distance_to_sphere_surface({0, 0, 3}, {0, 0, 0}, 2.0), 1.0);
   EXPECT_DOUBLE_EQ(distance_to_sphere_surface({0, 0.5, 0}, {0, 0, 0}, 2.0), 1.5);
+}
+
+// The front candidates (rows clipped to the half-space) are exactly the sphere's candidates that
+// pass Psi's front test, for normals of every direction, axis-aligned ones and positions on
+// lattice planes included.
+TEST(Candidates, FrontCandidatesAreTheSpheresFrontPoints) {
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (double kl : {std::sqrt(3.0) / 2.0, 1.5, 3.0}) {
+    const Lattice lattice(0.1, kl);
+    size_t visited = 0;
+    for (int i = 0; i < 3000; ++i) {
+      Vec3 p{u(rng) * 5, u(rng) * 5, u(rng) * 5};
+      if (i % 7 == 0) p = lattice.point({i % 13, -i % 5, 3});  // exactly on lattice points
+      Vec3 n = normalize(Vec3{u(rng), u(rng), u(rng)});
+      if (i % 5 == 0) n = Vec3{0, 0, i % 2 ? 1.0 : -1.0};
+      if (i % 5 == 1) n = Vec3{1, 0, 0};
+      if (i % 5 == 2) n = normalize(Vec3{0.0, 1.0, 1e-12});
+      std::vector<LatticeCoord> expected, got;
+      for_each_candidate(nullptr, lattice, p,
+                         [&](uint32_t, const LatticeCoord& k, const Vec3&, const Vec3& d) {
+                           if (dot(n, d) >= 0.0) expected.push_back(k);
+                         });
+      for_each_front_candidate(lattice, p, n,
+                               [&](const LatticeCoord& k, const Vec3&) { got.push_back(k); });
+      ASSERT_EQ(got, expected) << "kl " << kl << " case " << i;
+      visited += got.size();
+    }
+    EXPECT_GT(visited, 3000u);
+  }
 }
 
 }  // namespace

@@ -139,7 +139,9 @@ class LatticeUse::Local {
 struct LatticeUse::Threads {
   // ets_key_per_instance: local() is a native TLS read rather than a hash of the thread id,
   // once per shaded point.
-  tbb::enumerable_thread_specific<Local, tbb::cache_aligned_allocator<Local>, tbb::ets_key_per_instance> locals;
+  tbb::enumerable_thread_specific<Local, tbb::cache_aligned_allocator<Local>,
+                                  tbb::ets_key_per_instance>
+      locals;
 };
 
 LatticeUse::LatticeUse(const Lattice& lattice, std::span<const PointLight> lights)
@@ -158,10 +160,9 @@ void LatticeUse::record(const Vec3& position, const Vec3& side_normal, const Vec
     bins = usable ? uint64_t(1) << direction_bin(shading_normal) : ~uint64_t(0);
   }
   // Psi's own tests (steps 1-2): the front points are the ones it may average.
-  for_each_front_candidate(lattice_, position, side_normal,
-                           [&](const LatticeCoord& k, const Vec3&) {
-                             local.mark(point_key_of(k), bins);
-                           });
+  for_each_front_candidate(
+      lattice_, position, side_normal,
+      [&](const LatticeCoord& k, const Vec3&) { local.mark(point_key_of(k), bins); });
 }
 
 LatticeUse::Points LatticeUse::take() {

@@ -128,7 +128,6 @@ class ItemPoints {
   std::vector<uint32_t> used_;  // slots in use, for take() without scanning the table
 };
 
-
 // The bricks of the restricting set over one primitive's index box, looked up once: a fine
 // mesh's triangle has ~50 candidate points in at most 2 x 2 x 2 bricks, and a hash lookup per
 // candidate cost more than the rest of its test.
@@ -158,11 +157,10 @@ class BrickWindow {
   }
   bool any() const { return any_; }
   bool contains(const LatticeCoord& k) const {
-    const Brick* b =
-        bricks_[size_t((((k.a >> kBrickShift) - first_[0]) * count_[1] +
-                        ((k.b >> kBrickShift) - first_[1])) *
-                           count_[2] +
-                       ((k.c >> kBrickShift) - first_[2]))];
+    const Brick* b = bricks_[size_t(
+        (((k.a >> kBrickShift) - first_[0]) * count_[1] + ((k.b >> kBrickShift) - first_[1])) *
+            count_[2] +
+        ((k.c >> kBrickShift) - first_[2]))];
     return b && ((b->occupancy >> local_index_of(k)) & 1u);
   }
 
@@ -171,6 +169,5 @@ class BrickWindow {
   const Brick* bricks_[kMaxPerAxis * kMaxPerAxis * kMaxPerAxis] = {};
   bool any_ = false;
 };
-
 
 }  // namespace lmm::needed_points_detail

@@ -70,6 +70,18 @@ std::vector<LatticeCoord> brute_force_set(const LightMesh& mesh, const RayTracer
   return set;
 }
 
+// Psi's survivors for P, sorted into `got`, and the query's result.
+InterpolationResult interpolation_set(const LightMesh& mesh, const RayTracer& tracer,
+                                      const ShadingPoint& p, std::vector<double>& means,
+                                      std::vector<LatticeCoord>& got, bool skip = true) {
+  InterpolationOptions options;
+  options.skip_provably_visible = skip;
+  options.survivors = &got;
+  const InterpolationResult r = mesh.interpolate(p.sp, p.side_normal, tracer, means, options);
+  std::sort(got.begin(), got.end());
+  return r;
+}
+
 // The reference scene with a wall and a box added, for creases and occluders inside the sphere.
 Scene reference_scene() {
   Scene scene = lmtest::floor_and_two_spheres(2);
@@ -97,11 +109,7 @@ TEST_P(Psi, InterpolationSetEqualsBruteForceFilter) {
     const std::vector<LatticeCoord> expected = brute_force_set(mesh, *tracer, p);
     for (bool skip : {true, false}) {
       std::vector<LatticeCoord> got;
-      InterpolationOptions options;
-      options.skip_provably_visible = skip;
-      options.survivors = &got;
-      const InterpolationResult r = mesh.interpolate(p.sp, p.side_normal, *tracer, means, options);
-      std::sort(got.begin(), got.end());
+      const InterpolationResult r = interpolation_set(mesh, *tracer, p, means, got, skip);
       ASSERT_TRUE(got == expected) << "P = " << p.sp.position.x << " " << p.sp.position.y << " "
                                    << p.sp.position.z << " skip " << skip;
       ASSERT_EQ(r.m, expected.size());
@@ -164,10 +172,7 @@ TEST(PsiConvexMeshes, SkippedTestsKeepTheBruteForceSet) {
     const ShadingPoint& p = points[i];
     const std::vector<LatticeCoord> expected = brute_force_set(mesh, *tracer, p);
     std::vector<LatticeCoord> got;
-    InterpolationOptions options;
-    options.survivors = &got;
-    const InterpolationResult r = mesh.interpolate(p.sp, p.side_normal, *tracer, means, options);
-    std::sort(got.begin(), got.end());
+    const InterpolationResult r = interpolation_set(mesh, *tracer, p, means, got);
     ASSERT_TRUE(got == expected) << "P = " << p.sp.position.x << " " << p.sp.position.y << " "
                                  << p.sp.position.z << (i >= 500 ? " tilted" : "");
     if (i < 500) {
@@ -219,10 +224,7 @@ TEST(PsiConvexMeshes, PairsOfNearlyTouchingSurfacesKeepTheBruteForceSet) {
     if (dot(p.side_normal, ray.direction) > 0.0) p.side_normal = -p.side_normal;
     const std::vector<LatticeCoord> expected = brute_force_set(mesh, *tracer, p);
     std::vector<LatticeCoord> got;
-    InterpolationOptions options;
-    options.survivors = &got;
-    const InterpolationResult r = mesh.interpolate(p.sp, p.side_normal, *tracer, means, options);
-    std::sort(got.begin(), got.end());
+    const InterpolationResult r = interpolation_set(mesh, *tracer, p, means, got);
     ASSERT_TRUE(got == expected) << "P = " << p.sp.position.x << " " << p.sp.position.y << " "
                                  << p.sp.position.z;
     skipped += r.skipped_tests;

@@ -1,16 +1,17 @@
-# accel: the only code that includes Embree. Its headers expose no Embree types.
+# accel: the only code that includes Embree, and nothing but acceleration. Its headers expose no
+# Embree types.
 add_library(lmm_accel STATIC
   ray_tracer.cpp
   embree_tracer.cpp
   embree_scene.cpp
   embree_filters.cpp
-  brute_force_tracer.cpp
-  raw_throughput.cpp
-  sphere_paths.cpp
-  light_path_trace.cpp
-  path_wavefront.cpp
-  path_tubes.cpp
-  light_paths.cpp)
+  brute_force_tracer.cpp)
 target_link_libraries(lmm_accel
   PUBLIC lmm_core TBB::tbb
   PRIVATE embree)
+
+# The raw Embree throughput benchmark: a tool (lmm embree-limit, lmm bench, the micro-benchmark),
+# not part of the renderer, so no renderer library links it. It stays here for the private Embree
+# header.
+add_library(lmm_raw_throughput STATIC raw_throughput.cpp)
+target_link_libraries(lmm_raw_throughput PUBLIC lmm_core TBB::tbb PRIVATE lmm_accel embree)

@@ -1,9 +1,16 @@
 # apps: thin CLI mains. Only code here exits the process.
-# The benchmark sweeps and their report, a library so that tests can run a tiny sweep.
+# Tools, not the renderer: libraries that lmm and the tests link, which no renderer library links.
+# The benchmark scene generator (lmm generate).
+add_library(lmm_generate STATIC generate/mesh_generator.cpp)
+target_link_libraries(lmm_generate PUBLIC lmm_core)
+
+# The benchmark sweeps, their report and contact sheets, a library so that tests can run a tiny
+# sweep.
 add_library(lmm_bench STATIC bench/bench_runner.cpp bench/bench_io.cpp bench/bench_report.cpp
-            bench/bench_sheets.cpp)
-target_link_libraries(lmm_bench PUBLIC lmm_integrators fmt::fmt nlohmann_json::nlohmann_json)
-target_include_directories(lmm_bench PUBLIC ${PROJECT_SOURCE_DIR})
+            bench/bench_sheets.cpp bench/contact_sheet.cpp)
+target_link_libraries(lmm_bench
+  PUBLIC lmm_integrators lmm_generate lmm_raw_throughput fmt::fmt nlohmann_json::nlohmann_json
+  PRIVATE OpenImageIO::OpenImageIO)
 
 add_executable(lmm
   lmm_main.cpp
@@ -22,6 +29,6 @@ set_target_properties(lmm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_D
 # The raw Embree micro-benchmark (Google Benchmark): not a test, run by hand or by lmm bench.
 find_package(benchmark REQUIRED)
 add_executable(lmm_embree_microbench bench/embree_microbench.cpp)
-target_link_libraries(lmm_embree_microbench PRIVATE lmm_accel benchmark::benchmark)
+target_link_libraries(lmm_embree_microbench PRIVATE lmm_raw_throughput lmm_generate benchmark::benchmark)
 target_include_directories(lmm_embree_microbench PRIVATE ${PROJECT_SOURCE_DIR})
 set_target_properties(lmm_embree_microbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -15,7 +15,7 @@
 
 #include "apps/cli_options.h"
 #include "apps/commands.h"
-#include "core/contact_sheet.h"
+#include "apps/bench/contact_sheet.h"
 #include "core/error.h"
 #include "core/image_compare.h"
 #include "core/image_io.h"
@@ -115,13 +115,16 @@ void run_figures(const FiguresArgs& args) {
     auto& slot = done[v.key()];
     if (slot) return *slot;
     const Scene scene = load(v.scene);
-    RenderJobOptions job;
-    job.method = v.method;
-    job.integrator.shadows = v.shadows;
-    job.integrator.caustic_weight = v.weight;
-    if (v.method == "lmm") job.light_mesh = LightMeshSettings{v.step, v.kl};
+    IntegratorSettings settings = scene.integrator;
+    settings.method = kRenderMethodNames.parse(v.method);
+    settings.shadows = v.shadows;
+    settings.caustic_weight = v.weight;
+    if (settings.method == RenderMethod::Lmm) {
+      settings.light_mesh.step = v.step;
+      settings.light_mesh.radius_factor = v.kl;
+    }
     slot = std::make_unique<Rendered>();
-    slot->job = run_render_job(scene, job);
+    slot->job = run_render_job(scene, settings);
     const RenderJobResult& r = slot->job;
     const double seconds = r.build_seconds + r.prepare_seconds + r.render_seconds;
     std::string shadows = v.shadows == ShadowMode::Straight ? "straight" : "refracted";

@@ -8,7 +8,7 @@
 
 #include "apps/cli_options.h"
 #include "apps/commands.h"
-#include "core/mesh_generator.h"
+#include "apps/generate/mesh_generator.h"
 #include "core/stats.h"
 
 namespace lmm {

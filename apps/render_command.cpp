@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -20,51 +21,74 @@
 #include "core/scene_loader.h"
 #include "core/stats.h"
 #include "core/image_compare.h"
+#include "core/json.h"
 #include "integrators/render_job.h"
 
 namespace lmm {
 
 namespace {
 
+// The integrator flags are optional: given, each overrides its "integrator" value in the scene
+// (they are shorthands for -D integrator.PATH=VALUE, so the scene loader validates a flag and a
+// file value by the same code, with the same messages); absent, the scene's value holds.
 struct RenderArgs {
   std::string scene_path;
   std::string output;
-  std::string method = "rrta";
-  std::string shadows = "straight";
-  std::string caustic_weight = "paper";
-  int max_crossings = LightPathOptions{}.max_crossings;
-  int path_grid = LightPathOptions{}.wavefront_resolution;
+  std::optional<std::string> method;
+  std::optional<std::string> shadows;
+  std::optional<std::string> caustic_weight;
+  std::optional<int> max_crossings;
+  std::optional<int> path_grid;
   bool wavefront_spheres = false;
-  std::string lmm_directions = "arrival";
-  std::string lattice_points = "auto";
+  std::optional<std::string> lmm_directions;
+  std::optional<std::string> lattice_points;
+  std::optional<double> step;
+  std::optional<double> radius_factor;
+  std::optional<std::string> light_mesh_cache;
   std::string resolution;
   int spp = 0;
   int threads = 0;
   std::string stats_json;
   std::vector<std::string> defines;
   std::vector<std::string> aovs;
-  double step = 0.0;
-  double radius_factor = 0.0;
-  std::string light_mesh_cache;
   bool no_progress = false;
   bool quiet = false;
   std::string reference;
 };
 
-// --res, --spp, --step and --radius-factor are shorthands for -D overrides, so that they are
-// validated (and reported) exactly like the scene values they replace.
+// Flags after -D, so that a flag wins over a -D of the same value as it wins over the file.
 std::vector<std::string> overrides_from(const RenderArgs& args) {
   std::vector<std::string> overrides = args.defines;
+  auto text = [&](const char* path, const std::optional<std::string>& value) {
+    if (value) overrides.push_back(std::string(path) + "=" + json_quote(*value));
+  };
+  auto number = [&](const char* path, const auto& value) {
+    if (value) overrides.push_back(fmt::format("{}={:.17g}", path, double(*value)));
+  };
   if (!args.resolution.empty()) overrides.push_back(resolution_override(args.resolution));
   if (args.spp > 0) overrides.push_back("render.spp=" + std::to_string(args.spp));
-  if (args.step > 0.0) overrides.push_back(fmt::format("light_mesh.step={:.17g}", args.step));
-  if (args.radius_factor > 0.0)
-    overrides.push_back(fmt::format("light_mesh.radius_factor={:.17g}", args.radius_factor));
+  text("integrator.method", args.method);
+  text("integrator.shadows", args.shadows);
+  text("integrator.caustic_weight", args.caustic_weight);
+  number("integrator.light_paths.max_crossings", args.max_crossings);
+  number("integrator.light_paths.path_grid", args.path_grid);
+  if (args.wavefront_spheres) overrides.push_back("integrator.light_paths.exact_spheres=false");
+  number("integrator.light_mesh.step", args.step);
+  number("integrator.light_mesh.radius_factor", args.radius_factor);
+  text("integrator.light_mesh.lattice_points", args.lattice_points);
+  text("integrator.light_mesh.directions", args.lmm_directions);
+  // A path on the command line is relative to the working directory, one in the file to the
+  // scene's: made absolute here, it resolves to itself.
+  if (args.light_mesh_cache)
+    text("integrator.light_mesh.cache",
+         std::filesystem::absolute(*args.light_mesh_cache).lexically_normal().string());
   return overrides;
 }
 
-std::string default_output(const Scene& scene, const std::string& method) {
-  return (std::filesystem::path("out") / (scene.name + "_" + method + ".exr")).string();
+std::string default_output(const Scene& scene) {
+  return (std::filesystem::path("out") /
+          (scene.name + "_" + std::string(to_string(scene.integrator.method)) + ".exr"))
+      .string();
 }
 
 void run_render(const RenderArgs& args) {
@@ -76,26 +100,10 @@ void run_render(const RenderArgs& args) {
   const bool progress = !args.no_progress && !args.quiet && stderr_is_terminal();
 
   RenderJobOptions job;
-  job.method = args.method;
-  job.integrator.shadows = parse_shadow_mode(args.shadows);
-  job.integrator.caustic_weight = parse_caustic_weight(args.caustic_weight);
-  job.integrator.light_paths.max_crossings = args.max_crossings;
-  job.integrator.light_paths.wavefront_resolution = args.path_grid;
-  job.integrator.light_paths.exact_spheres = !args.wavefront_spheres;
-  if (args.lmm_directions != "arrival" && args.lmm_directions != "straight")
-    throw UsageError("unknown --lmm-directions '" + args.lmm_directions +
-                     "' (expected 'arrival' or 'straight')");
-  job.integrator.lmm_arrival_directions = args.lmm_directions == "arrival";
-  using LatticePoints = IntegratorSettings::LatticePoints;
-  if (args.lattice_points == "auto") job.integrator.lattice_points = LatticePoints::Auto;
-  else if (args.lattice_points == "view") job.integrator.lattice_points = LatticePoints::View;
-  else if (args.lattice_points == "all") job.integrator.lattice_points = LatticePoints::All;
-  else
-    throw UsageError("unknown --lattice-points '" + args.lattice_points +
-                     "' (expected auto, view or all)");
-  job.integrator.light_mesh_cache = args.light_mesh_cache;
-  job.integrator.progress = progress;
   job.tiles.progress = progress;
+  job.warn = [&](const std::string& message) {
+    if (!args.quiet) std::fprintf(stderr, "lmm: warning: %s\n", message.c_str());
+  };
   job.accel.threads = args.threads;
   for (const std::string& aov : args.aovs) {
     if (aov == "depth") job.tiles.aov_depth = true;
@@ -114,7 +122,7 @@ void run_render(const RenderArgs& args) {
   const Scene scene = load_scene(args.scene_path, load_options);
   const double parse_s = timer.seconds();
 
-  RenderJobResult result = run_render_job(scene, job);
+  RenderJobResult result = run_render_job(scene, scene.integrator, job);
   Stats& stats = result.stats;
   Stats& phases = stats.section("phases");
   phases.set("parse_s", parse_s);
@@ -132,7 +140,7 @@ void run_render(const RenderArgs& args) {
     result.metadata.set("psnr_db", error.psnr);
   }
 
-  const std::string output = args.output.empty() ? default_output(scene, args.method) : args.output;
+  const std::string output = args.output.empty() ? default_output(scene) : args.output;
   const std::filesystem::path out_dir = std::filesystem::path(output).parent_path();
   if (!out_dir.empty()) std::filesystem::create_directories(out_dir);
   timer.reset();
@@ -160,32 +168,27 @@ CLI::App* add_render_command(CLI::App& root) {
   cmd->add_option("-o,--output", args->output,
                   "Output EXR path; the PNG preview is written beside it "
                   "(default: out/<scene>_<method>.exr)");
-  cmd->add_option("--method", args->method, "Rendering method: rrta (Whitted ray tracing) or lmm (light meshes method)")
-      ->capture_default_str();
+  // Defaults are the scene's "integrator" block's (docs/scene-format.md), so none is shown here.
+  cmd->add_option("--method", args->method,
+                  "Rendering method: rrta (Whitted ray tracing, the default) or lmm (light meshes "
+                  "method)");
   cmd->add_option("--shadows", args->shadows,
-                  "Shadow paths: straight (product of kt along the segment) or refracted")
-      ->capture_default_str();
+                  "Shadow paths: straight (product of kt along the segment; default) or refracted");
   cmd->add_option("--caustic-weight", args->caustic_weight,
-                  "Refracted path weight: paper (product of kt) or physical (times the focusing "
-                  "factor: energy-conserving caustics)")
-      ->capture_default_str();
+                  "Refracted path weight: paper (product of kt; default) or physical (times the "
+                  "focusing factor: energy-conserving caustics)");
   cmd->add_option("--max-crossings", args->max_crossings,
-                  "Refracted mode: refracting surfaces one light path may cross")
-      ->check(CLI::Range(1, 64))
-      ->capture_default_str();
+                  "Refracted mode: refracting surfaces one light path may cross (1-64, default 4)");
   cmd->add_option("--path-grid", args->path_grid,
                   "Refracted mode: emission directions per side of each light's wavefront onto "
-                  "a refracting mesh")
-      ->check(CLI::Range(2, 4096))
-      ->capture_default_str();
+                  "a refracting mesh (2-4096, default 128)");
   cmd->add_flag("--wavefront-spheres", args->wavefront_spheres,
                 "Refracted mode: find paths through analytic spheres with the general wavefront "
                 "solver instead of the exact one (for comparisons)");
   cmd->add_option("--lmm-directions", args->lmm_directions,
                   "Refracted LMM: see the refracted light along its mean arrival direction "
                   "(arrival) or along the straight direction to the light as formula (5) does "
-                  "(straight)")
-      ->capture_default_str();
+                  "(straight)");
   cmd->add_option("--res", args->resolution, "Resolution WIDTHxHEIGHT (overrides the scene)");
   cmd->add_option("--spp", args->spp, "Samples per pixel on a stratified grid")
       ->check(positive_number());
@@ -196,18 +199,16 @@ CLI::App* add_render_command(CLI::App& root) {
                   "Override a scene value by its dotted path, e.g. -D lights.0.intensity=[50,50,50]");
   cmd->add_option("--aov", args->aovs, "Extra EXR channels: depth, normal, shadow_rays")
       ->delimiter(',');
-  cmd->add_option("--step", args->step, "Light-mesh lattice step h (LMM)")
-      ->check(positive_number());
+  cmd->add_option("--step", args->step, "Light-mesh lattice step h (LMM; default 0.15)");
   cmd->add_option("--radius-factor", args->radius_factor,
-                  "Interpolation radius factor kl, r = kl*h (LMM; at least sqrt(3)/2)")
-      ->check(positive_number());
+                  "Interpolation radius factor kl, r = kl*h (LMM; at least sqrt(3)/2, default 1.5)");
   cmd->add_option("--light-mesh-cache", args->light_mesh_cache,
                   "Read the preprocessed light mesh from this file when it matches, else write it");
   cmd->add_option("--lattice-points", args->lattice_points,
                   "LMM: preprocess only the lattice points and lights this frame reads (view: a "
                   "first pass finds them; the image is the same), every point near a surface "
-                  "(all; always so with --light-mesh-cache), or view where it saves time (auto)")
-      ->capture_default_str();
+                  "(all; always so with --light-mesh-cache), or view where it saves time (auto, "
+                  "the default)");
   cmd->add_option("--reference", args->reference,
                   "Reference EXR (e.g. the RRTA render): report RMSE, PSNR and max error against it")
       ->check(CLI::ExistingFile);

@@ -16,15 +16,13 @@ set(CORE_SCENE_SOURCES
   obj_loader.cpp
   ply_loader.cpp
   ply_writer.cpp
-  obj_scene.cpp
-  mesh_generator.cpp)
+  obj_scene.cpp)
 
 # Images, their files, comparison, progress and statistics.
 set(CORE_IMAGE_SOURCES
   image.cpp
   image_io.cpp
   image_compare.cpp
-  contact_sheet.cpp
   progress.cpp
   stats.cpp)
 

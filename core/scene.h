@@ -10,11 +10,14 @@
 #include "core/colour.h"
 #include "core/error.h"
 #include "core/math.h"
+#include "core/render_settings.h"
 #include "core/transform.h"
 
 namespace lmm {
 
 enum class Falloff { InverseSquare, None };
+inline constexpr EnumNames<Falloff, 2> kFalloffNames{
+    "falloff", {{{Falloff::InverseSquare, "inverse_square"}, {Falloff::None, "none"}}}};
 
 struct PointLight {
   Vec3 position;
@@ -53,16 +56,6 @@ struct RenderSettings {
   int samples_per_pixel = 1;  // a perfect square or not: the grid is ceil(sqrt(n)) wide, n cells
   Rgb background{0.0};
   Rgb ambient{0.0};
-};
-
-// The smallest interpolation radius factor kl: below sqrt(3)/2 a point at the centre of a lattice
-// cell has no lattice point within kl * h.
-inline constexpr double kMinRadiusFactor = 0.86602540378443864676;
-
-// Parameters of the light meshes method (section 3 of the method document).
-struct LightMeshSettings {
-  double step = 0.15;          // lattice step h
-  double radius_factor = 1.5;  // kl: interpolation sphere radius r = kl * h
 };
 
 struct TriangleMesh {
@@ -140,7 +133,7 @@ struct Scene {
   std::vector<TriangleMesh> prototypes;
   std::vector<MeshInstance> instances;
   RenderSettings render;
-  LightMeshSettings light_mesh;
+  IntegratorSettings integrator;  // the file's "integrator" block, flags applied
 
   Bounds3 bounds() const;
   size_t triangle_count() const;         // as rendered: every instance counts its prototype's

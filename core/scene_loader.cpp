@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "core/mesh_io.h"
@@ -47,6 +48,22 @@ int optional_int(const JsonObjectReader& reader, std::string_view key, int fallb
   const int i = json_int(*v, key);
   if (!valid(i)) fail(*v, quote_name(key) + " " + rule + ", found " + v->number_text());
   return i;
+}
+
+// A name from an enum's table; anything else is an error listing the names.
+template <typename Enum, size_t N>
+Enum read_enum(const JsonValue& value, std::string_view key, const EnumNames<Enum, N>& names) {
+  const std::string& name = json_string(value, key);
+  const std::optional<Enum> found = names.find(name);
+  if (!found) fail(value, names.unknown_message(name));
+  return *found;
+}
+
+template <typename Enum, size_t N>
+Enum optional_enum(const JsonObjectReader& reader, std::string_view key, Enum fallback,
+                   const EnumNames<Enum, N>& names) {
+  const JsonValue* v = reader.find(key);
+  return v ? read_enum(*v, key, names) : fallback;
 }
 
 const auto kNonNegative = [](double v) { return v >= 0.0; };
@@ -130,16 +147,7 @@ PointLight read_light(const JsonValue& value) {
       fail(*intensity,
            "expected a number or [r, g, b] for 'intensity', found " + intensity->describe());
   }
-  if (const JsonValue* falloff = reader.find("falloff")) {
-    const std::string& f = json_string(*falloff, "falloff");
-    if (f == "inverse_square")
-      light.falloff = Falloff::InverseSquare;
-    else if (f == "none")
-      light.falloff = Falloff::None;
-    else
-      fail(*falloff,
-           "unknown falloff " + json_quote(f) + " (expected \"inverse_square\" or \"none\")");
-  }
+  light.falloff = optional_enum(reader, "falloff", light.falloff, kFalloffNames);
   return light;
 }
 
@@ -176,13 +184,50 @@ RenderSettings read_render(const JsonValue& value) {
   return r;
 }
 
-LightMeshSettings read_light_mesh(const JsonValue& value) {
-  const JsonObjectReader reader(value, "light_mesh", {"step", "radius_factor"});
+LightMeshSettings read_light_mesh(const JsonValue& value, const std::string& base_dir) {
+  const JsonObjectReader reader(value, "light_mesh",
+                                {"step", "radius_factor", "cache", "lattice_points", "directions"});
   LightMeshSettings s;
   s.step = optional_number(reader, "step", s.step, kPositive, "must be > 0");
   s.radius_factor = optional_number(
       reader, "radius_factor", s.radius_factor, [](double v) { return v >= kMinRadiusFactor; },
       "must be >= sqrt(3)/2 = 0.866 (a sphere of radius kl*h can then contain no lattice point)");
+  if (const JsonValue* cache = reader.find("cache")) {
+    const std::string& file = json_string(*cache, "cache");
+    if (file.empty()) fail(*cache, "'cache' must name a file");
+    s.cache = resolve_scene_path(base_dir, file);
+  }
+  s.lattice_points =
+      optional_enum(reader, "lattice_points", s.lattice_points, kLatticePointsNames);
+  s.directions = optional_enum(reader, "directions", s.directions, kLmmDirectionsNames);
+  return s;
+}
+
+RefractedPathSettings read_light_paths(const JsonValue& value) {
+  const JsonObjectReader reader(value, "light_paths",
+                                {"max_crossings", "path_grid", "exact_spheres"});
+  RefractedPathSettings s;
+  s.max_crossings = optional_int(
+      reader, "max_crossings", s.max_crossings, [](int v) { return v >= 1 && v <= 64; },
+      "must be in [1, 64]");
+  s.path_grid = optional_int(
+      reader, "path_grid", s.path_grid, [](int v) { return v >= 2 && v <= 4096; },
+      "must be in [2, 4096]");
+  if (const JsonValue* exact = reader.find("exact_spheres"))
+    s.exact_spheres = json_bool(*exact, "exact_spheres");
+  return s;
+}
+
+IntegratorSettings read_integrator(const JsonValue& value, const std::string& base_dir) {
+  const JsonObjectReader reader(value, "integrator",
+                                {"method", "shadows", "caustic_weight", "light_paths", "light_mesh"});
+  IntegratorSettings s;
+  s.method = optional_enum(reader, "method", s.method, kRenderMethodNames);
+  s.shadows = optional_enum(reader, "shadows", s.shadows, kShadowModeNames);
+  s.caustic_weight = optional_enum(reader, "caustic_weight", s.caustic_weight, kCausticWeightNames);
+  if (const JsonValue* paths = reader.find("light_paths")) s.paths = read_light_paths(*paths);
+  if (const JsonValue* mesh = reader.find("light_mesh"))
+    s.light_mesh = read_light_mesh(*mesh, base_dir);
   return s;
 }
 
@@ -195,7 +240,8 @@ Scene interpret_scene(const JsonValue& root, const std::string& file_name,
   read_format(root);
   const JsonObjectReader reader(
       root, "the scene",
-      {"format", "name", "camera", "lights", "materials", "shapes", "render", "light_mesh"});
+      {"format", "name", "camera", "lights", "materials", "shapes", "render", "integrator",
+       "light_mesh"});
   Scene scene;
   scene.source_path = file_name;
   scene.name = fs::path(file_name).stem().string();
@@ -224,7 +270,11 @@ Scene interpret_scene(const JsonValue& root, const std::string& file_name,
       read_shape(shape, context, scene);
   if (const JsonValue* render = reader.find("render")) scene.render = read_render(*render);
   if (const JsonValue* light_mesh = reader.find("light_mesh"))
-    scene.light_mesh = read_light_mesh(*light_mesh);
+    fail(*light_mesh,
+         "'light_mesh' belongs in the \"integrator\" block: write "
+         "\"integrator\": {\"light_mesh\": " + light_mesh->dump() + "}");
+  if (const JsonValue* integrator = reader.find("integrator"))
+    scene.integrator = read_integrator(*integrator, base_dir);
   return scene;
 }
 

@@ -5,7 +5,6 @@
 #include <filesystem>
 #include <optional>
 
-#include "core/mesh_generator.h"
 #include "core/shape_reading.h"
 
 namespace lmm {
@@ -44,6 +43,39 @@ TriangleMesh make_quad(const Vec3& corner, const Vec3& edge1, const Vec3& edge2)
   mesh.positions.push_back(0.0f);
   mesh.vertex_count = 4;
   mesh.indices = {0, 1, 2, 0, 2, 3};
+  return mesh;
+}
+
+TriangleMesh make_uv_sphere(const Vec3& centre, double radius, int slices, int stacks) {
+  TriangleMesh mesh;
+  mesh.name = "sphere";
+  auto add = [&](const Vec3& unit) {
+    const Vec3 p = centre + unit * radius;
+    mesh.positions.insert(mesh.positions.end(), {float(p.x), float(p.y), float(p.z)});
+    mesh.normals.insert(mesh.normals.end(), {float(unit.x), float(unit.y), float(unit.z)});
+  };
+  add({0, 1, 0});
+  for (int j = 1; j < stacks; ++j) {
+    const double phi = kPi * j / stacks;
+    for (int i = 0; i < slices; ++i) {
+      const double theta = 2.0 * kPi * i / slices;
+      add({std::sin(phi) * std::cos(theta), std::cos(phi), std::sin(phi) * std::sin(theta)});
+    }
+  }
+  add({0, -1, 0});
+  mesh.positions.push_back(0.0f);
+  mesh.vertex_count = 2 + static_cast<size_t>(slices) * static_cast<size_t>(stacks - 1);
+  const uint32_t S = static_cast<uint32_t>(slices);
+  const uint32_t south = static_cast<uint32_t>(mesh.vertex_count - 1);
+  auto ring = [&](int j, uint32_t i) { return 1 + static_cast<uint32_t>(j - 1) * S + i % S; };
+  for (uint32_t i = 0; i < S; ++i) {
+    mesh.indices.insert(mesh.indices.end(), {0, ring(1, i + 1), ring(1, i)});
+    for (int j = 1; j + 1 < stacks; ++j) {
+      const uint32_t a = ring(j, i), b = ring(j, i + 1), c = ring(j + 1, i), d = ring(j + 1, i + 1);
+      mesh.indices.insert(mesh.indices.end(), {a, b, c, b, d, c});
+    }
+    mesh.indices.insert(mesh.indices.end(), {ring(stacks - 1, i), ring(stacks - 1, i + 1), south});
+  }
   return mesh;
 }
 

@@ -23,6 +23,10 @@ TriangleMesh make_box(const Vec3& lo, const Vec3& hi);
 // of corner, corner+edge1, corner+edge1+edge2, corner+edge2: both have normal edge1 x edge2.
 TriangleMesh make_quad(const Vec3& corner, const Vec3& edge1, const Vec3& edge2);
 
+// A UV sphere of `slices` (>= 3) around the y axis and `stacks` (>= 2) from pole to pole:
+// 2 * slices * (stacks - 1) triangles, counter-clockwise from outside, with smooth unit normals.
+TriangleMesh make_uv_sphere(const Vec3& centre, double radius, int slices, int stacks);
+
 // Applies an invertible transform to positions and (inverse-transposed, renormalised) vertex
 // normals. A mirroring transform also reverses each triangle's winding, so a surface that faced
 // out still faces out.

@@ -1,3 +1,5 @@
+add_subdirectory(light_paths)
+
 # integrators: one per file pair over a shared Whitted tree walker and tile renderer.
 add_library(lmm_integrators STATIC
   whitted_walker.cpp
@@ -5,7 +7,8 @@ add_library(lmm_integrators STATIC
   tile_renderer.cpp
   rrta.cpp
   lmm.cpp
+  refracted_path_source.cpp
   light_path_setup.cpp
   integrator_registry.cpp
   render_job.cpp)
-target_link_libraries(lmm_integrators PUBLIC lmm_lightmesh TBB::tbb)
+target_link_libraries(lmm_integrators PUBLIC lmm_lightmesh lmm_light_paths TBB::tbb)

@@ -9,9 +9,12 @@
 #include <string_view>
 #include <vector>
 
-#include "accel/light_paths.h"
+#include "integrators/light_paths/light_paths.h"
 #include "accel/ray_tracer.h"
 #include "core/colour.h"
+#include "core/diagnostics.h"
+#include "core/image_io.h"
+#include "core/render_settings.h"
 #include "core/scene.h"
 #include "core/stats.h"
 #include "integrators/shading.h"
@@ -46,44 +49,53 @@ class DirectLighting {
   virtual Rgb shade(const ShadingPoint& point, RenderCounters& counters) const = 0;
 };
 
-enum class ShadowMode { Straight, Refracted };
-ShadowMode parse_shadow_mode(std::string_view text);  // throws UsageError
-std::string_view to_string(ShadowMode mode);
+// What a method needs from the app beyond its settings.
+struct IntegratorContext {
+  WarningSink warn;  // what deserves a look but is no error (the app prints it)
+};
 
-struct IntegratorSettings {
-  ShadowMode shadows = ShadowMode::Straight;
-  LightMeshSettings light_mesh;     // from the scene, possibly overridden by flags
-  std::string light_mesh_cache;     // empty: no cache file
-  CausticWeight caustic_weight = CausticWeight::Paper;  // refracted mode's path weight
-  LightPathOptions light_paths;     // refracted mode's path search
-  // Refracted LMM: the refracted part of the lattice values is seen along its mean arrival
-  // direction (true), or along the straight direction to the light as in formula (5) (false).
-  bool lmm_arrival_directions = true;
-  // LMM without a cache file: preprocess only the lattice points (and lights) this frame's
-  // shaded points read (lightmesh/lattice_use.h), found by a pass of the Whitted tree before the
-  // render (View), or every point near a surface (All); the image is the same. Auto chooses View
-  // when the values it may save outweigh the pass.
-  enum class LatticePoints { Auto, View, All };
-  LatticePoints lattice_points = LatticePoints::Auto;
-  bool progress = false;            // progress lines for long preprocessing
+// A render's settings go both into the summary and into the EXR header.
+class SettingsRecord {
+ public:
+  SettingsRecord(Stats& stats, ImageMetadata& metadata) : stats_(stats), metadata_(metadata) {}
+  void set(const char* key, const std::string& value) {
+    stats_.set(key, value);
+    metadata_.set(key, value);
+  }
+  void set(const char* key, std::string_view value) { set(key, std::string(value)); }
+  template <typename Number>
+  void set(const char* key, Number value) {
+    stats_.set(key, value);
+    metadata_.set(key, double(value));
+  }
+
+ private:
+  Stats& stats_;
+  ImageMetadata& metadata_;
 };
 
 class Integrator {
  public:
   virtual ~Integrator() = default;
   virtual std::string name() const = 0;
+  // The settings of its own that the method uses (LMM: the lattice step and radius).
+  virtual void record_settings(SettingsRecord& record) const { (void)record; }
   // Work done once per scene before any pixel; records what it did in `stats`.
   virtual void prepare(Stats& stats) { (void)stats; }
   virtual const DirectLighting& direct_lighting() const = 0;
+  // What the method's own shading counted, into the summary's "shading" section.
+  virtual void record_shading(const RenderCounters& counters, Stats& shading) const {
+    (void)counters;
+    (void)shading;
+  }
 };
 
 using IntegratorFactory = std::function<std::unique_ptr<Integrator>(
-    const Scene&, const RayTracer&, const IntegratorSettings&)>;
+    const Scene&, const RayTracer&, const IntegratorSettings&, const IntegratorContext&)>;
 
-// The name -> factory table ("rrta", "lmm", ...). Throws UsageError for an unknown name.
-std::unique_ptr<Integrator> make_integrator(std::string_view method, const Scene& scene,
-                                            const RayTracer& tracer,
-                                            const IntegratorSettings& settings);
-std::vector<std::string> integrator_names();
+// The method of settings.method, from the one method -> factory table.
+std::unique_ptr<Integrator> make_integrator(const Scene& scene, const RayTracer& tracer,
+                                            const IntegratorSettings& settings,
+                                            const IntegratorContext& context = {});
 
 }  // namespace lmm

@@ -1,13 +1,20 @@
 #include "integrators/light_path_setup.h"
 
-#include <cstdio>
-
 namespace lmm {
+
+LightPathOptions light_path_options(const RefractedPathSettings& settings) {
+  LightPathOptions options;
+  options.max_crossings = settings.max_crossings;
+  options.wavefront_resolution = settings.path_grid;
+  options.exact_spheres = settings.exact_spheres;
+  return options;
+}
 
 std::unique_ptr<LightPathFinder> prepare_light_paths(const Scene& scene, const RayTracer& tracer,
                                                      const IntegratorSettings& settings,
-                                                     Stats& stats) {
-  auto finder = std::make_unique<LightPathFinder>(scene, tracer, settings.light_paths);
+                                                     const WarningSink& warn, Stats& stats) {
+  auto finder =
+      std::make_unique<LightPathFinder>(scene, tracer, light_path_options(settings.paths));
   Stats& section = stats.section("light_paths");
   section.set("caustic_weight", std::string(to_string(settings.caustic_weight)));
   section.set("refractors", finder->refractor_count());
@@ -24,9 +31,7 @@ std::unique_ptr<LightPathFinder> prepare_light_paths(const Scene& scene, const R
   section.set("wavefront_bytes", finder->wavefront_bytes());
   section.set("wavefront_build_s", finder->build_seconds());
   for (const std::string& name : finder->faceted_refractors())
-    std::fprintf(stderr,
-                 "lmm: warning: mesh '%s' has no vertex normals: it refracts facet by facet\n",
-                 name.c_str());
+    lmm::warn(warn, "mesh '" + name + "' has no vertex normals: it refracts facet by facet");
   return finder;
 }
 

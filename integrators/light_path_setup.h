@@ -4,18 +4,22 @@
 
 #include <memory>
 
-#include "accel/light_paths.h"
+#include "integrators/light_paths/light_paths.h"
+#include "core/diagnostics.h"
 #include "core/stats.h"
 #include "integrators/integrator.h"
 
 namespace lmm {
 
+// The solver's options for the scene's refracted-path settings.
+LightPathOptions light_path_options(const RefractedPathSettings& settings);
+
 // The finder for refracted mode, or nullptr when the scene has no refracting surface (kt > 0 and
 // eta != 1): then refracted mode is straight mode and no path search runs. Records the setup in
-// stats' "light_paths" section and warns (stderr) about meshes refracting facet by facet.
+// stats' "light_paths" section and warns through `warn` about meshes refracting facet by facet.
 std::unique_ptr<LightPathFinder> prepare_light_paths(const Scene& scene, const RayTracer& tracer,
                                                      const IntegratorSettings& settings,
-                                                     Stats& stats);
+                                                     const WarningSink& warn, Stats& stats);
 
 // The counters of a search (paths per query, solver work, failures by reason) into `section`.
 void record_light_path_counters(const LightPathCounters& counters, Stats& section);

@@ -1,6 +1,5 @@
 #include "integrators/lmm.h"
 
-#include <cstdio>
 #include <filesystem>
 #include <vector>
 
@@ -11,6 +10,7 @@
 #include "lightmesh/lattice_use.h"
 #include "lightmesh/needed_points.h"
 #include "lightmesh/light_mesh_cache.h"
+#include "integrators/refracted_path_source.h"
 #include "lightmesh/value_source.h"
 
 namespace lmm {
@@ -35,38 +35,51 @@ class LatticeUseRecorder final : public DirectLighting {
 
 class LmmIntegrator final : public Integrator {
  public:
-  LmmIntegrator(const Scene& scene, const RayTracer& tracer, const IntegratorSettings& settings)
-      : scene_(scene), tracer_(tracer), settings_(settings),
+  LmmIntegrator(const Scene& scene, const RayTracer& tracer, const IntegratorSettings& settings,
+                const IntegratorContext& context)
+      : scene_(scene), tracer_(tracer), settings_(settings), context_(context),
         lattice_(Lattice::from_settings(settings.light_mesh)) {}
 
   std::string name() const override { return "lmm"; }
 
+  void record_settings(SettingsRecord& record) const override {
+    record.set("step", settings_.light_mesh.step);
+    record.set("radius_factor", settings_.light_mesh.radius_factor);
+  }
+
+  void record_shading(const RenderCounters& c, Stats& shading) const override {
+    const uint64_t interpolated = c.shading_points - c.lattice_fallbacks;
+    shading.set("lattice_fallbacks", c.lattice_fallbacks);
+    shading.set("fallback_fraction",
+                c.shading_points ? double(c.lattice_fallbacks) / double(c.shading_points) : 0.0);
+    shading.set("mean_interpolation_set",
+                interpolated ? double(c.interpolation_points) / double(interpolated) : 0.0);
+  }
+
   void prepare(Stats& stats) override {
     const Timer timer;
     if (settings_.shadows == ShadowMode::Refracted)
-      paths_ = prepare_light_paths(scene_, tracer_, settings_, stats);
+      paths_ = prepare_light_paths(scene_, tracer_, settings_, context_.warn, stats);
     const StraightTransmittanceSource straight(scene_, tracer_);
     std::optional<RefractedPathSource> refracted;
     if (paths_)
       refracted.emplace(scene_, *paths_, settings_.caustic_weight,
-                        settings_.lmm_arrival_directions);
+                        settings_.light_mesh.directions == LmmDirections::Arrival);
     const LatticeValueSource& source =
         refracted ? static_cast<const LatticeValueSource&>(*refracted) : straight;
-    const bool cache_existed = !settings_.light_mesh_cache.empty() &&
-                               std::filesystem::exists(settings_.light_mesh_cache);
+    const std::string& cache = settings_.light_mesh.cache;
+    const bool cache_existed = !cache.empty() && std::filesystem::exists(cache);
     // A cache serves other views too, so it always holds every point.
     bool view_points = false;
     LightMeshLoad load =
-        settings_.light_mesh_cache.empty()
-            ? build_without_cache(source, stats, view_points)
-            : load_or_build_light_mesh(scene_, lattice_, source, settings_.light_mesh_cache);
+        cache.empty() ? build_without_cache(source, stats, view_points)
+                      : load_or_build_light_mesh(scene_, lattice_, source, cache);
     const bool computed = !load.from_cache;
     std::string cache_state = "off";
-    if (!settings_.light_mesh_cache.empty())
+    if (!cache.empty())
       cache_state = computed ? "recomputed (" + load.note + ")" : "hit";
     // A missing cache file is the normal first run; anything else deserves a word.
-    if (!load.note.empty() && cache_existed)
-      std::fprintf(stderr, "lmm: %s; recomputed\n", load.note.c_str());
+    if (!load.note.empty() && cache_existed) warn(context_.warn, load.note + "; recomputed");
     mesh_.emplace(std::move(load.mesh));
     lighting_ = std::make_unique<LightMeshLighting>(scene_, tracer_, *mesh_, paths_.get(),
                                                     settings_.caustic_weight);
@@ -104,14 +117,15 @@ class LmmIntegrator final : public Integrator {
  private:
   LightMeshLoad build_without_cache(const LatticeValueSource& source, Stats& stats,
                                     bool& view_points) const {
-    using Choice = IntegratorSettings::LatticePoints;
+    using Choice = LatticePoints;
     // The pass costs about a Whitted tree and a sphere query per sample; a value costs a segment
     // (or a path search). Auto takes the pass when the lattice over the scene's surfaces holds
     // eight times more values than there are samples (docs/results/notes.md).
     const double samples = double(scene_.camera.width) * double(scene_.camera.height) *
                            double(scene_.render.samples_per_pixel);
-    view_points = settings_.lattice_points == Choice::View;
-    if (settings_.lattice_points == Choice::Auto) {
+    const LatticePoints choice = settings_.light_mesh.lattice_points;
+    view_points = choice == Choice::View;
+    if (choice == Choice::Auto) {
       const double points = estimated_needed_points(scene_, lattice_);
       view_points = points * double(scene_.lights.size()) > 8.0 * samples;
     }
@@ -143,6 +157,7 @@ class LmmIntegrator final : public Integrator {
   const Scene& scene_;
   const RayTracer& tracer_;
   IntegratorSettings settings_;
+  IntegratorContext context_;
   Lattice lattice_;
   std::unique_ptr<LightPathFinder> paths_;
   std::optional<LightMesh> mesh_;
@@ -200,8 +215,9 @@ Rgb LightMeshLighting::shade_with_arrival_directions(const ShadingPoint& sp,
 }
 
 std::unique_ptr<Integrator> make_lmm_integrator(const Scene& scene, const RayTracer& tracer,
-                                                const IntegratorSettings& settings) {
-  return std::make_unique<LmmIntegrator>(scene, tracer, settings);
+                                                const IntegratorSettings& settings,
+                                                const IntegratorContext& context) {
+  return std::make_unique<LmmIntegrator>(scene, tracer, settings, context);
 }
 
 }  // namespace lmm

@@ -35,6 +35,7 @@ class LightMeshLighting final : public DirectLighting {
 };
 
 std::unique_ptr<Integrator> make_lmm_integrator(const Scene& scene, const RayTracer& tracer,
-                                                const IntegratorSettings& settings);
+                                                const IntegratorSettings& settings,
+                    const IntegratorContext& context);
 
 }  // namespace lmm

@@ -3,53 +3,45 @@
 #include <tbb/global_control.h>
 
 #include <memory>
-#include <type_traits>
 
 #include "integrators/light_path_setup.h"
 
 namespace lmm {
 
-RenderJobResult run_render_job(const Scene& scene, const RenderJobOptions& options) {
+RenderJobResult run_render_job(const Scene& scene, const IntegratorSettings& settings,
+                               const RenderJobOptions& options) {
   RenderJobResult out;
   Stats& stats = out.stats;
-  // The settings go both into the summary and into the EXR header.
-  auto record = [&](const char* key, auto value) {
-    stats.set(key, value);
-    if constexpr (std::is_same_v<decltype(value), std::string>) out.metadata.set(key, value);
-    else out.metadata.set(key, double(value));
-  };
-  IntegratorSettings settings = options.integrator;
-  settings.light_mesh = options.light_mesh.value_or(scene.light_mesh);
+  SettingsRecord record(stats, out.metadata);
 
   Timer timer;
   const std::unique_ptr<RayTracer> tracer = make_embree_tracer(scene, options.accel);
   out.build_seconds = timer.seconds();
+  IntegratorContext context;
+  context.warn = options.warn;
   const std::unique_ptr<Integrator> integrator =
-      make_integrator(options.method, scene, *tracer, settings);
+      make_integrator(scene, *tracer, settings, context);
 
-  record("scene", scene.name);
-  record("scene_file", scene.source_path);
-  record("method", integrator->name());
-  record("shadows", std::string(to_string(settings.shadows)));
+  record.set("scene", scene.name);
+  record.set("scene_file", scene.source_path);
+  record.set("method", integrator->name());
+  record.set("shadows", to_string(settings.shadows));
   if (settings.shadows == ShadowMode::Refracted)
-    record("caustic_weight", std::string(to_string(settings.caustic_weight)));
-  record("width", int64_t(scene.camera.width));
-  record("height", int64_t(scene.camera.height));
-  record("spp", int64_t(scene.render.samples_per_pixel));
-  record("max_depth", int64_t(scene.render.max_depth));
-  record("min_weight", scene.render.min_weight);
-  record("threads", int64_t(tbb::global_control::active_value(
-                        tbb::global_control::max_allowed_parallelism)));
+    record.set("caustic_weight", to_string(settings.caustic_weight));
+  record.set("width", int64_t(scene.camera.width));
+  record.set("height", int64_t(scene.camera.height));
+  record.set("spp", int64_t(scene.render.samples_per_pixel));
+  record.set("max_depth", int64_t(scene.render.max_depth));
+  record.set("min_weight", scene.render.min_weight);
+  record.set("threads", int64_t(tbb::global_control::active_value(
+                            tbb::global_control::max_allowed_parallelism)));
   // As rendered, and as stored: instancing stores a repeated mesh once.
-  record("triangles", uint64_t(scene.triangle_count()));
-  record("stored_triangles", uint64_t(scene.stored_triangle_count()));
-  if (!scene.instances.empty()) record("instances", uint64_t(scene.instances.size()));
-  record("spheres", uint64_t(scene.spheres.size()));
-  record("lights", uint64_t(scene.lights.size()));
-  if (options.method == "lmm") {
-    record("step", settings.light_mesh.step);
-    record("radius_factor", settings.light_mesh.radius_factor);
-  }
+  record.set("triangles", uint64_t(scene.triangle_count()));
+  record.set("stored_triangles", uint64_t(scene.stored_triangle_count()));
+  if (!scene.instances.empty()) record.set("instances", uint64_t(scene.instances.size()));
+  record.set("spheres", uint64_t(scene.spheres.size()));
+  record.set("lights", uint64_t(scene.lights.size()));
+  integrator->record_settings(record);
 
   timer.reset();
   integrator->prepare(stats);
@@ -90,14 +82,7 @@ RenderJobResult run_render_job(const Scene& scene, const RenderJobOptions& optio
 
   Stats& shading = stats.section("shading");
   shading.set("points", c.shading_points);
-  if (options.method == "lmm") {
-    const uint64_t interpolated = c.shading_points - c.lattice_fallbacks;
-    shading.set("lattice_fallbacks", c.lattice_fallbacks);
-    shading.set("fallback_fraction",
-                c.shading_points ? double(c.lattice_fallbacks) / double(c.shading_points) : 0.0);
-    shading.set("mean_interpolation_set",
-                interpolated ? double(c.interpolation_points) / double(interpolated) : 0.0);
-  }
+  integrator->record_shading(c, shading);
   return out;
 }
 

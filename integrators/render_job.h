@@ -2,7 +2,6 @@
 // One complete render of a loaded scene: BVH build, the method's preprocessing, the tiles, and
 // the statistics of all of it. The CLI's render and figures commands and the benchmarks share it.
 
-#include <optional>
 #include <string>
 
 #include "accel/ray_tracer.h"
@@ -13,13 +12,11 @@
 
 namespace lmm {
 
+// How the job runs, beside what it renders (the scene and its integrator settings).
 struct RenderJobOptions {
-  std::string method = "rrta";
-  IntegratorSettings integrator;  // its light_mesh is replaced, see below
-  // The light mesh's step and radius factor; the scene's light_mesh settings when absent.
-  std::optional<LightMeshSettings> light_mesh;
   TileRenderOptions tiles;
   AccelOptions accel;
+  WarningSink warn;  // the method's warnings (a stale cache, a faceted refractor)
 };
 
 struct RenderJobResult {
@@ -32,6 +29,9 @@ struct RenderJobResult {
   ImageMetadata metadata;  // the settings and timings for the EXR header
 };
 
-RenderJobResult run_render_job(const Scene& scene, const RenderJobOptions& options);
+// Renders `scene` by `settings` (normally scene.integrator, the file's block with the flags
+// applied; the bench and the figures vary it).
+RenderJobResult run_render_job(const Scene& scene, const IntegratorSettings& settings,
+                               const RenderJobOptions& options = {});
 
 }  // namespace lmm

@@ -17,8 +17,9 @@ constexpr size_t kBatchShadowRaysFrom = 8;
 
 class RrtaIntegrator final : public Integrator {
  public:
-  RrtaIntegrator(const Scene& scene, const RayTracer& tracer, const IntegratorSettings& settings)
-      : scene_(scene), tracer_(tracer), settings_(settings) {
+  RrtaIntegrator(const Scene& scene, const RayTracer& tracer, const IntegratorSettings& settings,
+                 const IntegratorContext& context)
+      : scene_(scene), tracer_(tracer), settings_(settings), context_(context) {
     // Straight shadows need no preparation; refracted ones need the path finder first.
     if (settings_.shadows == ShadowMode::Straight) lighting_.emplace(scene_, tracer_);
   }
@@ -26,7 +27,7 @@ class RrtaIntegrator final : public Integrator {
 
   void prepare(Stats& stats) override {
     if (settings_.shadows == ShadowMode::Refracted)
-      paths_ = prepare_light_paths(scene_, tracer_, settings_, stats);
+      paths_ = prepare_light_paths(scene_, tracer_, settings_, context_.warn, stats);
     lighting_.emplace(scene_, tracer_, paths_.get(), settings_.caustic_weight);
   }
 
@@ -40,6 +41,7 @@ class RrtaIntegrator final : public Integrator {
   const Scene& scene_;
   const RayTracer& tracer_;
   IntegratorSettings settings_;
+  IntegratorContext context_;
   std::unique_ptr<LightPathFinder> paths_;
   std::optional<ShadowRayLighting> lighting_;
 };
@@ -103,8 +105,9 @@ Rgb ShadowRayLighting::shade(const ShadingPoint& sp, RenderCounters& counters) c
 }
 
 std::unique_ptr<Integrator> make_rrta_integrator(const Scene& scene, const RayTracer& tracer,
-                                                 const IntegratorSettings& settings) {
-  return std::make_unique<RrtaIntegrator>(scene, tracer, settings);
+                                                 const IntegratorSettings& settings,
+                                                 const IntegratorContext& context) {
+  return std::make_unique<RrtaIntegrator>(scene, tracer, settings, context);
 }
 
 }  // namespace lmm

@@ -5,7 +5,7 @@
 
 #include <memory>
 
-#include "accel/light_paths.h"
+#include "integrators/light_paths/light_paths.h"
 #include "integrators/integrator.h"
 
 namespace lmm {
@@ -32,6 +32,7 @@ class ShadowRayLighting final : public DirectLighting {
 };
 
 std::unique_ptr<Integrator> make_rrta_integrator(const Scene& scene, const RayTracer& tracer,
-                                                 const IntegratorSettings& settings);
+                                                 const IntegratorSettings& settings,
+                     const IntegratorContext& context);
 
 }  // namespace lmm

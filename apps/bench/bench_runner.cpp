@@ -14,7 +14,7 @@
 #include "core/error.h"
 #include "core/image_compare.h"
 #include "core/json.h"
-#include "core/mesh_generator.h"
+#include "apps/generate/mesh_generator.h"
 #include "core/scene_loader.h"
 #include "core/shapes.h"
 #include "core/stats.h"
@@ -151,11 +151,14 @@ struct Timings {
 
 RenderJobResult run_once(const Config& c, const std::string& method, const LmmSetting* s) {
   reset_peak_rss();
-  RenderJobOptions job;
-  job.method = method;
-  job.integrator.shadows = c.shadows;
-  if (s) job.light_mesh = LightMeshSettings{s->step, s->kl};
-  return run_render_job(c.scene, job);
+  IntegratorSettings settings = c.scene.integrator;
+  settings.method = kRenderMethodNames.parse(method);
+  settings.shadows = c.shadows;
+  if (s) {
+    settings.light_mesh.step = s->step;
+    settings.light_mesh.radius_factor = s->kl;
+  }
+  return run_render_job(c.scene, settings);
 }
 
 void record(Timings& t, RenderJobResult r) {
@@ -336,7 +339,8 @@ std::vector<Config> configs(const BenchOptions& o, const Plan& p,
       c.label = c.scene.name;
       c.size = c.scene.triangle_count();
       // The scene's own step: chosen for the model's features, not for the unit spheres.
-      c.lmm = {{c.scene.light_mesh.step, c.scene.light_mesh.radius_factor}};
+      const LightMeshSettings& own = c.scene.integrator.light_mesh;
+      c.lmm = {{own.step, own.radius_factor}};
       c.sheet = true;
       out.push_back(std::move(c));
     }

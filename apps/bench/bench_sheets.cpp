@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <sstream>
 
-#include "core/contact_sheet.h"
+#include "apps/bench/contact_sheet.h"
 #include "core/error.h"
 #include "core/image_compare.h"
 #include "core/image_io.h"

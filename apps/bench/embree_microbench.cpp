@@ -17,7 +17,7 @@
 
 #include "accel/raw_throughput.h"
 #include "core/error.h"
-#include "core/mesh_generator.h"
+#include "apps/generate/mesh_generator.h"
 #include "core/scene_loader.h"
 
 namespace {

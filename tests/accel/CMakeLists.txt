@@ -4,6 +4,8 @@ lmm_test(accel_tests SOURCES
   transmittance_test.cpp
   watertight_test.cpp
   instancing_test.cpp
-  raw_throughput_test.cpp
   LIBS lmm_accel)
-include(${CMAKE_CURRENT_SOURCE_DIR}/light_path_tests.cmake)
+
+# The raw Embree benchmark is a target of its own (lmm_raw_throughput), tested on its own.
+lmm_test(raw_throughput_tests SOURCES raw_throughput_test.cpp test_scenes.cpp
+  LIBS lmm_raw_throughput lmm_accel)

@@ -7,7 +7,6 @@
 
 #include "accel/ray_tracer.h"
 #include "core/error.h"
-#include "core/mesh_generator.h"
 #include "core/shapes.h"
 #include "tests/accel/test_scenes.h"
 

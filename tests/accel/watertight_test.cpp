@@ -8,7 +8,7 @@
 #include <memory>
 
 #include "accel/ray_tracer.h"
-#include "core/mesh_generator.h"
+#include "core/shapes.h"
 
 namespace lmm {
 namespace {

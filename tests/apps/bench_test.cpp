@@ -102,11 +102,12 @@ TEST_F(TinyBench, TheErrorReferenceIsTheRrtaRender) {
   Scene scene = load_scene(std::string(LMM_SOURCE_DIR) + "/scenes/paper/spheres.json");
   scene.camera.width = rrta.width;
   scene.camera.height = rrta.height;
-  RenderJobOptions job;
-  job.method = "rrta";
+  IntegratorSettings job = scene.integrator;
+  job.method = RenderMethod::Rrta;
   const Image reference = run_render_job(scene, job).image;
-  job.method = "lmm";
-  job.light_mesh = LightMeshSettings{lmm.step, lmm.kl};
+  job.method = RenderMethod::Lmm;
+  job.light_mesh.step = lmm.step;
+  job.light_mesh.radius_factor = lmm.kl;
   const ImageComparison e = compare_images(run_render_job(scene, job).image, reference);
   EXPECT_GT(lmm.rmse, 0.0);
   EXPECT_NEAR(lmm.rmse, e.rmse, 1e-6 * e.rmse);

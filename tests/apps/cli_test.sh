@@ -130,8 +130,8 @@ else
 fi
 expect_error "unknown caustic weight" "caustic weight 'bogus'" -- "$LMM" render "$scenes/paper/spheres.json" --shadows refracted --caustic-weight bogus -q
 expect_error "unknown shadow mode" "shadow mode 'bent'" -- "$LMM" render "$scenes/paper/spheres.json" --shadows bent -q
-expect_error "max crossings out of range" "max-crossings" -- "$LMM" render "$scenes/paper/spheres.json" --shadows refracted --max-crossings 0 -q
-expect_error "unknown lmm directions" "lmm-directions 'sideways'" -- "$LMM" render "$scenes/paper/spheres.json" --method lmm --shadows refracted --lmm-directions sideways -q
+expect_error "max crossings out of range" "max.crossings' must be in \\[1, 64\\]" -- "$LMM" render "$scenes/paper/spheres.json" --shadows refracted --max-crossings 0 -q
+expect_error "unknown lmm directions" "LMM directions 'sideways'" -- "$LMM" render "$scenes/paper/spheres.json" --method lmm --shadows refracted --lmm-directions sideways -q
 
 # 8b. The instancing example renders, its summary naming the stored triangles beside the rendered.
 if "$LMM" render "$scenes/instancing/sphere_grid.json" -o out/i.exr --res 80x45 -q --stats-json i.json &&
@@ -166,7 +166,37 @@ else
   fail "model sweep without its model: $note"
 fi
 
-# 10. Every command has a --help.
+# 10. A scene's "integrator" block describes the whole render: it renders as the same flags do,
+# flags override it, and it is validated like the rest of the file.
+scene_with_integrator() {  # scene_with_integrator BLOCK FILE: the paper scene with BLOCK
+  sed 's#"integrator": {"light_mesh": {"step": 0.15, "radius_factor": 1.5}}#"integrator": '"$1"'#' \
+    "$scenes/paper/spheres.json" > "$2"
+}
+scene_with_integrator '{"method": "lmm", "shadows": "refracted", "light_mesh": {"step": 0.1}}' block.json
+"$LMM" render block.json -o out/block.exr --res 64x48 -q --stats-json block_stats.json
+"$LMM" render "$scenes/paper/spheres.json" --method lmm --shadows refracted --step 0.1 \
+  -o out/flags.exr --res 64x48 -q
+if grep -q '"method": "lmm"' block_stats.json && grep -q '"shadows": "refracted"' block_stats.json &&
+   "$LMM" compare out/block.exr out/flags.exr --json | grep -Eq '"rmse": *0(\.0)?[,}]'; then
+  ok "an integrator block renders as the same flags"
+else
+  fail "integrator block vs flags: $("$LMM" compare out/block.exr out/flags.exr)"
+fi
+"$LMM" render block.json --method rrta --shadows straight -o out/over.exr --res 64x48 -q \
+  --stats-json over.json
+"$LMM" render "$scenes/paper/spheres.json" -o out/plain.exr --res 64x48 -q
+if grep -q '"method": "rrta"' over.json && grep -q '"shadows": "straight"' over.json &&
+   "$LMM" compare out/over.exr out/plain.exr --json | grep -Eq '"rmse": *0(\.0)?[,}]'; then
+  ok "flags override the integrator block"
+else
+  fail "flags override the integrator block: $(head -c 300 over.json)"
+fi
+scene_with_integrator '{"method": "lmm", "light_mesh": {"stpe": 0.3}}' bad_block.json
+expect_error "unknown key in the integrator block" "bad_block\.json:[0-9]+:[0-9]+: .*unknown key 'stpe' in light_mesh \(did you mean 'step'\?\)" -- "$LMM" render bad_block.json -q
+scene_with_integrator '{"method": "photon"}' bad_method.json
+expect_error "unknown method in the block" "bad_method\.json:[0-9]+:[0-9]+: .*unknown method 'photon' \(expected 'rrta' or 'lmm'\)" -- "$LMM" render bad_method.json -q
+
+# 11. Every command has a --help.
 for cmd in render compare generate embree-limit figures bench report; do
   "$LMM" "$cmd" --help | grep -q "Usage" && ok "$cmd --help" || fail "$cmd --help"
 done

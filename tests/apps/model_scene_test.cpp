@@ -64,10 +64,10 @@ TEST(ModelScene, WusonLoadsWithItsDeclaredTrianglesAndRendersWithBothMethods) {
   EXPECT_EQ(scene.lights.size(), 16u);
   scene.camera.width = 32;
   scene.camera.height = 24;
-  RenderJobOptions job;
-  job.method = "rrta";
+  IntegratorSettings job = scene.integrator;
+  job.method = RenderMethod::Rrta;
   const Image rrta = run_render_job(scene, job).image;
-  job.method = "lmm";
+  job.method = RenderMethod::Lmm;
   const Image lmm = run_render_job(scene, job).image;
   // Lit: the floor under the lights reaches most of white, in both.
   EXPECT_GT(max_luminance(rrta), 0.3);
@@ -102,7 +102,7 @@ TEST(ModelScene, TheModelSweepRunsTheSceneAndWritesItsSheet) {
     EXPECT_EQ(row.lights, 16u);
     EXPECT_EQ(row.width, 640);  // the quick preset's base resolution
   }
-  EXPECT_EQ(r.rows[1].step, scene.light_mesh.step);  // the scene's own step, not the spheres'
+  EXPECT_EQ(r.rows[1].step, scene.integrator.light_mesh.step);  // the scene's own step, not the spheres'
   EXPECT_GT(r.rows[1].rmse, 0.0);
   ASSERT_EQ(r.sheets.size(), 1u);
   EXPECT_GT(fs::file_size(r.sheets[0]), 10'000u);

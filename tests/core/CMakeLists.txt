@@ -5,7 +5,7 @@ lmm_test(core_scene_tests SOURCES
   instances_test.cpp
   mesh_loader_test.cpp
   mesh_generator_test.cpp
-  LIBS lmm_core)
+  LIBS lmm_core lmm_generate)
 lmm_test(core_image_tests SOURCES
   image_io_test.cpp
   image_compare_test.cpp

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <random>
 
-#include "core/mesh_generator.h"
+#include "apps/generate/mesh_generator.h"
 #include "core/shapes.h"
 #include "core/transform.h"
 #include "tests/core/scene_test_support.h"
@@ -164,7 +164,7 @@ TEST(Instances, GeneratedInstancedSphereFieldIsTheSphereField) {
   EXPECT_EQ(b.stored_triangle_count(), b.prototypes[0].triangle_count() + 2);
   EXPECT_EQ(b.camera.eye, a.camera.eye);
   EXPECT_EQ(b.lights[1].position, a.lights[1].position);
-  EXPECT_EQ(b.light_mesh.step, a.light_mesh.step);
+  EXPECT_EQ(b.integrator.light_mesh.step, a.integrator.light_mesh.step);
   // Sphere k of the field is instance k; the field's last four vertices are the floor's.
   const TriangleMesh& field = a.meshes[0];
   const TriangleMesh& sphere = b.prototypes[0];

@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "core/camera.h"
-#include "core/mesh_generator.h"
+#include "apps/generate/mesh_generator.h"
 #include "core/scene_loader.h"
 #include "tests/core/scene_test_support.h"
 

@@ -4,7 +4,7 @@
 
 #include <chrono>
 
-#include "core/mesh_generator.h"
+#include "apps/generate/mesh_generator.h"
 #include "core/mesh_io.h"
 #include "core/scene_loader.h"
 #include "tests/core/scene_test_support.h"

@@ -30,7 +30,7 @@ const char* kPaperScene = R"({
   ],
   "render": {"max_depth": 7, "min_weight": 0.01, "spp": 4,
              "background": [0.1, 0.2, 0.3], "ambient": [0.05, 0.05, 0.05]},
-  "light_mesh": {"step": 0.05, "radius_factor": 2}
+  "integrator": {"light_mesh": {"step": 0.05, "radius_factor": 2}}
 })";
 
 TEST(SceneLoader, PaperSceneFieldsParseToTheRightNumbers) {
@@ -78,8 +78,8 @@ TEST(SceneLoader, PaperSceneFieldsParseToTheRightNumbers) {
   EXPECT_EQ(s.render.samples_per_pixel, 4);
   EXPECT_EQ(s.render.background, Rgb(0.1, 0.2, 0.3));
   EXPECT_EQ(s.render.ambient, Rgb(0.05));
-  EXPECT_EQ(s.light_mesh.step, 0.05);
-  EXPECT_EQ(s.light_mesh.radius_factor, 2.0);
+  EXPECT_EQ(s.integrator.light_mesh.step, 0.05);
+  EXPECT_EQ(s.integrator.light_mesh.radius_factor, 2.0);
   EXPECT_EQ(s.bounds().lo, Vec3(-6, -0.5, -6));
   EXPECT_EQ(s.bounds().hi, Vec3(6, 4, 6));
 }
@@ -95,8 +95,8 @@ TEST(SceneLoader, DefaultsFollowTheFormat) {
   EXPECT_TRUE(s.lights.empty());
   EXPECT_EQ(s.render.max_depth, 5);
   EXPECT_EQ(s.render.samples_per_pixel, 1);
-  EXPECT_EQ(s.light_mesh.step, 0.15);
-  EXPECT_EQ(s.light_mesh.radius_factor, 1.5);
+  EXPECT_EQ(s.integrator.light_mesh.step, 0.15);
+  EXPECT_EQ(s.integrator.light_mesh.radius_factor, 1.5);
   const Scene lit = parse(scene_with(R"("lights": [{"position": [1, 2, 3]}])"));
   EXPECT_EQ(lit.lights[0].intensity, Rgb(1.0));
   EXPECT_EQ(lit.lights[0].falloff, Falloff::InverseSquare);
@@ -108,7 +108,7 @@ TEST(SceneLoader, CommentsAndShapeNamesAreAccepted) {
     "lights": [{"comment": "key", "position": [0, 1, 0]}],
     "shapes": [{"comment": "floor", "type": "box", "name": "floor", "min": [0, 0, 0], "max": [1, 1, 1], "material": "white",
                 "transform": [{"comment": "up", "translate": [0, 1, 0]}]}],
-    "render": {"comment": "fast"}, "light_mesh": {"comment": "coarse"})"));
+    "render": {"comment": "fast"}, "integrator": {"light_mesh": {"comment": "coarse"}})"));
   ASSERT_EQ(s.materials.size(), 1u);
   EXPECT_EQ(s.materials[0].kd, 0.5);
   EXPECT_EQ(s.meshes[0].name, "floor");
@@ -193,7 +193,7 @@ TEST(SceneLoader, LightRenderAndLightMeshErrors) {
                "expected a number or [r, g, b] for 'intensity', found string \"bright\"",
                "\"bright\"");
   expect_error(scene_with(R"("lights": [{"position": [0, 1, 0], "falloff": "inverse_sqare"}])"),
-               "unknown falloff \"inverse_sqare\" (expected \"inverse_square\" or \"none\")",
+               "unknown falloff 'inverse_sqare' (expected 'inverse_square' or 'none')",
                "\"inverse_sqare\"");
   expect_error(scene_with(R"("lights": [{"intensity": 1}])"), "missing key 'position' in light",
                "{\"intensity\"");
@@ -206,16 +206,87 @@ TEST(SceneLoader, LightRenderAndLightMeshErrors) {
                "'min_weight' must be in [0, 1), found 1", "1}");
   expect_error(scene_with(R"("render": {"background": [0, 0, -1]})"),
                "'background[2]' must be >= 0, found -1", "-1");
-  expect_error(scene_with(R"("light_mesh": {"step": 0})"), "'step' must be > 0, found 0", "0}");
-  expect_error(scene_with(R"("light_mesh": {"step": -0.1})"), "'step' must be > 0, found -0.1",
+  expect_error(scene_with(R"("integrator": {"light_mesh": {"step": 0}})"), "'step' must be > 0, found 0", "0}");
+  expect_error(scene_with(R"("integrator": {"light_mesh": {"step": -0.1}})"), "'step' must be > 0, found -0.1",
                "-0.1");
-  expect_error(scene_with(R"("light_mesh": {"radius_factor": 0.8})"),
+  expect_error(scene_with(R"("integrator": {"light_mesh": {"radius_factor": 0.8}})"),
                "'radius_factor' must be >= sqrt(3)/2 = 0.866 (a sphere of radius kl*h can then "
                "contain no lattice point), found 0.8",
                "0.8");
-  EXPECT_EQ(parse(scene_with(R"("light_mesh": {"radius_factor": 0.8660254037844386})"))
-                .light_mesh.radius_factor,
+  EXPECT_EQ(parse(scene_with(R"("integrator": {"light_mesh": {"radius_factor": 0.8660254037844386}})"))
+                .integrator.light_mesh.radius_factor,
             kMinRadiusFactor);
+}
+
+// The "integrator" block describes the whole render; every value is read, and a flag is an
+// override of the same value (apps/render_command.cpp), so both meet the same checks.
+TEST(SceneLoader, IntegratorBlockDescribesTheRender) {
+  const Scene plain = parse(scene_with(R"("name": "plain")"));
+  EXPECT_EQ(plain.integrator.method, RenderMethod::Rrta);
+  EXPECT_EQ(plain.integrator.shadows, ShadowMode::Straight);
+  EXPECT_TRUE(plain.integrator.light_mesh.cache.empty());
+  const Scene s = parse(scene_with(R"("integrator": {"method": "lmm", "shadows": "refracted",
+      "caustic_weight": "physical",
+      "light_paths": {"max_crossings": 2, "path_grid": 64, "exact_spheres": false},
+      "light_mesh": {"step": 0.1, "radius_factor": 2, "cache": "cache/mesh.lmc",
+                     "lattice_points": "view", "directions": "straight"}})"),
+                           "/scenes");
+  const IntegratorSettings& i = s.integrator;
+  EXPECT_EQ(i.method, RenderMethod::Lmm);
+  EXPECT_EQ(i.shadows, ShadowMode::Refracted);
+  EXPECT_EQ(i.caustic_weight, CausticWeight::Physical);
+  EXPECT_EQ(i.paths.max_crossings, 2);
+  EXPECT_EQ(i.paths.path_grid, 64);
+  EXPECT_FALSE(i.paths.exact_spheres);
+  EXPECT_EQ(i.light_mesh.step, 0.1);
+  EXPECT_EQ(i.light_mesh.radius_factor, 2.0);
+  EXPECT_EQ(i.light_mesh.cache, "/scenes/cache/mesh.lmc");  // relative to the scene file
+  EXPECT_EQ(i.light_mesh.lattice_points, LatticePoints::View);
+  EXPECT_EQ(i.light_mesh.directions, LmmDirections::Straight);
+
+  SceneLoadOptions flags;
+  flags.overrides = {"integrator.method=\"rrta\"", "integrator.light_mesh.step=0.3"};
+  const Scene overridden = parse(scene_with(R"("integrator": {"method": "lmm",
+      "light_mesh": {"step": 0.1}})"), ".", flags);
+  EXPECT_EQ(overridden.integrator.method, RenderMethod::Rrta);
+  EXPECT_EQ(overridden.integrator.light_mesh.step, 0.3);
+}
+
+TEST(SceneLoader, IntegratorBlockErrorsAreLocated) {
+  expect_error(scene_with(R"("integrator": {"metod": "lmm"})"),
+               "unknown key 'metod' in integrator (did you mean 'method'?)", "\"metod\"");
+  expect_error(scene_with(R"("integrator": {"method": "photons"})"),
+               "unknown method 'photons' (expected 'rrta' or 'lmm')", "\"photons\"");
+  expect_error(scene_with(R"("integrator": {"shadows": "bent"})"),
+               "unknown shadow mode 'bent' (expected 'straight' or 'refracted')", "\"bent\"");
+  expect_error(scene_with(R"("integrator": {"caustic_weight": 1})"),
+               "expected a string for 'caustic_weight', found number 1", "1}");
+  expect_error(scene_with(R"("integrator": {"light_mesh": {"lattice_points": "some"}})"),
+               "unknown lattice points 'some' (expected 'auto', 'view' or 'all')", "\"some\"");
+  expect_error(scene_with(R"("integrator": {"light_paths": {"max_crossings": 0}})"),
+               "'max_crossings' must be in [1, 64], found 0", "0}");
+  expect_error(scene_with(R"("integrator": {"light_paths": {"path_grid": 5000}})"),
+               "'path_grid' must be in [2, 4096], found 5000", "5000}");
+  expect_error(scene_with(R"("integrator": {"light_mesh": {"cache": ""}})"),
+               "'cache' must name a file", "\"\"");
+  // The block's old place, at the top level, says where it went.
+  expect_error(scene_with(R"("light_mesh": {"step": 0.1})"),
+               "'light_mesh' belongs in the \"integrator\" block", "{\"step\"");
+}
+
+// One table per enum turns names into values and back.
+TEST(EnumNames, NamesRoundTripAndUnknownNamesListTheKnownOnes) {
+  for (const auto& e : kLatticePointsNames.entries())
+    EXPECT_EQ(kLatticePointsNames.parse(e.name), e.value);
+  EXPECT_EQ(to_string(ShadowMode::Refracted), "refracted");
+  EXPECT_EQ(kFalloffNames.find("none"), Falloff::None);
+  EXPECT_FALSE(kFalloffNames.find("None").has_value());
+  try {
+    kCausticWeightNames.parse("bright");
+    ADD_FAILURE() << "no error";
+  } catch (const UsageError& e) {
+    EXPECT_STREQ(e.what(), "unknown caustic weight 'bright' (expected 'paper' or 'physical')");
+  }
 }
 
 TEST(SceneLoader, OverridesApplyBeforeInterpretation) {

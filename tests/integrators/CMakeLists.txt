@@ -1,3 +1,5 @@
+add_subdirectory(light_paths)
+
 lmm_test(integrators_tests SOURCES
   analytic_test.cpp
   render_invariants_test.cpp

@@ -5,7 +5,6 @@
 
 #include <gtest/gtest.h>
 
-#include "core/mesh_generator.h"
 #include "core/shapes.h"
 #include "integrators/render_job.h"
 #include "test_scenes.h"
@@ -56,10 +55,10 @@ Scene instanced_scene() {
   return scene;
 }
 
-double instanced_vs_flattened(const Scene& scene, const RenderJobOptions& job) {
+double instanced_vs_flattened(const Scene& scene, const IntegratorSettings& settings) {
   Scene flat = scene;
   flatten_instances(flat);
-  const RenderJobResult a = run_render_job(scene, job), b = run_render_job(flat, job);
+  const RenderJobResult a = run_render_job(scene, settings), b = run_render_job(flat, settings);
   EXPECT_EQ(a.stats.number("triangles"), b.stats.number("triangles"));
   EXPECT_LT(a.stats.number("stored_triangles"), b.stats.number("stored_triangles"));
   return rmse(a.image, b.image);
@@ -69,17 +68,17 @@ TEST(Instancing, RendersAsTransformedCopiesInRrtaAndLmm) {
   const Scene scene = instanced_scene();
   ASSERT_TRUE(scene.instances[4].object_to_world.flips_orientation());
   for (const char* method : {"rrta", "lmm"}) {
-    RenderJobOptions job;
-    job.method = method;
-    job.light_mesh = LightMeshSettings{0.2, 1.5};
-    const double e = instanced_vs_flattened(scene, job);
+    IntegratorSettings settings;
+    settings.method = kRenderMethodNames.parse(method);
+    settings.light_mesh.step = 0.2;
+    const double e = instanced_vs_flattened(scene, settings);
     EXPECT_LT(e, 1e-4) << method;
     // The comparison can tell: the mirror image of the glass gem is another picture.
     Scene unmirrored = scene;
     unmirrored.instances[4].object_to_world =
         scene.instances[4].object_to_world * Transform::scale({-1, 1, 1});
-    const double mirror = rmse(run_render_job(scene, job).image,
-                               run_render_job(unmirrored, job).image);
+    const double mirror = rmse(run_render_job(scene, settings).image,
+                               run_render_job(unmirrored, settings).image);
     EXPECT_GT(mirror, 1e-3) << method;
   }
 }
@@ -89,13 +88,13 @@ TEST(Instancing, RendersAsTransformedCopiesWithRefractedShadows) {
   scene.camera.width = 48;
   scene.camera.height = 36;
   for (const char* method : {"rrta", "lmm"}) {
-    RenderJobOptions job;
-    job.method = method;
-    job.light_mesh = LightMeshSettings{0.3, 1.5};
-    job.integrator.shadows = ShadowMode::Refracted;
-    job.integrator.light_paths.wavefront_resolution = 24;
-    job.integrator.light_paths.max_crossings = 2;
-    const double e = instanced_vs_flattened(scene, job);
+    IntegratorSettings settings;
+    settings.method = kRenderMethodNames.parse(method);
+    settings.light_mesh.step = 0.3;
+    settings.shadows = ShadowMode::Refracted;
+    settings.paths.path_grid = 24;
+    settings.paths.max_crossings = 2;
+    const double e = instanced_vs_flattened(scene, settings);
     EXPECT_LT(e, 1e-4) << method;
   }
 }
@@ -117,7 +116,7 @@ TEST(Instancing, TenMillionRenderedTrianglesRenderInASmallBvhBudget) {
          Transform::translate({double(i % 10), double(i / 100), double(i / 10 % 10)}), {}});
   RenderJobOptions job;
   job.accel.memory_limit_bytes = size_t(48) << 20;
-  const RenderJobResult r = run_render_job(scene, job);
+  const RenderJobResult r = run_render_job(scene, scene.integrator, job);
   EXPECT_EQ(r.stats.number("triangles"), 9'940'000.0);
   EXPECT_EQ(r.stats.number("stored_triangles"), 9'940.0);
   int lit = 0;

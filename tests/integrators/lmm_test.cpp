@@ -38,8 +38,10 @@ Prepared prepare(const Scene& scene, const std::string& method, double step, dou
   Prepared p;
   p.tracer = make_embree_tracer(scene);
   IntegratorSettings settings;
-  settings.light_mesh = {step, kl};
-  p.integrator = make_integrator(method, scene, *p.tracer, settings);
+  settings.method = kRenderMethodNames.parse(method);
+  settings.light_mesh.step = step;
+  settings.light_mesh.radius_factor = kl;
+  p.integrator = make_integrator(scene, *p.tracer, settings);
   Stats stats;
   p.integrator->prepare(stats);
   return p;

@@ -10,7 +10,7 @@
 #include <memory>
 #include <vector>
 
-#include "core/mesh_generator.h"
+#include "core/shapes.h"
 #include "integrators/integrator.h"
 #include "integrators/render_job.h"
 #include "integrators/shading.h"
@@ -57,8 +57,9 @@ Profile floor_profile(const Scene& scene, const std::string& method, ShadowMode 
   IntegratorSettings settings;
   settings.shadows = shadows;
   settings.caustic_weight = weight;
-  settings.light_mesh = {step, 1.5};
-  auto integrator = make_integrator(method, scene, *tracer, settings);
+  settings.method = kRenderMethodNames.parse(method);
+  settings.light_mesh.step = step;
+  auto integrator = make_integrator(scene, *tracer, settings);
   Profile p;
   integrator->prepare(p.stats);
   RenderCounters counters;
@@ -139,14 +140,15 @@ TEST(RefractedShadows, EtaNearOneApproachesStraightMode) {
 
 TEST(RefractedShadows, LmmConvergesToRrtaAsTheStepShrinks) {
   const Scene scene = test::paper_scene(1.0, 160, 120);
-  RenderJobOptions job;
-  job.integrator.shadows = ShadowMode::Refracted;
-  job.method = "rrta";
+  IntegratorSettings job = scene.integrator;
+  job.shadows = ShadowMode::Refracted;
+  job.method = RenderMethod::Rrta;
   const Image reference = run_render_job(scene, job).image;
-  job.method = "lmm";
+  job.method = RenderMethod::Lmm;
   double previous = 1e300;
   for (double h : {0.3, 0.15, 0.075}) {
-    job.light_mesh = LightMeshSettings{h, 1.5};
+    job.light_mesh.step = h;
+    job.light_mesh.radius_factor = 1.5;
     const RenderJobResult r = run_render_job(scene, job);
     const double e = rmse(r.image, reference);
     EXPECT_LT(e, previous) << "h = " << h;
@@ -163,15 +165,16 @@ TEST(RefractedShadows, LmmConvergesToRrtaAsTheStepShrinks) {
 // direction) rather than along the straight direction to the light.
 TEST(RefractedShadows, ArrivalDirectionsBringLmmCloserToRrta) {
   const Scene scene = test::paper_scene(1.0, 160, 120);
-  RenderJobOptions job;
-  job.integrator.shadows = ShadowMode::Refracted;
-  job.method = "rrta";
+  IntegratorSettings job = scene.integrator;
+  job.shadows = ShadowMode::Refracted;
+  job.method = RenderMethod::Rrta;
   const Image reference = run_render_job(scene, job).image;
-  job.method = "lmm";
-  job.light_mesh = LightMeshSettings{0.15, 1.5};
-  job.integrator.lmm_arrival_directions = false;
+  job.method = RenderMethod::Lmm;
+  job.light_mesh.step = 0.15;
+  job.light_mesh.radius_factor = 1.5;
+  job.light_mesh.directions = LmmDirections::Straight;
   const double along_straight = rmse(run_render_job(scene, job).image, reference);
-  job.integrator.lmm_arrival_directions = true;
+  job.light_mesh.directions = LmmDirections::Arrival;
   const double along_arrival = rmse(run_render_job(scene, job).image, reference);
   EXPECT_LT(along_arrival, 0.6 * along_straight);
 }
@@ -182,11 +185,12 @@ TEST(RefractedShadows, IdenticalForAnyThreadCount) {
   for (int slices : {0, 48}) {
     const Scene scene = glass_ball_scene(1.5, slices);
     for (const char* method : {"rrta", "lmm"}) {
-      RenderJobOptions job;
-      job.method = method;
-      job.integrator.shadows = ShadowMode::Refracted;
-      job.integrator.caustic_weight = CausticWeight::Physical;
-      job.light_mesh = LightMeshSettings{0.2, 1.5};
+      IntegratorSettings job = scene.integrator;
+      job.method = kRenderMethodNames.parse(method);
+      job.shadows = ShadowMode::Refracted;
+      job.caustic_weight = CausticWeight::Physical;
+      job.light_mesh.step = 0.2;
+      job.light_mesh.radius_factor = 1.5;
       Image one_thread;
       {
         tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);

@@ -17,7 +17,7 @@ namespace {
 
 Image render(const Scene& scene, TileRenderOptions options = {}) {
   const auto tracer = make_embree_tracer(scene);
-  const auto integrator = make_integrator("rrta", scene, *tracer, {});
+  const auto integrator = make_integrator(scene, *tracer, IntegratorSettings{});
   return render_tiles(scene, *tracer, integrator->direct_lighting(), options).image;
 }
 

@@ -1,4 +1,4 @@
-// A view's light mesh (IntegratorSettings::LatticePoints::View): preprocessing only the lattice
+// A view's light mesh (LatticePoints::View): preprocessing only the lattice
 // points and lights the frame's shaded points read must give the very same image as the whole
 // light mesh, with fewer values computed.
 
@@ -15,7 +15,6 @@
 namespace lmm {
 namespace {
 
-using LatticePoints = IntegratorSettings::LatticePoints;
 using test::bit_identical;
 
 struct ViewRender {
@@ -26,10 +25,11 @@ struct ViewRender {
 ViewRender render(const Scene& scene, LatticePoints points, ShadowMode shadows, double step) {
   const auto tracer = make_embree_tracer(scene);
   IntegratorSettings settings;
-  settings.light_mesh = {step, 1.5};
-  settings.lattice_points = points;
+  settings.method = RenderMethod::Lmm;
+  settings.light_mesh.step = step;
+  settings.light_mesh.lattice_points = points;
   settings.shadows = shadows;
-  const auto integrator = make_integrator("lmm", scene, *tracer, settings);
+  const auto integrator = make_integrator(scene, *tracer, settings);
   ViewRender out;
   integrator->prepare(out.stats);
   out.image = render_tiles(scene, *tracer, integrator->direct_lighting(), {}).image;

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -12,6 +13,24 @@ namespace lmm {
 namespace {
 
 namespace fs = std::filesystem;
+
+// Several channels per light, as refracted mode's arrival directions store (the real source
+// lives above lightmesh/, in integrators/): each channel a different function of the point, so
+// that a cache mixing up channels or lights fails the comparison.
+class MultiChannelSource final : public LatticeValueSource {
+ public:
+  std::string mode() const override { return "refracted/test"; }
+  std::optional<double> max_value() const override { return std::nullopt; }
+  size_t channels() const override { return kRefractedChannels; }
+  uint64_t evaluate(std::span<const Vec3> points, size_t light,
+                    std::span<float> out) const override {
+    for (size_t k = 0; k < points.size(); ++k)
+      for (size_t c = 0; c < kRefractedChannels; ++c)
+        out[k * kRefractedChannels + c] =
+            float(1.0 + double(light) + double(c) * std::fabs(points[k].x + 2.0 * points[k].z));
+    return points.size();
+  }
+};
 
 class Cache : public ::testing::Test {
  protected:
@@ -95,9 +114,7 @@ TEST_F(Cache, RoundTripIsIdentical) {
 
 // A mesh with several channels per light (refracted mode's arrival directions) comes back whole.
 TEST_F(Cache, RoundTripKeepsChannels) {
-  tracer = make_embree_tracer(scene);
-  const LightPathFinder paths(scene, *tracer);
-  const RefractedPathSource source(scene, paths, CausticWeight::Paper, true);
+  const MultiChannelSource source;
   const LightMesh mesh = LightMesh::build(scene, Lattice::from_settings(settings), source);
   ASSERT_EQ(mesh.channels(), kRefractedChannels);
   const uint64_t k = light_mesh_key(scene, settings, source.mode());

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <iterator>
 
-#include "core/mesh_generator.h"
 #include "core/shapes.h"
 #include "lightmesh/light_mesh_cache.h"
 #include "lightmesh/needed_points.h"

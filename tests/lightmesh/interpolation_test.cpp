@@ -10,7 +10,7 @@
 #include <random>
 
 #include "accel/ray_tracer.h"
-#include "core/mesh_generator.h"
+#include "core/shapes.h"
 #include "lightmesh/light_mesh.h"
 #include "tests/lightmesh/test_scenes.h"
 

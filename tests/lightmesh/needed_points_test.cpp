@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "core/error.h"
-#include "core/mesh_generator.h"
+#include "core/shapes.h"
 #include "lightmesh/distance.h"
 #include "lightmesh/sparse_lattice.h"
 #include "tests/lightmesh/test_scenes.h"

@@ -7,8 +7,8 @@
 // axial ray is exactly on the axis (sin(pi) in double is 1.2e-16, which would bias f by that much
 // of |x| and break the odd symmetry the on-axis case relies on).
 
-#include "accel/sphere_paths.h"
-#include "accel/sphere_paths_roots.h"
+#include "integrators/light_paths/sphere_paths.h"
+#include "integrators/light_paths/sphere_paths_roots.h"
 
 #include <algorithm>
 #include <cmath>

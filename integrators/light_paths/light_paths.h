@@ -6,7 +6,7 @@
 // How the paths are found (docs/refracted-paths.md has the reasoning and the measurements):
 // - The straight term: one forward trace from the light towards x; it counts when it reaches x
 //   crossing no refracting surface (non-bending semitransparent surfaces multiply their kt).
-// - Analytic spheres: the exact one-sphere solver (accel/sphere_paths.h) gives every path through
+// - Analytic spheres: the exact one-sphere solver (integrators/light_paths/sphere_paths.h) gives every path through
 //   the sphere alone; each is re-traced through the scene, which checks blocking on every segment.
 // - Meshes, and chains through several objects: a wavefront from each light. Per (light,
 //   refractor) a grid of emission directions over the refractor's bounding cone is traced once;
@@ -30,17 +30,12 @@
 
 #include "accel/ray_tracer.h"
 #include "core/math.h"
+#include "core/enum_names.h"
 #include "core/scene.h"
 
 namespace lmm {
 
-// How a refracted path is weighted in formulas (3) and (4).
-enum class CausticWeight {
-  Paper,     // V = product of kt over the crossings (the paper's rule; not energy-conserving)
-  Physical,  // V times the focusing gain F * length^2 (1 in free space): energy-conserving
-};
-CausticWeight parse_caustic_weight(std::string_view text);  // throws UsageError
-std::string_view to_string(CausticWeight weight);
+// How a refracted path is weighted in formulas (3) and (4): CausticWeight (core/render_settings.h).
 
 struct LightPathOptions {
   int max_crossings = 4;          // refracting surfaces crossed per path
@@ -78,7 +73,14 @@ enum class PathFailure : uint8_t {
   NotConverged,       // iteration limit
   Count
 };
-std::string_view to_string(PathFailure failure);
+inline constexpr EnumNames<PathFailure, size_t(PathFailure::Count)> kPathFailureNames{
+    "path failure",
+    {{{PathFailure::Blocked, "blocked"},
+      {PathFailure::LeftSequence, "left_sequence"},
+      {PathFailure::TotalInternalReflection, "total_internal_reflection"},
+      {PathFailure::NoDescent, "no_descent"},
+      {PathFailure::NotConverged, "not_converged"}}}};
+inline std::string_view to_string(PathFailure failure) { return kPathFailureNames.name(failure); }
 
 // Work done, summed over threads (integers: deterministic).
 struct LightPathCounters {

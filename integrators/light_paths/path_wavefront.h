@@ -3,16 +3,16 @@
 // the method). A grid of emission directions over the cone from the light onto the refractor's
 // bounding sphere is traced once; cells whose corner rays share a crossing sequence are ray
 // tubes (cells where the sequence changes are refined into finer ones), kept per segment index
-// in a tree of ray cones (accel/path_tubes.h) so that a receiver visits only the tubes that can
+// in a tree of ray cones (integrators/light_paths/path_tubes.h) so that a receiver visits only the tubes that can
 // hold it. Seeds from the tubes containing x are made exact by Newton's method on the emission
 // direction.
 
 #include <cstdint>
 #include <vector>
 
-#include "accel/light_path_trace.h"
-#include "accel/light_paths.h"
-#include "accel/path_tubes.h"
+#include "integrators/light_paths/light_path_trace.h"
+#include "integrators/light_paths/light_paths.h"
+#include "integrators/light_paths/path_tubes.h"
 
 namespace lmm {
 

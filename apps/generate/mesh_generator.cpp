@@ -1,4 +1,4 @@
-#include "core/mesh_generator.h"
+#include "apps/generate/mesh_generator.h"
 
 #include <cmath>
 #include <cstdio>
@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "core/obj_scene.h"
+#include "core/shapes.h"
 
 namespace lmm {
 
@@ -90,38 +91,6 @@ JsonValue tidy_number(double v, int decimals, const SourceLocation& where) {
 }
 
 }  // namespace
-
-TriangleMesh make_uv_sphere(const Vec3& centre, double radius, int slices, int stacks) {
-  TriangleMesh mesh;
-  mesh.name = "sphere";
-  auto add = [&](const Vec3& unit) {
-    push(mesh.positions, centre + unit * radius);
-    push(mesh.normals, unit);
-  };
-  add({0, 1, 0});
-  for (int j = 1; j < stacks; ++j) {
-    const double phi = kPi * j / stacks;
-    for (int i = 0; i < slices; ++i) {
-      const double theta = 2.0 * kPi * i / slices;
-      add({std::sin(phi) * std::cos(theta), std::cos(phi), std::sin(phi) * std::sin(theta)});
-    }
-  }
-  add({0, -1, 0});
-  mesh.positions.push_back(0.0f);
-  mesh.vertex_count = 2 + static_cast<size_t>(slices) * static_cast<size_t>(stacks - 1);
-  const uint32_t S = static_cast<uint32_t>(slices);
-  const uint32_t south = static_cast<uint32_t>(mesh.vertex_count - 1);
-  auto ring = [&](int j, uint32_t i) { return 1 + static_cast<uint32_t>(j - 1) * S + i % S; };
-  for (uint32_t i = 0; i < S; ++i) {
-    mesh.indices.insert(mesh.indices.end(), {0, ring(1, i + 1), ring(1, i)});
-    for (int j = 1; j + 1 < stacks; ++j) {
-      const uint32_t a = ring(j, i), b = ring(j, i + 1), c = ring(j + 1, i), d = ring(j + 1, i + 1);
-      mesh.indices.insert(mesh.indices.end(), {a, b, c, b, d, c});
-    }
-    mesh.indices.insert(mesh.indices.end(), {ring(stacks - 1, i), ring(stacks - 1, i + 1), south});
-  }
-  return mesh;
-}
 
 namespace {
 
@@ -366,7 +335,9 @@ JsonValue mesh_scene_json(const MeshSceneSpec& spec) {
   const double step = spec.bounds.extent() / 100.0;
   light_mesh.set("step", number(step > 0.0 ? step : 0.15), where);
   light_mesh.set("radius_factor", JsonValue::make_number(1.5, where), where);
-  root.set("light_mesh", std::move(light_mesh), where);
+  JsonValue integrator = JsonValue::make_object(where);
+  integrator.set("light_mesh", std::move(light_mesh), where);
+  root.set("integrator", std::move(integrator), where);
   return root;
 }
 

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <random>
 
-#include "accel/light_paths.h"
-#include "accel/sphere_paths.h"
+#include "integrators/light_paths/light_paths.h"
+#include "integrators/light_paths/sphere_paths.h"
 #include "light_paths_support.h"
-#include "test_scenes.h"
+#include "tests/accel/test_scenes.h"
 
 namespace lmm {
 namespace {

@@ -13,7 +13,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "accel/light_paths.h"
+#include "integrators/light_paths/light_paths.h"
 #include "core/math.h"
 
 namespace lmm {

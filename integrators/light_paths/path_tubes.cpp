@@ -1,4 +1,4 @@
-#include "accel/path_tubes.h"
+#include "integrators/light_paths/path_tubes.h"
 
 #include <algorithm>
 #include <cmath>

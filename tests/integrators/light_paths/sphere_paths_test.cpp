@@ -1,4 +1,4 @@
-// Exact refracted light paths through one sphere (accel/sphere_paths.h), checked against the
+// Exact refracted light paths through one sphere (integrators/light_paths/sphere_paths.h), checked against the
 // independent forward tracer: re-tracing and Snell's law, a dense forward fan (no path missed),
 // path counts, the eta -> 1 limit and finite-difference focusing.
 

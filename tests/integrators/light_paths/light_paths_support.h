@@ -1,5 +1,5 @@
 #pragma once
-// Scenes and helpers for the light-path finder tests (accel/light_paths.h).
+// Scenes and helpers for the light-path finder tests (integrators/light_paths/light_paths.h).
 
 #include <gtest/gtest.h>
 
@@ -7,9 +7,9 @@
 #include <memory>
 #include <vector>
 
-#include "accel/light_paths.h"
+#include "integrators/light_paths/light_paths.h"
 #include "accel/ray_tracer.h"
-#include "core/mesh_generator.h"
+#include "core/shapes.h"
 #include "core/scene.h"
 
 namespace lmm::test {

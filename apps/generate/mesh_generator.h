@@ -10,15 +10,12 @@
 #include "core/json.h"
 #include "core/mesh_io.h"
 #include "core/scene.h"
+#include "core/shapes.h"
 
 namespace lmm {
 
 inline constexpr size_t kMinGeneratedTriangles = 100;
 inline constexpr size_t kMaxGeneratedTriangles = 100'000'000;
-
-// A UV sphere of `slices` (>= 3) around the y axis and `stacks` (>= 2) from pole to pole:
-// 2 * slices * (stacks - 1) triangles, counter-clockwise from outside, with smooth unit normals.
-TriangleMesh make_uv_sphere(const Vec3& centre, double radius, int slices, int stacks);
 
 // An n x n grid of UV spheres (radius 1, centres 3 apart, 0.25 above the floor) standing on a
 // floor quad at y = 0, all in one mesh with smooth normals (the floor's point up). n is chosen

@@ -1,4 +1,4 @@
-#include "core/contact_sheet.h"
+#include "apps/bench/contact_sheet.h"
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>

@@ -1,4 +1,4 @@
-#include "accel/path_wavefront.h"
+#include "integrators/light_paths/path_wavefront.h"
 
 #include <tbb/parallel_for.h>
 

@@ -13,7 +13,7 @@
 // is tabulated per light, so a sample costs ~10 flops); sign changes of f' (and dips of f'
 // hidden between samples, found from a Hermite fit of f) split the grid into monotone pieces
 // that hold at most one root each; each critical point and each root is refined with Brent's
-// method to machine precision (accel/sphere_paths_roots.h). Roots at folds (f = f' = 0) and on
+// method to machine precision (integrators/light_paths/sphere_paths_roots.h). Roots at folds (f = f' = 0) and on
 // the axis (x on the line LC: a ring of paths) are reported once, flagged singular, with
 // infinite focusing. Entry on the lit side and transmission (no total internal reflection) hold
 // by construction: the parameter interval contains only the rays that enter and leave.

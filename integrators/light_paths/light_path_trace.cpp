@@ -1,10 +1,10 @@
-#include "accel/light_path_trace.h"
+#include "integrators/light_paths/light_path_trace.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "accel/sphere_paths.h"
+#include "integrators/light_paths/sphere_paths.h"
 
 namespace lmm {
 

@@ -12,7 +12,7 @@
 #include <random>
 #include <vector>
 
-#include "accel/sphere_paths.h"
+#include "integrators/light_paths/sphere_paths.h"
 #include "core/error.h"
 
 namespace lmm::sphere_test {

@@ -1,4 +1,4 @@
-#include "accel/light_paths.h"
+#include "integrators/light_paths/light_paths.h"
 
 #include <tbb/parallel_for.h>
 
@@ -6,9 +6,9 @@
 #include <cmath>
 #include <limits>
 
-#include "accel/light_path_trace.h"
-#include "accel/path_wavefront.h"
-#include "accel/sphere_paths.h"
+#include "integrators/light_paths/light_path_trace.h"
+#include "integrators/light_paths/path_wavefront.h"
+#include "integrators/light_paths/sphere_paths.h"
 #include "core/error.h"
 #include "core/stats.h"
 
@@ -30,29 +30,6 @@ double max_turn(double eta) {
 }
 
 }  // namespace
-
-CausticWeight parse_caustic_weight(std::string_view text) {
-  if (text == "paper") return CausticWeight::Paper;
-  if (text == "physical") return CausticWeight::Physical;
-  throw UsageError("unknown caustic weight '" + std::string(text) +
-                   "' (expected 'paper' or 'physical')");
-}
-
-std::string_view to_string(CausticWeight weight) {
-  return weight == CausticWeight::Paper ? "paper" : "physical";
-}
-
-std::string_view to_string(PathFailure failure) {
-  switch (failure) {
-    case PathFailure::Blocked: return "blocked";
-    case PathFailure::LeftSequence: return "left_sequence";
-    case PathFailure::TotalInternalReflection: return "total_internal_reflection";
-    case PathFailure::NoDescent: return "no_descent";
-    case PathFailure::NotConverged: return "not_converged";
-    case PathFailure::Count: break;
-  }
-  return "unknown";
-}
 
 void LightPathCounters::add(const LightPathCounters& o) {
   queries += o.queries;

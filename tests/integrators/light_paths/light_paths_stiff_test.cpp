@@ -10,11 +10,11 @@
 #include <optional>
 #include <vector>
 
-#include "accel/light_path_trace.h"
-#include "accel/light_paths.h"
-#include "accel/sphere_paths.h"
+#include "integrators/light_paths/light_path_trace.h"
+#include "integrators/light_paths/light_paths.h"
+#include "integrators/light_paths/sphere_paths.h"
 #include "light_paths_support.h"
-#include "test_scenes.h"
+#include "tests/accel/test_scenes.h"
 
 namespace lmm {
 namespace {

@@ -1,0 +1,82 @@
+#pragma once
+// How a scene is to be rendered: the method and its settings, as the scene file's "integrator"
+// block gives them (docs/scene-format.md) and command-line flags override them. Plain data, in
+// core so that the scene loader validates a flag and a file value by the same code; each method
+// (integrators/) reads the part that is its own.
+
+#include <string>
+#include <string_view>
+
+#include "core/enum_names.h"
+
+namespace lmm {
+
+enum class RenderMethod { Rrta, Lmm };
+inline constexpr EnumNames<RenderMethod, 2> kRenderMethodNames{
+    "method", {{{RenderMethod::Rrta, "rrta"}, {RenderMethod::Lmm, "lmm"}}}};
+
+// straight: a shadow ray's visibility is the product of kt along the segment (formula 1);
+// refracted: every light path bent by the semitransparent surfaces counts (formulas 3 and 4).
+enum class ShadowMode { Straight, Refracted };
+inline constexpr EnumNames<ShadowMode, 2> kShadowModeNames{
+    "shadow mode", {{{ShadowMode::Straight, "straight"}, {ShadowMode::Refracted, "refracted"}}}};
+
+// Refracted mode's weight of a path: the product of kt (paper), times the focusing gain
+// (physical, energy-conserving caustics).
+enum class CausticWeight { Paper, Physical };
+inline constexpr EnumNames<CausticWeight, 2> kCausticWeightNames{
+    "caustic weight", {{{CausticWeight::Paper, "paper"}, {CausticWeight::Physical, "physical"}}}};
+
+// LMM without a cache file: preprocess only the lattice points (and lights) this frame's shaded
+// points read, found by a pass of the Whitted tree before the render (view), or every point near
+// a surface (all); the image is the same. Auto chooses view when the values it may save outweigh
+// the pass.
+enum class LatticePoints { Auto, View, All };
+inline constexpr EnumNames<LatticePoints, 3> kLatticePointsNames{
+    "lattice points",
+    {{{LatticePoints::Auto, "auto"}, {LatticePoints::View, "view"}, {LatticePoints::All, "all"}}}};
+
+// Refracted LMM: the refracted part of the lattice values is seen along its mean arrival
+// direction (arrival), or along the straight direction to the light as in formula (5) (straight).
+enum class LmmDirections { Arrival, Straight };
+inline constexpr EnumNames<LmmDirections, 2> kLmmDirectionsNames{
+    "LMM directions",
+    {{{LmmDirections::Arrival, "arrival"}, {LmmDirections::Straight, "straight"}}}};
+
+inline std::string_view to_string(RenderMethod v) { return kRenderMethodNames.name(v); }
+inline std::string_view to_string(ShadowMode v) { return kShadowModeNames.name(v); }
+inline std::string_view to_string(CausticWeight v) { return kCausticWeightNames.name(v); }
+inline std::string_view to_string(LatticePoints v) { return kLatticePointsNames.name(v); }
+inline std::string_view to_string(LmmDirections v) { return kLmmDirectionsNames.name(v); }
+
+// The smallest interpolation radius factor kl: below sqrt(3)/2 a point at the centre of a lattice
+// cell has no lattice point within kl * h.
+inline constexpr double kMinRadiusFactor = 0.86602540378443864676;
+
+// LMM's own settings (section 3 of the method document): the lattice and its interpolation
+// sphere, where its values are kept between runs, which of its points are computed, and how
+// refracted values are seen.
+struct LightMeshSettings {
+  double step = 0.15;          // lattice step h
+  double radius_factor = 1.5;  // kl: interpolation sphere radius r = kl * h
+  std::string cache;           // file of the preprocessed light mesh; empty: none
+  LatticePoints lattice_points = LatticePoints::Auto;
+  LmmDirections directions = LmmDirections::Arrival;
+};
+
+// Refracted mode's path search (docs/refracted-paths.md), shared by both methods.
+struct RefractedPathSettings {
+  int max_crossings = 4;      // refracting surfaces one path may cross, in [1, 64]
+  int path_grid = 128;        // emission directions per side of a light's wavefront, [2, 4096]
+  bool exact_spheres = true;  // analytic spheres by the exact solver (else by the wavefront)
+};
+
+struct IntegratorSettings {
+  RenderMethod method = RenderMethod::Rrta;
+  ShadowMode shadows = ShadowMode::Straight;
+  CausticWeight caustic_weight = CausticWeight::Paper;
+  RefractedPathSettings paths;
+  LightMeshSettings light_mesh;  // read by LMM only
+};
+
+}  // namespace lmm

@@ -16,3 +16,12 @@ add_subdirectory(accel)
 add_subdirectory(lightmesh)
 add_subdirectory(integrators)
 add_subdirectory(apps)
+
+# The library layering (core < accel < lightmesh | integrators/light_paths < integrators < apps,
+# Embree only in accel/, no printing in the libraries), and proof that the check catches each
+# kind of violation on small bad trees.
+add_test(NAME layering
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_layering.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME layering_check_catches_bad_includes
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/layering_test.sh
+          ${PROJECT_SOURCE_DIR}/scripts/check_layering.sh)

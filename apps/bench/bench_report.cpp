@@ -3,25 +3,67 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
 #include <sstream>
+#include <system_error>
 #include <thread>
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
 
 #include "apps/bench/bench_sheets.h"
 #include "core/error.h"
+
+extern char** environ;  // the environment gnuplot inherits; POSIX has programs declare it
 
 namespace lmm {
 
 namespace fs = std::filesystem;
 
 namespace {
+
+// How running a program went: whether it started at all, and if so how it ended.
+struct ProgramRun {
+  bool started = false;
+  int exit_status = -1;  // -1 when a signal ended it
+  std::string error;     // why it did not start
+};
+
+// Runs `program argument` directly, with no shell in between: no quoting to get wrong in paths
+// and nothing in --gnuplot is interpreted. Its stdin is empty and its stdout and stderr go to
+// log_path.
+ProgramRun run_program(const std::string& program, const std::string& argument,
+                       const std::string& log_path) {
+  posix_spawn_file_actions_t io;
+  posix_spawn_file_actions_init(&io);
+  posix_spawn_file_actions_addopen(&io, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&io, 1, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&io, 1, 2);
+  std::string program_arg = program, argument_arg = argument;  // argv wants non-const strings
+  char* argv[] = {program_arg.data(), argument_arg.data(), nullptr};
+  pid_t pid = 0;
+  const int spawn_error = posix_spawnp(&pid, program.c_str(), &io, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&io);
+  ProgramRun run;
+  if (spawn_error != 0) {
+    run.error = std::generic_category().message(spawn_error);
+    return run;
+  }
+  run.started = true;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return run;
+  if (WIFEXITED(status)) run.exit_status = WEXITSTATUS(status);
+  return run;
+}
 
 // The RRTA row and the LMM rows of one configuration (same sweep, scene, resolution, shadows).
 struct Pair {
@@ -47,7 +89,8 @@ std::string seconds(double s) { return fmt::format("{:.3f}", s); }
 std::string megabytes(uint64_t b) { return fmt::format("{:.0f}", double(b) / (1 << 20)); }
 std::string psnr(double p) { return std::isfinite(p) ? fmt::format("{:.2f}", p) : "inf"; }
 
-// A log-log plot of total time per configuration for both methods, drawn by gnuplot.
+// A log-log plot of total time per configuration for both methods, drawn by gnuplot. Its script
+// stays in plots/NAME.gp beside the SVG and PNG, so that a reader can re-plot it.
 struct Series {
   std::string title;
   std::vector<std::pair<double, double>> points;
@@ -81,13 +124,19 @@ bool plot(const ReportOptions& o, const std::string& name, const std::string& xl
      << command << "\nset output\n";
   gp.close();
   const std::string log = (dir / (name + ".log")).string();
-  const std::string run = o.gnuplot + " '" + script.string() + "' > '" + log + "' 2>&1";
-  const int rc = std::system(run.c_str());
-  const bool ok = rc == 0 && fs::exists(svg) && fs::file_size(svg) > 0 && fs::exists(png) &&
-                  fs::file_size(png) > 0;
+  const ProgramRun run = run_program(o.gnuplot, script.string(), log);
+  const bool ok = run.exit_status == 0 && fs::exists(svg) && fs::file_size(svg) > 0 &&
+                  fs::exists(png) && fs::file_size(png) > 0;
   if (!ok) {
-    result.warnings.push_back("plot " + name + " not drawn ('" + run + "' failed; install " +
-                              "gnuplot-nox)");
+    std::string why;
+    if (!run.started) {
+      why = fmt::format("cannot run '{}': {}", o.gnuplot, run.error);
+      fs::remove(log);  // empty: nothing ran to write it
+    } else {
+      why = fmt::format("'{} {}' {}, see {}", o.gnuplot, script.string(),
+                        run.exit_status == 0 ? "wrote no SVG and PNG" : "failed", log);
+    }
+    result.warnings.push_back("plot " + name + " not drawn (" + why + "; install gnuplot-nox)");
     return false;
   }
   fs::remove(log);  // gnuplot's chatter matters only when it fails

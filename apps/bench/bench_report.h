@@ -14,7 +14,8 @@ namespace lmm {
 struct ReportOptions {
   std::string out_dir = "docs/results";  // README.md and plots/ go here
   std::string source;                    // what produced the rows (quoted in the page)
-  std::string gnuplot = "gnuplot";       // the program; plots are skipped if it cannot run
+  std::string gnuplot = "gnuplot";       // the program (name or path, run without a shell, given
+                                         // plots/NAME.gp); plots are skipped if it cannot run
   std::vector<BenchLimit> limits;        // raw Embree rates (the "limit" section), if measured
   std::string sheets_dir;                // the bench's sheets/ folder; copied into out_dir/sheets
 };

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -24,6 +25,15 @@ namespace lmm {
 namespace {
 
 namespace fs = std::filesystem;
+
+// Whether an executable of that name is on PATH: the plots are drawn only where gnuplot is.
+bool on_path(const std::string& program) {
+  const char* path = std::getenv("PATH");
+  std::istringstream dirs(path ? path : "");
+  for (std::string dir; std::getline(dirs, dir, ':');)
+    if (!dir.empty() && ::access((fs::path(dir) / program).c_str(), X_OK) == 0) return true;
+  return false;
+}
 
 fs::path work_dir(const char* name) {
   const fs::path dir = fs::path(LMM_BINARY_DIR) / "bench_test" / name;
@@ -230,7 +240,7 @@ TEST_F(TinyBench, ReportWritesThePageAndThePlots) {
         "## Time against resolution", "## LMM's error against time"})
     EXPECT_NE(text.find(section), std::string::npos) << section;
   EXPECT_NE(text.find("| 4 |"), std::string::npos);  // the 4-light row
-  if (std::system("gnuplot --version > /dev/null 2>&1") != 0)
+  if (!on_path("gnuplot"))
     GTEST_SKIP() << "gnuplot is not installed (scripts/install_deps.sh installs gnuplot-nox)";
   EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
   ASSERT_EQ(r.plots.size(), 10u);  // lights, lights_refracted, triangles, resolution, frontier
@@ -239,6 +249,22 @@ TEST_F(TinyBench, ReportWritesThePageAndThePlots) {
     EXPECT_GT(fs::file_size(p), 1000u) << p;
     EXPECT_NE(text.find(fs::path(p).stem().string() + ".svg"), std::string::npos);
   }
+}
+
+TEST_F(TinyBench, ReportWithoutGnuplotWarnsAndKeepsThePlotScripts) {
+  ReportOptions o;
+  o.out_dir = (*dir / "report_no_gnuplot").string();
+  o.gnuplot = "lmm-test-no-such-gnuplot";
+  const ReportResult r = write_report(*rows, o);
+  EXPECT_TRUE(r.plots.empty());
+  ASSERT_EQ(r.warnings.size(), 5u);  // one per plot
+  for (const std::string& w : r.warnings) {
+    EXPECT_NE(w.find("cannot run 'lmm-test-no-such-gnuplot'"), std::string::npos) << w;
+    EXPECT_NE(w.find("install gnuplot-nox"), std::string::npos) << w;
+  }
+  const fs::path plots = fs::path(o.out_dir) / "plots";
+  EXPECT_TRUE(fs::exists(plots / "lights.gp"));  // for drawing later, by hand
+  EXPECT_FALSE(fs::exists(plots / "lights.log"));
 }
 
 TEST_F(TinyBench, ReportComparesWithTheRawEmbreeLimit) {

@@ -197,8 +197,7 @@ LightMeshSettings read_light_mesh(const JsonValue& value, const std::string& bas
     if (file.empty()) fail(*cache, "'cache' must name a file");
     s.cache = resolve_scene_path(base_dir, file);
   }
-  s.lattice_points =
-      optional_enum(reader, "lattice_points", s.lattice_points, kLatticePointsNames);
+  s.lattice_points = optional_enum(reader, "lattice_points", s.lattice_points, kLatticePointsNames);
   s.directions = optional_enum(reader, "directions", s.directions, kLmmDirectionsNames);
   return s;
 }
@@ -219,8 +218,8 @@ RefractedPathSettings read_light_paths(const JsonValue& value) {
 }
 
 IntegratorSettings read_integrator(const JsonValue& value, const std::string& base_dir) {
-  const JsonObjectReader reader(value, "integrator",
-                                {"method", "shadows", "caustic_weight", "light_paths", "light_mesh"});
+  const JsonObjectReader reader(
+      value, "integrator", {"method", "shadows", "caustic_weight", "light_paths", "light_mesh"});
   IntegratorSettings s;
   s.method = optional_enum(reader, "method", s.method, kRenderMethodNames);
   s.shadows = optional_enum(reader, "shadows", s.shadows, kShadowModeNames);
@@ -238,10 +237,9 @@ Scene interpret_scene(const JsonValue& root, const std::string& file_name,
                       std::map<std::string, ObjModel>* preloaded) {
   if (!root.is_object()) fail(root, "expected an object for the scene, found " + root.describe());
   read_format(root);
-  const JsonObjectReader reader(
-      root, "the scene",
-      {"format", "name", "camera", "lights", "materials", "shapes", "render", "integrator",
-       "light_mesh"});
+  const JsonObjectReader reader(root, "the scene",
+                                {"format", "name", "camera", "lights", "materials", "shapes",
+                                 "render", "integrator", "light_mesh"});
   Scene scene;
   scene.source_path = file_name;
   scene.name = fs::path(file_name).stem().string();
@@ -272,7 +270,8 @@ Scene interpret_scene(const JsonValue& root, const std::string& file_name,
   if (const JsonValue* light_mesh = reader.find("light_mesh"))
     fail(*light_mesh,
          "'light_mesh' belongs in the \"integrator\" block: write "
-         "\"integrator\": {\"light_mesh\": " + light_mesh->dump() + "}");
+         "\"integrator\": {\"light_mesh\": " +
+             light_mesh->dump() + "}");
   if (const JsonValue* integrator = reader.find("integrator"))
     scene.integrator = read_integrator(*integrator, base_dir);
   return scene;

@@ -9,7 +9,6 @@
 #include <string_view>
 #include <vector>
 
-#include "integrators/light_paths/light_paths.h"
 #include "accel/ray_tracer.h"
 #include "core/colour.h"
 #include "core/diagnostics.h"
@@ -17,6 +16,7 @@
 #include "core/render_settings.h"
 #include "core/scene.h"
 #include "core/stats.h"
+#include "integrators/light_paths/light_paths.h"
 #include "integrators/shading.h"
 
 namespace lmm {
@@ -26,13 +26,13 @@ struct RenderCounters {
   uint64_t primary_rays = 0;
   uint64_t reflection_rays = 0;
   uint64_t refraction_rays = 0;
-  uint64_t shadow_rays = 0;          // point-light shadow queries (formula 1)
-  uint64_t segment_tests = 0;        // light-mesh visibility segments P -> x_k (algorithm Psi)
+  uint64_t shadow_rays = 0;    // point-light shadow queries (formula 1)
+  uint64_t segment_tests = 0;  // light-mesh visibility segments P -> x_k (algorithm Psi)
   uint64_t shading_points = 0;
-  uint64_t lattice_fallbacks = 0;    // shading points with an empty interpolation set
-  uint64_t interpolation_points = 0; // sum of m over shading points that used the light mesh
-  LightPathCounters paths;           // refracted shadow paths searched at shading points
-  uint64_t path_search_ns = 0;       // thread time in that search (statistics only)
+  uint64_t lattice_fallbacks = 0;     // shading points with an empty interpolation set
+  uint64_t interpolation_points = 0;  // sum of m over shading points that used the light mesh
+  LightPathCounters paths;            // refracted shadow paths searched at shading points
+  uint64_t path_search_ns = 0;        // thread time in that search (statistics only)
 
   void add(const RenderCounters& o);
   uint64_t rays_traced() const {

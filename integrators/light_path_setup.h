@@ -4,10 +4,10 @@
 
 #include <memory>
 
-#include "integrators/light_paths/light_paths.h"
 #include "core/diagnostics.h"
 #include "core/stats.h"
 #include "integrators/integrator.h"
+#include "integrators/light_paths/light_paths.h"
 
 namespace lmm {
 

@@ -24,8 +24,7 @@ class LightMeshLighting final : public DirectLighting {
   Rgb shade(const ShadingPoint& point, RenderCounters& counters) const override;
 
  private:
-  Rgb shade_with_arrival_directions(const ShadingPoint& point,
-                                    std::span<const double> means) const;
+  Rgb shade_with_arrival_directions(const ShadingPoint& point, std::span<const double> means) const;
 
   const Scene& scene_;
   const RayTracer& tracer_;
@@ -36,6 +35,6 @@ class LightMeshLighting final : public DirectLighting {
 
 std::unique_ptr<Integrator> make_lmm_integrator(const Scene& scene, const RayTracer& tracer,
                                                 const IntegratorSettings& settings,
-                    const IntegratorContext& context);
+                                                const IntegratorContext& context);
 
 }  // namespace lmm

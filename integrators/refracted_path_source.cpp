@@ -8,8 +8,9 @@ namespace lmm {
 std::string RefractedPathSource::mode() const {
   const LightPathOptions& o = paths_.options();
   // Everything that changes the values enters the cache key.
-  return "refracted/" + std::string(to_string(weight_)) + "/crossings=" +
-         std::to_string(o.max_crossings) + "/grid=" + std::to_string(o.wavefront_resolution) +
+  return "refracted/" + std::string(to_string(weight_)) +
+         "/crossings=" + std::to_string(o.max_crossings) +
+         "/grid=" + std::to_string(o.wavefront_resolution) +
          "/exact_spheres=" + std::to_string(int(o.exact_spheres)) +
          "/max_gain=" + std::to_string(o.max_focusing_gain) +
          (arrival_directions_ ? "/directions=arrival" : "/directions=straight");
@@ -29,9 +30,8 @@ uint64_t RefractedPathSource::evaluate(std::span<const Vec3> points, size_t ligh
     for (const LightPath& p : found) {
       double w = p.transmittance;
       if (weight_ == CausticWeight::Physical) {
-        const double free = l.falloff == Falloff::InverseSquare
-                                ? 1.0 / (distance * distance)
-                                : 1.0 / (p.length * p.length);
+        const double free = l.falloff == Falloff::InverseSquare ? 1.0 / (distance * distance)
+                                                                : 1.0 / (p.length * p.length);
         w *= p.focusing / free;
       }
       if (p.refractions == 0) {

@@ -19,8 +19,7 @@ RenderJobResult run_render_job(const Scene& scene, const IntegratorSettings& set
   out.build_seconds = timer.seconds();
   IntegratorContext context;
   context.warn = options.warn;
-  const std::unique_ptr<Integrator> integrator =
-      make_integrator(scene, *tracer, settings, context);
+  const std::unique_ptr<Integrator> integrator = make_integrator(scene, *tracer, settings, context);
 
   record.set("scene", scene.name);
   record.set("scene_file", scene.source_path);
@@ -33,8 +32,9 @@ RenderJobResult run_render_job(const Scene& scene, const IntegratorSettings& set
   record.set("spp", int64_t(scene.render.samples_per_pixel));
   record.set("max_depth", int64_t(scene.render.max_depth));
   record.set("min_weight", scene.render.min_weight);
-  record.set("threads", int64_t(tbb::global_control::active_value(
-                            tbb::global_control::max_allowed_parallelism)));
+  record.set(
+      "threads",
+      int64_t(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)));
   // As rendered, and as stored: instancing stores a repeated mesh once.
   record.set("triangles", uint64_t(scene.triangle_count()));
   record.set("stored_triangles", uint64_t(scene.stored_triangle_count()));

@@ -5,8 +5,8 @@
 
 #include <memory>
 
-#include "integrators/light_paths/light_paths.h"
 #include "integrators/integrator.h"
+#include "integrators/light_paths/light_paths.h"
 
 namespace lmm {
 
@@ -33,6 +33,6 @@ class ShadowRayLighting final : public DirectLighting {
 
 std::unique_ptr<Integrator> make_rrta_integrator(const Scene& scene, const RayTracer& tracer,
                                                  const IntegratorSettings& settings,
-                     const IntegratorContext& context);
+                                                 const IntegratorContext& context);
 
 }  // namespace lmm

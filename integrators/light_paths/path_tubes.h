@@ -1,6 +1,7 @@
 #pragma once
-// Private to accel/: the ray tubes of one wavefront face at one segment index k, in a bounding
-// hierarchy of ray cones, and the linearised test "does this tube hold x?" that seeds Newton.
+// Private to the light-path solver: the ray tubes of one wavefront face at one segment index
+// k, in a bounding hierarchy of ray cones, and the linearised test "does this tube hold x?"
+// that seeds Newton.
 //
 // A tube is a triangle of neighbouring grid rays (u, v on the face) that cross the same surface
 // sequence; at segment k each corner is a ray from its last crossing. The hierarchy is a binary

@@ -1,6 +1,6 @@
 #pragma once
-// Private to accel/: the wavefront of one light through one refractor (light_paths.h explains
-// the method). A grid of emission directions over the cone from the light onto the refractor's
+// Private to the light-path solver: the wavefront of one light through one refractor
+// (light_paths.h explains the method). A grid of emission directions over the cone from the light onto the refractor's
 // bounding sphere is traced once; cells whose corner rays share a crossing sequence are ray
 // tubes (cells where the sequence changes are refined into finer ones), kept per segment index
 // in a tree of ray cones (integrators/light_paths/path_tubes.h) so that a receiver visits only the tubes that can

@@ -1,5 +1,5 @@
 #pragma once
-// One-dimensional root finding for accel/sphere_paths.cpp: every root of a smooth function
+// One-dimensional root finding for sphere_paths.cpp: every root of a smooth function
 // sampled on a grid, including the close pairs next to a fold (a double root), to machine
 // precision. Internal to the sphere path solver; templates, so header-only.
 

@@ -206,16 +206,18 @@ TEST(SceneLoader, LightRenderAndLightMeshErrors) {
                "'min_weight' must be in [0, 1), found 1", "1}");
   expect_error(scene_with(R"("render": {"background": [0, 0, -1]})"),
                "'background[2]' must be >= 0, found -1", "-1");
-  expect_error(scene_with(R"("integrator": {"light_mesh": {"step": 0}})"), "'step' must be > 0, found 0", "0}");
-  expect_error(scene_with(R"("integrator": {"light_mesh": {"step": -0.1}})"), "'step' must be > 0, found -0.1",
-               "-0.1");
+  expect_error(scene_with(R"("integrator": {"light_mesh": {"step": 0}})"),
+               "'step' must be > 0, found 0", "0}");
+  expect_error(scene_with(R"("integrator": {"light_mesh": {"step": -0.1}})"),
+               "'step' must be > 0, found -0.1", "-0.1");
   expect_error(scene_with(R"("integrator": {"light_mesh": {"radius_factor": 0.8}})"),
                "'radius_factor' must be >= sqrt(3)/2 = 0.866 (a sphere of radius kl*h can then "
                "contain no lattice point), found 0.8",
                "0.8");
-  EXPECT_EQ(parse(scene_with(R"("integrator": {"light_mesh": {"radius_factor": 0.8660254037844386}})"))
-                .integrator.light_mesh.radius_factor,
-            kMinRadiusFactor);
+  EXPECT_EQ(
+      parse(scene_with(R"("integrator": {"light_mesh": {"radius_factor": 0.8660254037844386}})"))
+          .integrator.light_mesh.radius_factor,
+      kMinRadiusFactor);
 }
 
 // The "integrator" block describes the whole render; every value is read, and a flag is an
@@ -230,7 +232,7 @@ TEST(SceneLoader, IntegratorBlockDescribesTheRender) {
       "light_paths": {"max_crossings": 2, "path_grid": 64, "exact_spheres": false},
       "light_mesh": {"step": 0.1, "radius_factor": 2, "cache": "cache/mesh.lmc",
                      "lattice_points": "view", "directions": "straight"}})"),
-                           "/scenes");
+                        "/scenes");
   const IntegratorSettings& i = s.integrator;
   EXPECT_EQ(i.method, RenderMethod::Lmm);
   EXPECT_EQ(i.shadows, ShadowMode::Refracted);
@@ -247,7 +249,8 @@ TEST(SceneLoader, IntegratorBlockDescribesTheRender) {
   SceneLoadOptions flags;
   flags.overrides = {"integrator.method=\"rrta\"", "integrator.light_mesh.step=0.3"};
   const Scene overridden = parse(scene_with(R"("integrator": {"method": "lmm",
-      "light_mesh": {"step": 0.1}})"), ".", flags);
+      "light_mesh": {"step": 0.1}})"),
+                                 ".", flags);
   EXPECT_EQ(overridden.integrator.method, RenderMethod::Rrta);
   EXPECT_EQ(overridden.integrator.light_mesh.step, 0.3);
 }

@@ -225,4 +225,25 @@ TEST(RefractedShadows, SmoothGlassMeshCastsARefractedShadowInBothMethods) {
 }
 
 }  // namespace
+// Libraries do not print: a method's warnings reach the app through the job's sink.
+TEST(RefractedShadows, AFacetedRefractorIsReportedThroughTheWarningSink) {
+  Scene scene = glass_ball_scene(1.5, 16);
+  scene.meshes.back().normals.clear();
+  scene.camera.width = 16;
+  scene.camera.height = 12;
+  IntegratorSettings settings = scene.integrator;
+  settings.shadows = ShadowMode::Refracted;
+  settings.paths.path_grid = 16;
+  std::vector<std::string> warnings;
+  RenderJobOptions job;
+  job.warn = [&](const std::string& message) { warnings.push_back(message); };
+  for (const RenderMethod method : {RenderMethod::Rrta, RenderMethod::Lmm}) {
+    warnings.clear();
+    settings.method = method;
+    run_render_job(scene, settings, job);
+    ASSERT_EQ(warnings.size(), 1u) << to_string(method);
+    EXPECT_EQ(warnings[0], "mesh 'sphere' has no vertex normals: it refracts facet by facet");
+  }
+}
+
 }  // namespace lmm

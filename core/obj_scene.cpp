@@ -53,6 +53,25 @@ PointLight key_light(const Camera& camera, const Bounds3& bounds, double scale) 
   return light;
 }
 
+JsonValue camera_json(const Camera& camera, const SourceLocation& where,
+                      const std::function<JsonValue(double)>& number) {
+  auto vec3 = [&](const Vec3& v) {
+    JsonValue a = JsonValue::make_array(where);
+    for (int i = 0; i < 3; ++i) a.append(number(v[i]));
+    return a;
+  };
+  JsonValue cam = JsonValue::make_object(where);
+  cam.set("eye", vec3(camera.eye), where);
+  cam.set("look_at", vec3(camera.look_at), where);
+  cam.set("up", vec3(camera.up), where);
+  cam.set("fov", number(camera.vertical_fov_degrees), where);
+  JsonValue resolution = JsonValue::make_array(where);
+  resolution.append(number(camera.width));
+  resolution.append(number(camera.height));
+  cam.set("resolution", std::move(resolution), where);
+  return cam;
+}
+
 JsonValue obj_scene_json(const std::string& mesh_file, const Bounds3& bounds,
                          const SourceLocation& where) {
   const Camera camera = frame_bounds(bounds);
@@ -63,16 +82,7 @@ JsonValue obj_scene_json(const std::string& mesh_file, const Bounds3& bounds,
   JsonValue root = JsonValue::make_object(where);
   root.set("format", number(1), where);
   root.set("name", string(fs::path(mesh_file).stem().string()), where);
-  JsonValue cam = JsonValue::make_object(where);
-  cam.set("eye", JsonValue::make_vec3(camera.eye, where), where);
-  cam.set("look_at", JsonValue::make_vec3(camera.look_at, where), where);
-  cam.set("up", JsonValue::make_vec3(camera.up, where), where);
-  cam.set("fov", number(camera.vertical_fov_degrees), where);
-  JsonValue resolution = JsonValue::make_array(where);
-  resolution.append(number(camera.width));
-  resolution.append(number(camera.height));
-  cam.set("resolution", std::move(resolution), where);
-  root.set("camera", std::move(cam), where);
+  root.set("camera", camera_json(camera, where, number), where);
 
   JsonValue lights = JsonValue::make_array(where);
   JsonValue l = JsonValue::make_object(where);

@@ -3,6 +3,7 @@
 // a user would have written for it and interprets that, so -D overrides (camera.fov,
 // lights.0.intensity, render.spp, ...) apply exactly as they do to a scene file.
 
+#include <functional>
 #include <string>
 
 #include "core/json.h"
@@ -19,6 +20,11 @@ Camera frame_bounds(const Bounds3& bounds, double fov_degrees = 40.0, int width 
 // A point light above and behind `camera`, with inverse-square intensity chosen so that a surface
 // at the centre of `bounds` facing the light receives irradiance 1 (times `scale`).
 PointLight key_light(const Camera& camera, const Bounds3& bounds, double scale = 1.0);
+
+// The "camera" object of a scene file, every number written by `number` (generated scenes round
+// theirs for people reading them).
+JsonValue camera_json(const Camera& camera, const SourceLocation& where,
+                      const std::function<JsonValue(double)>& number);
 
 // The scene JSON for one OBJ file: format, name (the file stem), the framing camera, the key
 // light and one mesh shape without "material" (so the MTL materials are used). No floor.

@@ -261,16 +261,7 @@ JsonValue mesh_scene_json(const MeshSceneSpec& spec) {
   JsonValue root = JsonValue::make_object(where);
   root.set("format", number(1), where);
   root.set("name", JsonValue::make_string(spec.name, where), where);
-  JsonValue cam = JsonValue::make_object(where);
-  cam.set("eye", vec3(camera.eye), where);
-  cam.set("look_at", vec3(camera.look_at), where);
-  cam.set("up", vec3(camera.up), where);
-  cam.set("fov", number(camera.vertical_fov_degrees), where);
-  JsonValue resolution = JsonValue::make_array(where);
-  resolution.append(number(camera.width));
-  resolution.append(number(camera.height));
-  cam.set("resolution", std::move(resolution), where);
-  root.set("camera", std::move(cam), where);
+  root.set("camera", camera_json(camera, where, number), where);
 
   // The key light's position turned about the vertical axis through the centre, so every light
   // is as far from the scene as the key light and they share its intensity.

@@ -28,6 +28,10 @@ namespace lmm {
 
 namespace {
 
+enum class Aov { Depth, Normal, ShadowRays };
+constexpr EnumNames<Aov, 3> kAovNames{
+    "AOV", {{{Aov::Depth, "depth"}, {Aov::Normal, "normal"}, {Aov::ShadowRays, "shadow_rays"}}}};
+
 // The integrator flags are optional: given, each overrides its "integrator" value in the scene
 // (they are shorthands for -D integrator.PATH=VALUE, so the scene loader validates a flag and a
 // file value by the same code, with the same messages); absent, the scene's value holds.
@@ -105,12 +109,11 @@ void run_render(const RenderArgs& args) {
     if (!args.quiet) std::fprintf(stderr, "lmm: warning: %s\n", message.c_str());
   };
   job.accel.threads = args.threads;
-  for (const std::string& aov : args.aovs) {
-    if (aov == "depth") job.tiles.aov_depth = true;
-    else if (aov == "normal") job.tiles.aov_normal = true;
-    else if (aov == "shadow_rays") job.tiles.aov_shadow_rays = true;
-    else throw UsageError("unknown AOV '" + aov + "' (known: depth, normal, shadow_rays)");
-  }
+  for (const std::string& name : args.aovs) switch (kAovNames.parse(name)) {
+      case Aov::Depth: job.tiles.aov_depth = true; break;
+      case Aov::Normal: job.tiles.aov_normal = true; break;
+      case Aov::ShadowRays: job.tiles.aov_shadow_rays = true; break;
+    }
 
   Timer timer;
   SceneLoadOptions load_options;

@@ -209,23 +209,6 @@ TriangleMesh generate_terrain(size_t target_triangles) {
   return mesh;
 }
 
-GeneratedKind parse_generated_kind(std::string_view name) {
-  if (name == "spheres") return GeneratedKind::SphereField;
-  if (name == "terrain") return GeneratedKind::Terrain;
-  if (name == "closeup") return GeneratedKind::CloseUpSpheres;
-  throw UsageError("unknown generated scene kind '" + std::string(name) +
-                   "' (expected 'spheres', 'terrain' or 'closeup')");
-}
-
-std::string_view generated_kind_name(GeneratedKind kind) {
-  switch (kind) {
-    case GeneratedKind::SphereField: return "spheres";
-    case GeneratedKind::Terrain: return "terrain";
-    case GeneratedKind::CloseUpSpheres: return "closeup";
-  }
-  return "spheres";
-}
-
 TriangleMesh generate_mesh(GeneratedKind kind, size_t target_triangles) {
   switch (kind) {
     case GeneratedKind::SphereField: return generate_sphere_field(target_triangles);

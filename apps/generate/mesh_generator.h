@@ -7,6 +7,7 @@
 #include <vector>
 #include <string_view>
 
+#include "core/enum_names.h"
 #include "core/json.h"
 #include "core/mesh_io.h"
 #include "core/scene.h"
@@ -46,10 +47,19 @@ TriangleMesh generate_terrain(size_t target_triangles);
 TriangleMesh generate_closeup_spheres(size_t target_triangles);
 
 enum class GeneratedKind { SphereField, Terrain, CloseUpSpheres };
+inline constexpr EnumNames<GeneratedKind, 3> kGeneratedKindNames{
+    "generated scene kind",
+    {{{GeneratedKind::SphereField, "spheres"},
+      {GeneratedKind::Terrain, "terrain"},
+      {GeneratedKind::CloseUpSpheres, "closeup"}}}};
 
 // "spheres", "terrain" or "closeup"; anything else is a UsageError listing them.
-GeneratedKind parse_generated_kind(std::string_view name);
-std::string_view generated_kind_name(GeneratedKind kind);
+inline GeneratedKind parse_generated_kind(std::string_view name) {
+  return kGeneratedKindNames.parse(name);
+}
+inline std::string_view generated_kind_name(GeneratedKind kind) {
+  return kGeneratedKindNames.name(kind);
+}
 TriangleMesh generate_mesh(GeneratedKind kind, size_t target_triangles);
 
 // A complete scene around one mesh file.

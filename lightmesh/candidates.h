@@ -38,9 +38,12 @@ class InlineBuffer {
   std::span<T> span() { return {data_, size_}; }
 
  private:
+  // Into a new block before the old one goes: from the second growth on, data_ is heap_'s own
+  // storage, which resizing heap_ in place would free before the copy reads it.
   void grow() {
-    heap_.resize(capacity_ * 2);
-    std::copy(data_, data_ + size_, heap_.data());
+    std::vector<T> bigger(capacity_ * 2);
+    std::copy(data_, data_ + size_, bigger.data());
+    heap_ = std::move(bigger);
     data_ = heap_.data();
     capacity_ = heap_.size();
   }

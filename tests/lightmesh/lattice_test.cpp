@@ -204,4 +204,15 @@ TEST(Candidates, FrontCandidatesAreTheSpheresFrontPoints) {
 }
 
 }  // namespace
+// Psi's candidate buffer keeps every element through several growths past its inline capacity
+// (a radius factor of 7 holds about 1,400 candidates against 320 inline); the second growth once
+// copied from the block it had just freed.
+TEST(InlineBuffer, KeepsEveryElementThroughRepeatedGrowth) {
+  InlineBuffer<uint32_t, 4> buffer;
+  for (uint32_t i = 0; i < 37; ++i) buffer.push_back(i * 7919u);
+  ASSERT_EQ(buffer.size(), 37u);
+  for (uint32_t i = 0; i < 37; ++i) EXPECT_EQ(buffer[i], i * 7919u) << i;
+  EXPECT_EQ(buffer.span().size(), 37u);
+}
+
 }  // namespace lmm

@@ -258,7 +258,11 @@ Scene interpret_scene(const JsonValue& root, const std::string& file_name,
       fail(*materials,
            "expected an object (name -> material) for 'materials', found " + materials->describe());
     for (const JsonMember& member : materials->members()) {
-      if (member.key == "comment" && member.value.is_string()) continue;
+      // As in every other object, "comment" is a note, never a material (docs/scene-format.md).
+      if (member.key == "comment") {
+        json_string(member.value, "comment");
+        continue;
+      }
       scene.materials.push_back(read_material(member));
       context.material_names.push_back(member.key);
     }

@@ -255,6 +255,11 @@ TEST(SceneLoader, IntegratorBlockDescribesTheRender) {
   EXPECT_EQ(overridden.integrator.light_mesh.step, 0.3);
 }
 
+TEST(SceneLoader, AMaterialsCommentMustBeAString) {
+  expect_error(scene_with(R"("materials": {"comment": {"kd": 0.5}})"),
+               "expected a string for 'comment', found object", "{\"kd\"");
+}
+
 TEST(SceneLoader, IntegratorBlockErrorsAreLocated) {
   expect_error(scene_with(R"("integrator": {"metod": "lmm"})"),
                "unknown key 'metod' in integrator (did you mean 'method'?)", "\"metod\"");

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "accel/sphere_paths.h"
+#include "core/hash.h"
 
 namespace lmm {
 
@@ -17,14 +18,6 @@ constexpr int kMaxHitsPerRay = 4096;
 // Up to this many refracting analytic spheres are also intersected in double precision here: the
 // tracer's float ray misses a sphere it grazes within ~0.01 degrees.
 constexpr size_t kMaxDoubleCheckedSpheres = 32;
-
-uint64_t mix(uint64_t h, uint64_t v) {
-  h ^= v + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
-  h ^= h >> 31;
-  h *= 0xbf58476d1ce4e5b9ull;
-  h ^= h >> 27;
-  return h;
-}
 
 // The roots of |o + t d - c| = r for unit d, in double, from the distance of the centre to the
 // line (no cancellation for small spheres far away).
@@ -226,7 +219,7 @@ void RefractiveTracer::trace(const Vec3& origin, const Vec3& direction, LightRay
     next.passes_begin = next.passes_end = uint32_t(out.passes.size());
     const uint64_t tag = (uint64_t(hit.kind) << 62) ^ (uint64_t(hit.shape) << 31) ^
                          (uint64_t(entering) << 30) ^ (c.faceted ? hit.primitive : 0u);
-    next.key = mix(segment.key, tag);
+    next.key = hash_combine(segment.key, tag);
     next.first_refractor = refracting == 0 ? id : segment.first_refractor;
     next.one_refractor = refracting == 0 || (segment.one_refractor && segment.first_refractor == id);
     next.path_length = segment.path_length + length_here;

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/hash.h"
 #include "core/obj_scene.h"
 
 namespace lmm {
@@ -38,17 +39,10 @@ void append_mesh(TriangleMesh& into, const TriangleMesh& part) {
   into.vertex_count += part.vertex_count;
 }
 
-// splitmix64's finaliser: a well-mixed hash that is the same on every platform.
-uint64_t mix(uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
-
 double lattice_value(int64_t ix, int64_t iz, uint64_t octave) {
-  const uint64_t h = mix(static_cast<uint64_t>(ix) * 0x100000001B3ull ^
-                         mix(static_cast<uint64_t>(iz) + (octave << 40)));
+  // splitmix64 is the same on every platform, so a generated terrain is too.
+  const uint64_t h = splitmix64(static_cast<uint64_t>(ix) * 0x100000001B3ull ^
+                                splitmix64(static_cast<uint64_t>(iz) + (octave << 40)));
   return static_cast<double>(h >> 11) * (1.0 / 9007199254740992.0);  // [0, 1)
 }
 

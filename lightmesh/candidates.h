@@ -87,21 +87,10 @@ bool for_each_candidate(const SparseLattice* points, const Lattice& lattice, con
 
   // The bricks the cube [lo, hi] touches, looked up once: at most 2 per axis for kl <= 1.5,
   // 3 for kl <= 4 (plus one for an unaligned cube); a null entry is a brick with no points.
-  int64_t brick_lo[3], brick_count[3];
-  for (int axis = 0; axis < 3; ++axis) {
-    brick_lo[axis] = lo[axis] >> kBrickShift;
-    brick_count[axis] = (hi[axis] >> kBrickShift) - brick_lo[axis] + 1;
-  }
+  const BrickRange brick_range(lo, hi);
   InlineBuffer<const Brick*, 64> bricks;
   if (points)
-    for (int64_t i = 0; i < brick_count[0]; ++i)
-    for (int64_t j = 0; j < brick_count[1]; ++j)
-      for (int64_t k = 0; k < brick_count[2]; ++k) {
-        const LatticeCoord corner{int32_t((brick_lo[0] + i) << kBrickShift),
-                                  int32_t((brick_lo[1] + j) << kBrickShift),
-                                  int32_t((brick_lo[2] + k) << kBrickShift)};
-        bricks.push_back(points->find_brick(brick_key_of(corner)));
-      }
+    points->for_each_brick_in(brick_range, [&](const Brick* brick) { bricks.push_back(brick); });
 
   // Rows are clipped to the sphere before the exact test, which leaves about half the cube's
   // points to look at.
@@ -137,16 +126,14 @@ bool for_each_candidate(const SparseLattice* points, const Lattice& lattice, con
         else
           c_hi = std::min(c_hi, int64_t(bound) + int64_t(z_shift) + 1);
       }
-      const size_t row = size_t((((a >> kBrickShift) - brick_lo[0]) * brick_count[1] +
-                                 ((b >> kBrickShift) - brick_lo[1])) *
-                                brick_count[2]);
+      const size_t row = brick_range.row(a, b);
       for (int64_t c = c_lo; c <= c_hi; ++c) {
         const LatticeCoord k{int32_t(a), int32_t(b), int32_t(c)};
         const Vec3 x = lattice.point(k);
         const Vec3 d = x - position;
         if (length_squared(d) >= r2) continue;
         const Brick* brick =
-            points ? bricks[row + size_t((c >> kBrickShift) - brick_lo[2])] : nullptr;
+            points ? bricks[row + size_t((c >> kBrickShift) - brick_range.first[2])] : nullptr;
         const uint32_t index =
             brick ? SparseLattice::index_in(*brick, local_index_of(k)) : SparseLattice::kAbsent;
         visit(index, k, x, d);

@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "lightmesh/candidates.h"
+#include "lightmesh/point_key_table.h"
 
 namespace lmm {
 namespace {
@@ -95,45 +96,14 @@ bool may_face(const Cone& cone, const Vec3& v, double v_length, double r, double
 
 }  // namespace
 
-// One thread's records: an open-addressing map from point key to its direction bins.
-// Neighbouring shaded points share most of their candidates, so most marks find their key
-// already there.
+// One thread's records: the direction bins of each point key. Neighbouring shaded points share
+// most of their candidates, so most marks find their key already there.
 class LatticeUse::Local {
  public:
-  void mark(PointKey key, uint64_t bins) {
-    if (2 * (keys_.size() + 1) > slots_.size()) grow();
-    size_t s = hash(key) & (slots_.size() - 1);
-    while (slots_[s] != kEmpty && keys_[slots_[s]] != key) s = (s + 1) & (slots_.size() - 1);
-    if (slots_[s] == kEmpty) {
-      slots_[s] = uint32_t(keys_.size());
-      keys_.push_back(key);
-      bins_.push_back(bins);
-      return;
-    }
-    bins_[slots_[s]] |= bins;
-  }
+  void mark(PointKey key, uint64_t bins) { bins_of.insert(key, 0).first |= bins; }
 
-  std::vector<PointKey> keys_;
-  std::vector<uint64_t> bins_;  // per key, in the order of keys_
+  PointKeyTable<uint64_t> bins_of;
   uint64_t recorded = 0;
-
- private:
-  static constexpr uint32_t kEmpty = UINT32_MAX;
-  static size_t hash(PointKey x) {
-    x ^= x >> 31;
-    x *= 0x9E3779B97F4A7C15ull;
-    return size_t(x ^ (x >> 29));
-  }
-  void grow() {
-    std::vector<uint32_t>(std::max<size_t>(1024, 2 * slots_.size()), kEmpty).swap(slots_);
-    for (uint32_t i = 0; i < keys_.size(); ++i) {
-      size_t s = hash(keys_[i]) & (slots_.size() - 1);
-      while (slots_[s] != kEmpty) s = (s + 1) & (slots_.size() - 1);
-      slots_[s] = i;
-    }
-  }
-
-  std::vector<uint32_t> slots_;
 };
 
 struct LatticeUse::Threads {
@@ -174,8 +144,7 @@ LatticeUse::Points LatticeUse::take() {
   uint64_t recorded = 0;
   for (Local& local : threads_->locals) {
     recorded += local.recorded;
-    for (size_t i = 0; i < local.keys_.size(); ++i)
-      entries.push_back({local.keys_[i], local.bins_[i]});
+    for (const auto& e : local.bins_of.entries()) entries.push_back({e.key, e.value});
   }
   // OR is commutative: the merged bins do not depend on the (unstable) order of equal keys.
   tbb::parallel_sort(entries.begin(), entries.end(),

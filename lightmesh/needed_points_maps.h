@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "lightmesh/point_key_table.h"
 #include "lightmesh/sole_surfaces.h"
 #include "lightmesh/sparse_lattice.h"
 
@@ -58,74 +59,34 @@ class ItemPoints {
  public:
   // True if merging any report from a primitive of `group` cannot change the point.
   bool settled(PointKey key, uint32_t group) const {
-    const Slot* s = find(key);
-    return s && s->needed && (s->groups.mixed() || s->groups.holds(group));
+    const Point* p = points_.find(key);
+    return p && p->needed && (p->groups.mixed() || p->groups.holds(group));
   }
 
   void merge(PointKey key, uint32_t group, bool needed) {
-    if (2 * (used_.size() + 1) > slots_.size()) grow();
-    const size_t i = slot_of(key);
-    Slot& s = slots_[i];
-    if (!s.used) {
-      s = {key, GroupSet{group, kNoSecondGroup}, uint8_t(needed), 1};
-      if (group == kNoGroup) s.groups = GroupSet{};
-      used_.push_back(uint32_t(i));
-      return;
-    }
-    s.needed |= uint8_t(needed);
-    s.groups.add(group);
+    // GroupSet{kNoGroup, ...} is the mixed set: a degenerate triangle's report.
+    const auto [p, inserted] =
+        points_.insert(key, Point{GroupSet{group, kNoSecondGroup}, uint8_t(needed)});
+    if (inserted) return;
+    p.needed |= uint8_t(needed);
+    p.groups.add(group);
   }
 
   // Appends the points sorted by key and empties the map (keeping its memory for the next item).
   void take(std::vector<Emit>& out) {
     const size_t first = out.size();
-    for (uint32_t i : used_) {
-      out.push_back({slots_[i].key, slots_[i].groups, slots_[i].needed});
-      slots_[i].used = 0;
-    }
-    used_.clear();
+    for (const auto& e : points_.entries()) out.push_back({e.key, e.value.groups, e.value.needed});
+    points_.clear();
     std::sort(out.begin() + std::ptrdiff_t(first), out.end(),
               [](const Emit& x, const Emit& y) { return x.key < y.key; });
   }
 
  private:
-  struct Slot {
-    PointKey key = 0;
+  struct Point {
     GroupSet groups;
     uint8_t needed = 0;
-    uint8_t used = 0;
   };
-
-  static size_t hash(PointKey x) {
-    x ^= x >> 31;
-    x *= 0x9E3779B97F4A7C15ull;
-    return size_t(x ^ (x >> 29));
-  }
-  // The slot holding key, or the empty slot where it would go.
-  size_t slot_of(PointKey key) const {
-    size_t i = hash(key) & (slots_.size() - 1);
-    while (slots_[i].used && slots_[i].key != key) i = (i + 1) & (slots_.size() - 1);
-    return i;
-  }
-  const Slot* find(PointKey key) const {
-    if (slots_.empty()) return nullptr;
-    const Slot& s = slots_[slot_of(key)];
-    return s.used ? &s : nullptr;
-  }
-  void grow() {
-    std::vector<Slot> old(std::max<size_t>(1024, 2 * slots_.size()));
-    old.swap(slots_);
-    std::vector<uint32_t> used;
-    used.swap(used_);
-    for (uint32_t i : used) {
-      const size_t j = slot_of(old[i].key);
-      slots_[j] = old[i];
-      used_.push_back(uint32_t(j));
-    }
-  }
-
-  std::vector<Slot> slots_;
-  std::vector<uint32_t> used_;  // slots in use, for take() without scanning the table
+  PointKeyTable<Point> points_;
 };
 
 // The bricks of the restricting set over one primitive's index box, looked up once: a fine
@@ -137,35 +98,25 @@ class BrickWindow {
 
   // False if the box spans more bricks than the window holds: then look points up one by one.
   bool open(const SparseLattice& only, const int64_t lo[3], const int64_t hi[3]) {
-    for (int axis = 0; axis < 3; ++axis) {
-      first_[axis] = lo[axis] >> kBrickShift;
-      count_[axis] = (hi[axis] >> kBrickShift) - first_[axis] + 1;
-      if (count_[axis] > kMaxPerAxis) return false;
-    }
+    range_ = BrickRange(lo, hi);
+    for (int axis = 0; axis < 3; ++axis)
+      if (range_.count[axis] > kMaxPerAxis) return false;
     any_ = false;
     size_t n = 0;
-    for (int64_t i = 0; i < count_[0]; ++i)
-      for (int64_t j = 0; j < count_[1]; ++j)
-        for (int64_t k = 0; k < count_[2]; ++k) {
-          const LatticeCoord corner{int32_t((first_[0] + i) << kBrickShift),
-                                    int32_t((first_[1] + j) << kBrickShift),
-                                    int32_t((first_[2] + k) << kBrickShift)};
-          bricks_[n] = only.find_brick(brick_key_of(corner));
-          any_ |= bricks_[n++] != nullptr;
-        }
+    only.for_each_brick_in(range_, [&](const Brick* brick) {
+      bricks_[n++] = brick;
+      any_ |= brick != nullptr;
+    });
     return true;
   }
   bool any() const { return any_; }
   bool contains(const LatticeCoord& k) const {
-    const Brick* b = bricks_[size_t(
-        (((k.a >> kBrickShift) - first_[0]) * count_[1] + ((k.b >> kBrickShift) - first_[1])) *
-            count_[2] +
-        ((k.c >> kBrickShift) - first_[2]))];
+    const Brick* b = bricks_[range_.number(k)];
     return b && ((b->occupancy >> local_index_of(k)) & 1u);
   }
 
  private:
-  int64_t first_[3] = {}, count_[3] = {};
+  BrickRange range_;
   const Brick* bricks_[kMaxPerAxis * kMaxPerAxis * kMaxPerAxis] = {};
   bool any_ = false;
 };

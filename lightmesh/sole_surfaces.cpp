@@ -1,7 +1,5 @@
 #include "lightmesh/sole_surfaces.h"
 
-#include "lightmesh/convex_meshes.h"
-
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
@@ -9,6 +7,8 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/hash.h"
+#include "lightmesh/convex_meshes.h"
 
 namespace lmm {
 namespace {
@@ -21,8 +21,12 @@ struct TrianglePlane {
   uint64_t bucket = 0;  // hash of the plane rounded to 2^-16 (normal, offset / scale)
 };
 
-uint64_t mix(uint64_t h, int64_t v) {
-  uint64_t x = h ^ (uint64_t(v) + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2));
+// Not core/hash.h's hash_combine, on purpose: triangles are sorted by this bucket, which fixes
+// the order of the plane group ids, and a pair's lower group id becomes its first member, from
+// which its slab is computed (pair_surface). Another mixer would renumber the Pair surfaces,
+// flip some slabs and, beyond 65535 surfaces, change which pairs get an id at all.
+uint64_t plane_bucket_mix(uint64_t h, int64_t v) {
+  uint64_t x = h ^ (uint64_t(v) + kGoldenGamma + (h << 6) + (h >> 2));
   x ^= x >> 31;
   x *= 0xbf58476d1ce4e5b9ull;
   return x ^ (x >> 29);
@@ -44,7 +48,7 @@ TrianglePlane plane_of(const Vec3 v[3], double scale) {
   const double q = std::ldexp(1.0, 16);
   uint64_t h = 0;
   for (double c : {p.normal.x, p.normal.y, p.normal.z, p.offset / scale})
-    h = mix(h, std::llround(c * q));
+    h = plane_bucket_mix(h, std::llround(c * q));
   p.bucket = h;
   p.valid = true;
   return p;

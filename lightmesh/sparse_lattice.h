@@ -17,6 +17,7 @@
 #include <span>
 #include <vector>
 
+#include "core/hash.h"
 #include "lightmesh/lattice.h"
 
 namespace lmm {
@@ -38,6 +39,29 @@ struct Brick {
   BrickKey key = 0;
   uint64_t occupancy = 0;  // bit local_index_of(coord) set for each stored point
   uint32_t first = 0;      // index of the brick's first stored point
+};
+
+// The bricks a box of lattice indices [lo, hi] touches, numbered along z first, then y, then x:
+// brick (i, j, k) of the box is number (i * count[1] + j) * count[2] + k.
+struct BrickRange {
+  int64_t first[3] = {}, count[3] = {};  // per axis: the first brick coordinate, how many
+
+  BrickRange() = default;
+  BrickRange(const int64_t lo[3], const int64_t hi[3]) {
+    for (int axis = 0; axis < 3; ++axis) {
+      first[axis] = lo[axis] >> kBrickShift;
+      count[axis] = (hi[axis] >> kBrickShift) - first[axis] + 1;
+    }
+  }
+  // The number of the first brick of the row holding lattice indices (a, b, any c) of the box.
+  size_t row(int64_t a, int64_t b) const {
+    return size_t((((a >> kBrickShift) - first[0]) * count[1] + ((b >> kBrickShift) - first[1])) *
+                  count[2]);
+  }
+  // The number of the brick holding lattice point k of the box.
+  size_t number(const LatticeCoord& k) const {
+    return row(k.a, k.b) + size_t((k.c >> kBrickShift) - first[2]);
+  }
 };
 
 class SparseLattice {
@@ -63,6 +87,19 @@ class SparseLattice {
       if (b == kAbsent) return nullptr;
       if (bricks_[b].key == key) return &bricks_[b];
     }
+  }
+
+  // Calls f(find_brick(key)) for each brick of `range`, in its numbering.
+  template <class F>
+  void for_each_brick_in(const BrickRange& range, F&& f) const {
+    for (int64_t i = 0; i < range.count[0]; ++i)
+      for (int64_t j = 0; j < range.count[1]; ++j)
+        for (int64_t k = 0; k < range.count[2]; ++k) {
+          const LatticeCoord corner{int32_t((range.first[0] + i) << kBrickShift),
+                                    int32_t((range.first[1] + j) << kBrickShift),
+                                    int32_t((range.first[2] + k) << kBrickShift)};
+          f(find_brick(brick_key_of(corner)));
+        }
   }
 
   // Index of the stored point within a brick, or kAbsent.
@@ -96,16 +133,8 @@ class SparseLattice {
   size_t bytes() const { return bricks_.size() * sizeof(Brick) + slots_.size() * sizeof(uint32_t); }
 
  private:
-  // splitmix64's finaliser: brick keys of a surface are highly regular, so the low bits need
-  // full mixing before masking.
-  static uint64_t hash(uint64_t x) {
-    x ^= x >> 30;
-    x *= 0xbf58476d1ce4e5b9ull;
-    x ^= x >> 27;
-    x *= 0x94d049bb133111ebull;
-    x ^= x >> 31;
-    return x;
-  }
+  // Brick keys of a surface are highly regular, so the low bits need full mixing before masking.
+  static uint64_t hash(BrickKey key) { return mix64(key); }
   void build_table();
 
   std::vector<Brick> bricks_;

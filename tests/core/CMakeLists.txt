@@ -14,4 +14,5 @@ lmm_test(core_image_tests SOURCES
   LIBS lmm_core)
 lmm_test(core_math_tests SOURCES
   math_test.cpp
+  hash_test.cpp
   LIBS lmm_core)

@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "lightmesh/candidates.h"
 #include "lightmesh/distance.h"
+#include "lightmesh/point_key_table.h"
 #include "lightmesh/sparse_lattice.h"
 #include "tests/lightmesh/test_scenes.h"
 
@@ -140,6 +141,61 @@ TEST(SparseLattice, FindsExactlyTheStoredPoints) {
   std::vector<Brick> unsorted(s.bricks().begin(), s.bricks().end());
   std::swap(unsorted[0], unsorted[1]);
   EXPECT_THROW(SparseLattice{std::move(unsorted)}, Error);
+}
+
+TEST(SparseLattice, BricksInARangeComeInItsNumbering) {
+  // Points in the bricks (0, 0, 0) and (1, 0, 1) of the range over indices [-3, 7] x [0, 3] x
+  // [0, 7], which touches 3 x 1 x 2 bricks from brick (-1, 0, 0).
+  const SparseLattice s(std::vector<PointKey>{point_key_of({0, 0, 0}), point_key_of({5, 1, 6})});
+  const int64_t lo[3] = {-3, 0, 0}, hi[3] = {7, 3, 7};
+  const BrickRange range(lo, hi);
+  ASSERT_EQ(range.count[0], 3);
+  ASSERT_EQ(range.count[1], 1);
+  ASSERT_EQ(range.count[2], 2);
+  std::vector<const Brick*> seen;
+  s.for_each_brick_in(range, [&](const Brick* b) { seen.push_back(b); });
+  ASSERT_EQ(seen.size(), 6u);
+  for (size_t n = 0; n < seen.size(); ++n) {
+    const bool stored = n == range.number({0, 0, 0}) || n == range.number({5, 1, 6});
+    EXPECT_EQ(seen[n] != nullptr, stored) << "brick " << n;
+  }
+  EXPECT_EQ(range.number({0, 0, 0}), 2u);  // x brick 1 of the range, z brick 0
+  EXPECT_EQ(range.number({5, 1, 6}), 5u);  // x brick 2, z brick 1
+  EXPECT_EQ(range.row(-3, 3), 0u);
+  EXPECT_EQ(seen[2]->key, brick_key_of({0, 0, 0}));
+}
+
+TEST(PointKeyTable, KeepsInsertionOrderThroughGrowthAndClear) {
+  PointKeyTable<uint64_t> table;
+  EXPECT_EQ(table.find(7), nullptr);
+  std::mt19937_64 rng(11);
+  std::vector<PointKey> keys;
+  for (int i = 0; i < 5000; ++i) keys.push_back(point_key_of({int32_t(rng() % 200), 3, -5}));
+  for (int round = 0; round < 2; ++round) {  // the second round reuses the cleared table
+    std::vector<PointKey> order;
+    for (const PointKey key : keys) {
+      auto [value, inserted] = table.insert(key, 0);
+      if (inserted) order.push_back(key);
+      value += 1;
+    }
+    ASSERT_EQ(table.size(), order.size());
+    ASSERT_LT(order.size(), keys.size());  // repeats were found, not inserted again
+    for (size_t i = 0; i < order.size(); ++i) {
+      EXPECT_EQ(table.entries()[i].key, order[i]);
+      const auto count = uint64_t(std::count(keys.begin(), keys.end(), order[i]));
+      ASSERT_NE(table.find(order[i]), nullptr);
+      EXPECT_EQ(*table.find(order[i]), count);
+    }
+    EXPECT_EQ(table.find(point_key_of({500, 3, -5})), nullptr);
+    table.clear();
+    EXPECT_TRUE(table.empty());
+    for (const PointKey key : order) ASSERT_EQ(table.find(key), nullptr);
+  }
+  // Enough distinct keys to grow the table several times.
+  for (int32_t a = 0; a < 3000; ++a) table.insert(point_key_of({a, a % 7, -a}), uint64_t(a));
+  ASSERT_EQ(table.size(), 3000u);
+  for (int32_t a = 0; a < 3000; a += 97)
+    EXPECT_EQ(*table.find(point_key_of({a, a % 7, -a})), uint64_t(a));
 }
 
 // The exact distance against a dense sampling of the triangle: never larger than any sample's

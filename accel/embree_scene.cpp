@@ -4,13 +4,13 @@
 
 #include <array>
 #include <cfloat>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <string>
 
 #include "accel/embree_device.h"
 #include "core/error.h"
+#include "core/stats.h"
 
 namespace lmm::embree {
 
@@ -96,7 +96,7 @@ FilterChoice filter_choice(FilterPolicy policy, double material_kt) {
 
 SceneBvh::SceneBvh(const Scene& scene, const Device& device, FilterPolicy policy) {
   validate(scene);
-  const auto start = std::chrono::steady_clock::now();
+  const Timer timer;
   const RTCDevice dev = device.handle();
   Owned<RTCScene, rtcReleaseScene> owned_scene{rtcNewScene(dev)};
   device.check("rtcNewScene");
@@ -214,7 +214,7 @@ SceneBvh::SceneBvh(const Scene& scene, const Device& device, FilterPolicy policy
   device.check("building the BVH (rtcCommitScene)");
   scene_ = owned_scene.handle;
   owned_scene.handle = nullptr;
-  build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  build_seconds_ = timer.seconds();
 }
 
 SceneBvh::~SceneBvh() {

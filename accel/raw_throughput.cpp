@@ -10,7 +10,6 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include <chrono>
 #include <cmath>
 #include <ctime>
 #include <functional>
@@ -19,6 +18,7 @@
 #include "accel/embree_device.h"
 #include "core/camera.h"
 #include "core/error.h"
+#include "core/stats.h"
 
 namespace lmm {
 
@@ -29,12 +29,6 @@ using embree::QueryContext;
 using embree::QueryMode;
 using embree::RayState;
 using embree::SceneBvh;
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
 // The renderer's camera rays (core/camera.h) through pixel centres, stored in float before timing:
 // at packet rates of ~20 ns per ray, generating them would be a visible part of the cost.
 struct CameraRays {
@@ -89,13 +83,13 @@ RawThroughputResult measure(const std::string& kind, const std::string& method, 
   pass();  // warm-up: page in the BVH and the ray buffers
   RawThroughputResult r{kind, method};
   uint64_t hits = 0;
-  const auto start = Clock::now();
+  const Timer timer;
   const std::clock_t cpu_start = std::clock();
   do {
     const auto [rays, hit] = pass();
     r.rays += rays;
     hits += hit;
-    r.seconds = seconds_since(start);
+    r.seconds = timer.seconds();
   } while (r.seconds < budget);
   r.cpu_seconds = double(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   r.hit_fraction = r.rays ? double(hits) / double(r.rays) : 0.0;
@@ -374,7 +368,7 @@ RawThroughputReport measure_raw_throughput(const Scene& scene,
                                            const RawThroughputOptions& options) {
   if (scene.camera.width <= 0 || scene.camera.height <= 0)
     throw Error("embree-limit: the camera resolution must be positive");
-  const auto start = Clock::now();
+  const Timer timer;
   RawThroughputReport report;
   report.scene = scene.name;
   report.triangles = scene.triangle_count();
@@ -388,7 +382,7 @@ RawThroughputReport measure_raw_throughput(const Scene& scene,
     Harness harness(scene, options, report);
     harness.run();
   });
-  report.total_seconds = seconds_since(start);
+  report.total_seconds = timer.seconds();
   return report;
 }
 

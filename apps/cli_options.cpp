@@ -1,5 +1,7 @@
 #include "apps/cli_options.h"
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -16,6 +18,8 @@ std::string resolution_override(const std::string& resolution) {
                      resolution + "'");
   return "camera.resolution=[" + std::to_string(w) + "," + std::to_string(h) + "]";
 }
+
+bool stderr_is_terminal() { return ::isatty(::fileno(stderr)) != 0; }
 
 namespace {
 

@@ -15,4 +15,7 @@ CLI::Validator non_negative_number();
 // Throws UsageError for anything but two positive integers.
 std::string resolution_override(const std::string& resolution);
 
+// True when stderr is an interactive terminal (isatty): the only place a progress line belongs.
+bool stderr_is_terminal();
+
 }  // namespace lmm

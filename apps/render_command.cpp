@@ -16,7 +16,6 @@
 #include "apps/commands.h"
 #include "core/error.h"
 #include "core/image_io.h"
-#include "core/progress.h"
 #include "core/scene_loader.h"
 #include "core/stats.h"
 #include "core/image_compare.h"
@@ -95,7 +94,7 @@ void run_render(const RenderArgs& args) {
                      "' (expected auto, view or all)");
   job.integrator.light_mesh_cache = args.light_mesh_cache;
   job.integrator.progress = progress;
-  job.tiles.progress = progress;
+  job.tiles.progress = progress ? stderr : nullptr;
   job.accel.threads = args.threads;
   for (const std::string& aov : args.aovs) {
     if (aov == "depth") job.tiles.aov_depth = true;

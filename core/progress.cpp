@@ -1,7 +1,6 @@
 #include "core/progress.h"
 
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -14,17 +13,12 @@ constexpr int kBarWidth = 30;
 
 }  // namespace
 
-ProgressReporter::ProgressReporter(std::string title, std::uint64_t total_work, bool enabled,
-                                   std::FILE* out)
-    : title_(std::move(title)),
-      total_work_(total_work),
-      enabled_(enabled && out != nullptr),
-      out_(out),
-      start_(Clock::now()) {}
+ProgressReporter::ProgressReporter(std::string title, std::uint64_t total_work, std::FILE* out)
+    : title_(std::move(title)), total_work_(total_work), out_(out) {}
 
 ProgressReporter::~ProgressReporter() {
   std::lock_guard lock(draw_mutex_);
-  if (enabled_ && !finished_ && last_line_size_ > 0) {
+  if (out_ && !finished_ && last_line_size_ > 0) {
     std::fputc('\n', out_);
     std::fflush(out_);
   }
@@ -32,10 +26,9 @@ ProgressReporter::~ProgressReporter() {
 
 void ProgressReporter::update(std::uint64_t n) {
   work_done_.fetch_add(n, std::memory_order_relaxed);
-  if (!enabled_) return;
+  if (!out_) return;
 
-  const std::int64_t now_ns =
-      std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - start_).count();
+  const std::int64_t now_ns = timer_.nanoseconds();
   std::int64_t next = next_draw_ns_.load(std::memory_order_relaxed);
   if (now_ns < next) return;
   // Only the thread whose CAS succeeds draws this interval; the others carry on rendering.
@@ -53,15 +46,13 @@ void ProgressReporter::done() {
   std::lock_guard lock(draw_mutex_);
   if (finished_) return;
   finished_ = true;
-  if (!enabled_) return;
+  if (!out_) return;
   draw(true);
   std::fputc('\n', out_);
   std::fflush(out_);
 }
 
-double ProgressReporter::elapsed_seconds() const {
-  return std::chrono::duration<double>(Clock::now() - start_).count();
-}
+double ProgressReporter::elapsed_seconds() const { return timer_.seconds(); }
 
 void ProgressReporter::draw(bool final) {
   std::string line =
@@ -112,7 +103,5 @@ std::string format_progress_line(const std::string& title, std::uint64_t done, s
   }
   return line;
 }
-
-bool stderr_is_terminal() { return ::isatty(::fileno(stderr)) != 0; }
 
 }  // namespace lmm

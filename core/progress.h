@@ -1,6 +1,7 @@
 #pragma once
-// A single self-overwriting progress line on stderr, safe to feed from many worker threads:
+// A single self-overwriting progress line, safe to feed from many worker threads:
 //   render [===============>              ]  52% 1.2s elapsed, 1.1s left
+// Libraries print nothing of their own: the app decides where the line goes, if anywhere.
 
 #include <atomic>
 #include <chrono>
@@ -9,15 +10,15 @@
 #include <mutex>
 #include <string>
 
+#include "core/stats.h"
+
 namespace lmm {
 
 class ProgressReporter {
  public:
-  // Prints nothing at all when enabled is false. Callers usually pass
-  // `!quiet && stderr_is_terminal()`, since '\r' updates turn a log file into noise.
-  // out is for tests; it must outlive the reporter.
-  ProgressReporter(std::string title, std::uint64_t total_work, bool enabled,
-                   std::FILE* out = stderr);
+  // Draws on `out`, which must outlive the reporter; prints nothing at all when it is null.
+  // Apps pass stderr only when it is a terminal: '\r' updates turn a log file into noise.
+  ProgressReporter(std::string title, std::uint64_t total_work, std::FILE* out);
   // Ends an unfinished line with a newline so later messages start on a fresh line.
   ~ProgressReporter();
 
@@ -37,17 +38,15 @@ class ProgressReporter {
  private:
   void draw(bool final);  // Caller holds draw_mutex_.
 
-  using Clock = std::chrono::steady_clock;
   static constexpr std::chrono::nanoseconds kRedrawInterval = std::chrono::milliseconds(100);
 
   const std::string title_;
   const std::uint64_t total_work_;
-  const bool enabled_;
-  std::FILE* const out_;
-  const Clock::time_point start_;
+  std::FILE* const out_;  // null: disabled
+  const Timer timer_;
 
   std::atomic<std::uint64_t> work_done_{0};
-  // Nanoseconds since start_ before which no thread redraws; a CAS on it elects the drawer.
+  // Nanoseconds on timer_ before which no thread redraws; a CAS on it elects the drawer.
   std::atomic<std::int64_t> next_draw_ns_{0};
 
   std::mutex draw_mutex_;
@@ -61,8 +60,5 @@ std::string format_progress_line(const std::string& title, std::uint64_t done, s
 
 // "0.4s", "12.0s", "3m07s", "2h05m".
 std::string format_duration(double seconds);
-
-// True when stderr is an interactive terminal (isatty).
-bool stderr_is_terminal();
 
 }  // namespace lmm

@@ -93,6 +93,12 @@ class Timer {
   double seconds() const {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   }
+  // For integer counters, whose sums over threads do not depend on the order of addition.
+  std::int64_t nanoseconds() const {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() -
+                                                                start_)
+        .count();
+  }
 
  private:
   std::chrono::steady_clock::time_point start_;

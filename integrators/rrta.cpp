@@ -1,6 +1,5 @@
 #include "integrators/rrta.h"
 
-#include <chrono>
 #include <optional>
 #include <vector>
 
@@ -52,7 +51,7 @@ ShadowRayLighting::ShadowRayLighting(const Scene& scene, const RayTracer& tracer
 
 Rgb ShadowRayLighting::shade_refracted(const ShadingPoint& sp, RenderCounters& counters) const {
   thread_local std::vector<LightPath> found;
-  const auto start = std::chrono::steady_clock::now();
+  const Timer timer;
   // The receiver just off the surface on the shaded side, so that the surface itself does not
   // end the last segment a rounding error early.
   const Vec3 x = sp.surface.spawn_point(sp.geometric_normal);
@@ -66,9 +65,7 @@ Rgb ShadowRayLighting::shade_refracted(const ShadingPoint& sp, RenderCounters& c
       sum += local_illumination(sp, scene_.lights[i], -path.arrival_direction, path.length) * w;
     }
   }
-  counters.path_search_ns += uint64_t(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                          std::chrono::steady_clock::now() - start)
-                                          .count());
+  counters.path_search_ns += uint64_t(timer.nanoseconds());
   return sum;
 }
 

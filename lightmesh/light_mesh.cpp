@@ -5,13 +5,13 @@
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
-#include <unordered_set>
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <sstream>
+#include <unordered_set>
 
 #include "core/error.h"
+#include "core/stats.h"
 #include "lightmesh/lattice_use.h"
 
 namespace lmm {
@@ -23,10 +23,6 @@ constexpr size_t kBatchPoints = 256;
 
 // The most memory a mesh spends on float copies of palette-coded values (LightMesh::decoded_).
 constexpr size_t kMaxDecodedBytes = size_t(512) << 20;
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 void check_value(float v, double bound) {
   if (std::isfinite(v) && v >= 0.0f && double(v) <= bound) return;
@@ -41,7 +37,7 @@ void check_value(float v, double bound) {
 
 void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& source,
                                const LightMask* mask) {
-  const auto start = std::chrono::steady_clock::now();
+  const Timer timer;
   const size_t lights = mesh.light_count;
   const size_t channels = source.channels();
   if (channels == 0) throw Error("light mesh value source has no channels");
@@ -154,7 +150,7 @@ void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& so
   }
   mesh.stats.preprocessing_segments = segments.load();
   mesh.stats.masked_values = masked.load();
-  mesh.stats.preprocessing_seconds = seconds_since(start);
+  mesh.stats.preprocessing_seconds = timer.seconds();
 }
 
 LightMesh::LightMesh(LightMeshData data) : d_(std::move(data)) {

@@ -5,11 +5,11 @@
 #include <tbb/parallel_sort.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <sstream>
 
 #include "core/error.h"
+#include "core/stats.h"
 #include "lightmesh/distance.h"
 #include "lightmesh/needed_points_maps.h"
 #include "lightmesh/sole_surfaces.h"
@@ -388,7 +388,7 @@ double estimated_needed_points(const Scene& scene, const Lattice& lattice) {
 
 NeededPoints find_needed_points(const Scene& scene, const Lattice& lattice,
                                 const SparseLattice* only) {
-  const auto start = std::chrono::steady_clock::now();
+  const Timer timer;
   Searcher searcher(scene, lattice, only);
   const std::vector<WorkItem> items = plan_work(searcher);
 
@@ -453,7 +453,7 @@ NeededPoints find_needed_points(const Scene& scene, const Lattice& lattice,
     result.sole.push_back(id);
   }
   result.surfaces = std::move(table.surfaces);
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.seconds = timer.seconds();
   return result;
 }
 

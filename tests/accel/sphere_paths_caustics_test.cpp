@@ -1,6 +1,7 @@
 // Refracted paths through one sphere: flux conservation, the axis ring and fold caustics,
 // stiff cases, scale invariance and input checks.
 
+#include "core/stats.h"
 #include "sphere_paths_support.h"
 
 namespace lmm {
@@ -217,7 +218,7 @@ TEST(SpherePaths, FoldCausticFocusingDivergesIntegrably) {
 }
 
 TEST(SpherePaths, StiffCasesStayFiniteAndFast) {
-  const auto start = std::chrono::steady_clock::now();
+  const Timer timer;
   std::mt19937_64 rng(17);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   size_t paths = 0;
@@ -280,8 +281,7 @@ TEST(SpherePaths, StiffCasesStayFiniteAndFast) {
       run(s, centre + random_unit(rng) * (radius * 3 * std::abs(u(rng))));
     }
   }
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds = timer.seconds();
   std::printf("[ stiff    ] %zu paths in %.3f s\n", paths, seconds);
   EXPECT_GT(paths, 1000u);
   EXPECT_LT(seconds, 5.0);

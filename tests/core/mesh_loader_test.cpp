@@ -2,11 +2,10 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
-
 #include "core/mesh_generator.h"
 #include "core/mesh_io.h"
 #include "core/scene_loader.h"
+#include "core/stats.h"
 #include "tests/core/scene_test_support.h"
 
 namespace lmm {
@@ -275,10 +274,9 @@ TEST(PlyLoader, MillionTriangleBinaryLoadsFast) {
   TempDir tmp;
   const TriangleMesh mesh = generate_terrain(1'000'000);
   write_ply_binary(tmp.path("big.ply"), mesh);
-  const auto start = std::chrono::steady_clock::now();
+  const Timer timer;
   const TriangleMesh back = load_ply(tmp.path("big.ply"));
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds = timer.seconds();
   EXPECT_EQ(back.triangle_count(), mesh.triangle_count());
   EXPECT_EQ(back.indices, mesh.indices);
   // Generous against a loaded machine: the loader needs a few tens of milliseconds.

@@ -1,4 +1,4 @@
-// The progress line: silence when disabled, exact totals under threads, and its text.
+// The progress line: silence without a stream, exact totals under threads, and its text.
 
 #include "core/progress.h"
 
@@ -23,31 +23,24 @@ std::string read_all(std::FILE* f) {
   return text;
 }
 
-TEST(ProgressTest, DisabledPrintsNothing) {
-  std::FILE* f = std::tmpfile();
-  ASSERT_NE(f, nullptr);
+TEST(ProgressTest, WithoutAStreamPrintsNothing) {
   ::testing::internal::CaptureStderr();
+  ::testing::internal::CaptureStdout();
   {
-    ProgressReporter to_stderr("render", 100, false);
-    ProgressReporter to_file("render", 100, false, f);
-    for (int i = 0; i < 100; ++i) {
-      to_stderr.update();
-      to_file.update();
-    }
-    to_stderr.done();
-    to_file.done();
-    EXPECT_EQ(to_file.work_done(), 100u);
+    ProgressReporter silent("render", 100, nullptr);
+    for (int i = 0; i < 100; ++i) silent.update();
+    silent.done();
+    EXPECT_EQ(silent.work_done(), 100u);
   }
+  EXPECT_EQ(::testing::internal::GetCapturedStdout(), "");
   EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
-  EXPECT_EQ(read_all(f), "");
-  std::fclose(f);
 }
 
 TEST(ProgressTest, EnabledDrawsOneLineAndFinishesIt) {
   std::FILE* f = std::tmpfile();
   ASSERT_NE(f, nullptr);
   {
-    ProgressReporter progress("render", 10, true, f);
+    ProgressReporter progress("render", 10, f);
     progress.update(3);  // The first update always draws.
     for (int i = 0; i < 7; ++i) progress.update();
     progress.done();
@@ -69,7 +62,7 @@ TEST(ProgressTest, EnabledDrawsOneLineAndFinishesIt) {
 TEST(ProgressTest, UnfinishedLineIsTerminatedOnDestruction) {
   std::FILE* f = std::tmpfile();
   ASSERT_NE(f, nullptr);
-  { ProgressReporter("load", 4, true, f).update(1); }
+  { ProgressReporter("load", 4, f).update(1); }
   const std::string text = read_all(f);
   EXPECT_NE(text.find(" 25% "), std::string::npos) << text;
   EXPECT_EQ(text.back(), '\n');
@@ -82,7 +75,7 @@ TEST(ProgressTest, ConcurrentUpdatesAreCountedExactlyAndRedrawsAreRateLimited) {
   constexpr int kThreads = 8;
   constexpr int kPerThread = 20000;
   {
-    ProgressReporter progress("render", kThreads * kPerThread, true, f);
+    ProgressReporter progress("render", kThreads * kPerThread, f);
     std::vector<std::thread> threads;
     for (int t = 0; t < kThreads; ++t) {
       threads.emplace_back([&] {

@@ -136,10 +136,14 @@ TEST(TimerTest, MeasuresElapsedTime) {
   Timer timer;
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   const double t = timer.seconds();
+  const std::int64_t ns = timer.nanoseconds();
   EXPECT_GE(t, 0.019);
   EXPECT_LT(t, 5.0);
+  EXPECT_GE(ns, 19'000'000);
+  EXPECT_LT(ns, 5'000'000'000);
   timer.reset();
   EXPECT_LT(timer.seconds(), t);
+  EXPECT_LT(timer.nanoseconds(), ns);
 }
 
 }  // namespace

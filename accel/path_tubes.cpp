@@ -52,8 +52,8 @@ void TubeTree::build(uint32_t index, uint32_t begin, uint32_t end) {
     }
   Node node;
   for (int a = 0; a < 3; ++a) {
-    node.centre[a] = float((&centre.x)[a]);
-    node.axis[a] = float((&axis.x)[a]);
+    node.centre[a] = float(centre[a]);
+    node.axis[a] = float(axis[a]);
   }
   node.radius = float(radius * kInflation + 1e-9 * scale_);
   node.half_angle = float(std::min(kPi, half * kInflation + 1e-6));

@@ -136,8 +136,8 @@ void Wavefront::trace_corner(uint32_t face, double u, double v, CornerRay& out,
   for (const TracedSegment& s : trace.segments) {
     SegmentRecord r;
     for (int c = 0; c < 3; ++c) {
-      r.origin[c] = float((&s.origin.x)[c]);
-      r.direction[c] = float((&s.direction.x)[c]);
+      r.origin[c] = float(s.origin[c]);
+      r.direction[c] = float(s.direction[c]);
     }
     r.length = float(s.length);
     r.key = s.key;

@@ -62,7 +62,7 @@ uint64_t RefractedPathSource::evaluate(std::span<const Vec3> points, size_t ligh
     c[1] = float(refracted);
     // Clamped: rounding must not push a channel below 0 or above r.
     for (int a = 0; a < 3; ++a)
-      c[2 + a] = float(std::clamp(0.5 * (refracted + (&towards.x)[a]), 0.0, refracted));
+      c[2 + a] = float(std::clamp(0.5 * (refracted + towards[a]), 0.0, refracted));
   }
   std::lock_guard lock(mutex_);
   counters_.add(local);

@@ -12,6 +12,20 @@
 namespace lmm {
 namespace {
 
+TEST(Math, Vec3IndexNamesTheAxes) {
+  Vec3 v{1.5, -2.0, 3.25};
+  const Vec3& read = v;
+  EXPECT_EQ(read[0], 1.5);
+  EXPECT_EQ(read[1], -2.0);
+  EXPECT_EQ(read[2], 3.25);
+  v[0] = 7.0;
+  v[1] += 1.0;
+  v[2] *= 2.0;
+  EXPECT_EQ(v, (Vec3{7.0, -1.0, 6.5}));
+  constexpr Vec3 fixed{4, 5, 6};
+  static_assert(fixed[0] == 4 && fixed[1] == 5 && fixed[2] == 6);
+}
+
 TEST(Math, RefractObeysSnellsLaw) {
   const Vec3 n{0, 1, 0};
   for (double deg = 0; deg < 89; deg += 7) {

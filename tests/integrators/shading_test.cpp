@@ -55,8 +55,11 @@ TEST(Shading, WeightedSumOverManyLightsEqualsTheSumOfOneLightTerms) {
       expected += local_illumination(sp, lights[i], normalize(d), length(d)) * weights[i];
     }
     const Rgb got = weighted_local_illumination(sp, LightTable(lights), weights);
+    const double got_channels[3] = {got.r, got.g, got.b};
+    const double expected_channels[3] = {expected.r, expected.g, expected.b};
     for (int c = 0; c < 3; ++c)
-      EXPECT_NEAR((&got.r)[c], (&expected.r)[c], 1e-5 * (1.0 + std::abs((&expected.r)[c])))
+      EXPECT_NEAR(got_channels[c], expected_channels[c],
+                  1e-5 * (1.0 + std::abs(expected_channels[c])))
           << "trial " << trial << " channel " << c;
   }
 }

@@ -73,7 +73,7 @@ class BruteForceTracer final : public RayTracer {
         const uint32_t* idx = &mesh.indices[3 * size_t(i)];
         Vec3 p[3];
         for (int k = 0; k < 3; ++k) {
-          if (idx[k] >= mesh.vertex_count) throw SceneError(where, "vertex index out of range");
+          if (idx[k] >= mesh.vertex_count()) throw SceneError(where, "vertex index out of range");
           p[k] = to_world ? to_world->point(mesh.vertex(idx[k])) : mesh.vertex(idx[k]);
         }
         triangles_.push_back({p[0], p[1] - p[0], p[2] - p[0], kind, shape, i, material});

@@ -186,7 +186,6 @@ class SceneBvh {
   RTCScene scene_ = nullptr;
   std::vector<GeometryRef> geometries_;  // by top-level geomID
   std::vector<MeshData> mesh_data_;      // stable addresses: reserved before geometries are made
-  std::vector<std::vector<float>> padded_positions_;  // copies of meshes lacking the padding float
   std::unique_ptr<SphereData> sphere_data_;
   std::vector<double> kt_by_geometry_;   // kt of each top-level geometry (instances' read it)
   std::vector<RTCScene> prototype_scenes_;  // owned; instances hold their own references

@@ -26,14 +26,12 @@ constexpr RTCSceneFlags kSceneFlags = RTC_SCENE_FLAG_ROBUST;
 void validate_mesh(const TriangleMesh& mesh, const std::string& name) {
   if (mesh.indices.size() % 3 != 0)
     throw SceneError(mesh.where, name + "index count is not a multiple of 3");
-  if (mesh.vertex_count > std::numeric_limits<uint32_t>::max() ||
+  if (mesh.vertex_count() > std::numeric_limits<uint32_t>::max() ||
       mesh.triangle_count() > std::numeric_limits<uint32_t>::max())
     throw SceneError(mesh.where, name + "more than 2^32 vertices or triangles");
-  if (mesh.positions.size() < 3 * mesh.vertex_count)
-    throw SceneError(mesh.where, name + "fewer positions than vertex_count");
   // Embree reads whatever an index points at: check here rather than crash in traversal.
   for (uint32_t index : mesh.indices)
-    if (index >= mesh.vertex_count)
+    if (index >= mesh.vertex_count())
       throw SceneError(mesh.where, name + "vertex index out of range");
 }
 
@@ -121,17 +119,11 @@ SceneBvh::SceneBvh(const Scene& scene, const Device& device, FilterPolicy policy
 
   // A triangle geometry over the mesh's own buffers (the caller releases it).
   auto triangles = [&](const TriangleMesh& mesh, MeshData& data, bool filtered) {
-    const float* positions = mesh.positions.data();
-    if (mesh.positions.size() < 3 * mesh.vertex_count + 1) {
-      // Without the padding float Embree's 16-byte load of the last vertex reads past the buffer.
-      std::vector<float>& copy = padded_positions_.emplace_back(mesh.positions);
-      copy.resize(3 * mesh.vertex_count + 1, 0.0f);
-      positions = copy.data();
-    }
     RTCGeometry geometry = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE);
     device.check("rtcNewGeometry");
-    rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, positions,
-                               0, 3 * sizeof(float), mesh.vertex_count);
+    // TriangleMesh keeps the padding float Embree's 16-byte load of the last vertex reads.
+    rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                               mesh.padded_positions(), 0, 3 * sizeof(float), mesh.vertex_count());
     rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
                                mesh.indices.data(), 0, 3 * sizeof(uint32_t), mesh.triangle_count());
     rtcSetGeometryUserData(geometry, &data);
@@ -144,7 +136,7 @@ SceneBvh::SceneBvh(const Scene& scene, const Device& device, FilterPolicy policy
   mesh_data_.reserve(scene.meshes.size() + 2 * scene.prototypes.size());
   for (uint32_t m = 0; m < scene.meshes.size(); ++m) {
     const TriangleMesh& mesh = scene.meshes[m];
-    if (mesh.triangle_count() == 0 || mesh.vertex_count == 0) continue;
+    if (mesh.triangle_count() == 0 || mesh.vertex_count() == 0) continue;
     const FilterChoice choice = filter_choice(policy, scene.materials[mesh.material].kt);
     MeshData& data = mesh_data_.emplace_back(MeshData{m, choice.kt});
     Owned<RTCGeometry, rtcReleaseGeometry> geometry{triangles(mesh, data, choice.filtered)};
@@ -194,7 +186,7 @@ SceneBvh::SceneBvh(const Scene& scene, const Device& device, FilterPolicy policy
   for (uint32_t i = 0; i < scene.instances.size(); ++i) {
     const MeshInstance& instance = scene.instances[i];
     const TriangleMesh& mesh = scene.prototypes[instance.prototype];
-    if (mesh.triangle_count() == 0 || mesh.vertex_count == 0) continue;
+    if (mesh.triangle_count() == 0 || mesh.vertex_count() == 0) continue;
     const FilterChoice choice = filter_choice(policy, scene.materials[instance.material].kt);
     Owned<RTCGeometry, rtcReleaseGeometry> geometry{
         rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_INSTANCE)};

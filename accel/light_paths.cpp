@@ -108,16 +108,16 @@ void LightPathFinder::Impl::collect_refractors() {
   // give its world-space triangles, so only its bounding ball is computed here.
   auto add_mesh = [&](const TriangleMesh& mesh, const Transform* to_world, RefractorId id,
                       uint32_t material, const std::string& name) {
-    if (!refracts(scene.materials[material]) || mesh.vertex_count == 0) return;
+    if (!refracts(scene.materials[material]) || mesh.vertex_count() == 0) return;
     auto vertex = [&](uint32_t v) {
       return to_world ? to_world->point(mesh.vertex(v)) : mesh.vertex(v);
     };
     Bounds3 b;
-    for (uint32_t v = 0; v < mesh.vertex_count; ++v) b.extend(vertex(v));
+    for (uint32_t v = 0; v < mesh.vertex_count(); ++v) b.extend(vertex(v));
     Refractor r;
     r.id = id;
     r.centre = b.centre();
-    for (uint32_t v = 0; v < mesh.vertex_count; ++v)
+    for (uint32_t v = 0; v < mesh.vertex_count(); ++v)
       r.radius = std::max(r.radius, length(vertex(v) - r.centre));
     r.radius = r.radius * (1.0 + 1e-6) + 1e-9 * tracer.scale();
     r.eta = scene.materials[material].eta;

@@ -22,21 +22,12 @@ void check_target(size_t target) {
                      std::to_string(target));
 }
 
-void push(std::vector<float>& v, const Vec3& p) {
-  v.push_back(static_cast<float>(p.x));
-  v.push_back(static_cast<float>(p.y));
-  v.push_back(static_cast<float>(p.z));
-}
-
 // Appends `part` to `into`, offsetting its indices.
 void append_mesh(TriangleMesh& into, const TriangleMesh& part) {
-  const uint32_t base = static_cast<uint32_t>(into.vertex_count);
-  if (!into.positions.empty()) into.positions.pop_back();  // padding goes back at the end
-  into.positions.insert(into.positions.end(), part.positions.begin(), part.positions.end() - 1);
-  into.positions.push_back(0.0f);
+  const uint32_t base = static_cast<uint32_t>(into.vertex_count());
+  for (uint32_t v = 0; v < part.vertex_count(); ++v) into.add_vertex(part.vertex(v));
   into.normals.insert(into.normals.end(), part.normals.begin(), part.normals.end());
   for (const uint32_t i : part.indices) into.indices.push_back(base + i);
-  into.vertex_count += part.vertex_count;
 }
 
 double lattice_value(int64_t ix, int64_t iz, uint64_t octave) {
@@ -88,10 +79,7 @@ JsonValue tidy_number(double v, int decimals, const SourceLocation& where) {
 TriangleMesh make_uv_sphere(const Vec3& centre, double radius, int slices, int stacks) {
   TriangleMesh mesh;
   mesh.name = "sphere";
-  auto add = [&](const Vec3& unit) {
-    push(mesh.positions, centre + unit * radius);
-    push(mesh.normals, unit);
-  };
+  auto add = [&](const Vec3& unit) { return mesh.add_vertex(centre + unit * radius, unit); };
   add({0, 1, 0});
   for (int j = 1; j < stacks; ++j) {
     const double phi = kPi * j / stacks;
@@ -100,11 +88,8 @@ TriangleMesh make_uv_sphere(const Vec3& centre, double radius, int slices, int s
       add({std::sin(phi) * std::cos(theta), std::cos(phi), std::sin(phi) * std::sin(theta)});
     }
   }
-  add({0, -1, 0});
-  mesh.positions.push_back(0.0f);
-  mesh.vertex_count = 2 + static_cast<size_t>(slices) * static_cast<size_t>(stacks - 1);
+  const uint32_t south = add({0, -1, 0});
   const uint32_t S = static_cast<uint32_t>(slices);
-  const uint32_t south = static_cast<uint32_t>(mesh.vertex_count - 1);
   auto ring = [&](int j, uint32_t i) { return 1 + static_cast<uint32_t>(j - 1) * S + i % S; };
   for (uint32_t i = 0; i < S; ++i) {
     mesh.indices.insert(mesh.indices.end(), {0, ring(1, i + 1), ring(1, i)});
@@ -154,12 +139,7 @@ TriangleMesh mesh_of(const SphereFieldLayout& layout, const char* name) {
     append_mesh(field, make_uv_sphere(centre, layout.radius, layout.slices, layout.stacks));
   TriangleMesh floor;
   const Vec3 c = layout.floor_corner, e1 = layout.floor_edge1, e2 = layout.floor_edge2;
-  for (const Vec3& p : {c, c + e1, c + e1 + e2, c + e2}) {
-    push(floor.positions, p);
-    push(floor.normals, {0, 1, 0});
-  }
-  floor.positions.push_back(0.0f);
-  floor.vertex_count = 4;
+  for (const Vec3& p : {c, c + e1, c + e1 + e2, c + e2}) floor.add_vertex(p, {0, 1, 0});
   floor.indices = {0, 1, 2, 0, 2, 3};  // normal (+z) x (+x) = +y
   append_mesh(field, floor);
   return field;
@@ -206,9 +186,9 @@ TriangleMesh generate_terrain(size_t target_triangles) {
       std::max<size_t>(1, static_cast<size_t>(std::llround(cells / static_cast<double>(nx))));
   TriangleMesh mesh;
   mesh.name = "terrain";
-  mesh.vertex_count = (nx + 1) * (nz + 1);
-  mesh.positions.reserve(3 * mesh.vertex_count + 1);
-  mesh.normals.reserve(3 * mesh.vertex_count);
+  const size_t vertices = (nx + 1) * (nz + 1);
+  mesh.reserve_vertices(vertices);
+  mesh.normals.reserve(3 * vertices);
   const double dx = kTerrainSize / static_cast<double>(nx),
                dz = kTerrainSize / static_cast<double>(nz);
   const double eps = 0.5 * std::min(dx, dz);
@@ -216,13 +196,11 @@ TriangleMesh generate_terrain(size_t target_triangles) {
     for (size_t i = 0; i <= nx; ++i) {
       const double x = -0.5 * kTerrainSize + static_cast<double>(i) * dx;
       const double z = -0.5 * kTerrainSize + static_cast<double>(j) * dz;
-      push(mesh.positions, {x, terrain_height(x, z), z});
       const double hx = (terrain_height(x + eps, z) - terrain_height(x - eps, z)) / (2.0 * eps);
       const double hz = (terrain_height(x, z + eps) - terrain_height(x, z - eps)) / (2.0 * eps);
-      push(mesh.normals, normalize(Vec3{-hx, 1.0, -hz}));
+      mesh.add_vertex({x, terrain_height(x, z), z}, normalize(Vec3{-hx, 1.0, -hz}));
     }
   }
-  mesh.positions.push_back(0.0f);
   mesh.indices.reserve(6 * nx * nz);
   for (size_t j = 0; j < nz; ++j) {
     for (size_t i = 0; i < nx; ++i) {
@@ -398,7 +376,7 @@ GeneratedScene write_generated_scene(const std::string& directory, GeneratedKind
     triangles = mesh.triangle_count();
     // The close-up frames its spheres alone; the floor (the last four vertices) reaches far past.
     const auto framed = static_cast<uint32_t>(
-        kind == GeneratedKind::CloseUpSpheres ? mesh.vertex_count - 4 : mesh.vertex_count);
+        kind == GeneratedKind::CloseUpSpheres ? mesh.vertex_count() - 4 : mesh.vertex_count());
     for (uint32_t i = 0; i < framed; ++i) spec.bounds.extend(mesh.vertex(i));
     if (kind == GeneratedKind::CloseUpSpheres) spec.camera_pull_in = kCloseUpCameraPullIn;
   }

@@ -224,7 +224,7 @@ void read_instances(const JsonObjectReader& reader, ShapeContext& context, Scene
   Bounds3 object_bounds;
   for (size_t p = 0; p < parts; ++p) {
     const TriangleMesh& mesh = scene.prototypes[loaded.first + p];
-    for (uint32_t v = 0; v < mesh.vertex_count; ++v) object_bounds.extend(mesh.vertex(v));
+    for (uint32_t v = 0; v < mesh.vertex_count(); ++v) object_bounds.extend(mesh.vertex(v));
   }
   for (const JsonValue& steps : transforms.items()) {
     const Transform placement = read_placement(steps, outer, object_bounds);

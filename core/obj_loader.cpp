@@ -132,8 +132,6 @@ class MeshBuilder {
     mesh_.name = std::move(name);
     mesh_.material = material;
     mesh_.where = {path, 0, 0};
-    mesh_.vertex_count = normal_of_.size();
-    mesh_.positions.push_back(0.0f);  // Embree's padding float
     return std::move(mesh_);
   }
 
@@ -145,9 +143,13 @@ class MeshBuilder {
   uint32_t add(size_t v, int n) {
     const uint32_t index = static_cast<uint32_t>(normal_of_.size());
     normal_of_.push_back(n);
-    for (int k = 0; k < 3; ++k) mesh_.positions.push_back(attrib_.vertices[3 * v + k]);
-    if (with_normals_)
-      for (int k = 0; k < 3; ++k) mesh_.normals.push_back(attrib_.normals[3 * size_t(n) + k]);
+    const auto* p = &attrib_.vertices[3 * v];
+    if (with_normals_) {
+      const auto* normal = &attrib_.normals[3 * size_t(n)];
+      mesh_.add_vertex({p[0], p[1], p[2]}, {normal[0], normal[1], normal[2]});
+    } else {
+      mesh_.add_vertex({p[0], p[1], p[2]});
+    }
     return index;
   }
 
@@ -164,7 +166,7 @@ class MeshBuilder {
 Bounds3 ObjModel::bounds() const {
   Bounds3 b;
   for (const TriangleMesh& mesh : meshes)
-    for (uint32_t i = 0; i < mesh.vertex_count; ++i) b.extend(mesh.vertex(i));
+    for (uint32_t i = 0; i < mesh.vertex_count(); ++i) b.extend(mesh.vertex(i));
   return b;
 }
 

@@ -88,8 +88,7 @@ class PlyReader {
     parse_header();
     mesh_.name = std::filesystem::path(path_).stem().string();
     mesh_.where = {path_, 0, 0};
-    mesh_.vertex_count = vertex_count_;
-    mesh_.positions.assign(3 * vertex_count_ + 1, 0.0f);  // + Embree's padding float
+    mesh_.resize_vertices(vertex_count_);
     if (has_normals_) mesh_.normals.assign(3 * vertex_count_, 0.0f);
     mesh_.indices.reserve(3 * face_count_);
     for (const PlyElement& element : elements_) {
@@ -241,7 +240,7 @@ class PlyReader {
   // One vertex property value arrived.
   void store(Slot slot, size_t vertex, double value) {
     if (slot <= kZ)
-      mesh_.positions[3 * vertex + static_cast<size_t>(slot)] = static_cast<float>(value);
+      mesh_.positions()[3 * vertex + static_cast<size_t>(slot)] = static_cast<float>(value);
     else if (has_normals_)
       mesh_.normals[3 * vertex + static_cast<size_t>(slot - kNx)] = static_cast<float>(value);
   }

@@ -14,7 +14,7 @@ static_assert(std::endian::native == std::endian::little,
 void write_ply_binary(const std::string& path, const TriangleMesh& mesh) {
   const bool normals = mesh.has_normals();
   std::string header = "ply\nformat binary_little_endian 1.0\ncomment written by lmm\n";
-  header += "element vertex " + std::to_string(mesh.vertex_count) + "\n";
+  header += "element vertex " + std::to_string(mesh.vertex_count()) + "\n";
   header += "property float x\nproperty float y\nproperty float z\n";
   if (normals) header += "property float nx\nproperty float ny\nproperty float nz\n";
   header += "element face " + std::to_string(mesh.triangle_count()) + "\n";
@@ -22,10 +22,10 @@ void write_ply_binary(const std::string& path, const TriangleMesh& mesh) {
 
   const size_t vertex_size = (normals ? 6 : 3) * sizeof(float);
   constexpr size_t kFaceSize = 1 + 3 * sizeof(uint32_t);
-  std::string body(mesh.vertex_count * vertex_size + mesh.triangle_count() * kFaceSize, '\0');
+  std::string body(mesh.vertex_count() * vertex_size + mesh.triangle_count() * kFaceSize, '\0');
   char* p = body.data();
-  for (size_t i = 0; i < mesh.vertex_count; ++i) {
-    std::memcpy(p, &mesh.positions[3 * i], 3 * sizeof(float));
+  for (size_t i = 0; i < mesh.vertex_count(); ++i) {
+    std::memcpy(p, mesh.positions().data() + 3 * i, 3 * sizeof(float));
     p += 3 * sizeof(float);
     if (normals) {
       std::memcpy(p, &mesh.normals[3 * i], 3 * sizeof(float));

@@ -11,15 +11,37 @@ Vec3 SurfacePoint::spawn_point(const Vec3& direction) const {
   return position + geometric_normal * (side * offset);
 }
 
+uint32_t TriangleMesh::add_vertex(const Vec3& p) {
+  const size_t i = vertex_count_;
+  resize_vertices(i + 1);
+  set_vertex(i, p);
+  return static_cast<uint32_t>(i);
+}
+
+uint32_t TriangleMesh::add_vertex(const Vec3& p, const Vec3& normal) {
+  for (int k = 0; k < 3; ++k) normals.push_back(static_cast<float>(normal[k]));
+  return add_vertex(p);
+}
+
+void TriangleMesh::set_vertex(size_t i, const Vec3& p) {
+  for (int k = 0; k < 3; ++k) positions_[3 * i + k] = static_cast<float>(p[k]);
+}
+
+void TriangleMesh::resize_vertices(size_t n) {
+  positions_.resize(3 * n + 1);
+  positions_[3 * n] = 0.0f;  // a coordinate before, when shrinking
+  vertex_count_ = n;
+}
+
 Bounds3 Scene::bounds() const {
   Bounds3 b;
   for (const TriangleMesh& mesh : meshes)
-    for (uint32_t i = 0; i < mesh.vertex_count; ++i) b.extend(mesh.vertex(i));
+    for (uint32_t i = 0; i < mesh.vertex_count(); ++i) b.extend(mesh.vertex(i));
   // Every vertex transformed, not the prototype's box: a rotated box bounds loosely, and the
   // bounds set the scene's coordinate scale, which should not depend on how a mesh is stored.
   for (const MeshInstance& instance : instances) {
     const TriangleMesh& mesh = prototypes[instance.prototype];
-    for (uint32_t i = 0; i < mesh.vertex_count; ++i)
+    for (uint32_t i = 0; i < mesh.vertex_count(); ++i)
       b.extend(instance.object_to_world.point(mesh.vertex(i)));
   }
   for (const Sphere& s : spheres) {

@@ -4,6 +4,7 @@
 // spheres). Boxes and quads are triangle meshes by the time a Scene exists.
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -65,22 +66,42 @@ struct LightMeshSettings {
   double radius_factor = 1.5;  // kl: interpolation sphere radius r = kl * h
 };
 
-struct TriangleMesh {
+// Vertex positions are stored as floats, xyz per vertex, in the buffer Embree shares rather than
+// copies. Embree reads the last vertex with a 16-byte load, so one padding float follows it:
+// positions are added and changed only through the methods below, which keep it there.
+class TriangleMesh {
+ public:
   std::string name;
   uint32_t material = 0;
-  size_t vertex_count = 0;
-  // xyz per vertex followed by one padding float: Embree reads the last vertex with a 16-byte load,
-  // and the buffer is shared with it rather than copied.
-  std::vector<float> positions;
   std::vector<uint32_t> indices;  // three per triangle
   std::vector<float> normals;     // xyz per vertex, or empty (the facet normal is used)
   SourceLocation where;
 
+  size_t vertex_count() const { return vertex_count_; }
   size_t triangle_count() const { return indices.size() / 3; }
-  Vec3 vertex(uint32_t i) const {
-    return {positions[3 * i], positions[3 * i + 1], positions[3 * i + 2]};
-  }
   bool has_normals() const { return !normals.empty(); }
+  Vec3 vertex(uint32_t i) const {
+    return {positions_[3 * i], positions_[3 * i + 1], positions_[3 * i + 2]};
+  }
+
+  // Appends a vertex at p (rounded to float) and returns its index.
+  uint32_t add_vertex(const Vec3& p);
+  // The same, with its vertex normal (rounded to float) appended to `normals`.
+  uint32_t add_vertex(const Vec3& p, const Vec3& normal);
+  void set_vertex(size_t i, const Vec3& p);  // i < vertex_count()
+  // Keeps the first n vertices, or adds vertices at the origin up to n; `normals` is untouched.
+  void resize_vertices(size_t n);
+  void reserve_vertices(size_t n) { positions_.reserve(3 * n + 1); }
+
+  // xyz per vertex (3 * vertex_count() floats, no padding), to read or write in place.
+  std::span<float> positions() { return {positions_.data(), 3 * vertex_count_}; }
+  std::span<const float> positions() const { return {positions_.data(), 3 * vertex_count_}; }
+  // The same floats followed by the padding float: what Embree may read.
+  const float* padded_positions() const { return positions_.data(); }
+
+ private:
+  size_t vertex_count_ = 0;
+  std::vector<float> positions_ = {0.0f};  // xyz per vertex, then the padding float
 };
 
 struct Sphere {

@@ -18,13 +18,8 @@ TriangleMesh make_box(const Vec3& lo, const Vec3& hi) {
   TriangleMesh mesh;
   mesh.name = "box";
   // Vertex i has hi.x if bit 0 is set, hi.y for bit 1, hi.z for bit 2.
-  for (int i = 0; i < 8; ++i) {
-    mesh.positions.push_back(static_cast<float>(i & 1 ? hi.x : lo.x));
-    mesh.positions.push_back(static_cast<float>(i & 2 ? hi.y : lo.y));
-    mesh.positions.push_back(static_cast<float>(i & 4 ? hi.z : lo.z));
-  }
-  mesh.positions.push_back(0.0f);  // Embree's padding float
-  mesh.vertex_count = 8;
+  for (int i = 0; i < 8; ++i)
+    mesh.add_vertex({i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z});
   // Each face as a quad a,b,c,d counter-clockwise from outside: -x, +x, -y, +y, -z, +z.
   static constexpr uint32_t kFaces[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4},
                                             {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
@@ -36,23 +31,16 @@ TriangleMesh make_box(const Vec3& lo, const Vec3& hi) {
 TriangleMesh make_quad(const Vec3& corner, const Vec3& edge1, const Vec3& edge2) {
   TriangleMesh mesh;
   mesh.name = "quad";
-  for (const Vec3& p : {corner, corner + edge1, corner + edge1 + edge2, corner + edge2}) {
-    mesh.positions.push_back(static_cast<float>(p.x));
-    mesh.positions.push_back(static_cast<float>(p.y));
-    mesh.positions.push_back(static_cast<float>(p.z));
-  }
-  mesh.positions.push_back(0.0f);
-  mesh.vertex_count = 4;
+  for (const Vec3& p : {corner, corner + edge1, corner + edge1 + edge2, corner + edge2})
+    mesh.add_vertex(p);
   mesh.indices = {0, 1, 2, 0, 2, 3};
   return mesh;
 }
 
 void transform_mesh(TriangleMesh& mesh, const Transform& transform) {
   if (transform.is_identity()) return;
-  for (size_t i = 0; i < mesh.vertex_count; ++i) {
-    const Vec3 p = transform.point(mesh.vertex(static_cast<uint32_t>(i)));
-    for (int k = 0; k < 3; ++k) mesh.positions[3 * i + k] = static_cast<float>(p[k]);
-  }
+  for (size_t i = 0; i < mesh.vertex_count(); ++i)
+    mesh.set_vertex(i, transform.point(mesh.vertex(static_cast<uint32_t>(i))));
   for (size_t i = 0; i + 2 < mesh.normals.size(); i += 3) {
     const Vec3 n = transform.normal({mesh.normals[i], mesh.normals[i + 1], mesh.normals[i + 2]});
     const double len = length(n);
@@ -130,8 +118,9 @@ Transform optional_transform(const JsonObjectReader& reader) {
 }
 
 void check_finite(const TriangleMesh& mesh, const JsonValue& at, const std::string& what) {
-  for (size_t i = 0; i < 3 * mesh.vertex_count; ++i)
-    if (!std::isfinite(mesh.positions[i]))
+  const std::span<const float> positions = mesh.positions();
+  for (size_t i = 0; i < positions.size(); ++i)
+    if (!std::isfinite(positions[i]))
       fail(at, what + " has a non-finite vertex position (vertex " + std::to_string(i / 3) +
                    "; check the transform)");
 }

@@ -55,7 +55,7 @@ template <class Vertex>
 void find_in_mesh(const TriangleMesh& mesh, Vertex&& vertex, double outward, size_t first_global,
                   double tolerance, ConvexParts& out) {
   const size_t n = mesh.triangle_count();
-  if (n < 4 || mesh.vertex_count == 0) return;
+  if (n < 4 || mesh.vertex_count() == 0) return;
   const uint32_t* index = mesh.indices.data();
   // The unit outward normal of triangle t, or 0 for a degenerate one.
   auto face_normal = [&](size_t t) {
@@ -65,7 +65,7 @@ void find_in_mesh(const TriangleMesh& mesh, Vertex&& vertex, double outward, siz
     const double twice_area = length(c);
     return twice_area > 0.0 ? c / twice_area : Vec3{};
   };
-  std::vector<uint32_t> parent(mesh.vertex_count);
+  std::vector<uint32_t> parent(mesh.vertex_count());
   std::iota(parent.begin(), parent.end(), 0u);
   for (size_t t = 0; t < n; ++t) {
     const uint32_t* i = &index[3 * t];
@@ -77,7 +77,7 @@ void find_in_mesh(const TriangleMesh& mesh, Vertex&& vertex, double outward, siz
   std::vector<uint32_t> part_of(n);
   std::vector<Part> parts;
   {
-    std::vector<int32_t> part_of_root(mesh.vertex_count, -1);
+    std::vector<int32_t> part_of_root(mesh.vertex_count(), -1);
     for (size_t t = 0; t < n; ++t) {
       const uint32_t root = find_root(parent, index[3 * t]);
       if (part_of_root[root] < 0) {
@@ -105,9 +105,9 @@ void find_in_mesh(const TriangleMesh& mesh, Vertex&& vertex, double outward, siz
   // Each vertex's corners (compressed rows of 3t + k). Edge a->b of a closed, consistently wound
   // mesh is the outgoing edge of exactly one corner at a, and b->a the incoming edge of exactly
   // one other: both are found among a's few corners.
-  std::vector<uint32_t> start(mesh.vertex_count + 1, 0);
+  std::vector<uint32_t> start(mesh.vertex_count() + 1, 0);
   for (size_t c = 0; c < 3 * n; ++c) ++start[index[c] + 1];
-  for (size_t v = 0; v < mesh.vertex_count; ++v) start[v + 1] += start[v];
+  for (size_t v = 0; v < mesh.vertex_count(); ++v) start[v + 1] += start[v];
   std::vector<uint32_t> corners(3 * n);
   {
     std::vector<uint32_t> fill(start.begin(), start.end() - 1);
@@ -122,7 +122,7 @@ void find_in_mesh(const TriangleMesh& mesh, Vertex&& vertex, double outward, siz
     return i[0];
   };
   tbb::parallel_for(
-      tbb::blocked_range<uint32_t>(0, uint32_t(mesh.vertex_count), 2048),
+      tbb::blocked_range<uint32_t>(0, uint32_t(mesh.vertex_count()), 2048),
       [&](const tbb::blocked_range<uint32_t>& r) {
         for (uint32_t a = r.begin(); a != r.end(); ++a)
           for (uint32_t e = start[a]; e < start[a + 1]; ++e) {

@@ -209,8 +209,8 @@ uint64_t light_mesh_key(const Scene& scene, const Lattice& lattice, std::string_
   h.value(uint64_t(scene.lights.size()));
   for (const PointLight& l : scene.lights) h.value(l.position);
   auto geometry = [&](const TriangleMesh& m) {
-    h.value(uint64_t(m.vertex_count));
-    h.bytes(m.positions.data(), std::min(m.positions.size(), 3 * m.vertex_count) * sizeof(float));
+    h.value(uint64_t(m.vertex_count()));
+    h.bytes(m.positions().data(), m.positions().size_bytes());
     h.value(uint64_t(m.indices.size()));
     h.bytes(m.indices.data(), m.indices.size() * sizeof(uint32_t));
   };

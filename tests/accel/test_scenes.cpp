@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/shapes.h"
+
 namespace lmm::test {
 
 namespace {
@@ -31,37 +33,41 @@ uint32_t add_mesh(Scene& scene, const std::vector<Vec3>& vertices,
   TriangleMesh mesh;
   mesh.name = name.empty() ? numbered("mesh", scene.meshes.size()) : name;
   mesh.material = material;
-  mesh.vertex_count = vertices.size();
-  mesh.positions.reserve(3 * vertices.size() + 1);
-  for (const Vec3& p : vertices) {
-    mesh.positions.push_back(float(p.x));
-    mesh.positions.push_back(float(p.y));
-    mesh.positions.push_back(float(p.z));
-  }
-  mesh.positions.push_back(0.0f);
+  mesh.reserve_vertices(vertices.size());
+  for (const Vec3& p : vertices) mesh.add_vertex(p);
   mesh.indices = indices;
   scene.meshes.push_back(std::move(mesh));
   return uint32_t(scene.meshes.size() - 1);
 }
 
+namespace {
+
+uint32_t add_shape(Scene& scene, TriangleMesh mesh, uint32_t material) {
+  mesh.name = numbered(mesh.name.c_str(), scene.meshes.size());
+  mesh.material = material;
+  scene.meshes.push_back(std::move(mesh));
+  return uint32_t(scene.meshes.size() - 1);
+}
+
+}  // namespace
+
 uint32_t add_quad(Scene& scene, const Vec3& corner, const Vec3& u, const Vec3& v,
                   uint32_t material) {
-  return add_mesh(scene, {corner, corner + u, corner + u + v, corner + v}, {0, 1, 3, 1, 2, 3},
-                  material, numbered("quad", scene.meshes.size()));
+  return add_shape(scene, make_quad(corner, u, v), material);
 }
 
 uint32_t add_box(Scene& scene, const Vec3& lo, const Vec3& hi, uint32_t material) {
-  std::vector<Vec3> v;
-  for (int i = 0; i < 8; ++i)
-    v.push_back({i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z});
-  // Two triangles per face, outward winding.
-  const std::vector<uint32_t> idx = {0, 2, 1, 1, 2, 3,   // z = lo
-                                     4, 5, 6, 5, 7, 6,   // z = hi
-                                     0, 1, 4, 1, 5, 4,   // y = lo
-                                     2, 6, 3, 3, 6, 7,   // y = hi
-                                     0, 4, 2, 2, 4, 6,   // x = lo
-                                     1, 3, 5, 3, 7, 5};  // x = hi
-  return add_mesh(scene, v, idx, material, numbered("box", scene.meshes.size()));
+  TriangleMesh box = make_box(lo, hi);
+  // make_box's corners, but each face split along its other diagonal: the slab of
+  // LightPathCases.SlabOnAxisClosedForm has its axis on these diagonals, and its wavefront finds
+  // the on-axis path across them (not across make_box's, x = z on the y faces).
+  box.indices = {0, 2, 1, 1, 2, 3,   // z = lo
+                 4, 5, 6, 5, 7, 6,   // z = hi
+                 0, 1, 4, 1, 5, 4,   // y = lo
+                 2, 6, 3, 3, 6, 7,   // y = hi
+                 0, 4, 2, 2, 4, 6,   // x = lo
+                 1, 3, 5, 3, 7, 5};  // x = hi
+  return add_shape(scene, std::move(box), material);
 }
 
 uint32_t add_sphere(Scene& scene, const Vec3& centre, double radius, uint32_t material) {
@@ -149,8 +155,7 @@ Scene random_instanced_scene(uint64_t seed, int prototype_triangles, int placeme
 Scene scaled(const Scene& scene, double s) {
   Scene out = scene;
   for (TriangleMesh& mesh : out.meshes)
-    for (size_t i = 0; i < 3 * mesh.vertex_count; ++i)
-      mesh.positions[i] = float(mesh.positions[i] * s);
+    for (float& coordinate : mesh.positions()) coordinate = float(coordinate * s);
   for (Sphere& sphere : out.spheres) {
     sphere.centre *= s;
     sphere.radius *= s;

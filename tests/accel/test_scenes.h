@@ -15,17 +15,18 @@ namespace lmm::test {
 
 uint32_t add_material(Scene& scene, double kt, const std::string& name = "");
 
-// Appends a mesh; positions get the padding float Embree needs.
+// Appends a mesh of these vertices (rounded to float) and triangles.
 uint32_t add_mesh(Scene& scene, const std::vector<Vec3>& vertices,
                   const std::vector<uint32_t>& indices, uint32_t material,
                   const std::string& name = "");
 
-// The parallelogram corner, corner+u, corner+u+v, corner+v as two triangles sharing the diagonal
-// from corner+u to corner+v.
+// core's make_quad: the parallelogram corner, corner+u, corner+u+v, corner+v as two triangles
+// sharing the diagonal from corner to corner+u+v.
 uint32_t add_quad(Scene& scene, const Vec3& corner, const Vec3& u, const Vec3& v,
                   uint32_t material);
 
-// Closed axis-aligned box, 12 triangles, outward winding.
+// Closed axis-aligned box of make_box's corners, 12 triangles, outward winding, each face split
+// along the diagonal that misses its corners nearest lo and hi (make_box takes the other one).
 uint32_t add_box(Scene& scene, const Vec3& lo, const Vec3& hi, uint32_t material);
 
 uint32_t add_sphere(Scene& scene, const Vec3& centre, double radius, uint32_t material);

@@ -132,10 +132,11 @@ TEST(TracerAgreement, ReportsSphereIndexAndMeshLocalPrimitive) {
   EXPECT_EQ(h.shape, 1u);
   EXPECT_EQ(h.primitive, 0u);
   EXPECT_NEAR(h.t, 4.0, 1e-6);
-  EXPECT_NEAR(h.u, 0.8, 1e-6);  // (0.6, -0.7) = corner + 1.6 u/2 + 0.3 v/2
+  // Triangle 0 is corners 0, 1, 2: (0.6, -0.7) = corner + 0.65 (c1 - c0) + 0.15 (c2 - c0).
+  EXPECT_NEAR(h.u, 0.65, 1e-6);
   EXPECT_NEAR(h.v, 0.15, 1e-6);
 
-  h = tracer->intersect({{0.9, 0.9, -1}, {0, 0, 2}});  // upper-right corner: triangle 1; t in |d|
+  h = tracer->intersect({{-0.9, 0.9, -1}, {0, 0, 2}});  // upper-left corner: triangle 1; t in |d|
   ASSERT_TRUE(h.hit);
   EXPECT_EQ(h.shape, 1u);
   EXPECT_EQ(h.primitive, 1u);

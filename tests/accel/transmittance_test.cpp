@@ -83,16 +83,16 @@ TEST(Transmittance, OccludedCountsEverySurface) {
 TEST(Transmittance, SharedEdgeIsOneCrossing) {
   Scene scene;
   const uint32_t glass = add_material(scene, 0.5);
-  wall(scene, 1, glass);  // diagonal from (1, -1) to (-1, 1): x + y = 0
+  wall(scene, 1, glass);  // diagonal from (-1, -1) to (1, 1): x = y
   const auto tracer = make_embree_tracer(scene);
   const auto oracle = make_brute_force_tracer(scene);
   for (double x : {-0.75, -0.5, 0.0, 0.25, 0.5}) {
-    const Segment s{{x, -x, 0}, {x, -x, 2}};
+    const Segment s{{x, x, 0}, {x, x, 2}};
     EXPECT_DOUBLE_EQ(tracer->transmittance(s), 0.5) << x;
     EXPECT_DOUBLE_EQ(oracle->transmittance(s), 0.5) << x;
   }
-  // Oblique, crossing the diagonal at (0.25, -0.25, 1).
-  EXPECT_DOUBLE_EQ(tracer->transmittance(Segment{{-0.25, 0.25, 0}, {0.75, -0.75, 2}}), 0.5);
+  // Oblique, crossing the diagonal at (0.25, 0.25, 1).
+  EXPECT_DOUBLE_EQ(tracer->transmittance(Segment{{-0.25, -0.25, 0}, {0.75, 0.75, 2}}), 0.5);
 }
 
 // Through a closed semitransparent box along face diagonals: each face is one crossing.
@@ -263,15 +263,32 @@ TEST(EmbreeTracer, RejectsInvalidMeshesWithSceneError) {
   EXPECT_THROW(make_embree_tracer(scene), SceneError);
 }
 
-TEST(EmbreeTracer, AcceptsMeshesWithoutThePaddingFloat) {
+// Embree shares the mesh's own vertex buffer and reads its last vertex with a 16-byte load: a
+// mesh grown, shrunk and moved through TriangleMesh's vertex methods traces where it stands.
+TEST(EmbreeTracer, TracesMeshesBuiltThroughTheVertexMethods) {
   Scene scene;
-  const uint32_t m = add_material(scene, 0.0);
-  wall(scene, 1, m);
-  scene.meshes[0].positions.pop_back();
-  const auto tracer = make_embree_tracer(scene);
-  const SurfaceHit h = tracer->intersect({{0.9, 0.9, 0}, {0, 0, 1}});
-  ASSERT_TRUE(h.hit);
-  EXPECT_NEAR(h.t, 1.0, 1e-6);
+  TriangleMesh mesh;
+  mesh.material = add_material(scene, 0.0);
+  mesh.resize_vertices(5);  // two too many, dropped again below
+  mesh.set_vertex(0, {-1, -1, 1});
+  mesh.set_vertex(1, {1, -1, 1});
+  mesh.resize_vertices(2);
+  mesh.add_vertex({1, 1, 1});
+  mesh.add_vertex({-1, 1, 1});
+  mesh.indices = {0, 1, 2, 0, 2, 3};
+  scene.meshes.push_back(mesh);
+  for (const double z : {1.0, 2.5}) {
+    const auto tracer = make_embree_tracer(scene);
+    for (const Vec3& at : {Vec3{0.9, 0.9, 0}, Vec3{-0.9, 0.9, 0}, Vec3{0.9, -0.9, 0}}) {
+      const SurfaceHit h = tracer->intersect({at, {0, 0, 1}});
+      ASSERT_TRUE(h.hit) << "at z = " << z;
+      EXPECT_NEAR(h.t, z, 1e-6);
+    }
+    EXPECT_FALSE(tracer->intersect({{1.1, 0, 0}, {0, 0, 1}}).hit);
+    TriangleMesh& moved = scene.meshes[0];
+    for (uint32_t v = 0; v < moved.vertex_count(); ++v)
+      moved.set_vertex(v, moved.vertex(v) + Vec3{0, 0, 1.5});
+  }
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -136,7 +137,7 @@ TEST(Instances, FlattenedTheyAreTheMeshShapesWithTheSameTransforms) {
   ASSERT_EQ(flat.meshes.size(), meshes.meshes.size());
   EXPECT_TRUE(flat.prototypes.empty() && flat.instances.empty());
   for (size_t i = 0; i < meshes.meshes.size(); ++i) {
-    EXPECT_EQ(flat.meshes[i].positions, meshes.meshes[i].positions);
+    EXPECT_TRUE(std::ranges::equal(flat.meshes[i].positions(), meshes.meshes[i].positions()));
     EXPECT_EQ(flat.meshes[i].indices, meshes.meshes[i].indices);  // the mirror re-winds both
     EXPECT_EQ(flat.meshes[i].material, meshes.meshes[i].material);
     EXPECT_EQ(flat.meshes[i].name, "q");
@@ -170,13 +171,13 @@ TEST(Instances, GeneratedInstancedSphereFieldIsTheSphereField) {
   const TriangleMesh& sphere = b.prototypes[0];
   double worst = 0.0;
   for (uint32_t k = 0; k < b.instances.size(); ++k)
-    for (uint32_t v = 0; v < sphere.vertex_count; ++v)
-      worst = std::max(worst, length(field.vertex(uint32_t(k * sphere.vertex_count + v)) -
+    for (uint32_t v = 0; v < sphere.vertex_count(); ++v)
+      worst = std::max(worst, length(field.vertex(uint32_t(k * sphere.vertex_count() + v)) -
                                      b.instances[k].object_to_world.point(sphere.vertex(v))));
   EXPECT_LT(worst, 1e-5);  // float rounding of coordinates up to ~30
   ASSERT_EQ(b.meshes.size(), 1u);
   for (uint32_t v = 0; v < 4; ++v)
-    EXPECT_EQ(b.meshes[0].vertex(v), field.vertex(uint32_t(field.vertex_count - 4 + v)));
+    EXPECT_EQ(b.meshes[0].vertex(v), field.vertex(uint32_t(field.vertex_count() - 4 + v)));
   EXPECT_THROW(write_generated_scene(tmp.dir(), GeneratedKind::Terrain, 20000, 1, "", true),
                UsageError);
 }

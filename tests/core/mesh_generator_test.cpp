@@ -22,10 +22,10 @@ TEST(CloseUpSpheres, HitsTheTargetWithSixteenSpheresOnAWideFloor) {
   const TriangleMesh m = generate_closeup_spheres(1'000'000);
   EXPECT_NEAR(double(m.triangle_count()), 1e6, 0.02 * 1e6);
   ASSERT_TRUE(m.has_normals());
-  ASSERT_EQ(m.normals.size(), 3 * m.vertex_count);
-  for (const uint32_t i : m.indices) ASSERT_LT(i, m.vertex_count);
+  ASSERT_EQ(m.normals.size(), 3 * m.vertex_count());
+  for (const uint32_t i : m.indices) ASSERT_LT(i, m.vertex_count());
   // Every vertex but the floor's four lies on one of the 16 spheres (float positions).
-  for (uint32_t i = 0; i + 4 < m.vertex_count; ++i) {
+  for (uint32_t i = 0; i + 4 < m.vertex_count(); ++i) {
     const Vec3 p = m.vertex(i);
     double nearest = 1e300;
     for (int row = 0; row < 4; ++row)
@@ -34,8 +34,8 @@ TEST(CloseUpSpheres, HitsTheTargetWithSixteenSpheresOnAWideFloor) {
     ASSERT_LT(nearest, 1e-5) << "vertex " << i;
   }
   Bounds3 spheres, floor;
-  for (uint32_t i = 0; i + 4 < m.vertex_count; ++i) spheres.extend(m.vertex(i));
-  for (uint32_t i = uint32_t(m.vertex_count) - 4; i < m.vertex_count; ++i)
+  for (uint32_t i = 0; i + 4 < m.vertex_count(); ++i) spheres.extend(m.vertex(i));
+  for (uint32_t i = uint32_t(m.vertex_count()) - 4; i < m.vertex_count(); ++i)
     floor.extend(m.vertex(i));
   // The tessellation's vertices reach the spheres' extremes to within a slice's sag.
   EXPECT_NEAR(spheres.lo.x, -4.3, 1e-3);

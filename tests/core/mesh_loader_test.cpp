@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "core/mesh_generator.h"
 #include "core/mesh_io.h"
 #include "core/scene_loader.h"
@@ -27,8 +29,8 @@ void expect_load_error(const std::string& path, const std::string& message, int 
 
 // Everything a renderer sees of a mesh, for exact comparisons.
 void expect_same_mesh(const TriangleMesh& a, const TriangleMesh& b) {
-  EXPECT_EQ(a.vertex_count, b.vertex_count);
-  EXPECT_EQ(a.positions, b.positions);
+  EXPECT_EQ(a.vertex_count(), b.vertex_count());
+  EXPECT_TRUE(std::ranges::equal(a.positions(), b.positions()));
   EXPECT_EQ(a.normals, b.normals);
   EXPECT_EQ(a.indices, b.indices);
 }
@@ -50,8 +52,8 @@ TEST(PlyLoader, AsciiWithNormalsExtraPropertiesAndPolygons) {
                 "9 4 0 1 2 3 0.5\n7 3 2 4 3 1.0\n0 1\n");
   const TriangleMesh m = load_ply(path);
   EXPECT_EQ(m.name, "a");
-  EXPECT_EQ(m.vertex_count, 5u);
-  ASSERT_EQ(m.positions.size(), 16u);  // 5 xyz + padding
+  EXPECT_EQ(m.vertex_count(), 5u);
+  ASSERT_EQ(m.positions().size(), 15u);
   EXPECT_EQ(m.vertex(4), Vec3(0.5, 2, 0));
   ASSERT_TRUE(m.has_normals());
   EXPECT_EQ(m.normals.size(), 15u);
@@ -207,8 +209,8 @@ TEST(ObjLoader, MtlMaterialsMapToWhittedMaterials) {
   EXPECT_EQ(red_mesh.triangle_count(), 3u);  // a fanned quad and a triangle
   ASSERT_TRUE(red_mesh.has_normals());
   // Position 1 appears with two different normals, so it becomes two vertices.
-  EXPECT_EQ(red_mesh.vertex_count, 6u);
-  EXPECT_EQ(red_mesh.positions.size(), 3 * red_mesh.vertex_count + 1);
+  EXPECT_EQ(red_mesh.vertex_count(), 6u);
+  EXPECT_EQ(red_mesh.positions().size(), 3 * red_mesh.vertex_count());
   EXPECT_FALSE(model.meshes[1].has_normals());
   EXPECT_EQ(model.meshes.back().material, 5u);
   EXPECT_EQ(model.meshes.back().vertex(2), Vec3(0, 0, 1));
@@ -251,9 +253,9 @@ TEST(RealModels, WusonPlyLoads) {
     GTEST_SKIP() << kWusonPly << " is not installed (Debian assimp-testmodels)";
   const TriangleMesh m = load_ply(kWusonPly);
   EXPECT_EQ(m.triangle_count(), 3732u);
-  EXPECT_EQ(m.vertex_count, 11184u);
+  EXPECT_EQ(m.vertex_count(), 11184u);
   EXPECT_TRUE(m.has_normals());
-  for (const uint32_t i : m.indices) ASSERT_LT(i, m.vertex_count);
+  for (const uint32_t i : m.indices) ASSERT_LT(i, m.vertex_count());
 }
 
 TEST(RealModels, WusonObjLoadsAndRendersDirectly) {
@@ -294,15 +296,15 @@ TEST(MeshGenerator, SphereFieldHitsTheTargetAndIsDeterministic) {
     EXPECT_LT(relative_error(m.triangle_count(), target), 0.10)
         << target << " -> " << m.triangle_count();
     ASSERT_TRUE(m.has_normals());
-    EXPECT_EQ(m.normals.size(), 3 * m.vertex_count);
-    EXPECT_EQ(m.positions.size(), 3 * m.vertex_count + 1);
-    for (const uint32_t i : m.indices) ASSERT_LT(i, m.vertex_count);
+    EXPECT_EQ(m.normals.size(), 3 * m.vertex_count());
+    EXPECT_EQ(m.positions().size(), 3 * m.vertex_count());
+    for (const uint32_t i : m.indices) ASSERT_LT(i, m.vertex_count());
   }
   expect_same_mesh(generate_sphere_field(20000), generate_sphere_field(20000));
   // The spheres stand above the floor.
   const TriangleMesh m = generate_sphere_field(10000);
   Bounds3 b;
-  for (uint32_t i = 0; i < m.vertex_count; ++i) b.extend(m.vertex(i));
+  for (uint32_t i = 0; i < m.vertex_count(); ++i) b.extend(m.vertex(i));
   EXPECT_EQ(b.lo.y, 0.0f);
   EXPECT_NEAR(b.hi.y, 2.25, 1e-6);
 }
@@ -316,7 +318,7 @@ TEST(MeshGenerator, UvSphereIsOutwardWithUnitNormals) {
                c = s.vertex(s.indices[3 * t + 2]);
     EXPECT_GT(dot(cross(b - a, c - a), (a + b + c) / 3.0 - centre), 0.0) << "triangle " << t;
   }
-  for (uint32_t i = 0; i < s.vertex_count; ++i) {
+  for (uint32_t i = 0; i < s.vertex_count(); ++i) {
     const Vec3 n{s.normals[3 * i], s.normals[3 * i + 1], s.normals[3 * i + 2]};
     EXPECT_NEAR(length(n), 1.0, 1e-6);
     EXPECT_NEAR(length(s.vertex(i) - centre), 2.0, 1e-5);
@@ -338,7 +340,7 @@ TEST(MeshGenerator, TerrainHitsTheTargetAndIsDeterministic) {
   const TriangleMesh a = generate_terrain(5000), b = generate_terrain(5000);
   expect_same_mesh(a, b);
   Bounds3 bounds;
-  for (uint32_t i = 0; i < a.vertex_count; ++i) bounds.extend(a.vertex(i));
+  for (uint32_t i = 0; i < a.vertex_count(); ++i) bounds.extend(a.vertex(i));
   EXPECT_GT(bounds.diagonal().y, 1.0);  // not flat
   EXPECT_LT(bounds.diagonal().y, 20.0);
   EXPECT_THROW(generate_terrain(10), UsageError);

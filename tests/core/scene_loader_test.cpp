@@ -69,8 +69,8 @@ TEST(SceneLoader, PaperSceneFieldsParseToTheRightNumbers) {
   EXPECT_EQ(s.spheres[0].where.column, 5);
   ASSERT_EQ(s.meshes.size(), 2u);
   EXPECT_EQ(s.meshes[0].triangle_count(), 12u);
-  EXPECT_EQ(s.meshes[0].vertex_count, 8u);
-  EXPECT_EQ(s.meshes[0].positions.size(), 8u * 3 + 1);
+  EXPECT_EQ(s.meshes[0].vertex_count(), 8u);
+  EXPECT_EQ(s.meshes[0].positions().size(), 8u * 3);
   EXPECT_FALSE(s.meshes[0].has_normals());
   EXPECT_EQ(s.meshes[1].triangle_count(), 2u);
   EXPECT_EQ(s.render.max_depth, 7);

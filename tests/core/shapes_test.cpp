@@ -138,7 +138,7 @@ TEST(Shapes, TransformedBoxMovesAndStaysOutward) {
     {"type": "box", "min": [0, 0, 0], "max": [1, 1, 1], "material": "white", "transform": [{"scale": [-1, 1, 1]}]}])"));
   const TriangleMesh& box = s.meshes[0];
   Bounds3 b;
-  for (uint32_t i = 0; i < box.vertex_count; ++i) b.extend(box.vertex(i));
+  for (uint32_t i = 0; i < box.vertex_count(); ++i) b.extend(box.vertex(i));
   // Rotating +90 degrees about y sends x to -z.
   EXPECT_NEAR(b.lo.x, 10.0, 1e-6);
   EXPECT_NEAR(b.hi.x, 11.0, 1e-6);
@@ -160,6 +160,33 @@ TEST(Shapes, QuadNormalIsEdge1CrossEdge2) {
   for (uint32_t i = 0; i < 4; ++i) b.extend(quad.vertex(i));
   EXPECT_EQ(b.lo, Vec3(1, 1, 1));
   EXPECT_EQ(b.hi, Vec3(4, 1, 3));
+}
+
+// Embree reads one float past the last vertex: whatever adds, drops or moves vertices keeps a
+// zero there, and vertex_count() with them.
+TEST(TriangleMesh, VertexMethodsKeepTheCountAndThePaddingFloat) {
+  TriangleMesh mesh;
+  EXPECT_EQ(mesh.vertex_count(), 0u);
+  EXPECT_TRUE(mesh.positions().empty());
+  EXPECT_EQ(mesh.padded_positions()[0], 0.0f);
+  EXPECT_EQ(mesh.add_vertex({1, 2, 3}), 0u);
+  EXPECT_EQ(mesh.add_vertex({4, 5, 6}, {0, 0.6, 0.8}), 1u);
+  ASSERT_EQ(mesh.vertex_count(), 2u);
+  ASSERT_EQ(mesh.positions().size(), 6u);
+  EXPECT_EQ(mesh.vertex(1), Vec3(4, 5, 6));
+  EXPECT_EQ(mesh.normals, (std::vector<float>{0.0f, 0.6f, 0.8f}));
+  EXPECT_EQ(mesh.padded_positions()[6], 0.0f);
+  mesh.set_vertex(0, {0.1, -7, 8});
+  EXPECT_EQ(mesh.vertex(0), Vec3(double(0.1f), -7, 8));  // rounded to float
+  mesh.resize_vertices(1);                               // vertex 1's x is where the padding goes
+  ASSERT_EQ(mesh.positions().size(), 3u);
+  EXPECT_EQ(mesh.padded_positions()[3], 0.0f);
+  mesh.resize_vertices(3);
+  EXPECT_EQ(mesh.vertex(1), Vec3());
+  EXPECT_EQ(mesh.padded_positions()[9], 0.0f);
+  mesh.positions()[7] = 9.0f;  // in place: vertex 2's y
+  EXPECT_EQ(mesh.vertex(2), Vec3(0, 9, 0));
+  EXPECT_EQ(mesh.padded_positions()[9], 0.0f);
 }
 
 TEST(Shapes, NormalsUseTheInverseTranspose) {

@@ -37,8 +37,8 @@ Scene instanced_scene() {
   // Faceted and lopsided (the pole is off-centre), so a mirror image differs from the original.
   TriangleMesh gem = make_uv_sphere({0.3, 0, 0}, 0.8, 7, 4);
   gem.normals.clear();
-  for (size_t i = 0; i < gem.vertex_count; ++i)
-    if (gem.positions[3 * i + 1] > 0.5f) gem.positions[3 * i] += 0.35f;
+  for (size_t i = 0; i < gem.vertex_count(); ++i)
+    if (gem.positions()[3 * i + 1] > 0.5f) gem.positions()[3 * i] += 0.35f;
   scene.prototypes.push_back(std::move(gem));
 
   auto place = [&](uint32_t prototype, uint32_t material, const Transform& t) {

@@ -7,6 +7,7 @@
 
 #include "core/image.h"
 #include "core/scene.h"
+#include "core/shapes.h"
 
 namespace lmm::test {
 
@@ -15,38 +16,17 @@ inline uint32_t add_material(Scene& scene, Material m) {
   return uint32_t(scene.materials.size() - 1);
 }
 
-// A quad corner + s*e1 + t*e2 as two triangles with normal e1 x e2.
+// A quad corner + s*e1 + t*e2 as two triangles with normal e1 x e2 (core's make_quad).
 inline void add_quad(Scene& scene, Vec3 corner, Vec3 e1, Vec3 e2, uint32_t material) {
-  TriangleMesh mesh;
-  mesh.name = "quad";
+  TriangleMesh mesh = make_quad(corner, e1, e2);
   mesh.material = material;
-  const Vec3 p[4] = {corner, corner + e1, corner + e1 + e2, corner + e2};
-  for (const Vec3& v : p) {
-    mesh.positions.push_back(float(v.x));
-    mesh.positions.push_back(float(v.y));
-    mesh.positions.push_back(float(v.z));
-  }
-  mesh.positions.push_back(0.0f);
-  mesh.vertex_count = 4;
-  mesh.indices = {0, 1, 2, 0, 2, 3};
   scene.meshes.push_back(std::move(mesh));
 }
 
-// An axis-aligned box, 12 triangles with outward normals.
+// An axis-aligned box, 12 triangles with outward normals (core's make_box).
 inline void add_box(Scene& scene, Vec3 lo, Vec3 hi, uint32_t material) {
-  TriangleMesh mesh;
-  mesh.name = "box";
+  TriangleMesh mesh = make_box(lo, hi);
   mesh.material = material;
-  for (int i = 0; i < 8; ++i) {
-    mesh.positions.push_back(float((i & 1) ? hi.x : lo.x));
-    mesh.positions.push_back(float((i & 2) ? hi.y : lo.y));
-    mesh.positions.push_back(float((i & 4) ? hi.z : lo.z));
-  }
-  mesh.positions.push_back(0.0f);
-  mesh.vertex_count = 8;
-  // Faces wound counter-clockwise seen from outside.
-  mesh.indices = {0, 2, 3, 0, 3, 1,  4, 5, 7, 4, 7, 6,  0, 1, 5, 0, 5, 4,
-                  2, 6, 7, 2, 7, 3,  0, 4, 6, 0, 6, 2,  1, 3, 7, 1, 7, 5};
   scene.meshes.push_back(std::move(mesh));
 }
 

@@ -129,7 +129,7 @@ TEST_F(Cache, KeyCoversEverythingTheValuesDependOn) {
   EXPECT_TRUE(changed([&] { settings.radius_factor = 1.6; }));
   EXPECT_TRUE(changed([&] { scene.lights[1].position.z += 1e-9; }));
   EXPECT_TRUE(changed([&] { scene.lights.pop_back(); }));
-  EXPECT_TRUE(changed([&] { scene.meshes[0].positions[4] += 1e-3f; }));
+  EXPECT_TRUE(changed([&] { scene.meshes[0].positions()[4] += 1e-3f; }));
   EXPECT_TRUE(changed([&] { std::swap(scene.meshes[0].indices[0], scene.meshes[0].indices[1]); }));
   EXPECT_TRUE(changed([&] { scene.spheres[0].radius *= 1.01; }));
   EXPECT_TRUE(changed([&] { scene.spheres[1].centre.x += 0.1; }));

@@ -90,7 +90,7 @@ TEST(InstancedLightMesh, CacheKeyCoversPrototypesAndPlacements) {
   EXPECT_TRUE(changed([&] { scene.instances[1].material = 0; }));
   EXPECT_TRUE(changed([&] { scene.instances[5].prototype = 0; }));
   EXPECT_TRUE(changed([&] { scene.instances.pop_back(); }));
-  EXPECT_TRUE(changed([&] { scene.prototypes[1].positions[7] += 1e-4f; }));
+  EXPECT_TRUE(changed([&] { scene.prototypes[1].positions()[7] += 1e-4f; }));
   EXPECT_TRUE(changed([&] { scene.materials[1].kt = 0.55; }));  // the glass instances'
   // The same triangles as copies are another key: the cache does not know they are equal.
   Scene flat = scene;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/scene.h"
+#include "core/shapes.h"
 
 namespace lmm::lmtest {
 
@@ -27,33 +28,28 @@ inline uint32_t add_mesh(Scene& scene, const std::vector<Vec3>& vertices,
   mesh.name = "mesh";
   mesh.name += std::to_string(scene.meshes.size());
   mesh.material = material;
-  mesh.vertex_count = vertices.size();
-  for (const Vec3& p : vertices) {
-    mesh.positions.push_back(float(p.x));
-    mesh.positions.push_back(float(p.y));
-    mesh.positions.push_back(float(p.z));
-  }
-  mesh.positions.push_back(0.0f);  // the padding float Embree's 16-byte loads read
+  for (const Vec3& p : vertices) mesh.add_vertex(p);
   mesh.indices = indices;
   scene.meshes.push_back(std::move(mesh));
   return uint32_t(scene.meshes.size() - 1);
 }
 
-// Parallelogram corner, corner+u, corner+u+v, corner+v; normal along cross(u, v).
-inline uint32_t add_quad(Scene& scene, const Vec3& corner, const Vec3& u, const Vec3& v,
-                         uint32_t material) {
-  return add_mesh(scene, {corner, corner + u, corner + u + v, corner + v}, {0, 1, 2, 0, 2, 3},
-                  material);
+inline uint32_t add_shape(Scene& scene, TriangleMesh mesh, uint32_t material) {
+  mesh.name += std::to_string(scene.meshes.size());
+  mesh.material = material;
+  scene.meshes.push_back(std::move(mesh));
+  return uint32_t(scene.meshes.size() - 1);
 }
 
-// Closed axis-aligned box, outward winding, one mesh of 12 triangles.
+// core's make_quad: corner, corner+u, corner+u+v, corner+v; normal along cross(u, v).
+inline uint32_t add_quad(Scene& scene, const Vec3& corner, const Vec3& u, const Vec3& v,
+                         uint32_t material) {
+  return add_shape(scene, make_quad(corner, u, v), material);
+}
+
+// core's make_box: closed axis-aligned box, outward winding, one mesh of 12 triangles.
 inline uint32_t add_box(Scene& scene, const Vec3& lo, const Vec3& hi, uint32_t material) {
-  std::vector<Vec3> v;
-  for (int i = 0; i < 8; ++i)
-    v.push_back({i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z});
-  return add_mesh(scene, v, {0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4,
-                             2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5},
-                  material);
+  return add_shape(scene, make_box(lo, hi), material);
 }
 
 inline void add_sphere(Scene& scene, const Vec3& centre, double radius, uint32_t material) {

@@ -2,7 +2,7 @@
 # The benchmark sweeps and their report, a library so that tests can run a tiny sweep.
 add_library(lmm_bench STATIC bench/bench_runner.cpp bench/bench_io.cpp bench/bench_report.cpp
             bench/bench_sheets.cpp)
-target_link_libraries(lmm_bench PUBLIC lmm_integrators fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(lmm_bench PUBLIC lmm_integrators fmt::fmt)
 target_include_directories(lmm_bench PUBLIC ${PROJECT_SOURCE_DIR})
 
 add_executable(lmm
@@ -14,8 +14,7 @@ add_executable(lmm
   embree_limit_command.cpp
   figures_command.cpp
   bench_command.cpp)
-target_link_libraries(lmm PRIVATE lmm_bench lmm_integrators CLI11::CLI11 fmt::fmt
-                      nlohmann_json::nlohmann_json)
+target_link_libraries(lmm PRIVATE lmm_bench lmm_integrators CLI11::CLI11 fmt::fmt)
 # The binary is build/lmm, as README.md promises.
 set_target_properties(lmm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 

@@ -5,11 +5,11 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <string>
 
 #include "apps/commands.h"
 #include "core/image_compare.h"
+#include "core/json.h"
 
 namespace lmm {
 
@@ -49,22 +49,25 @@ void print_text(const CompareOptions& options, const ImageComparison& r) {
 }
 
 void print_json(const CompareOptions& options, const ImageComparison& r) {
-  nlohmann::ordered_json out;
-  out["a"] = options.a;
-  out["b"] = options.b;
-  out["width"] = r.width;
-  out["height"] = r.height;
-  out["rmse"] = r.rmse;
-  out["mse"] = r.mse;
-  out["rel_mse"] = r.rel_mse;
-  // JSON has no infinity: identical images give null here and "identical": true.
-  out["psnr"] = std::isfinite(r.psnr) ? nlohmann::ordered_json(r.psnr) : nullptr;
-  out["identical"] = r.identical();
-  out["mean_abs_diff"] = r.mean_abs_diff;
-  out["max_abs_diff"] = r.max_abs_diff;
-  out["max_diff_pixel"] = {r.max_diff_x, r.max_diff_y};
-  out["max_diff_channel"] = channel_name(r.max_diff_channel);
-  out["non_finite_samples"] = r.non_finite_samples;
+  JsonValue pixel = JsonValue::make_array();
+  pixel.append(make_json(r.max_diff_x));
+  pixel.append(make_json(r.max_diff_y));
+  // JSON has no infinity: identical images give a null psnr and "identical": true.
+  const JsonValue out =
+      make_json_object({{"a", make_json(options.a)},
+                        {"b", make_json(options.b)},
+                        {"width", make_json(r.width)},
+                        {"height", make_json(r.height)},
+                        {"rmse", make_json(r.rmse)},
+                        {"mse", make_json(r.mse)},
+                        {"rel_mse", make_json(r.rel_mse)},
+                        {"psnr", make_json(r.psnr)},
+                        {"identical", make_json(r.identical())},
+                        {"mean_abs_diff", make_json(r.mean_abs_diff)},
+                        {"max_abs_diff", make_json(r.max_abs_diff)},
+                        {"max_diff_pixel", std::move(pixel)},
+                        {"max_diff_channel", make_json(channel_name(r.max_diff_channel))},
+                        {"non_finite_samples", make_json(r.non_finite_samples)}});
   fmt::print("{}\n", out.dump(2));
 }
 

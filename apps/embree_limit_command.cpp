@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -14,6 +13,7 @@
 #include "apps/cli_options.h"
 #include "apps/commands.h"
 #include "core/error.h"
+#include "core/json.h"
 #include "core/scene_loader.h"
 
 namespace lmm {
@@ -52,30 +52,30 @@ void print_report(const RawThroughputReport& r) {
 }
 
 void write_json(const RawThroughputReport& r, const std::string& path) {
-  nlohmann::json results = nlohmann::json::array();
+  JsonValue results = JsonValue::make_array();
   for (const RawThroughputResult& x : r.results)
-    results.push_back({{"kind", x.kind},
-                       {"method", x.method},
-                       {"rays", x.rays},
-                       {"seconds", x.seconds},
-                       {"mrays_per_second", x.mrays_per_second()},
-                       {"cpu_seconds", x.cpu_seconds},
-                       {"mrays_per_cpu_second", x.mrays_per_cpu_second()},
-                       {"hit_fraction", x.hit_fraction}});
-  const nlohmann::json j = {{"scene", r.scene},
-                            {"triangles", r.triangles},
-                            {"spheres", r.spheres},
-                            {"lights", r.lights},
-                            {"width", r.width},
-                            {"height", r.height},
-                            {"threads", r.threads},
-                            {"filtered_meshes", r.filtered_meshes},
-                            {"build_seconds", r.build_seconds},
-                            {"primary_hits", r.primary_hits},
-                            {"segment_length", r.segment_length},
-                            {"shadow_ray_stride", r.shadow_ray_stride},
-                            {"total_seconds", r.total_seconds},
-                            {"results", results}};
+    results.append(make_json_object({{"kind", make_json(x.kind)},
+                                     {"method", make_json(x.method)},
+                                     {"rays", make_json(x.rays)},
+                                     {"seconds", make_json(x.seconds)},
+                                     {"mrays_per_second", make_json(x.mrays_per_second())},
+                                     {"cpu_seconds", make_json(x.cpu_seconds)},
+                                     {"mrays_per_cpu_second", make_json(x.mrays_per_cpu_second())},
+                                     {"hit_fraction", make_json(x.hit_fraction)}}));
+  const JsonValue j = make_json_object({{"scene", make_json(r.scene)},
+                                        {"triangles", make_json(r.triangles)},
+                                        {"spheres", make_json(r.spheres)},
+                                        {"lights", make_json(r.lights)},
+                                        {"width", make_json(r.width)},
+                                        {"height", make_json(r.height)},
+                                        {"threads", make_json(r.threads)},
+                                        {"filtered_meshes", make_json(r.filtered_meshes)},
+                                        {"build_seconds", make_json(r.build_seconds)},
+                                        {"primary_hits", make_json(r.primary_hits)},
+                                        {"segment_length", make_json(r.segment_length)},
+                                        {"shadow_ray_stride", make_json(r.shadow_ray_stride)},
+                                        {"total_seconds", make_json(r.total_seconds)},
+                                        {"results", std::move(results)}});
   std::ofstream out(path);
   if (!out) throw IoError("cannot write '" + path + "'");
   out << j.dump(2) << '\n';

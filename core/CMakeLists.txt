@@ -31,5 +31,5 @@ set(CORE_IMAGE_SOURCES
 add_library(lmm_core STATIC ${CORE_BASE_SOURCES} ${CORE_SCENE_SOURCES} ${CORE_IMAGE_SOURCES})
 target_link_libraries(lmm_core
   PUBLIC lmm_flags
-  PRIVATE OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader
+  PRIVATE OpenImageIO::OpenImageIO tinyobjloader::tinyobjloader
           fmt::fmt)

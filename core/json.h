@@ -2,13 +2,17 @@
 // JSON with source locations. nlohmann::json cannot say where a value came from, and every scene
 // error must name file:line:col, so scene files are read by this small parser instead. Objects keep
 // the file's key order; duplicate keys, NaN/Infinity and numbers that overflow are errors.
+// JsonValue::dump is also what every JSON file the project writes goes through (statistics,
+// bench results, generated scenes), so they share one number format and keep insertion order.
 //
 // Columns are 1-based and count UTF-8 code points, so they match what an editor shows.
 
+#include <concepts>
 #include <initializer_list>
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "core/colour.h"
@@ -96,6 +100,19 @@ JsonValue parse_json(std::string_view text, const std::string& file_name, int fi
 
 // Quotes text for messages as JSON does: "abc" with escapes.
 std::string json_quote(std::string_view text);
+
+// Values to write, without a source location. A number that is not finite becomes null (JSON has
+// no NaN or infinity); an integer keeps all its digits, beyond the 2^53 a double holds exactly.
+JsonValue make_json(double value);
+JsonValue make_json(bool value);
+JsonValue make_json(std::string value);
+inline JsonValue make_json(const char* value) { return make_json(std::string(value)); }
+template <std::integral T>
+requires(!std::same_as<T, bool>) JsonValue make_json(T value) {
+  return JsonValue::make_number(static_cast<double>(value), {}, std::to_string(value));
+}
+// An object of these members in this order: make_json_object({{"rays", make_json(n)}, ...}).
+JsonValue make_json_object(std::initializer_list<std::pair<std::string_view, JsonValue>> members);
 
 // --- Typed access for interpreters. `name` is the key or element being read ("radius",
 // "centre[1]"); failures throw SceneError at the value, quoting it:

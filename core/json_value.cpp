@@ -1,6 +1,7 @@
 // The JSON value tree: construction, access, and writing it back as text.
 
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
@@ -145,6 +146,20 @@ JsonValue& JsonValue::set(std::string key, JsonValue value, SourceLocation key_w
     if (m.key == key) return m.value = std::move(value);
   members_.push_back({std::move(key), std::move(key_where), std::move(value)});
   return members_.back().value;
+}
+
+JsonValue make_json(double value) {
+  return std::isfinite(value) ? JsonValue::make_number(value) : JsonValue::make_null();
+}
+
+JsonValue make_json(bool value) { return JsonValue::make_bool(value); }
+
+JsonValue make_json(std::string value) { return JsonValue::make_string(std::move(value)); }
+
+JsonValue make_json_object(std::initializer_list<std::pair<std::string_view, JsonValue>> members) {
+  JsonValue object = JsonValue::make_object();
+  for (const auto& [key, value] : members) object.set(std::string(key), value);
+  return object;
 }
 
 std::string json_quote(std::string_view text) {

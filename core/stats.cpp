@@ -7,9 +7,9 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
-#include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/json.h"
 
 namespace lmm {
 
@@ -108,22 +108,18 @@ std::string format_double(double v) {
 }  // namespace
 
 struct StatsAccess {
-  static nlohmann::ordered_json to_json(const Stats& stats) {
-    nlohmann::ordered_json out = nlohmann::ordered_json::object();
+  static JsonValue json_of(const Stats& stats) {
+    JsonValue out = JsonValue::make_object();
     for (const Stats::Entry& e : stats.entries_) {
-      std::visit(
-          [&](const auto& v) {
-            using T = std::decay_t<decltype(v)>;
-            if constexpr (std::is_same_v<T, Stats::Section>) {
-              out[e.key] = to_json(*v.stats);
-            } else if constexpr (std::is_same_v<T, double>) {
-              // JSON has no NaN or infinity; null says "no meaningful value" unambiguously.
-              out[e.key] = std::isfinite(v) ? nlohmann::ordered_json(v) : nullptr;
-            } else {
-              out[e.key] = v;
-            }
-          },
-          e.value);
+      // NaN and infinity become null: "no meaningful value", unambiguously.
+      out.set(e.key, std::visit(
+                         [](const auto& v) {
+                           if constexpr (std::is_same_v<std::decay_t<decltype(v)>, Stats::Section>)
+                             return json_of(*v.stats);
+                           else
+                             return make_json(v);
+                         },
+                         e.value));
     }
     return out;
   }
@@ -169,7 +165,7 @@ struct StatsAccess {
   }
 };
 
-std::string Stats::to_json() const { return StatsAccess::to_json(*this).dump(2); }
+std::string Stats::to_json() const { return StatsAccess::json_of(*this).dump(2); }
 
 void Stats::write_json(const std::filesystem::path& path) const {
   const std::string text = to_json() + "\n";

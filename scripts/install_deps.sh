@@ -4,7 +4,7 @@ set -euo pipefail
 packages=(
   cmake g++ make pkg-config
   libembree-dev libtbb-dev libopenimageio-dev libopenexr-dev openimageio-tools
-  nlohmann-json3-dev libcli11-dev libfmt-dev libtinyobjloader-dev
+  libcli11-dev libfmt-dev libtinyobjloader-dev
   libgtest-dev libbenchmark-dev
   assimp-testmodels fonts-dejavu-core gnuplot-nox
 )

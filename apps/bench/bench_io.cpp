@@ -2,14 +2,13 @@
 // limits.csv of the raw Embree rates.
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
-#include <cmath>
 #include <fstream>
 #include <sstream>
 
 #include "apps/bench/bench_runner.h"
 #include "core/error.h"
+#include "core/json.h"
 
 namespace lmm {
 
@@ -69,20 +68,35 @@ void write_bench_csv(const std::string& path, const std::vector<BenchRow>& rows)
 }
 
 void write_bench_json(const std::string& path, const std::vector<BenchRow>& rows) {
-  nlohmann::json list = nlohmann::json::array();
+  JsonValue list = JsonValue::make_array();
   for (const BenchRow& r : rows) {
-    // A PSNR of +inf (identical images) is not JSON: null.
-    const nlohmann::json psnr = std::isfinite(r.psnr_db) ? nlohmann::json(r.psnr_db) : nullptr;
-    list.push_back({{"sweep", r.sweep}, {"scene", r.scene}, {"method", r.method},
-                    {"shadows", r.shadows}, {"triangles", r.triangles}, {"lights", r.lights},
-                    {"width", r.width}, {"height", r.height}, {"step", r.step}, {"kl", r.kl},
-                    {"load_s", r.load_s}, {"build_s", r.build_s},
-                    {"preprocess_s", r.preprocess_s}, {"render_s", r.render_s},
-                    {"total_s", r.total_s}, {"rays", r.rays}, {"segments", r.segments},
-                    {"rmse", r.rmse}, {"rel_mse", r.rel_mse}, {"psnr_db", psnr},
-                    {"max_err", r.max_err}, {"peak_rss_bytes", r.peak_rss_bytes},
-                    {"repeats", r.repeats}, {"intersect_rays", r.intersect_rays},
-                    {"shadow_rays", r.shadow_rays}, {"lattice_points", r.lattice_points}});
+    // A PSNR of +inf (identical images) is not JSON: make_json gives null.
+    list.append(make_json_object({{"sweep", make_json(r.sweep)},
+                                  {"scene", make_json(r.scene)},
+                                  {"method", make_json(r.method)},
+                                  {"shadows", make_json(r.shadows)},
+                                  {"triangles", make_json(r.triangles)},
+                                  {"lights", make_json(r.lights)},
+                                  {"width", make_json(r.width)},
+                                  {"height", make_json(r.height)},
+                                  {"step", make_json(r.step)},
+                                  {"kl", make_json(r.kl)},
+                                  {"load_s", make_json(r.load_s)},
+                                  {"build_s", make_json(r.build_s)},
+                                  {"preprocess_s", make_json(r.preprocess_s)},
+                                  {"render_s", make_json(r.render_s)},
+                                  {"total_s", make_json(r.total_s)},
+                                  {"rays", make_json(r.rays)},
+                                  {"segments", make_json(r.segments)},
+                                  {"rmse", make_json(r.rmse)},
+                                  {"rel_mse", make_json(r.rel_mse)},
+                                  {"psnr_db", make_json(r.psnr_db)},
+                                  {"max_err", make_json(r.max_err)},
+                                  {"peak_rss_bytes", make_json(r.peak_rss_bytes)},
+                                  {"repeats", make_json(r.repeats)},
+                                  {"intersect_rays", make_json(r.intersect_rays)},
+                                  {"shadow_rays", make_json(r.shadow_rays)},
+                                  {"lattice_points", make_json(r.lattice_points)}}));
   }
   std::ofstream out(path);
   if (!out) throw IoError("cannot write " + path);

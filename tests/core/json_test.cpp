@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdint>
+#include <limits>
 #include <string>
 
 namespace lmm {
@@ -171,6 +174,21 @@ TEST(Json, DumpAndDescribe) {
   EXPECT_EQ(v.find("a")->items()[1].describe(), "number 2.50");
   EXPECT_EQ(parse_json(v.dump(2), "again").dump(), v.dump());
   EXPECT_EQ(json_quote("a\"b\n\x01"), "\"a\\\"b\\n\\u0001\"");
+}
+
+// What the project's JSON files are written from: integers keep every digit, numbers round-trip
+// in their shortest form, and NaN or infinity (not JSON) become null.
+TEST(Json, MadeValuesDumpExactly) {
+  const JsonValue v =
+      make_json_object({{"big", make_json(std::uint64_t{18446744073709551615ull})},
+                        {"negative", make_json(-42)},
+                        {"tenth", make_json(0.1)},
+                        {"infinite", make_json(std::numeric_limits<double>::infinity())},
+                        {"nan", make_json(std::nan(""))},
+                        {"yes", make_json(true)},
+                        {"inner", make_json_object({{"name", make_json("a\"b")}})}});
+  EXPECT_EQ(v.dump(), R"({"big": 18446744073709551615, "negative": -42, "tenth": 0.1, )"
+                      R"("infinite": null, "nan": null, "yes": true, "inner": {"name": "a\"b"}})");
 }
 
 TEST(JsonAccess, TypedGettersQuoteTheOffendingValue) {

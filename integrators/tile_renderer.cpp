@@ -4,6 +4,9 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
+#include <span>
+
 #include "core/camera.h"
 #include "core/progress.h"
 #include "integrators/whitted_walker.h"
@@ -11,13 +14,122 @@
 namespace lmm {
 
 namespace {
+
 constexpr int kTileSize = 16;
 constexpr int kBlock = 4;  // camera rays are traced 4 x 4 at a time
+constexpr int kBlockPixels = kBlock * kBlock;
 
 // Shadow rays, light-mesh segment tests and light-path traces: the shadow_rays AOV.
 uint64_t traced_rays(const RenderCounters& c) {
   return c.shadow_rays + c.segment_tests + c.paths.traces;
 }
+
+// Up to kBlock x kBlock pixels from (x, y), numbered row by row, and what their samples gave.
+struct PixelBlock {
+  PixelBlock(int x0, int y0, int w, int h) : x(x0), y(y0), width(w), height(h) {}
+
+  const int x, y, width, height;
+  Rgb sum[kBlockPixels];               // of each pixel's samples, added in sample order
+  PrimaryHitInfo first[kBlockPixels];  // of each pixel's first sample
+  uint64_t traced[kBlockPixels] = {};  // traced_rays() of each pixel's samples
+
+  int size() const { return width * height; }
+  int pixel_x(int i) const { return x + i % width; }
+  int pixel_y(int i) const { return y + i / width; }
+};
+
+// The planes a render writes; null where not asked for (all of them for a pass kept for what its
+// direct lighting records).
+struct Film {
+  Image* image = nullptr;
+  ImagePlane* depth = nullptr;
+  ImagePlane* normal = nullptr;
+  ImagePlane* traced = nullptr;
+};
+
+Film film_for(Image& image, const TileRenderOptions& options) {
+  if (!options.keep_image) return {};
+  Film film;
+  film.image = &image;
+  if (options.aov_depth) film.depth = &image.add_plane("depth", 1);
+  if (options.aov_normal) film.normal = &image.add_plane("normal", 3);
+  if (options.aov_shadow_rays) film.traced = &image.add_plane("shadow_rays", 1);
+  return film;
+}
+
+// Renders one tile at a time, from any thread: tiles write disjoint pixels of the film.
+class TileRenderer {
+ public:
+  TileRenderer(const Scene& scene, const RayTracer& tracer, const DirectLighting& lighting,
+               Film film)
+      : camera_(scene.camera),
+        samples_(scene.render.samples_per_pixel),
+        tracer_(tracer),
+        walker_(scene, tracer, lighting),
+        film_(film) {}
+
+  int tiles_x() const { return (camera_.width() + kTileSize - 1) / kTileSize; }
+  int tiles_y() const { return (camera_.height() + kTileSize - 1) / kTileSize; }
+
+  // Camera rays in 4 x 4 pixel blocks, one sample at a time: neighbouring rays make coherent
+  // packets. Each pixel still sums its samples in sample order.
+  void render_tile(int tx, int ty, RenderCounters& counters) const {
+    const int y_end = std::min(camera_.height(), (ty + 1) * kTileSize);
+    const int x_end = std::min(camera_.width(), (tx + 1) * kTileSize);
+    for (int by = ty * kTileSize; by < y_end; by += kBlock)
+      for (int bx = tx * kTileSize; bx < x_end; bx += kBlock) {
+        PixelBlock block(bx, by, std::min(kBlock, x_end - bx), std::min(kBlock, y_end - by));
+        render_block(block, counters);
+        write_block(block);
+      }
+  }
+
+ private:
+  void render_block(PixelBlock& block, RenderCounters& counters) const {
+    for (int k = 0; k < samples_; ++k) shade_sample(k, block, counters);
+  }
+
+  // Sample k of every pixel of the block: the camera rays intersected as one packet, then each
+  // followed through the Whitted tree.
+  void shade_sample(int k, PixelBlock& block, RenderCounters& counters) const {
+    double dx, dy;
+    stratified_sample_offset(k, samples_, dx, dy);
+    const int n = block.size();
+    Ray rays[kBlockPixels];
+    SurfaceHit hits[kBlockPixels];
+    for (int i = 0; i < n; ++i) rays[i] = camera_.ray(block.pixel_x(i) + dx, block.pixel_y(i) + dy);
+    tracer_.intersect_coherent(std::span<const Ray>(rays, size_t(n)),
+                               std::span<SurfaceHit>(hits, size_t(n)));
+    for (int i = 0; i < n; ++i) {
+      const uint64_t before = traced_rays(counters);
+      block.sum[i] +=
+          walker_.trace_camera_ray(rays[i], hits[i], counters, k == 0 ? &block.first[i] : nullptr);
+      block.traced[i] += traced_rays(counters) - before;
+    }
+  }
+
+  void write_block(const PixelBlock& block) const {
+    for (int i = 0; i < block.size(); ++i) {
+      const int x = block.pixel_x(i), y = block.pixel_y(i);
+      if (film_.image) film_.image->set_rgb(x, y, block.sum[i] / double(samples_));
+      write_aovs(x, y, block.first[i], block.traced[i]);
+    }
+  }
+
+  void write_aovs(int x, int y, const PrimaryHitInfo& first, uint64_t traced) const {
+    if (film_.depth) film_.depth->set(x, y, float(first.distance));
+    if (film_.normal)
+      for (int c = 0; c < 3; ++c) film_.normal->at(x, y, c) = float(first.normal[c]);
+    if (film_.traced) film_.traced->set(x, y, float(traced));
+  }
+
+  const PinholeCamera camera_;
+  const int samples_;
+  const RayTracer& tracer_;
+  const WhittedWalker walker_;
+  const Film film_;
+};
+
 }  // namespace
 
 void RenderCounters::add(const RenderCounters& o) {
@@ -36,72 +148,22 @@ void RenderCounters::add(const RenderCounters& o) {
 TileRenderResult render_tiles(const Scene& scene, const RayTracer& tracer,
                               const DirectLighting& lighting, const TileRenderOptions& options) {
   const PinholeCamera camera(scene.camera);
-  const int width = camera.width(), height = camera.height();
-  const int spp = scene.render.samples_per_pixel;
-  const WhittedWalker walker(scene, tracer, lighting);
+  TileRenderResult result{
+      options.keep_image ? Image(camera.width(), camera.height()) : Image(), {}, 0.0};
+  const TileRenderer renderer(scene, tracer, lighting, film_for(result.image, options));
 
-  TileRenderResult result{options.keep_image ? Image(width, height) : Image(), {}, 0.0};
-  Image& image = result.image;
-  const bool keep = options.keep_image;
-  ImagePlane* depth = keep && options.aov_depth ? &image.add_plane("depth", 1) : nullptr;
-  ImagePlane* normal = keep && options.aov_normal ? &image.add_plane("normal", 3) : nullptr;
-  ImagePlane* traced =
-      keep && options.aov_shadow_rays ? &image.add_plane("shadow_rays", 1) : nullptr;
-
-  const int tiles_x = (width + kTileSize - 1) / kTileSize;
-  const int tiles_y = (height + kTileSize - 1) / kTileSize;
+  const int tiles_x = renderer.tiles_x(), tiles_y = renderer.tiles_y();
   ProgressReporter progress("render", uint64_t(tiles_x) * tiles_y, options.progress);
   tbb::enumerable_thread_specific<RenderCounters> thread_counters;
   const Timer timer;
-
   tbb::parallel_for(tbb::blocked_range2d<int>(0, tiles_y, 1, 0, tiles_x, 1),
                     [&](const tbb::blocked_range2d<int>& tiles) {
                       RenderCounters& counters = thread_counters.local();
-                      for (int ty = tiles.rows().begin(); ty != tiles.rows().end(); ++ty) {
+                      for (int ty = tiles.rows().begin(); ty != tiles.rows().end(); ++ty)
                         for (int tx = tiles.cols().begin(); tx != tiles.cols().end(); ++tx) {
-                          const int y_end = std::min(height, (ty + 1) * kTileSize);
-                          const int x_end = std::min(width, (tx + 1) * kTileSize);
-                          // Camera rays in 4 x 4 pixel blocks, one sample at a time: neighbouring
-                          // rays make coherent packets. Each pixel still sums its samples in sample
-                          // order.
-                          for (int by = ty * kTileSize; by < y_end; by += kBlock)
-                            for (int bx = tx * kTileSize; bx < x_end; bx += kBlock) {
-                              const int bw = std::min(kBlock, x_end - bx),
-                                        bh = std::min(kBlock, y_end - by);
-                              const int n = bw * bh;
-                              Rgb sum[kBlock * kBlock];
-                              PrimaryHitInfo first[kBlock * kBlock];
-                              uint64_t traced_count[kBlock * kBlock] = {};
-                              Ray rays[kBlock * kBlock];
-                              SurfaceHit hits[kBlock * kBlock];
-                              for (int k = 0; k < spp; ++k) {
-                                double dx, dy;
-                                stratified_sample_offset(k, spp, dx, dy);
-                                for (int i = 0; i < n; ++i)
-                                  rays[i] = camera.ray(bx + i % bw + dx, by + i / bw + dy);
-                                tracer.intersect_coherent(std::span<const Ray>(rays, size_t(n)),
-                                                          std::span<SurfaceHit>(hits, size_t(n)));
-                                for (int i = 0; i < n; ++i) {
-                                  const uint64_t before = traced_rays(counters);
-                                  sum[i] += walker.trace_camera_ray(rays[i], hits[i], counters,
-                                                                    k == 0 ? &first[i] : nullptr);
-                                  traced_count[i] += traced_rays(counters) - before;
-                                }
-                              }
-                              for (int i = 0; i < n; ++i) {
-                                const int x = bx + i % bw, y = by + i / bw;
-                                if (keep) image.set_rgb(x, y, sum[i] / double(spp));
-                                if (depth) depth->set(x, y, float(first[i].distance));
-                                if (normal) {
-                                  for (int c = 0; c < 3; ++c)
-                                    normal->at(x, y, c) = float(first[i].normal[c]);
-                                }
-                                if (traced) traced->set(x, y, float(traced_count[i]));
-                              }
-                            }
+                          renderer.render_tile(tx, ty, counters);
                           progress.update(1);
                         }
-                      }
                     });
   progress.done();
   result.seconds = timer.seconds();

@@ -29,7 +29,7 @@ struct LightMeshStats {
   uint64_t needed_points = 0;  // stored lattice points
   uint64_t dense_points = 0;   // lattice points of the scene's bounding box (a dense 3D array)
   uint64_t bricks = 0;         // occupied 4x4x4 bricks
-  uint64_t sole_surface_points = 0;  // points near one plane or sphere only (Psi may skip tests)
+  uint64_t sole_surface_points = 0;  // points with a sole surface (Psi may skip their tests)
   uint64_t bytes = 0;                // memory of the mesh: bricks, hash table, values, surface ids
   double search_seconds = 0.0;       // finding the needed points
   double preprocessing_seconds = 0.0;   // computing the values

@@ -4,12 +4,14 @@
 // it was computed from: its key hashes everything the values depend on, and anything that does
 // not verify (key, version, size, checksum) is rejected with a reason so the caller recomputes.
 //
-// File layout (native byte order; version 2):
+// File layout (native byte order; version kLightMeshCacheVersion below):
 //   header:  char[8] magic "LMMLMESH", uint32 version, uint32 0, uint64 key,
 //            uint64 payload size, uint64 payload checksum (Hasher64 of the payload)
-//   payload: lattice (h, kl, origin), near distance, counts (lights, bricks, points, surfaces),
-//            per-light scales, value palette, bricks (key, occupancy), values (uint16, row per point),
-//            sole-surface ids (uint16 per point), surfaces, statistics of the original build.
+//   payload: lattice (h, kl, origin), near distance, channels; then arrays, each after its
+//            uint64 count: per-column scales (columns = lights x channels), value palette,
+//            bricks (key, occupancy), values (uint16, row per point), sole-surface ids (uint16
+//            per point), surfaces (Plane, Sphere, ConvexMesh or Pair); last, the statistics of
+//            the original build.
 
 #include <cstdint>
 #include <optional>

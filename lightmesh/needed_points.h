@@ -12,11 +12,12 @@
 namespace lmm {
 
 // Id of the "sole surface" of a stored point: the one plane (a group of coplanar triangles),
-// sphere or closed convex mesh that holds every primitive within near_distance() of the point.
-// A segment ending at the point and shorter than that can only be blocked by that surface, which
-// algorithm Psi then decides without tracing (a plane cannot block a segment with both ends on
-// one side; a sphere cannot block one that stays outside it or inside it; a convex mesh cannot
-// block one from a point of a face's outer side to a point in front of that face).
+// sphere or closed convex mesh that holds every primitive within near_distance() of the point,
+// or the Pair of two of them that do. A segment ending at the point and shorter than that can
+// only be blocked by that surface, which algorithm Psi then decides without tracing (a plane
+// cannot block a segment with both ends on one side; a sphere cannot block one that stays outside
+// it or inside it; a convex mesh cannot block one from a point of a face's outer side to a point
+// in front of that face; a Pair leaves the member on the segment's side of its slab to decide).
 inline constexpr uint16_t kNoSoleSurface = 0xFFFF;  // several surfaces, or a degenerate triangle
 
 struct SoleSurface {

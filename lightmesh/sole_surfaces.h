@@ -1,12 +1,12 @@
 #pragma once
 // The surfaces a lattice point can have as its sole surface (see needed_points.h): planes, each
-// a group of coplanar triangles, spheres, and closed convex meshes (convex_meshes.h). Internal to
-// the needed-point search.
+// a group of coplanar triangles, spheres, closed convex meshes (convex_meshes.h), and pairs of
+// two of those split by a slab (pair_surface()). Internal to the needed-point search.
 //
 // The search works with 32-bit group ids (one per plane group, then one per sphere, then one per
-// convex mesh). Only the
-// groups some stored point ends up with get a 16-bit sole-surface id and a SoleSurface record:
-// a fine mesh has one plane per triangle, and nearly all its points are near several.
+// convex mesh; a pair is two of them). Only the groups some stored point ends up with get a
+// 16-bit sole-surface id and a SoleSurface record: a fine mesh has one plane per triangle, and
+// nearly all its points are near several.
 
 #include <cstdint>
 #include <optional>

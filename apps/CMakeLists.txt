@@ -9,7 +9,7 @@ target_link_libraries(lmm_generate PUBLIC lmm_core)
 add_library(lmm_bench STATIC bench/bench_runner.cpp bench/bench_io.cpp bench/bench_report.cpp
             bench/bench_sheets.cpp bench/contact_sheet.cpp)
 target_link_libraries(lmm_bench
-  PUBLIC lmm_integrators lmm_generate lmm_raw_throughput fmt::fmt nlohmann_json::nlohmann_json
+  PUBLIC lmm_integrators lmm_generate lmm_raw_throughput fmt::fmt
   PRIVATE OpenImageIO::OpenImageIO)
 
 add_executable(lmm
@@ -21,8 +21,7 @@ add_executable(lmm
   embree_limit_command.cpp
   figures_command.cpp
   bench_command.cpp)
-target_link_libraries(lmm PRIVATE lmm_bench lmm_integrators CLI11::CLI11 fmt::fmt
-                      nlohmann_json::nlohmann_json)
+target_link_libraries(lmm PRIVATE lmm_bench lmm_integrators CLI11::CLI11 fmt::fmt)
 # The binary is build/lmm, as README.md promises.
 set_target_properties(lmm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 

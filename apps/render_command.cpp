@@ -17,7 +17,6 @@
 #include "apps/commands.h"
 #include "core/error.h"
 #include "core/image_io.h"
-#include "core/progress.h"
 #include "core/scene_loader.h"
 #include "core/stats.h"
 #include "core/image_compare.h"
@@ -104,7 +103,7 @@ void run_render(const RenderArgs& args) {
   const bool progress = !args.no_progress && !args.quiet && stderr_is_terminal();
 
   RenderJobOptions job;
-  job.tiles.progress = progress;
+  job.tiles.progress = progress ? stderr : nullptr;
   job.warn = [&](const std::string& message) {
     if (!args.quiet) std::fprintf(stderr, "lmm: warning: %s\n", message.c_str());
   };

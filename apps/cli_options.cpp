@@ -19,6 +19,13 @@ std::string resolution_override(const std::string& resolution) {
   return "camera.resolution=[" + std::to_string(w) + "," + std::to_string(h) + "]";
 }
 
+ProgressSink stderr_progress_sink() {
+  return [](std::string_view text) {
+    std::fwrite(text.data(), 1, text.size(), stderr);
+    std::fflush(stderr);
+  };
+}
+
 bool stderr_is_terminal() { return ::isatty(::fileno(stderr)) != 0; }
 
 namespace {

@@ -5,6 +5,8 @@
 
 #include <string>
 
+#include "core/progress.h"
+
 namespace lmm {
 
 // Number checks with a plain message ("must be > 0, got -1"), unlike CLI11's ranges to DBL_MAX.
@@ -17,5 +19,8 @@ std::string resolution_override(const std::string& resolution);
 
 // True when stderr is an interactive terminal (isatty): the only place a progress line belongs.
 bool stderr_is_terminal();
+
+// Progress text to stderr, flushed at once.
+ProgressSink stderr_progress_sink();
 
 }  // namespace lmm

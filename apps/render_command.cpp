@@ -103,7 +103,7 @@ void run_render(const RenderArgs& args) {
   const bool progress = !args.no_progress && !args.quiet && stderr_is_terminal();
 
   RenderJobOptions job;
-  job.tiles.progress = progress ? stderr : nullptr;
+  if (progress) job.tiles.progress = stderr_progress_sink();
   job.warn = [&](const std::string& message) {
     if (!args.quiet) std::fprintf(stderr, "lmm: warning: %s\n", message.c_str());
   };

@@ -13,15 +13,12 @@ constexpr int kBarWidth = 30;
 
 }  // namespace
 
-ProgressReporter::ProgressReporter(std::string title, std::uint64_t total_work, std::FILE* out)
-    : title_(std::move(title)), total_work_(total_work), out_(out) {}
+ProgressReporter::ProgressReporter(std::string title, std::uint64_t total_work, ProgressSink out)
+    : title_(std::move(title)), total_work_(total_work), out_(std::move(out)) {}
 
 ProgressReporter::~ProgressReporter() {
   std::lock_guard lock(draw_mutex_);
-  if (out_ && !finished_ && last_line_size_ > 0) {
-    std::fputc('\n', out_);
-    std::fflush(out_);
-  }
+  if (out_ && !finished_ && last_line_size_ > 0) out_("\n");
 }
 
 void ProgressReporter::update(std::uint64_t n) {
@@ -48,22 +45,19 @@ void ProgressReporter::done() {
   finished_ = true;
   if (!out_) return;
   draw(true);
-  std::fputc('\n', out_);
-  std::fflush(out_);
+  out_("\n");
 }
 
 double ProgressReporter::elapsed_seconds() const { return timer_.seconds(); }
 
 void ProgressReporter::draw(bool final) {
-  std::string line =
-      format_progress_line(title_, work_done(), total_work_, elapsed_seconds(), final);
-  const std::size_t size = line.size();
   // '\r' returns to column 0 but does not erase, so pad over any longer previous line.
-  if (size < last_line_size_) line.append(last_line_size_ - size, ' ');
+  std::string text =
+      "\r" + format_progress_line(title_, work_done(), total_work_, elapsed_seconds(), final);
+  const std::size_t size = text.size() - 1;
+  if (size < last_line_size_) text.append(last_line_size_ - size, ' ');
   last_line_size_ = size;
-  std::fputc('\r', out_);
-  std::fputs(line.c_str(), out_);
-  std::fflush(out_);
+  out_(text);
 }
 
 std::string format_duration(double seconds) {

@@ -6,19 +6,24 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
-#include <cstdio>
+#include <functional>
 #include <mutex>
 #include <string>
+#include <string_view>
 
 #include "core/stats.h"
 
 namespace lmm {
 
+// Where the line's text goes (the app writes it to stderr and flushes); empty: nowhere. Called
+// by one thread at a time.
+using ProgressSink = std::function<void(std::string_view text)>;
+
 class ProgressReporter {
  public:
-  // Draws on `out`, which must outlive the reporter; prints nothing at all when it is null.
-  // Apps pass stderr only when it is a terminal: '\r' updates turn a log file into noise.
-  ProgressReporter(std::string title, std::uint64_t total_work, std::FILE* out);
+  // Sends the line's text to `out`; sends nothing at all when it is empty. Apps pass a stderr
+  // sink only when stderr is a terminal: '\r' updates turn a log file into noise.
+  ProgressReporter(std::string title, std::uint64_t total_work, ProgressSink out);
   // Ends an unfinished line with a newline so later messages start on a fresh line.
   ~ProgressReporter();
 
@@ -42,7 +47,7 @@ class ProgressReporter {
 
   const std::string title_;
   const std::uint64_t total_work_;
-  std::FILE* const out_;  // null: disabled
+  const ProgressSink out_;  // empty: disabled
   const Timer timer_;
 
   std::atomic<std::uint64_t> work_done_{0};

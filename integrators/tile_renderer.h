@@ -2,15 +2,15 @@
 // Renders an image in 16x16 tiles over TBB. Each pixel depends only on its own samples, so the
 // image is bit-identical for any thread count and any tile schedule.
 
-#include <cstdio>
 
 #include "core/image.h"
+#include "core/progress.h"
 #include "integrators/integrator.h"
 
 namespace lmm {
 
 struct TileRenderOptions {
-  std::FILE* progress = nullptr;  // where the app wants the progress line; null: none
+  ProgressSink progress;  // where the app wants the progress line; empty: none
   // False for a pass run only for what its direct lighting records: no image is allocated (the
   // result's is empty) and no AOV either.
   bool keep_image = true;

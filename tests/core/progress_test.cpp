@@ -23,11 +23,16 @@ std::string read_all(std::FILE* f) {
   return text;
 }
 
+// The app's sink, as apps/cli_options.cpp writes stderr's: here into a file the test reads.
+ProgressSink to(std::FILE* f) {
+  return [f](std::string_view text) { std::fwrite(text.data(), 1, text.size(), f); };
+}
+
 TEST(ProgressTest, WithoutAStreamPrintsNothing) {
   ::testing::internal::CaptureStderr();
   ::testing::internal::CaptureStdout();
   {
-    ProgressReporter silent("render", 100, nullptr);
+    ProgressReporter silent("render", 100, ProgressSink{});
     for (int i = 0; i < 100; ++i) silent.update();
     silent.done();
     EXPECT_EQ(silent.work_done(), 100u);
@@ -40,7 +45,7 @@ TEST(ProgressTest, EnabledDrawsOneLineAndFinishesIt) {
   std::FILE* f = std::tmpfile();
   ASSERT_NE(f, nullptr);
   {
-    ProgressReporter progress("render", 10, f);
+    ProgressReporter progress("render", 10, to(f));
     progress.update(3);  // The first update always draws.
     for (int i = 0; i < 7; ++i) progress.update();
     progress.done();
@@ -62,7 +67,7 @@ TEST(ProgressTest, EnabledDrawsOneLineAndFinishesIt) {
 TEST(ProgressTest, UnfinishedLineIsTerminatedOnDestruction) {
   std::FILE* f = std::tmpfile();
   ASSERT_NE(f, nullptr);
-  { ProgressReporter("load", 4, f).update(1); }
+  { ProgressReporter("load", 4, to(f)).update(1); }
   const std::string text = read_all(f);
   EXPECT_NE(text.find(" 25% "), std::string::npos) << text;
   EXPECT_EQ(text.back(), '\n');
@@ -75,7 +80,7 @@ TEST(ProgressTest, ConcurrentUpdatesAreCountedExactlyAndRedrawsAreRateLimited) {
   constexpr int kThreads = 8;
   constexpr int kPerThread = 20000;
   {
-    ProgressReporter progress("render", kThreads * kPerThread, f);
+    ProgressReporter progress("render", kThreads * kPerThread, to(f));
     std::vector<std::thread> threads;
     for (int t = 0; t < kThreads; ++t) {
       threads.emplace_back([&] {

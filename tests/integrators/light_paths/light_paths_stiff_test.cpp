@@ -119,10 +119,8 @@ void expect_grazing_path_found(PathQuery& exact, double incidence_degrees) {
 TEST(LightPathCases, GrazingIncidenceAndShadowEdge) {
   const Vec3 light{0, 6, 0};
   const double eta = 1.5;
-  Scene exact_scene = test::one_light_scene(light);
-  test::add_glass_sphere(exact_scene, {0, 0, 0}, 1.0, 0.8, eta);
-  Scene mesh_scene = test::one_light_scene(light);
-  test::add_glass_sphere(mesh_scene, {0, 0, 0}, 1.0, 0.8, eta, 64);
+  const Scene exact_scene = test::one_light_glass_ball(light, eta);
+  const Scene mesh_scene = test::one_light_glass_ball(light, eta, 64);
   PathQuery exact(exact_scene), mesh(mesh_scene, grid(32));
   for (double incidence : {89.0, 89.5, 89.9, 89.95}) expect_grazing_path_found(exact, incidence);
   // Closer to grazing (see GrazingPathsCloserThan0_05Degrees), and on the tessellated
@@ -164,8 +162,7 @@ TEST(LightPathCases, TotalInternalReflectionWithLightInsideSphere) {
   // nearest the light; at 60 degrees the incidence is ~49 degrees).
   const Vec3 light{0, 0.8, 0};
   const double eta = 1.5;
-  Scene scene = test::one_light_scene(light);
-  test::add_glass_sphere(scene, {0, 0, 0}, 1.0, 0.8, eta);
+  const Scene scene = test::one_light_glass_ball(light, eta);
   LightPathOptions wavefront_only = grid(64);
   wavefront_only.exact_spheres = false;
   PathQuery exact(scene), wavefront(scene, wavefront_only);
@@ -258,10 +255,8 @@ TEST(LightPathCases, EtaAtToleranceAndEtaFour) {
   {
     // eta 4: the focus lies inside the glass, the exit rays fan out widely.
     const double eta = 4.0;
-    Scene scene = test::one_light_scene(light);
-    test::add_glass_sphere(scene, {0, 0, 0}, 1.0, 0.8, eta);
-    Scene mesh_scene = test::one_light_scene(light);
-    test::add_glass_sphere(mesh_scene, {0, 0, 0}, 1.0, 0.8, eta, 64);
+    const Scene scene = test::one_light_glass_ball(light, eta);
+    const Scene mesh_scene = test::one_light_glass_ball(light, eta, 64);
     PathQuery q(scene), mesh(mesh_scene, grid(32));
     size_t lit = 0;
     for (const Vec3& x : receivers) {
@@ -286,10 +281,8 @@ TEST(LightPathCases, ReceiverOnTheSphereSurface) {
   // be reached by a ray leaving at x itself (a ray that has left a convex body never returns).
   const Vec3 light{0, 6, 0};
   const double eta = 1.5;
-  Scene scene = test::one_light_scene(light);
-  test::add_glass_sphere(scene, {0, 0, 0}, 1.0, 0.8, eta);
-  Scene mesh_scene = test::one_light_scene(light);
-  test::add_glass_sphere(mesh_scene, {0, 0, 0}, 1.0, 0.8, eta, 64);
+  const Scene scene = test::one_light_glass_ball(light, eta);
+  const Scene mesh_scene = test::one_light_glass_ball(light, eta, 64);
   PathQuery q(scene), mesh(mesh_scene, grid(32));
   for (double psi : {0.0, 0.15, 0.3, 1.0, 1.3}) {
     SCOPED_TRACE(psi);
@@ -344,8 +337,7 @@ TEST(LightPathCases, OnAxisReceiverInTheCausticIsSingularAndCapped) {
                    tiny;
   for (double cap : {1000.0, 250.0}) {
     SCOPED_TRACE(cap);
-    Scene scene = test::one_light_scene(light);
-    test::add_glass_sphere(scene, {0, 0, 0}, 1.0, 0.8, eta);
+    const Scene scene = test::one_light_glass_ball(light, eta);
     LightPathOptions options;
     options.max_focusing_gain = cap;
     PathQuery q(scene, options);
@@ -371,8 +363,7 @@ TEST(LightPathCases, OnAxisReceiverInTheCausticIsSingularAndCapped) {
     EXPECT_EQ(q.counters.singular_paths, 1u);
   }
   // The tessellated sphere cannot be exactly singular: finite, capped at most.
-  Scene mesh_scene = test::one_light_scene(light);
-  test::add_glass_sphere(mesh_scene, {0, 0, 0}, 1.0, 0.8, eta, 64);
+  const Scene mesh_scene = test::one_light_glass_ball(light, eta, 64);
   PathQuery mesh(mesh_scene, grid(32));
   const auto paths = mesh.at(x);
   expect_sane(paths);

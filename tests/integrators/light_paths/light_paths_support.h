@@ -49,6 +49,14 @@ inline void add_glass_sphere(Scene& scene, const Vec3& centre, double radius, do
   scene.meshes.push_back(std::move(mesh));
 }
 
+// One light and a unit glass ball (kt 0.8) at the origin: the analytic sphere, or (slices > 0)
+// its smooth-normal UV mesh, the two forms the stiff cases compare.
+inline Scene one_light_glass_ball(const Vec3& light, double eta, int slices = 0) {
+  Scene scene = one_light_scene(light);
+  add_glass_sphere(scene, {0, 0, 0}, 1.0, 0.8, eta, slices);
+  return scene;
+}
+
 // The finder together with the tracer it needs (the scene must outlive it).
 struct PathQuery {
   PathQuery(const Scene& scene, const LightPathOptions& options = {})

@@ -138,13 +138,24 @@ TEST(RefractedShadows, EtaNearOneApproachesStraightMode) {
   EXPECT_LT(previous, 0.05 * *std::max_element(straight.values.begin(), straight.values.end()));
 }
 
+// The scene's settings with refracted shadows, for LMM, and the RRTA render it is measured by.
+IntegratorSettings refracted_lmm(const Scene& scene) {
+  IntegratorSettings settings = scene.integrator;
+  settings.shadows = ShadowMode::Refracted;
+  settings.method = RenderMethod::Lmm;
+  return settings;
+}
+
+Image refracted_rrta(const Scene& scene) {
+  IntegratorSettings settings = refracted_lmm(scene);
+  settings.method = RenderMethod::Rrta;
+  return run_render_job(scene, settings).image;
+}
+
 TEST(RefractedShadows, LmmConvergesToRrtaAsTheStepShrinks) {
   const Scene scene = test::paper_scene(1.0, 160, 120);
-  IntegratorSettings job = scene.integrator;
-  job.shadows = ShadowMode::Refracted;
-  job.method = RenderMethod::Rrta;
-  const Image reference = run_render_job(scene, job).image;
-  job.method = RenderMethod::Lmm;
+  const Image reference = refracted_rrta(scene);
+  IntegratorSettings job = refracted_lmm(scene);
   double previous = 1e300;
   for (double h : {0.3, 0.15, 0.075}) {
     job.light_mesh.step = h;
@@ -165,11 +176,8 @@ TEST(RefractedShadows, LmmConvergesToRrtaAsTheStepShrinks) {
 // direction) rather than along the straight direction to the light.
 TEST(RefractedShadows, ArrivalDirectionsBringLmmCloserToRrta) {
   const Scene scene = test::paper_scene(1.0, 160, 120);
-  IntegratorSettings job = scene.integrator;
-  job.shadows = ShadowMode::Refracted;
-  job.method = RenderMethod::Rrta;
-  const Image reference = run_render_job(scene, job).image;
-  job.method = RenderMethod::Lmm;
+  const Image reference = refracted_rrta(scene);
+  IntegratorSettings job = refracted_lmm(scene);
   job.light_mesh.step = 0.15;
   job.light_mesh.radius_factor = 1.5;
   job.light_mesh.directions = LmmDirections::Straight;

@@ -61,7 +61,7 @@ class Cache : public ::testing::Test {
   fs::path dir;
   std::string path;
   Scene scene = lmtest::floor_and_two_spheres(2);
-  LightMeshSettings settings{0.2, 1.5};
+  LightMeshSettings settings{.step = 0.2, .radius_factor = 1.5};
   std::unique_ptr<RayTracer> tracer = make_brute_force_tracer(scene);
 };
 

@@ -72,7 +72,7 @@ TEST(InstancedLightMesh, NeededPointsAndSoleSurfacesAreThoseOfTheCopies) {
 
 TEST(InstancedLightMesh, CacheKeyCoversPrototypesAndPlacements) {
   Scene scene = instanced_scene();
-  const LightMeshSettings settings{0.2, 1.5};
+  const LightMeshSettings settings{.step = 0.2, .radius_factor = 1.5};
   const uint64_t base = light_mesh_key(scene, settings, "straight");
   auto changed = [&](auto&& edit) {
     const Scene saved = scene;

@@ -32,6 +32,12 @@ class MultiChannelSource final : public LatticeValueSource {
   }
 };
 
+LightMeshSettings coarse_settings() {
+  LightMeshSettings settings;
+  settings.step = 0.2;
+  return settings;
+}
+
 class Cache : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -61,7 +67,7 @@ class Cache : public ::testing::Test {
   fs::path dir;
   std::string path;
   Scene scene = lmtest::floor_and_two_spheres(2);
-  LightMeshSettings settings{.step = 0.2, .radius_factor = 1.5};
+  LightMeshSettings settings = coarse_settings();
   std::unique_ptr<RayTracer> tracer = make_brute_force_tracer(scene);
 };
 

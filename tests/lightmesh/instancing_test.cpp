@@ -72,7 +72,8 @@ TEST(InstancedLightMesh, NeededPointsAndSoleSurfacesAreThoseOfTheCopies) {
 
 TEST(InstancedLightMesh, CacheKeyCoversPrototypesAndPlacements) {
   Scene scene = instanced_scene();
-  const LightMeshSettings settings{.step = 0.2, .radius_factor = 1.5};
+  LightMeshSettings settings;
+  settings.step = 0.2;
   const uint64_t base = light_mesh_key(scene, settings, "straight");
   auto changed = [&](auto&& edit) {
     const Scene saved = scene;

@@ -2,21 +2,29 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <string_view>
 
 #include "core/error.h"
 
 namespace lmm {
 
 std::string resolution_override(const std::string& resolution) {
-  int w = 0, h = 0;
-  char extra = 0;
-  if (std::sscanf(resolution.c_str(), "%dx%d%c", &w, &h, &extra) != 2 || w <= 0 || h <= 0)
+  // Digits only, passed on as written: the scene loader checks the range, as for a file value
+  // (sscanf's %d would wrap 4294967360 to 64).
+  const size_t x = resolution.find('x');
+  auto digits = [](std::string_view s) {
+    return !s.empty() && s.size() <= 18 &&
+           std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+  };
+  const std::string_view text(resolution);
+  if (x == std::string::npos || !digits(text.substr(0, x)) || !digits(text.substr(x + 1)))
     throw UsageError("--res expects WIDTHxHEIGHT with positive integers, e.g. 1280x720; got '" +
                      resolution + "'");
-  return "camera.resolution=[" + std::to_string(w) + "," + std::to_string(h) + "]";
+  return "camera.resolution=[" + resolution.substr(0, x) + "," + resolution.substr(x + 1) + "]";
 }
 
 ProgressSink stderr_progress_sink() {

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "apps/commands.h"
+#include "core/error.h"
 #include "core/image_compare.h"
 #include "core/json.h"
 
@@ -83,7 +84,8 @@ CLI::App* add_compare_command(CLI::App& root) {
       "  relative MSE  mean((A - B)^2 / (B^2 + 0.01)), B being the reference\n"
       "  PSNR          10 log10(1 / MSE) dB with peak 1.0; 'inf' (JSON: null) when identical\n"
       "  max abs diff  the largest |A - B| and the pixel (x, y from the top-left) and channel\n"
-      "Exits with status 1 when a file cannot be read or the image sizes differ.");
+      "Exits with status 1 when a file cannot be read, the image sizes differ or a sample is\n"
+      "NaN or infinite.");
   // No CLI::ExistingFile check: read_exr's IoError says more ("not an OpenEXR file") and exits 1
   // like every other failure of this command.
   cmd->add_option("A", options->a, "the image under test")->required()->type_name("EXR");
@@ -97,6 +99,11 @@ CLI::App* add_compare_command(CLI::App& root) {
     } else {
       print_text(*options, result);
     }
+    // Metrics of an image holding NaN or infinity are no measure of it: a script must not
+    // take them for a pass.
+    if (result.non_finite_samples > 0)
+      throw Error(std::to_string(result.non_finite_samples) +
+                  " samples are NaN or infinite: the images cannot be compared");
   });
   return cmd;
 }

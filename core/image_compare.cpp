@@ -56,7 +56,10 @@ ImageComparison compare_images(const Image& a, const Image& b) {
     const double d = va - vb;
     rel_sum += d * d / (vb * vb + kRelMseEpsilon);
   }
-  result.rel_mse = rel_sum / static_cast<double>(pa.size());
+  // A sample that is not a number has no error to average: like OIIO's rmse, the mean is then
+  // infinite, never the mean of the finite rest (which would read as a match).
+  result.rel_mse = result.non_finite_samples > 0 ? std::numeric_limits<double>::infinity()
+                                                 : rel_sum / static_cast<double>(pa.size());
 
   const OIIO::ImageBuf buf_a = to_image_buf(a.beauty());
   const OIIO::ImageBuf buf_b = to_image_buf(b.beauty());

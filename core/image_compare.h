@@ -23,9 +23,9 @@ struct ImageComparison {
   int max_diff_x = 0;
   int max_diff_y = 0;
   int max_diff_channel = 0;
-  // Channel samples where either image holds a NaN or infinity. rel_mse skips them; the other
-  // statistics (from OIIO) do not: rmse and max_abs_diff become infinite, psnr NaN, and the max
-  // location points at a non-finite sample. Report this count rather than trust the numbers.
+  // Channel samples where either image holds a NaN or infinity. Then rmse, rel_mse and
+  // max_abs_diff are infinite, psnr NaN, and the max location points at a non-finite sample:
+  // report this count rather than trust the numbers.
   long long non_finite_samples = 0;
 
   bool identical() const { return max_abs_diff == 0 && non_finite_samples == 0; }

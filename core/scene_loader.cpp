@@ -17,6 +17,9 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr int kFormatVersion = 1;
+// An image side beyond which a frame is a typo rather than a render (65536^2 pixels of RGBA
+// float are 64 GiB).
+constexpr int kMaxImageSide = 65536;
 
 [[noreturn]] void fail(const JsonValue& at, const std::string& message) {
   throw SceneError(at.where(), message);
@@ -115,9 +118,10 @@ Camera read_camera(const JsonValue& value) {
     for (size_t i = 0; i < 2; ++i) {
       const JsonValue& v = resolution->items()[i];
       size[i] = json_int(v, i == 0 ? "resolution[0]" : "resolution[1]");
-      if (size[i] <= 0)
+      if (size[i] <= 0 || size[i] > kMaxImageSide)
         fail(v, std::string(i == 0 ? "the width" : "the height") +
-                    " in 'resolution' must be > 0, found " + resolution->dump());
+                    " in 'resolution' must be in [1, " + std::to_string(kMaxImageSide) +
+                    "], found " + resolution->dump());
     }
     camera.width = size[0];
     camera.height = size[1];

@@ -92,6 +92,7 @@ expect_error "degenerate quad" 'bad_degenerate_quad\.json:4:[0-9]+: .*' -- "$LMM
 expect_error "missing scene file" 'nowhere\.json' -- "$LMM" render nowhere.json -q
 expect_error "unknown method" "unknown method 'magic'" -- "$LMM" render "$scenes/paper/spheres.json" --method magic -q
 expect_error "bad --res" "--res" -- "$LMM" render "$scenes/paper/spheres.json" --res 10by10 -q
+expect_error "--res beyond int is not wrapped" "resolution" -- "$LMM" render "$scenes/paper/spheres.json" --res 4294967360x48 -q
 
 # 7. LMM renders with soft shadows, reports its error against RRTA, and reuses a light-mesh cache.
 "$LMM" render "$scenes/paper/spheres.json" --method lmm --step 0.15 -o out/l1.exr --res 160x120 -q \

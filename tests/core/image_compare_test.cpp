@@ -138,7 +138,7 @@ TEST(ImageCompareTest, CountsNonFiniteSamples) {
   const ImageComparison r = compare_images(a, b);
   EXPECT_EQ(r.non_finite_samples, 2);
   EXPECT_FALSE(r.identical());
-  EXPECT_TRUE(std::isfinite(r.rel_mse));
+  EXPECT_TRUE(std::isinf(r.rel_mse));  // not the mean of the finite rest, which reads as 0
   // Still reported, not thrown: the bad sample is where the maximum points.
   EXPECT_TRUE(std::isinf(r.rmse));
   EXPECT_TRUE(std::isinf(r.max_abs_diff));

@@ -164,9 +164,15 @@ TEST(SceneLoader, CameraErrors) {
   };
   const std::string base = R"("eye": [0, 0, -5], "look_at": [0, 0, 0], )";
   expect_error(camera(base + R"("resolution": [0, 600])"),
-               "the width in 'resolution' must be > 0, found [0, 600]", "0, 600");
+               "the width in 'resolution' must be in [1, 65536], found [0, 600]", "0, 600");
   expect_error(camera(base + R"("resolution": [800, -1])"),
-               "the height in 'resolution' must be > 0, found [800, -1]", "-1");
+               "the height in 'resolution' must be in [1, 65536], found [800, -1]", "-1");
+  expect_error(camera(base + R"("resolution": [65537, 48])"),
+               "the width in 'resolution' must be in [1, 65536], found [65537, 48]", "65537");
+  // --res passes its digits on as written; a count beyond int is not wrapped to a small one.
+  SceneLoadOptions wide;
+  wide.overrides = {"camera.resolution=[4294967360,48]"};
+  EXPECT_THROW(parse(camera(base + R"("fov": 40)"), ".", wide), SceneError);
   expect_error(camera(base + R"("resolution": [800.5, 600])"),
                "expected an integer for 'resolution[0]', found number 800.5", "800.5");
   expect_error(camera(base + R"("resolution": [800])"),

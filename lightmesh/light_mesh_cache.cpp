@@ -196,6 +196,8 @@ uint64_t light_mesh_key(const Scene& scene, const Lattice& lattice, std::string_
   h.value(lattice.step());
   h.value(lattice.radius_factor());
   h.value(lattice.origin());
+  // Straight transmittance reads only positions and kt; refraction also eta, normals, falloff.
+  // Only refracted keys hash those, so straight caches written before stay valid.
   const bool with_eta = mode != "straight";
   auto material = [&](uint32_t index) {
     // An out-of-range index is the scene loader's error to report; hash it rather than crash.
@@ -207,12 +209,21 @@ uint64_t light_mesh_key(const Scene& scene, const Lattice& lattice, std::string_
     if (with_eta) h.value(scene.materials[index].eta);
   };
   h.value(uint64_t(scene.lights.size()));
-  for (const PointLight& l : scene.lights) h.value(l.position);
+  for (const PointLight& l : scene.lights) {
+    h.value(l.position);
+    // Refracted values weigh a path's focusing against the light's own falloff (physical weight).
+    if (with_eta) h.value(uint8_t(l.falloff));
+  }
   auto geometry = [&](const TriangleMesh& m) {
     h.value(uint64_t(m.vertex_count()));
     h.bytes(m.positions().data(), m.positions().size_bytes());
     h.value(uint64_t(m.indices.size()));
     h.bytes(m.indices.data(), m.indices.size() * sizeof(uint32_t));
+    // A smooth mesh refracts by its interpolated normals; straight transmittance ignores them.
+    if (with_eta) {
+      h.value(uint64_t(m.normals.size()));
+      h.bytes(m.normals.data(), m.normals.size() * sizeof(float));
+    }
   };
   h.value(uint64_t(scene.meshes.size()));
   for (const TriangleMesh& m : scene.meshes) {

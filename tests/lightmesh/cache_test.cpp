@@ -6,6 +6,7 @@
 #include <iterator>
 
 #include "accel/ray_tracer.h"
+#include "core/shapes.h"
 #include "lightmesh/light_mesh_cache.h"
 #include "tests/lightmesh/test_scenes.h"
 
@@ -134,6 +135,23 @@ TEST_F(Cache, RoundTripKeepsChannels) {
   EXPECT_TRUE(mesh.data().scale == back->data().scale);
   // The straight and refracted sources do not share a key.
   EXPECT_NE(k, key());
+}
+
+// Refracted values also depend on each light's falloff (the physical weight's focusing is
+// relative to it) and on a smooth mesh's normals: a cache made before either changed is stale.
+TEST_F(Cache, RefractedKeyCoversFalloffAndNormals) {
+  scene.meshes.push_back(make_uv_sphere({0, 3, 0}, 0.5, 8, 4));
+  const std::string refracted = "refracted/physical";
+  const uint64_t base = light_mesh_key(scene, settings, refracted);
+  const uint64_t straight = key();
+  scene.lights[0].falloff = Falloff::None;
+  EXPECT_NE(light_mesh_key(scene, settings, refracted), base);
+  EXPECT_EQ(key(), straight);  // transmittance does not depend on it
+  scene.lights[0].falloff = Falloff::InverseSquare;
+  ASSERT_EQ(light_mesh_key(scene, settings, refracted), base);
+  scene.meshes.back().normals[4] += 1e-3f;
+  EXPECT_NE(light_mesh_key(scene, settings, refracted), base);
+  EXPECT_EQ(key(), straight);
 }
 
 TEST_F(Cache, KeyCoversEverythingTheValuesDependOn) {

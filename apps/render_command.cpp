@@ -4,7 +4,9 @@
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -88,6 +90,25 @@ std::vector<std::string> overrides_from(const RenderArgs& args) {
   return overrides;
 }
 
+// Creates the file's folder and proves the file can be written, leaving no file behind that was
+// not there. Throws IoError naming the file and the reason.
+void check_writable(const std::string& file) {
+  namespace fs = std::filesystem;
+  const fs::path path(file);
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw IoError("cannot write '" + file + "': it is a directory");
+  if (!path.parent_path().empty()) {
+    fs::create_directories(path.parent_path(), ec);
+    if (ec) throw IoError("cannot create the folder of '" + file + "': " + ec.message());
+  }
+  const bool existed = fs::exists(path, ec);
+  errno = 0;
+  std::FILE* probe = std::fopen(file.c_str(), "ab");
+  if (!probe) throw IoError("cannot write '" + file + "': " + std::strerror(errno));
+  std::fclose(probe);
+  if (!existed) fs::remove(path, ec);
+}
+
 std::string default_output(const Scene& scene) {
   return (std::filesystem::path("out") /
           (scene.name + "_" + std::string(to_string(scene.integrator.method)) + ".exr"))
@@ -124,6 +145,21 @@ void run_render(const RenderArgs& args) {
   const Scene scene = load_scene(args.scene_path, load_options);
   const double parse_s = timer.seconds();
 
+  // Everything that can fail after the render is checked before it: a long render must not end
+  // in "cannot write".
+  const std::string output = args.output.empty() ? default_output(scene) : args.output;
+  const std::string preview = preview_path_for(output);
+  for (const std::string& file : {output, preview, args.stats_json})
+    if (!file.empty()) check_writable(file);
+  std::optional<Image> reference;
+  if (!args.reference.empty()) {
+    reference = read_exr(args.reference);
+    if (reference->width() != scene.camera.width || reference->height() != scene.camera.height)
+      throw UsageError(fmt::format("--reference '{}' is {}x{}, the render {}x{}",
+                                   args.reference, reference->width(), reference->height(),
+                                   scene.camera.width, scene.camera.height));
+  }
+
   RenderJobResult result = run_render_job(scene, scene.integrator, job);
   Stats& stats = result.stats;
   Stats& phases = stats.section("phases");
@@ -131,7 +167,7 @@ void run_render(const RenderArgs& args) {
 
   if (!args.reference.empty()) {
     // The error of this render against a reference render (normally RRTA of the same scene).
-    const ImageComparison error = compare_images(result.image, read_exr(args.reference));
+    const ImageComparison error = compare_images(result.image, *reference);
     Stats& section = stats.section("error");
     section.set("reference", args.reference);
     section.set("rmse", error.rmse);
@@ -142,13 +178,9 @@ void run_render(const RenderArgs& args) {
     result.metadata.set("psnr_db", error.psnr);
   }
 
-  const std::string output = args.output.empty() ? default_output(scene) : args.output;
-  const std::filesystem::path out_dir = std::filesystem::path(output).parent_path();
-  if (!out_dir.empty()) std::filesystem::create_directories(out_dir);
   timer.reset();
   result.metadata.set("parse_s", parse_s);
   write_exr(output, result.image, result.metadata);
-  const std::string preview = preview_path_for(output);
   write_png_preview(preview, result.image);
   phases.set("write_s", timer.seconds());
   phases.set("total_s", total_timer.seconds());

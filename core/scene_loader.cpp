@@ -295,9 +295,17 @@ Scene parse_scene(const std::string& json_text, const std::string& file_name,
 Scene load_scene(const std::string& path, const SceneLoadOptions& options) {
   std::string ext = fs::path(path).extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  // A device or a pipe is no scene: /dev/zero would be read until memory runs out.
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (fs::exists(status) && !fs::is_regular_file(status))
+    throw IoError("scene file '" + path + "' is not a regular file" +
+                  (fs::is_directory(status) ? " (a directory)" : ""));
   if (ext == ".obj") return load_obj_scene(path, options);
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError("cannot open scene file '" + path + "'");
+  if (!in)
+    throw IoError("cannot open scene file '" + path + "'" +
+                  (fs::exists(status) ? "" : ": no such file"));
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw IoError("cannot read scene file '" + path + "'");

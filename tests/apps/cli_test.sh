@@ -94,6 +94,15 @@ expect_error "unknown method" "unknown method 'magic'" -- "$LMM" render "$scenes
 expect_error "bad --res" "--res" -- "$LMM" render "$scenes/paper/spheres.json" --res 10by10 -q
 expect_error "--res beyond int is not wrapped" "resolution" -- "$LMM" render "$scenes/paper/spheres.json" --res 4294967360x48 -q
 
+# 6b. What can fail after a render fails before it, naming the file; a device is no scene.
+touch not_a_folder
+expect_error "unwritable output" "cannot create the folder of 'not_a_folder/x\.exr'" -- "$LMM" render "$scenes/paper/spheres.json" --res 8x6 -o not_a_folder/x.exr -q
+expect_error "unwritable stats" "cannot .*not_a_folder/s\.json" -- "$LMM" render "$scenes/paper/spheres.json" --res 8x6 -o out/ok.exr --stats-json not_a_folder/s.json -q
+[ ! -e out/ok.exr ] && ok "no output is left by a render that failed its checks" || fail "a failed check left out/ok.exr"
+"$LMM" render "$scenes/paper/spheres.json" --res 8x6 -o out/small.exr -q
+expect_error "reference of another size" "--reference 'out/small\.exr' is 8x6, the render 16x12" -- "$LMM" render "$scenes/paper/spheres.json" --res 16x12 -o out/r16.exr --reference out/small.exr -q
+expect_error "a device is no scene" "'/dev/zero' is not a regular file" -- "$LMM" render /dev/zero -q
+
 # 7. LMM renders with soft shadows, reports its error against RRTA, and reuses a light-mesh cache.
 "$LMM" render "$scenes/paper/spheres.json" --method lmm --step 0.15 -o out/l1.exr --res 160x120 -q \
   --light-mesh-cache out/mesh.cache --stats-json l1.json --reference out/a.exr

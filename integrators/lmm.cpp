@@ -77,9 +77,14 @@ class LmmIntegrator final : public Integrator {
     const bool computed = !load.from_cache;
     std::string cache_state = "off";
     if (!cache.empty())
-      cache_state = computed ? "recomputed (" + load.note + ")" : "hit";
+      cache_state = computed ? "recomputed (" + load.note +
+                                   (load.write_error.empty() ? "" : "; not written") + ")"
+                             : "hit";
     // A missing cache file is the normal first run; anything else deserves a word.
     if (!load.note.empty() && cache_existed) warn(context_.warn, load.note + "; recomputed");
+    // The render goes on without the file, but the user asked for it: always say so.
+    if (!load.write_error.empty())
+      warn(context_.warn, "the light mesh was not cached: " + load.write_error);
     mesh_.emplace(std::move(load.mesh));
     lighting_ = std::make_unique<LightMeshLighting>(scene_, tracer_, *mesh_, paths_.get(),
                                                     settings_.caustic_weight);
@@ -132,7 +137,7 @@ class LmmIntegrator final : public Integrator {
     if (!view_points) {
       LightMeshData d = LightMesh::find_points(scene_, lattice_);
       compute_light_mesh_values(d, source);
-      return {LightMesh(std::move(d)), false, ""};
+      return {LightMesh(std::move(d)), false, "", ""};
     }
     // Which lights a point's shaded points weigh is known only for formula (5) as written: the
     // refracted channels are seen along other directions.
@@ -151,7 +156,7 @@ class LmmIntegrator final : public Integrator {
     section.set("rays", pass.counters.rays_traced());
     section.set("shading_points", used.recorded);
     compute_light_mesh_values(d, source, &mask);
-    return {LightMesh(std::move(d)), false, ""};
+    return {LightMesh(std::move(d)), false, "", ""};
   }
 
   const Scene& scene_;

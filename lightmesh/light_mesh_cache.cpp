@@ -333,16 +333,16 @@ std::optional<LightMesh> read_light_mesh_cache(const std::string& path, uint64_t
 
 LightMeshLoad load_or_build_light_mesh(const Scene& scene, const Lattice& lattice,
                                        const LatticeValueSource& source, const std::string& path) {
-  if (path.empty()) return {LightMesh::build(scene, lattice, source), false, ""};
+  if (path.empty()) return {LightMesh::build(scene, lattice, source), false, "", ""};
   const uint64_t key = light_mesh_key(scene, lattice, source.mode());
   std::string why;
   if (std::optional<LightMesh> cached = read_light_mesh_cache(path, key, &why))
-    return {std::move(*cached), true, ""};
-  LightMeshLoad load{LightMesh::build(scene, lattice, source), false, why};
+    return {std::move(*cached), true, "", ""};
+  LightMeshLoad load{LightMesh::build(scene, lattice, source), false, why, ""};
   try {
     write_light_mesh_cache(path, load.mesh, key);
   } catch (const IoError& e) {
-    load.note += (load.note.empty() ? "" : "; ") + std::string(e.what());
+    load.write_error = e.what();
   }
   return load;
 }

@@ -50,7 +50,8 @@ std::optional<LightMesh> read_light_mesh_cache(const std::string& path, uint64_t
 struct LightMeshLoad {
   LightMesh mesh;
   bool from_cache = false;
-  std::string note;  // why the cache was not used or not written; empty when all went well
+  std::string note;         // why the cache was not used; empty when it was, or was absent
+  std::string write_error;  // why the recomputed mesh could not be written; empty when it was
 };
 LightMeshLoad load_or_build_light_mesh(const Scene& scene, const Lattice& lattice,
                                        const LatticeValueSource& source, const std::string& path);

@@ -127,6 +127,14 @@ else
 fi
 expect_error "radius factor below sqrt(3)/2" "radius_factor|radius factor" -- "$LMM" render "$scenes/paper/spheres.json" --method lmm --radius-factor 0.5 -q
 
+warned=$("$LMM" render "$scenes/paper/spheres.json" --method lmm --step 0.3 --res 16x12 -o out/nc.exr \
+  --light-mesh-cache not_a_folder/mesh.lmc 2>&1 >/dev/null)
+if [ $? -eq 0 ] && printf '%s' "$warned" | grep -q "warning: the light mesh was not cached: .*not_a_folder/mesh.lmc"; then
+  ok "a cache that cannot be written is a warning on stderr, and the render goes on"
+else
+  fail "unwritable cache: $warned"
+fi
+
 # 8. Refracted shadow paths: both methods, the path statistics, and bad values.
 "$LMM" render "$scenes/paper/spheres.json" --shadows refracted -o out/r1.exr --res 80x60 -q \
   --stats-json r1.json

@@ -286,11 +286,13 @@ TEST_F(Cache, LoadOrBuildUsesAValidCacheAndRebuildsOtherwise) {
   EXPECT_TRUE(load_or_build_light_mesh(scene, lattice, source, path).from_cache);
   // No path: no cache at all.
   EXPECT_FALSE(load_or_build_light_mesh(scene, lattice, source, "").from_cache);
-  // An unwritable path still gives the mesh, with a note.
+  // An unwritable path still gives the mesh, with the reason apart from the reading's (the
+  // integrator warns of it even where no cache existed before).
   const LightMeshLoad unwritable =
       load_or_build_light_mesh(scene, lattice, source, (dir / "no" / "x.lmc").string());
   EXPECT_EQ(unwritable.mesh.point_count(), first.mesh.point_count());
-  EXPECT_NE(unwritable.note.find("cannot write"), std::string::npos) << unwritable.note;
+  EXPECT_NE(unwritable.write_error.find("cannot write"), std::string::npos)
+      << unwritable.write_error;
 }
 
 }  // namespace

@@ -18,11 +18,11 @@
 #include "apps/cli_options.h"
 #include "apps/commands.h"
 #include "core/error.h"
+#include "core/image_compare.h"
 #include "core/image_io.h"
+#include "core/json.h"
 #include "core/scene_loader.h"
 #include "core/stats.h"
-#include "core/image_compare.h"
-#include "core/json.h"
 #include "integrators/render_job.h"
 
 namespace lmm {
@@ -130,17 +130,23 @@ void run_render(const RenderArgs& args) {
   };
   job.accel.threads = args.threads;
   for (const std::string& name : args.aovs) switch (kAovNames.parse(name)) {
-      case Aov::Depth: job.tiles.aov_depth = true; break;
-      case Aov::Normal: job.tiles.aov_normal = true; break;
-      case Aov::ShadowRays: job.tiles.aov_shadow_rays = true; break;
+      case Aov::Depth:
+        job.tiles.aov_depth = true;
+        break;
+      case Aov::Normal:
+        job.tiles.aov_normal = true;
+        break;
+      case Aov::ShadowRays:
+        job.tiles.aov_shadow_rays = true;
+        break;
     }
 
   Timer timer;
   SceneLoadOptions load_options;
   load_options.overrides = overrides_from(args);
   load_options.on_warning = [&](const SourceLocation& where, const std::string& message) {
-    if (!args.quiet) std::fprintf(stderr, "%s: warning: %s\n", where.to_string().c_str(),
-                                  message.c_str());
+    if (!args.quiet)
+      std::fprintf(stderr, "%s: warning: %s\n", where.to_string().c_str(), message.c_str());
   };
   const Scene scene = load_scene(args.scene_path, load_options);
   const double parse_s = timer.seconds();
@@ -155,9 +161,9 @@ void run_render(const RenderArgs& args) {
   if (!args.reference.empty()) {
     reference = read_exr(args.reference);
     if (reference->width() != scene.camera.width || reference->height() != scene.camera.height)
-      throw UsageError(fmt::format("--reference '{}' is {}x{}, the render {}x{}",
-                                   args.reference, reference->width(), reference->height(),
-                                   scene.camera.width, scene.camera.height));
+      throw UsageError(fmt::format("--reference '{}' is {}x{}, the render {}x{}", args.reference,
+                                   reference->width(), reference->height(), scene.camera.width,
+                                   scene.camera.height));
   }
 
   RenderJobResult result = run_render_job(scene, scene.integrator, job);
@@ -197,8 +203,7 @@ CLI::App* add_render_command(CLI::App& root) {
   auto args = std::make_shared<RenderArgs>();
   CLI::App* cmd = root.add_subcommand(
       "render", "Render a scene (.json scene file or an .obj model) to an EXR and a PNG preview");
-  cmd->add_option("scene", args->scene_path, "Scene file (.json) or OBJ model (.obj)")
-      ->required();
+  cmd->add_option("scene", args->scene_path, "Scene file (.json) or OBJ model (.obj)")->required();
   cmd->add_option("-o,--output", args->output,
                   "Output EXR path; the PNG preview is written beside it "
                   "(default: out/<scene>_<method>.exr)");
@@ -229,13 +234,15 @@ CLI::App* add_render_command(CLI::App& root) {
   cmd->add_option("--threads", args->threads, "Worker threads (default: all cores)")
       ->check(non_negative_number());
   cmd->add_option("--stats-json", args->stats_json, "Write the run summary as JSON to this file");
-  cmd->add_option("-D,--define", args->defines,
-                  "Override a scene value by its dotted path, e.g. -D lights.0.intensity=[50,50,50]");
+  cmd->add_option(
+      "-D,--define", args->defines,
+      "Override a scene value by its dotted path, e.g. -D lights.0.intensity=[50,50,50]");
   cmd->add_option("--aov", args->aovs, "Extra EXR channels: depth, normal, shadow_rays")
       ->delimiter(',');
   cmd->add_option("--step", args->step, "Light-mesh lattice step h (LMM; default 0.15)");
-  cmd->add_option("--radius-factor", args->radius_factor,
-                  "Interpolation radius factor kl, r = kl*h (LMM; at least sqrt(3)/2, default 1.5)");
+  cmd->add_option(
+      "--radius-factor", args->radius_factor,
+      "Interpolation radius factor kl, r = kl*h (LMM; at least sqrt(3)/2, default 1.5)");
   cmd->add_option("--light-mesh-cache", args->light_mesh_cache,
                   "Read the preprocessed light mesh from this file when it matches, else write it");
   cmd->add_option("--lattice-points", args->lattice_points,
@@ -243,8 +250,9 @@ CLI::App* add_render_command(CLI::App& root) {
                   "first pass finds them; the image is the same), every point near a surface "
                   "(all; always so with --light-mesh-cache), or view where it saves time (auto, "
                   "the default)");
-  cmd->add_option("--reference", args->reference,
-                  "Reference EXR (e.g. the RRTA render): report RMSE, PSNR and max error against it")
+  cmd->add_option(
+         "--reference", args->reference,
+         "Reference EXR (e.g. the RRTA render): report RMSE, PSNR and max error against it")
       ->check(CLI::ExistingFile);
   cmd->add_flag("--no-progress", args->no_progress, "No progress line on stderr");
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");

@@ -126,8 +126,7 @@ Image difference_heat_map(const Image& a, const Image& b, double full_scale) {
   for (int y = 0; y < a.height(); ++y)
     for (int x = 0; x < a.width(); ++x) {
       const Rgb d = a.rgb(x, y) - b.rgb(x, y);
-      const double lum =
-          0.2126 * std::abs(d.r) + 0.7152 * std::abs(d.g) + 0.0722 * std::abs(d.b);
+      const double lum = 0.2126 * std::abs(d.r) + 0.7152 * std::abs(d.g) + 0.0722 * std::abs(d.b);
       map.set_rgb(x, y, heat_map_colour(std::isfinite(lum) ? lum / full_scale : 1.0));
     }
   return map;

@@ -6,11 +6,11 @@
 #include "core/error.h"
 #include "core/stats.h"
 #include "integrators/light_path_setup.h"
+#include "integrators/refracted_path_source.h"
 #include "integrators/tile_renderer.h"
 #include "lightmesh/lattice_use.h"
-#include "lightmesh/needed_points.h"
 #include "lightmesh/light_mesh_cache.h"
-#include "integrators/refracted_path_source.h"
+#include "lightmesh/needed_points.h"
 #include "lightmesh/value_source.h"
 
 namespace lmm {
@@ -37,7 +37,10 @@ class LmmIntegrator final : public Integrator {
  public:
   LmmIntegrator(const Scene& scene, const RayTracer& tracer, const IntegratorSettings& settings,
                 const IntegratorContext& context)
-      : scene_(scene), tracer_(tracer), settings_(settings), context_(context),
+      : scene_(scene),
+        tracer_(tracer),
+        settings_(settings),
+        context_(context),
         lattice_(Lattice::from_settings(settings.light_mesh)) {}
 
   std::string name() const override { return "lmm"; }
@@ -71,9 +74,8 @@ class LmmIntegrator final : public Integrator {
     const bool cache_existed = !cache.empty() && std::filesystem::exists(cache);
     // A cache serves other views too, so it always holds every point.
     bool view_points = false;
-    LightMeshLoad load =
-        cache.empty() ? build_without_cache(source, stats, view_points)
-                      : load_or_build_light_mesh(scene_, lattice_, source, cache);
+    LightMeshLoad load = cache.empty() ? build_without_cache(source, stats, view_points)
+                                       : load_or_build_light_mesh(scene_, lattice_, source, cache);
     const bool computed = !load.from_cache;
     std::string cache_state = "off";
     if (!cache.empty())
@@ -174,7 +176,10 @@ class LmmIntegrator final : public Integrator {
 LightMeshLighting::LightMeshLighting(const Scene& scene, const RayTracer& tracer,
                                      const LightMesh& mesh, const LightPathFinder* paths,
                                      CausticWeight weight)
-    : scene_(scene), tracer_(tracer), mesh_(mesh), fallback_(scene, tracer, paths, weight),
+    : scene_(scene),
+      tracer_(tracer),
+      mesh_(mesh),
+      fallback_(scene, tracer, paths, weight),
       lights_(scene.lights) {}
 
 Rgb LightMeshLighting::shade(const ShadingPoint& sp, RenderCounters& counters) const {

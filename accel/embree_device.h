@@ -205,8 +205,29 @@ void sphere_occluded(const RTCOccludedFunctionNArguments* args);
 // A ray for the open segment: direction to - from, so t is the fraction of the segment. A segment
 // whose float direction vanishes gets an empty interval: Embree skips it, and it reads as
 // unoccluded (tfar stays >= 0).
+// Embree asserts (and aborts the process, in Debian's build) on a ray whose origin or direction
+// exceeds FLT_LARGE (about 1.8e18) or is not finite. The loader keeps scenes within
+// kMaxCoordinate; this keeps every ray lmm builds within Embree's range, whatever made it.
+inline constexpr double kMaxEmbreeCoordinate = 1e18;
+inline bool embree_can_trace(const Vec3& origin, const Vec3& direction) {
+  auto in = [](const Vec3& v) {
+    return std::abs(v.x) <= kMaxEmbreeCoordinate && std::abs(v.y) <= kMaxEmbreeCoordinate &&
+           std::abs(v.z) <= kMaxEmbreeCoordinate;  // false for NaN
+  };
+  return in(origin) && in(direction);
+}
+
+// A segment Embree cannot take (see above) becomes an empty interval at the origin, as a
+// zero-length one does: nothing on it is reported.
 inline RTCRay segment_ray(const Segment& s, uint32_t id) {
   RTCRay r;
+  if (!embree_can_trace(s.from, s.to - s.from)) {
+    r = {};
+    r.tnear = 1.0f;
+    r.mask = std::numeric_limits<uint32_t>::max();
+    r.id = id;
+    return r;
+  }
   r.org_x = float(s.from.x);
   r.org_y = float(s.from.y);
   r.org_z = float(s.from.z);

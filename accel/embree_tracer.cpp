@@ -250,11 +250,10 @@ class EmbreeTracer final : public RayTracer {
   }
 
  private:
-  // The float query of a closest-hit ray; false for a ray that cannot hit anything (non-finite,
-  // no direction, empty interval).
+  // The float query of a closest-hit ray; false for a ray that cannot hit anything (non-finite
+  // or beyond Embree's range, no direction, empty interval).
   static bool closest_hit_query(const Ray& ray, RTCRayHit& rh) {
-    if (!is_finite(ray.origin) || !is_finite(ray.direction) || ray.direction == Vec3{})
-      return false;
+    if (!embree_can_trace(ray.origin, ray.direction) || ray.direction == Vec3{}) return false;
     rh.ray.org_x = float(ray.origin.x);
     rh.ray.org_y = float(ray.origin.y);
     rh.ray.org_z = float(ray.origin.z);

@@ -148,6 +148,8 @@ const LoadedPrototypes& prototypes_of(const MeshFile& f, ShapeContext& context, 
   loaded.missing_material_libraries = std::move(model.missing_material_libraries);
   for (TriangleMesh& mesh : model.meshes) {
     if (mesh.triangle_count() == 0) continue;
+    // In object space: a NaN here would vanish from the bounds the placements are checked by.
+    check_finite(mesh, *f.file_value, "mesh " + json_quote(f.file));
     loaded.file_material.push_back(mesh.material);
     mesh.material = 0;  // unused: each instance has its own
     scene.prototypes.push_back(std::move(mesh));
@@ -176,9 +178,8 @@ Transform read_placement(const JsonValue& steps, const Transform& outer,
                  corner & 2 ? object_bounds.hi.y : object_bounds.lo.y,
                  corner & 4 ? object_bounds.hi.z : object_bounds.lo.z};
     const Vec3 q = t.point(p);
-    for (int k = 0; k < 3; ++k)
-      if (!in_float_range(q[k]))
-        fail(steps, "the transform moves the mesh out of single-precision range");
+    if (!in_scene_range(q))
+      fail(steps, "the transform moves the mesh beyond the tracer's range |x| <= 1e15");
   }
   return t;
 }

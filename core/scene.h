@@ -3,6 +3,7 @@
 // geometry in a backend-neutral form (triangle meshes, instances of shared meshes, and analytic
 // spheres). Boxes and quads are triangle meshes by the time a Scene exists.
 
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -185,6 +186,20 @@ class SceneTriangles {
   std::vector<size_t> first_;  // first global index of each mesh, then of each instance
   size_t count_ = 0;
 };
+
+// The largest coordinate magnitude a scene may hold. Embree's float rays abort the process (a
+// validity assertion) past about 1.8e18 in origin and direction; 1e15 leaves room for the sums
+// and products of ray setup. The loader refuses positions and radii beyond it, and accel/
+// traces no ray beyond it.
+inline constexpr double kMaxCoordinate = 1e15;
+inline bool in_scene_range(double v) { return std::abs(v) <= kMaxCoordinate; }  // false for NaN
+inline bool in_scene_range(const Vec3& p) {
+  return in_scene_range(p.x) && in_scene_range(p.y) && in_scene_range(p.z);
+}
+
+// Refraction indices the tracer is meant for: far beyond every real material, short of values
+// whose Snell ratios overflow float (an eta of 1e34 reached Embree as an infinite direction).
+inline constexpr double kMinEta = 1e-3, kMaxEta = 1e3;
 
 // Relative distance a spawned ray origin is moved off its surface, times SurfacePoint::error_scale.
 // 16 float ulps: above the rounding of Embree's float intersection and of the barycentric hit

@@ -69,6 +69,14 @@ Enum optional_enum(const JsonObjectReader& reader, std::string_view key, Enum fa
   return v ? read_enum(*v, key, names) : fallback;
 }
 
+// A position the tracer can take: finite and within kMaxCoordinate.
+Vec3 scene_point(const JsonValue& value, std::string_view name) {
+  const Vec3 p = json_vec3(value, name);
+  if (!in_scene_range(p))
+    fail(value, quote_name(name) + " " + value.dump() + " is beyond the tracer's range (|x| <= 1e15)");
+  return p;
+}
+
 const auto kNonNegative = [](double v) { return v >= 0.0; };
 const auto kPositive = [](double v) { return v > 0.0; };
 
@@ -103,8 +111,8 @@ Camera read_camera(const JsonValue& value) {
   Camera camera;
   const JsonValue& eye = reader.require("eye");
   const JsonValue& look_at = reader.require("look_at");
-  camera.eye = json_vec3(eye, "eye");
-  camera.look_at = json_vec3(look_at, "look_at");
+  camera.eye = scene_point(eye, "eye");
+  camera.look_at = scene_point(look_at, "look_at");
   const JsonValue* up = reader.find("up");
   if (up) camera.up = json_vec3(*up, "up");
   camera.vertical_fov_degrees = optional_number(
@@ -141,7 +149,7 @@ Camera read_camera(const JsonValue& value) {
 PointLight read_light(const JsonValue& value) {
   const JsonObjectReader reader(value, "light", {"position", "intensity", "falloff"});
   PointLight light;
-  light.position = json_vec3(reader.require("position"), "position");
+  light.position = scene_point(reader.require("position"), "position");
   if (const JsonValue* intensity = reader.find("intensity")) {
     if (intensity->is_number())
       light.intensity = Rgb(checked_number(*intensity, "intensity", kNonNegative, "must be >= 0"));
@@ -168,7 +176,9 @@ Material read_material(const JsonMember& member) {
   m.kr = optional_number(reader, "kr", m.kr, kNonNegative, "must be >= 0");
   m.kt = optional_number(
       reader, "kt", m.kt, [](double v) { return v >= 0.0 && v <= 1.0; }, "must be in [0, 1]");
-  m.eta = optional_number(reader, "eta", m.eta, kPositive, "must be > 0");
+  m.eta = optional_number(
+      reader, "eta", m.eta, [](double v) { return v >= kMinEta && v <= kMaxEta; },
+      "must be in [0.001, 1000]");
   return m;
 }
 

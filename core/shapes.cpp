@@ -144,10 +144,14 @@ Transform optional_transform(const JsonObjectReader& reader) {
 
 void check_finite(const TriangleMesh& mesh, const JsonValue& at, const std::string& what) {
   const std::span<const float> positions = mesh.positions();
-  for (size_t i = 0; i < positions.size(); ++i)
+  for (size_t i = 0; i < positions.size(); ++i) {
     if (!std::isfinite(positions[i]))
       fail(at, what + " has a non-finite vertex position (vertex " + std::to_string(i / 3) +
                    "; check the transform)");
+    if (!in_scene_range(double(positions[i])))
+      fail(at, what + " has a vertex beyond the tracer's range |x| <= 1e15 (vertex " +
+                   std::to_string(i / 3) + ", coordinate " + std::to_string(positions[i]) + ")");
+  }
 }
 
 }  // namespace shape_reading
@@ -160,10 +164,20 @@ constexpr std::string_view kShapeTypes[] = {"sphere", "box", "quad", "mesh", "in
 
 void read_sphere(const JsonObjectReader& reader, ShapeContext& context, Scene& scene) {
   Sphere sphere;
-  sphere.centre = json_vec3(reader.require("centre"), "centre");
+  const JsonValue& centre = reader.require("centre");
+  sphere.centre = json_vec3(centre, "centre");
   const JsonValue& radius = reader.require("radius");
   sphere.radius = json_number(radius, "radius");
   if (!(sphere.radius > 0.0)) fail(radius, "'radius' must be > 0, found " + radius.number_text());
+  // A sphere is traced in double but bounded in float for Embree: both must stay in range.
+  auto check_range = [&](const JsonValue& at) {
+    if (!in_scene_range(sphere.centre) || !in_scene_range(sphere.radius) ||
+        !in_scene_range(std::abs(sphere.centre.x) + sphere.radius) ||
+        !in_scene_range(std::abs(sphere.centre.y) + sphere.radius) ||
+        !in_scene_range(std::abs(sphere.centre.z) + sphere.radius))
+      fail(at, "the sphere reaches beyond the tracer's range |x| <= 1e15");
+  };
+  check_range(centre);
   sphere.material = material_index(reader.require("material"), context);
   sphere.where = reader.object().where();
   if (const JsonValue* steps = reader.find("transform")) {
@@ -178,6 +192,7 @@ void read_sphere(const JsonObjectReader& reader, ShapeContext& context, Scene& s
     sphere.radius *= *scale;
     if (!is_finite(sphere.centre) || !std::isfinite(sphere.radius))
       fail(*steps, "the transformed sphere is not finite");
+    check_range(*steps);
   }
   if (const JsonValue* tessellation = reader.find("tessellation")) {
     // A UV-sphere mesh with smooth normals instead of the analytic sphere: the same shape

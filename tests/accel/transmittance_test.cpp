@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <cmath>
 
 #include "accel/ray_tracer.h"
@@ -64,6 +66,26 @@ TEST(Transmittance, OpaqueSurfacesBlock) {
   EXPECT_EQ(tracer->transmittance(Segment{{0, 3, 3}, {0, 3, 9}}), 0.0);  // opaque sphere
   EXPECT_DOUBLE_EQ(tracer->transmittance(Segment{{0, 0, 0}, {0, 0, 1.5}}), 0.5);
   EXPECT_TRUE(tracer->occluded(kAxis));
+}
+
+// Rays beyond Embree's float range once aborted the process in its validity assertion: now a
+// ray the tracer cannot represent reports nothing, single or batched, and in-range rays beside
+// it are answered as before.
+TEST(Transmittance, RaysBeyondEmbreesRangeReportNothingInsteadOfAborting) {
+  Scene scene;
+  const uint32_t stone = add_material(scene, 0.0);
+  wall(scene, 1, stone);
+  const auto tracer = make_embree_tracer(scene);
+  const double far = 1e30, nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(tracer->intersect(Ray{{0, 0, -far}, {0, 0, 1}}).hit);
+  EXPECT_FALSE(tracer->intersect(Ray{{0, 0, 0}, {0, 0, nan}}).hit);
+  EXPECT_FALSE(tracer->occluded(Segment{{0, 0, -far}, {0, 0, far}}));
+  const std::vector<Segment> segments(20, Segment{{0, 0, -far}, {0, 0, far}});
+  std::vector<Segment> mixed = segments;
+  mixed[7] = kAxis;
+  std::vector<float> out(mixed.size());
+  tracer->transmittance(mixed, out);
+  for (size_t i = 0; i < out.size(); ++i) EXPECT_EQ(out[i], i == 7 ? 0.0f : 1.0f) << i;
 }
 
 TEST(Transmittance, OccludedCountsEverySurface) {

@@ -106,7 +106,7 @@ TEST(Instances, ErrorsPointAtTheOffendingValue) {
   error(R"("material": "white", "transforms": [[], [{"translate": [0, 1e39, 0]}]])",
         "the transform is not finite in single precision", "[{\"translate\"");
   error(R"("material": "white", "transforms": [[{"scale": [3e38, 1e-38, 1]}, {"translate": [2e38, 0, 0]}]])",
-        "moves the mesh out of single-precision range", "[{\"scale\": [3e38");
+        "moves the mesh beyond the tracer's range |x| <= 1e15", "[{\"scale\": [3e38");
   error(R"("material": "white", "transforms": [{"translate": [1, 0, 0]}])",
         "expected an array for 'transform'", "{\"translate\"");
   expect_error(one_shape(R"({"type": "instances", "file": "none.ply", "material": "white",

@@ -147,7 +147,8 @@ TEST(SceneLoader, MaterialErrors) {
   expect_error(material(R"("kr": -1)"), "'kr' must be >= 0, found -1", "-1");
   expect_error(material(R"("kt": -0.1)"), "'kt' must be in [0, 1], found -0.1", "-0.1");
   expect_error(material(R"("kt": 1.5)"), "'kt' must be in [0, 1], found 1.5", "1.5");
-  expect_error(material(R"("eta": 0)"), "'eta' must be > 0, found 0", "0}");
+  expect_error(material(R"("eta": 0)"), "'eta' must be in [0.001, 1000], found 0", "0}");
+  expect_error(material(R"("eta": 1e34)"), "'eta' must be in [0.001, 1000], found 1e34", "1e34");
   expect_error(material(R"("exponent": -3)"), "'exponent' must be > 0, found -3", "-3");
   expect_error(material(R"("colour": [1, -0.5, 1])"), "'colour[1]' must be >= 0, found -0.5",
                "-0.5");
@@ -228,6 +229,27 @@ TEST(SceneLoader, LightRenderAndLightMeshErrors) {
 
 // The "integrator" block describes the whole render; every value is read, and a flag is an
 // override of the same value (apps/render_command.cpp), so both meet the same checks.
+// Finite but huge values reached Embree, whose float ray-validity assertion aborted the process:
+// the loader refuses them where they are written.
+TEST(SceneLoader, PositionsBeyondTheTracersRangeAreLocatedErrors) {
+  expect_error(R"({"format": 1, "camera": {"eye": [0, 0, -2e18], "look_at": [0, 0, 0]}})",
+               "'eye' [0, 0, -2e18] is beyond the tracer's range (|x| <= 1e15)", "[0, 0, -2e18]");
+  expect_error(scene_with(R"("lights": [{"position": [1e16, 0, 0]}])"),
+               "'position' [1e16, 0, 0] is beyond the tracer's range", "[1e16");
+  expect_error(scene_with(kWhite + std::string(R"(
+"shapes": [{"type": "sphere", "centre": [0, 1e19, 0], "radius": 1, "material": "white"}])")),
+               "the sphere reaches beyond the tracer's range", "[0, 1e19");
+  expect_error(scene_with(kWhite + std::string(R"(
+"shapes": [{"type": "sphere", "centre": [0, 0, 0], "radius": 1e39, "material": "white"}])")),
+               "the sphere reaches beyond the tracer's range", "[0, 0, 0], \"radius\": 1e39");
+  expect_error(scene_with(kWhite + std::string(R"(
+"shapes": [{"type": "box", "min": [0, 0, 0], "max": [1, 1, 1], "material": "white",
+            "transform": [{"translate": [3e15, 0, 0]}]}])")),
+               "the box has a vertex beyond the tracer's range", "{\"type\": \"box\"");
+  // The largest scene that fits still loads.
+  EXPECT_NO_THROW(parse(R"({"format": 1, "camera": {"eye": [0, 0, -1e15], "look_at": [0, 0, 0]}})"));
+}
+
 TEST(SceneLoader, IntegratorBlockDescribesTheRender) {
   const Scene plain = parse(scene_with(R"("name": "plain")"));
   EXPECT_EQ(plain.integrator.method, RenderMethod::Rrta);

@@ -6,8 +6,12 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <sstream>
+#include <string_view>
 #include <unordered_map>
 
 #include "core/mesh_io.h"
@@ -170,9 +174,44 @@ Bounds3 ObjModel::bounds() const {
   return b;
 }
 
+namespace {
+
+// tinyobjloader reads "nan" and "inf" coordinates as 0 without a word: a vertex that is not a
+// number must be an error at its place, as it is in PLY files.
+void check_finite_coordinates(const std::string& text, const std::string& path) {
+  int line = 1;
+  for (size_t start = 0; start < text.size(); ++line) {
+    size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    const std::string_view row(text.data() + start, end - start);
+    const bool vertex_row = row.size() > 2 && row[0] == 'v' &&
+                            (row[1] == ' ' || row[1] == '\t' || (row[1] == 'n' && row.size() > 3));
+    if (vertex_row) {
+      for (size_t i = row.find_first_of(" \t"); i < row.size();) {
+        const size_t token = row.find_first_not_of(" \t\r", i);
+        if (token == std::string_view::npos) break;
+        const size_t token_end = std::min(row.find_first_of(" \t\r", token), row.size());
+        const std::string word(row.substr(token, token_end - token));
+        char* parsed_end = nullptr;
+        const double v = std::strtod(word.c_str(), &parsed_end);
+        if (parsed_end != word.c_str() && !std::isfinite(v))
+          throw SceneError({path, line, int(token) + 1},
+                           "vertex coordinate '" + word + "' is not a finite number");
+        i = token_end;
+      }
+    }
+    start = end + 1;
+  }
+}
+
+}  // namespace
+
 ObjModel load_obj(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw SceneError({path, 0, 0}, "cannot open OBJ file");
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw SceneError({path, 0, 0}, "cannot open OBJ file");
+  std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  check_finite_coordinates(text, path);
+  std::istringstream in(std::move(text));
   MtlReader mtl(std::filesystem::path(path).parent_path());
   tinyobj::attrib_t attrib;
   std::vector<tinyobj::shape_t> shapes;

@@ -245,6 +245,28 @@ TEST(ObjLoader, ErrorsNameTheObjFile) {
   EXPECT_EQ(lost.missing_material_libraries, std::vector<std::string>{"nowhere.mtl"});
 }
 
+// tinyobjloader reads these as 0; lmm names them at their place, as the PLY reader does.
+TEST(ObjLoader, NonFiniteCoordinatesAreLocatedErrors) {
+  TempDir tmp;
+  for (const char* bad : {"nan", "inf", "-Infinity"}) {
+    const std::string text = std::string("v 0 0 0\nv 1 0 0\nvn 0 0 1\nv 0 ") + bad + " 0\nf 1 2 3\n";
+    try {
+      load_obj(tmp.write("bad.obj", text));
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const SceneError& e) {
+      EXPECT_EQ(e.where().line, 4) << e.what();
+      EXPECT_EQ(e.where().column, 5) << e.what();
+      EXPECT_NE(e.message().find(std::string("'") + bad + "' is not a finite number"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  const std::string normal = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 nan 1\nf 1 2 3\n";
+  EXPECT_THROW(load_obj(tmp.write("bad_normal.obj", normal)), SceneError);
+  // Texture coordinates and names are not coordinates of the shape.
+  EXPECT_NO_THROW(load_obj(tmp.write("fine.obj", "o info\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1 2 3\n")));
+}
+
 const char* kWusonPly = "/usr/share/assimp/models/PLY/Wuson.ply";
 const char* kWusonObj = "/usr/share/assimp/models/OBJ/WusonOBJ.obj";
 

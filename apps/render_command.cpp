@@ -5,6 +5,7 @@
 #include <tbb/info.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -109,6 +110,24 @@ void check_writable(const std::string& file) {
   if (!existed) fs::remove(path, ec);
 }
 
+// Finite inputs whose products overflow (intensities near the double range) end as inf or NaN
+// pixels: an error naming the first, never a silently wrong image.
+void refuse_non_finite(const Image& image) {
+  long long count = 0;
+  int first_x = -1, first_y = -1;
+  for (int y = 0; y < image.height(); ++y)
+    for (int x = 0; x < image.width(); ++x) {
+      const Rgb c = image.rgb(x, y);
+      if (std::isfinite(c.r) && std::isfinite(c.g) && std::isfinite(c.b)) continue;
+      if (count++ == 0) first_x = x, first_y = y;
+    }
+  if (count > 0)
+    throw Error(
+        fmt::format("{} pixels are not finite (the first at ({}, {})): the scene's "
+                    "numbers overflow (intensities, distances); nothing was written",
+                    count, first_x, first_y));
+}
+
 std::string default_output(const Scene& scene) {
   return (std::filesystem::path("out") /
           (scene.name + "_" + std::string(to_string(scene.integrator.method)) + ".exr"))
@@ -167,6 +186,7 @@ void run_render(const RenderArgs& args) {
   }
 
   RenderJobResult result = run_render_job(scene, scene.integrator, job);
+  refuse_non_finite(result.image);
   Stats& stats = result.stats;
   Stats& phases = stats.section("phases");
   phases.set("parse_s", parse_s);

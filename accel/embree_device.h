@@ -202,9 +202,6 @@ void sphere_bounds(const RTCBoundsFunctionArguments* args);
 void sphere_intersect(const RTCIntersectFunctionNArguments* args);
 void sphere_occluded(const RTCOccludedFunctionNArguments* args);
 
-// A ray for the open segment: direction to - from, so t is the fraction of the segment. A segment
-// whose float direction vanishes gets an empty interval: Embree skips it, and it reads as
-// unoccluded (tfar stays >= 0).
 // Embree asserts (and aborts the process, in Debian's build) on a ray whose origin or direction
 // exceeds FLT_LARGE (about 1.8e18) or is not finite. The loader keeps scenes within
 // kMaxCoordinate; this keeps every ray lmm builds within Embree's range, whatever made it.
@@ -217,11 +214,14 @@ inline bool embree_can_trace(const Vec3& origin, const Vec3& direction) {
   return in(origin) && in(direction);
 }
 
-// A segment Embree cannot take (see above) becomes an empty interval at the origin, as a
-// zero-length one does: nothing on it is reported.
+// A ray for the open segment: direction to - from, so t is the fraction of the segment. A segment
+// whose float direction vanishes gets an empty interval: Embree skips it, and it reads as
+// unoccluded (tfar stays >= 0). A segment Embree cannot take (see above) becomes an empty
+// interval at the origin the same way: nothing on it is reported.
 inline RTCRay segment_ray(const Segment& s, uint32_t id) {
   RTCRay r;
-  if (!embree_can_trace(s.from, s.to - s.from)) {
+  const Vec3 direction = s.to - s.from;
+  if (!embree_can_trace(s.from, direction)) {
     r = {};
     r.tnear = 1.0f;
     r.mask = std::numeric_limits<uint32_t>::max();
@@ -232,9 +232,9 @@ inline RTCRay segment_ray(const Segment& s, uint32_t id) {
   r.org_y = float(s.from.y);
   r.org_z = float(s.from.z);
   r.tnear = 0.0f;
-  r.dir_x = float(s.to.x - s.from.x);
-  r.dir_y = float(s.to.y - s.from.y);
-  r.dir_z = float(s.to.z - s.from.z);
+  r.dir_x = float(direction.x);
+  r.dir_y = float(direction.y);
+  r.dir_z = float(direction.z);
   r.time = 0.0f;
   r.tfar = kSegmentTfar;
   r.mask = std::numeric_limits<uint32_t>::max();

@@ -1,12 +1,14 @@
 // PLY reader. The whole file is read in one block and parsed in memory: binary bodies are decoded
 // with memcpy per value, ascii bodies with std::from_chars, both without per-value allocation.
 
+#include <algorithm>
 #include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "core/json.h"
 #include "core/mesh_io.h"
@@ -61,6 +63,7 @@ struct PlyElement {
   size_t count = 0;
   std::vector<PlyProperty> properties;
   int line = 0;
+  int count_column = 0;
 };
 
 struct Token {
@@ -154,6 +157,7 @@ class PlyReader {
         PlyElement element;
         element.name = std::string(tokens[1].text);
         element.line = line;
+        element.count_column = tokens[2].column;
         const auto r = std::from_chars(
             tokens[2].text.data(), tokens[2].text.data() + tokens[2].text.size(), element.count);
         if (r.ec != std::errc() || r.ptr != tokens[2].text.data() + tokens[2].text.size())
@@ -233,8 +237,46 @@ class PlyReader {
     if (!indices) fail(faces->line, 1, "PLY face element has no 'vertex_indices' list property");
     if (vertices->count > 0xFFFFFFFFull)
       fail(vertices->line, 1, "too many vertices for 32-bit indices");
+    check_counts_fit_file();
     vertex_count_ = vertices->count;
     face_count_ = faces->count;
+  }
+
+  // The fewest bytes one item of `element` can take in the body: a binary scalar its size and
+  // a list its count (an empty list); an ASCII value one character and one separator.
+  size_t min_item_bytes(const PlyElement& element) const {
+    size_t bytes = 0;
+    for (const PlyProperty& p : element.properties)
+      bytes += format_ == PlyFormat::Ascii ? 2 : size_of(p.is_list ? p.count_type : p.type);
+    return bytes;
+  }
+
+  // The header's counts are checked against the bytes that follow it before anything is
+  // allocated: a 37 KB file claiming 1e8 vertices would otherwise reserve gigabytes first and
+  // fail on the truncated body afterwards.
+  void check_counts_fit_file() const {
+    // An ASCII file's last value needs no separator after it.
+    const size_t available = data_.size() - body_ + (format_ == PlyFormat::Ascii ? 1 : 0);
+    size_t needed = 0;
+    for (const PlyElement& e : elements_) {
+      const size_t per_item = min_item_bytes(e);
+      if (per_item == 0) {
+        if (e.count > 0)
+          fail(e.line, e.count_column,
+               "PLY element '" + e.name + "' has no properties but a count of " +
+                   std::to_string(e.count));
+        continue;
+      }
+      const size_t left = available - std::min(needed, available);
+      if (e.count > left / per_item) {
+        std::ostringstream os;
+        os << "PLY element '" << e.name << "' declares " << e.count << " items of at least "
+           << per_item << " bytes each, but only " << left << " bytes of the file's "
+           << data_.size() << " are left for it (the header's count is larger than the file)";
+        fail(e.line, e.count_column, os.str());
+      }
+      needed += e.count * per_item;
+    }
   }
 
   // One vertex property value arrived.

@@ -145,9 +145,10 @@ TEST(PlyLoader, BodyErrors) {
       "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
   expect_load_error(tmp.write("1.ply", head + "0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n"),
                     "face 0 refers to vertex 3, but the file has 3 vertices", 13, 1);
-  expect_load_error(tmp.write("2.ply", head + "0 0 0\n1 zero 0\n"),
+  expect_load_error(tmp.write("2.ply", head + "0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n"),
                     "expected a number for property 'y' of vertex 1, found 'zero'", 11, 3);
-  expect_load_error(tmp.write("3.ply", head + "0 0 0\n1 0 0\n"),
+  // Long enough for the header's counts (at least 2 bytes a value), yet one vertex short.
+  expect_load_error(tmp.write("3.ply", head + "0.00000 0.00000 0.00000\n1.00000 0.00000 0.00000\n"),
                     "PLY file ends inside element 'vertex' (item 2 of 3)", 12, 0);
   // Binary: a file cut short names the element and item.
   TriangleMesh mesh = make_uv_sphere({0, 0, 0}, 1, 8, 4);
@@ -156,6 +157,38 @@ TEST(PlyLoader, BodyErrors) {
   std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   data.resize(data.size() - 20);
   expect_load_error(tmp.write("cut.ply", data), "PLY file ends inside element 'face'", 0, 0);
+}
+
+// A header whose counts the file cannot hold is refused at the count, before the loader sizes
+// its arrays from it (a 1 KB file claiming 1e8 vertices used to allocate 2.4 GB first).
+TEST(PlyLoader, CountsLargerThanTheFileAreRefusedAtTheHeader) {
+  TempDir tmp;
+  const std::string props =
+      "property float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const std::string body(1000, ' ');
+  expect_load_error(
+      tmp.write("big.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 100000000\n" +
+                               props + body),
+      "PLY element 'vertex' declares 100000000 items of at least 12 bytes each, but only 1000 "
+      "bytes",
+      3, 16);
+  expect_load_error(
+      tmp.write("huge.ply",
+                "ply\nformat binary_big_endian 1.0\nelement vertex 4000000000\n" + props + body),
+      "declares 4000000000 items", 3, 16);
+  // ASCII: at least two bytes a value. 3 vertices x 3 values need 18 bytes, the face (an empty list at least) 2 more.
+  const std::string ascii = "ply\nformat ascii 1.0\nelement vertex 3\n" + props;
+  expect_load_error(tmp.write("a.ply", ascii + "0 0 0\n1 0 0\n0 1 0\n"),
+                    "PLY element 'face' declares 1 items of at least 2 bytes each, but only 1", 7,
+                    14);
+  // The smallest body that fits the counts still loads.
+  EXPECT_EQ(load_ply(tmp.write("b.ply", ascii + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2")).triangle_count(),
+            1u);
+  // A count for an element with no properties would loop without reading a byte.
+  expect_load_error(tmp.write("c.ply", "ply\nformat ascii 1.0\nelement junk 1000000000000\n"
+                                       "element vertex 3\n" + props + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2"),
+                    "PLY element 'junk' has no properties but a count of 1000000000000", 3, 14);
 }
 
 TEST(ObjLoader, MtlMaterialsMapToWhittedMaterials) {

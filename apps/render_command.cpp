@@ -59,6 +59,7 @@ struct RenderArgs {
   std::vector<std::string> aovs;
   bool no_progress = false;
   bool quiet = false;
+  bool force = false;
   std::string reference;
 };
 
@@ -143,6 +144,7 @@ void run_render(const RenderArgs& args) {
   const bool progress = !args.no_progress && !args.quiet && stderr_is_terminal();
 
   RenderJobOptions job;
+  job.force = args.force;
   if (progress) job.tiles.progress = stderr_progress_sink();
   job.warn = [&](const std::string& message) {
     if (!args.quiet) std::fprintf(stderr, "lmm: warning: %s\n", message.c_str());
@@ -262,7 +264,7 @@ CLI::App* add_render_command(CLI::App& root) {
   cmd->add_option("--step", args->step, "Light-mesh lattice step h (LMM; default 0.15)");
   cmd->add_option(
       "--radius-factor", args->radius_factor,
-      "Interpolation radius factor kl, r = kl*h (LMM; at least sqrt(3)/2, default 1.5)");
+      "Interpolation radius factor kl, r = kl*h (LMM; in [sqrt(3)/2, 8], default 1.5)");
   cmd->add_option("--light-mesh-cache", args->light_mesh_cache,
                   "Read the preprocessed light mesh from this file when it matches, else write it");
   cmd->add_option("--lattice-points", args->lattice_points,
@@ -274,6 +276,9 @@ CLI::App* add_render_command(CLI::App& root) {
          "--reference", args->reference,
          "Reference EXR (e.g. the RRTA render): report RMSE, PSNR and max error against it")
       ->check(CLI::ExistingFile);
+  cmd->add_flag("--force", args->force,
+                "Preprocess even when the light mesh or the path wavefronts are estimated above "
+                "half the physical memory (or the light mesh above 1e11 segments)");
   cmd->add_flag("--no-progress", args->no_progress, "No progress line on stderr");
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");
   cmd->callback([args] { run_render(*args); });

@@ -52,6 +52,10 @@ inline std::string_view to_string(LmmDirections v) { return kLmmDirectionsNames.
 // The smallest interpolation radius factor kl: below sqrt(3)/2 a point at the centre of a lattice
 // cell has no lattice point within kl * h.
 inline constexpr double kMinRadiusFactor = 0.86602540378443864676;
+// The largest: Psi looks at about 4.19 * kl^3 lattice points per shaded point (2145 at 8, 152
+// times the default 1.5's), and every lattice point within kl * h of a surface is stored, so a
+// radius of 1e6 steps never finishes. Figure 8 of the paper goes up to kl = 4.
+inline constexpr double kMaxRadiusFactor = 8.0;
 
 // LMM's own settings (section 3 of the method document): the lattice and its interpolation
 // sphere, where its values are kept between runs, which of its points are computed, and how

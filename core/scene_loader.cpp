@@ -206,6 +206,9 @@ LightMeshSettings read_light_mesh(const JsonValue& value, const std::string& bas
   s.radius_factor = optional_number(
       reader, "radius_factor", s.radius_factor, [](double v) { return v >= kMinRadiusFactor; },
       "must be >= sqrt(3)/2 = 0.866 (a sphere of radius kl*h can then contain no lattice point)");
+  s.radius_factor = optional_number(
+      reader, "radius_factor", s.radius_factor, [](double v) { return v <= kMaxRadiusFactor; },
+      "must be <= 8 (Psi's work per shaded point grows as kl^3: 2145 lattice points at 8)");
   if (const JsonValue* cache = reader.find("cache")) {
     const std::string& file = json_string(*cache, "cache");
     if (file.empty()) fail(*cache, "'cache' must name a file");

@@ -9,6 +9,7 @@ add_library(lmm_integrators STATIC
   lmm.cpp
   refracted_path_source.cpp
   light_path_setup.cpp
+  resource_limits.cpp
   integrator_registry.cpp
   render_job.cpp)
 target_link_libraries(lmm_integrators PUBLIC lmm_lightmesh lmm_light_paths TBB::tbb)

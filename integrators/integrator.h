@@ -52,6 +52,7 @@ class DirectLighting {
 // What a method needs from the app beyond its settings.
 struct IntegratorContext {
   WarningSink warn;  // what deserves a look but is no error (the app prints it)
+  bool force = false;  // preprocess even above the memory and work limits (resource_limits.h)
 };
 
 // A render's settings go both into the summary and into the EXR header.

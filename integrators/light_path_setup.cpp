@@ -1,5 +1,7 @@
 #include "integrators/light_path_setup.h"
 
+#include "integrators/resource_limits.h"
+
 namespace lmm {
 
 LightPathOptions light_path_options(const RefractedPathSettings& settings) {
@@ -12,7 +14,11 @@ LightPathOptions light_path_options(const RefractedPathSettings& settings) {
 
 std::unique_ptr<LightPathFinder> prepare_light_paths(const Scene& scene, const RayTracer& tracer,
                                                      const IntegratorSettings& settings,
-                                                     const WarningSink& warn, Stats& stats) {
+                                                     const IntegratorContext& context,
+                                                     Stats& stats) {
+  check_wavefront_estimate(estimate_wavefront_bytes(scene, settings.paths), settings.paths.path_grid,
+                           context.force);
+  const WarningSink& warn = context.warn;
   auto finder =
       std::make_unique<LightPathFinder>(scene, tracer, light_path_options(settings.paths));
   Stats& section = stats.section("light_paths");

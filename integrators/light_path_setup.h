@@ -16,10 +16,12 @@ LightPathOptions light_path_options(const RefractedPathSettings& settings);
 
 // The finder for refracted mode, or nullptr when the scene has no refracting surface (kt > 0 and
 // eta != 1): then refracted mode is straight mode and no path search runs. Records the setup in
-// stats' "light_paths" section and warns through `warn` about meshes refracting facet by facet.
+// stats' "light_paths" section and warns through the context about meshes refracting facet by
+// facet. Refuses (UsageError) wavefronts estimated above the memory limit unless context.force.
 std::unique_ptr<LightPathFinder> prepare_light_paths(const Scene& scene, const RayTracer& tracer,
                                                      const IntegratorSettings& settings,
-                                                     const WarningSink& warn, Stats& stats);
+                                                     const IntegratorContext& context,
+                                                     Stats& stats);
 
 // The counters of a search (paths per query, solver work, failures by reason) into `section`.
 void record_light_path_counters(const LightPathCounters& counters, Stats& section);

@@ -7,6 +7,7 @@
 #include "core/stats.h"
 #include "integrators/light_path_setup.h"
 #include "integrators/refracted_path_source.h"
+#include "integrators/resource_limits.h"
 #include "integrators/tile_renderer.h"
 #include "lightmesh/lattice_use.h"
 #include "lightmesh/light_mesh_cache.h"
@@ -41,7 +42,7 @@ class LmmIntegrator final : public Integrator {
         tracer_(tracer),
         settings_(settings),
         context_(context),
-        lattice_(Lattice::from_settings(settings.light_mesh)) {}
+        lattice_(Lattice::for_scene(settings.light_mesh, scene.bounds())) {}
 
   std::string name() const override { return "lmm"; }
 
@@ -62,7 +63,7 @@ class LmmIntegrator final : public Integrator {
   void prepare(Stats& stats) override {
     const Timer timer;
     if (settings_.shadows == ShadowMode::Refracted)
-      paths_ = prepare_light_paths(scene_, tracer_, settings_, context_.warn, stats);
+      paths_ = prepare_light_paths(scene_, tracer_, settings_, context_, stats);
     const StraightTransmittanceSource straight(scene_, tracer_);
     std::optional<RefractedPathSource> refracted;
     if (paths_)
@@ -74,6 +75,10 @@ class LmmIntegrator final : public Integrator {
     const bool cache_existed = !cache.empty() && std::filesystem::exists(cache);
     // A cache serves other views too, so it always holds every point.
     bool view_points = false;
+    // For every choice of points: a frame's mesh stores fewer, but its search still walks the
+    // lattice over every surface.
+    check_light_mesh_estimate(estimate_light_mesh(scene_, lattice_, columns(source)),
+                              context_.force);
     LightMeshLoad load = cache.empty() ? build_without_cache(source, stats, view_points)
                                        : load_or_build_light_mesh(scene_, lattice_, source, cache);
     const bool computed = !load.from_cache;
@@ -159,6 +164,10 @@ class LmmIntegrator final : public Integrator {
     section.set("shading_points", used.recorded);
     compute_light_mesh_values(d, source, &mask);
     return {LightMesh(std::move(d)), false, "", ""};
+  }
+
+  size_t columns(const LatticeValueSource& source) const {
+    return scene_.lights.size() * source.channels();
   }
 
   const Scene& scene_;

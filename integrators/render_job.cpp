@@ -19,6 +19,7 @@ RenderJobResult run_render_job(const Scene& scene, const IntegratorSettings& set
   out.build_seconds = timer.seconds();
   IntegratorContext context;
   context.warn = options.warn;
+  context.force = options.force;
   const std::unique_ptr<Integrator> integrator = make_integrator(scene, *tracer, settings, context);
 
   record.set("scene", scene.name);

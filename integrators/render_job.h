@@ -17,6 +17,7 @@ struct RenderJobOptions {
   TileRenderOptions tiles;
   AccelOptions accel;
   WarningSink warn;  // the method's warnings (a stale cache, a faceted refractor)
+  bool force = false;  // skip the refusal of preprocessing above the limits (resource_limits.h)
 };
 
 struct RenderJobResult {

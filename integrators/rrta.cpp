@@ -26,7 +26,7 @@ class RrtaIntegrator final : public Integrator {
 
   void prepare(Stats& stats) override {
     if (settings_.shadows == ShadowMode::Refracted)
-      paths_ = prepare_light_paths(scene_, tracer_, settings_, context_.warn, stats);
+      paths_ = prepare_light_paths(scene_, tracer_, settings_, context_, stats);
     lighting_.emplace(scene_, tracer_, paths_.get(), settings_.caustic_weight);
   }
 

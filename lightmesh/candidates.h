@@ -79,18 +79,26 @@ void for_each_front_candidate(const Lattice& lattice, const Vec3& position, cons
 template <class Visit>
 bool for_each_candidate(const SparseLattice* points, const Lattice& lattice, const Vec3& position,
                         Visit&& visit, const Vec3* front) {
+  // r^2 is finite (the Lattice constructor checks it), so each row's half-length below is at
+  // most kl steps and every double -> int64 conversion is in range.
   const double r = lattice.radius();
   const double r2 = r * r;
-  int64_t lo[3], hi[3];
+  int64_t lo[3], hi[3];  // absolute indices
   for (int axis = 0; axis < 3; ++axis) {
     lo[axis] = lattice.index_at_or_above(axis, position[axis] - r);
     hi[axis] = lattice.index_at_or_below(axis, position[axis] + r);
   }
-  if (!packable(lo[0], lo[1], lo[2]) || !packable(hi[0], hi[1], hi[2])) return false;
+  if (!lattice.in_key_range(lo[0], lo[1], lo[2]) || !lattice.in_key_range(hi[0], hi[1], hi[2]))
+    return false;
+  int64_t key_lo[3], key_hi[3];
+  for (int axis = 0; axis < 3; ++axis) {
+    key_lo[axis] = lattice.key_index(axis, lo[axis]);
+    key_hi[axis] = lattice.key_index(axis, hi[axis]);
+  }
 
   // The bricks the cube [lo, hi] touches, looked up once: at most 2 per axis for kl <= 1.5,
   // 3 for kl <= 4 (plus one for an unaligned cube); a null entry is a brick with no points.
-  const BrickRange brick_range(lo, hi);
+  const BrickRange brick_range(key_lo, key_hi);
   InlineBuffer<const Brick*, 64> bricks;
   if (points)
     points->for_each_brick_in(brick_range, [&](const Brick* brick) { bricks.push_back(brick); });
@@ -129,14 +137,16 @@ bool for_each_candidate(const SparseLattice* points, const Lattice& lattice, con
         else
           c_hi = std::min(c_hi, int64_t(bound) + int64_t(z_shift) + 1);
       }
-      const size_t row = brick_range.row(a, b);
+      const int64_t key_a = lattice.key_index(0, a), key_b = lattice.key_index(1, b);
+      const size_t row = brick_range.row(key_a, key_b);
       for (int64_t c = c_lo; c <= c_hi; ++c) {
-        const LatticeCoord k{int32_t(a), int32_t(b), int32_t(c)};
+        const int64_t key_c = lattice.key_index(2, c);
+        const LatticeCoord k{int32_t(key_a), int32_t(key_b), int32_t(key_c)};
         const Vec3 x = lattice.point(k);
         const Vec3 d = x - position;
         if (length_squared(d) >= r2) continue;
         const Brick* brick =
-            points ? bricks[row + size_t((c >> kBrickShift) - brick_range.first[2])] : nullptr;
+            points ? bricks[row + size_t((key_c >> kBrickShift) - brick_range.first[2])] : nullptr;
         const uint32_t index =
             brick ? SparseLattice::index_in(*brick, local_index_of(k)) : SparseLattice::kAbsent;
         visit(index, k, x, d);

@@ -19,8 +19,10 @@ struct LatticeCoord {
   constexpr auto operator<=>(const LatticeCoord&) const = default;
 };
 
-// Lattice coordinates must lie in [-kMaxLatticeIndex, kMaxLatticeIndex): the packed key gives
-// each axis 21 bits. That is 2^21 points per axis, far beyond any mesh that fits in memory.
+// Key coordinates (LatticeCoord) must lie in [-kMaxLatticeIndex, kMaxLatticeIndex): the packed
+// key gives each axis 21 bits. Keys count from the lattice's anchor near the scene's centre, not
+// from world 0, so only the scene's extent in steps must fit: 2^21 points per axis, far beyond
+// any mesh that fits in memory, wherever the scene lies.
 inline constexpr int64_t kMaxLatticeIndex = int64_t(1) << 20;
 
 // The default lattice origin in units of h: h * (sqrt(2) - 1, sqrt(3) - 1, (sqrt(5) - 1) / 2).
@@ -39,47 +41,75 @@ inline constexpr int64_t kMaxLatticeIndex = int64_t(1) << 20;
 inline constexpr Vec3 kDefaultOriginInSteps{0.41421356237309505, 0.73205080756887729,
                                             0.61803398874989485};
 
+// The absolute lattice index (of the points x = origin + h*index) that key coordinate 0 stands
+// for, per axis.
+struct LatticeAnchor {
+  int64_t a = 0, b = 0, c = 0;
+  constexpr int64_t operator[](int axis) const { return axis == 0 ? a : (axis == 1 ? b : c); }
+  constexpr bool operator==(const LatticeAnchor&) const = default;
+};
+
 class Lattice {
  public:
   // The origin is fixed, not derived from the scene bounds, so a mesh with the same step is the
-  // same set of points whatever the scene's extent (reproducible meshes and caches). Throws
-  // UsageError unless step > 0 (finite) and radius_factor >= sqrt(3)/2 (finite).
+  // same set of points whatever the scene's extent (reproducible meshes and caches); only the
+  // anchor of the keys moves with the scene. Throws UsageError unless step > 0 (finite), the
+  // radius kl * h squares to a finite number and kMinRadiusFactor <= kl <= kMaxRadiusFactor.
   Lattice(double step, double radius_factor)
       : Lattice(step, radius_factor, kDefaultOriginInSteps * step) {}
-  Lattice(double step, double radius_factor, const Vec3& origin);
-  static Lattice from_settings(const LightMeshSettings& settings) {
-    return Lattice(settings.step, settings.radius_factor);
-  }
+  Lattice(double step, double radius_factor, const Vec3& origin, const LatticeAnchor& anchor = {});
+  // The lattice of a scene: keys anchored at the scene's centre (so any scene whose extent fits
+  // the key bits works, however far from world 0), and the step checked against the scene's
+  // extent (throws UsageError for a step larger than the scene, whose one or two lattice points
+  // cannot describe its shadows, or one so small that the extent overflows the keys).
+  static Lattice for_scene(const LightMeshSettings& settings, const Bounds3& scene_bounds);
 
   double step() const { return step_; }
   double radius_factor() const { return radius_factor_; }
   double radius() const { return radius_; }  // r = kl * h
   const Vec3& origin() const { return origin_; }
+  const LatticeAnchor& anchor() const { return anchor_; }
 
   // Every module computes a point's position with this one expression, so the distance test
-  // that decides whether a point is stored and the interpolation query agree bit for bit.
+  // that decides whether a point is stored and the interpolation query agree bit for bit. The
+  // absolute index is formed in integers, so the anchor does not move any point.
   Vec3 point(const LatticeCoord& k) const {
-    return {origin_.x + step_ * k.a, origin_.y + step_ * k.b, origin_.z + step_ * k.c};
+    return {coordinate(0, anchor_.a + k.a), coordinate(1, anchor_.b + k.b),
+            coordinate(2, anchor_.c + k.c)};
   }
+  // The coordinate on `axis` of the lattice points with absolute index i.
+  double coordinate(int axis, int64_t i) const { return origin_[axis] + step_ * double(i); }
 
-  // Smallest / largest lattice index whose coordinate on `axis` is >= lo / <= hi. The results
-  // may be one step off from rounding; callers filter with an exact distance test. Clamped
-  // before the conversion, which is undefined for out-of-range doubles.
+  // Smallest / largest absolute lattice index whose coordinate on `axis` is >= lo / <= hi. The
+  // results may be one step off from rounding; callers filter with an exact distance test.
+  // Clamped to +-2^62 before the conversion, which is undefined for out-of-range doubles, so that
+  // subtracting an anchor (at most 2^61) cannot overflow either.
   int64_t index_at_or_above(int axis, double lo) const {
-    return int64_t(std::clamp(std::ceil((lo - origin_[axis]) / step_), -9.0e18, 9.0e18));
+    return int64_t(std::clamp(std::ceil((lo - origin_[axis]) / step_), -kIndexClamp, kIndexClamp));
   }
   int64_t index_at_or_below(int axis, double hi) const {
-    return int64_t(std::clamp(std::floor((hi - origin_[axis]) / step_), -9.0e18, 9.0e18));
+    return int64_t(std::clamp(std::floor((hi - origin_[axis]) / step_), -kIndexClamp, kIndexClamp));
+  }
+
+  // Absolute indices <-> key coordinates. in_key_range first: coord_at truncates to 32 bits.
+  bool in_key_range(int64_t a, int64_t b, int64_t c) const;
+  int64_t key_index(int axis, int64_t absolute) const { return absolute - anchor_[axis]; }
+  int64_t absolute_index(int axis, int64_t key_index) const { return key_index + anchor_[axis]; }
+  LatticeCoord coord_at(int64_t a, int64_t b, int64_t c) const {
+    return {int32_t(a - anchor_.a), int32_t(b - anchor_.b), int32_t(c - anchor_.c)};
   }
 
   // Number of lattice points in the closed box (the "dense grid" a full 3D array would store).
   uint64_t dense_point_count(const Bounds3& box) const;
 
  private:
+  static constexpr double kIndexClamp = 4611686018427387904.0;  // 2^62
+
   double step_;
   double radius_factor_;
   double radius_;
   Vec3 origin_;
+  LatticeAnchor anchor_;
 };
 
 // ---- Packed keys -------------------------------------------------------------------------------
@@ -95,10 +125,14 @@ inline constexpr int kBrickEdge = 1 << kBrickShift;
 inline constexpr int kBrickBits = 19;
 inline constexpr int64_t kBrickBias = int64_t(1) << (kBrickBits - 1);
 
-// True if every coordinate lies in the packable range.
+// True if every key coordinate lies in the packable range.
 inline bool packable(int64_t a, int64_t b, int64_t c) {
   auto ok = [](int64_t v) { return v >= -kMaxLatticeIndex && v < kMaxLatticeIndex; };
   return ok(a) && ok(b) && ok(c);
+}
+
+inline bool Lattice::in_key_range(int64_t a, int64_t b, int64_t c) const {
+  return packable(a - anchor_.a, b - anchor_.b, c - anchor_.c);
 }
 
 inline BrickKey brick_key_of(const LatticeCoord& k) {

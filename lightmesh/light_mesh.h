@@ -4,7 +4,7 @@
 // that turns them into the per-light means of formula 5 at a shaded point.
 //
 // Use:
-//   Lattice lattice = Lattice::from_settings(scene.light_mesh);
+//   Lattice lattice = Lattice::for_scene(scene.integrator.light_mesh, scene.bounds());
 //   StraightTransmittanceSource source(scene, tracer);
 //   LightMesh mesh = LightMesh::build(scene, lattice, source);
 //   ...per shaded point, from any thread:

@@ -105,6 +105,7 @@ std::vector<unsigned char> encode_payload(const LightMesh& mesh) {
   w.put(d.lattice.step());
   w.put(d.lattice.radius_factor());
   w.put(d.lattice.origin());
+  w.put(d.lattice.anchor());
   w.put(d.near_distance);
   w.put(uint64_t(d.channels));
   w.put(uint64_t(d.columns()));
@@ -140,7 +141,8 @@ LightMesh decode_payload(const std::vector<unsigned char>& payload) {
   const double step = r.get<double>();
   const double radius_factor = r.get<double>();
   const Vec3 origin = r.get<Vec3>();
-  LightMeshData d{Lattice(step, radius_factor, origin)};
+  const LatticeAnchor anchor = r.get<LatticeAnchor>();
+  LightMeshData d{Lattice(step, radius_factor, origin, anchor)};
   d.near_distance = r.get<double>();
   d.channels = r.get<uint64_t>();
   if (d.channels == 0 || d.channels > 64) throw Error("implausible channel count");
@@ -196,6 +198,9 @@ uint64_t light_mesh_key(const Scene& scene, const Lattice& lattice, std::string_
   h.value(lattice.step());
   h.value(lattice.radius_factor());
   h.value(lattice.origin());
+  h.value(lattice.anchor().a);
+  h.value(lattice.anchor().b);
+  h.value(lattice.anchor().c);
   // Straight transmittance reads only positions and kt; refraction also eta, normals, falloff.
   // Only refracted keys hash those, so straight caches written before stay valid.
   const bool with_eta = mode != "straight";
@@ -255,7 +260,7 @@ uint64_t light_mesh_key(const Scene& scene, const Lattice& lattice, std::string_
 
 uint64_t light_mesh_key(const Scene& scene, const LightMeshSettings& settings,
                         std::string_view mode) {
-  return light_mesh_key(scene, Lattice::from_settings(settings), mode);
+  return light_mesh_key(scene, Lattice::for_scene(settings, scene.bounds()), mode);
 }
 
 void write_light_mesh_cache(const std::string& path, const LightMesh& mesh, uint64_t key) {

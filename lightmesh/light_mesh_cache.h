@@ -7,7 +7,7 @@
 // File layout (native byte order; version kLightMeshCacheVersion below):
 //   header:  char[8] magic "LMMLMESH", uint32 version, uint32 0, uint64 key,
 //            uint64 payload size, uint64 payload checksum (Hasher64 of the payload)
-//   payload: lattice (h, kl, origin), near distance, channels; then arrays, each after its
+//   payload: lattice (h, kl, origin, key anchor), near distance, channels; then arrays, each after its
 //            uint64 count: per-column scales (columns = lights x channels), value palette,
 //            bricks (key, occupancy), values (uint16, row per point), sole-surface ids (uint16
 //            per point), surfaces (Plane, Sphere, ConvexMesh or Pair); last, the statistics of
@@ -24,11 +24,11 @@
 
 namespace lmm {
 
-inline constexpr uint32_t kLightMeshCacheVersion = 5;
+inline constexpr uint32_t kLightMeshCacheVersion = 6;  // 6: the lattice key anchor
 
 // Hash of everything the lattice values depend on: all geometry (vertex positions, indices,
 // sphere centres and radii), each primitive's kt (and eta, for any mode but "straight", since
-// refracted paths depend on it), light positions, h, kl, the lattice origin and the shadow mode
+// refracted paths depend on it), light positions, h, kl, the lattice origin and key anchor and the shadow mode
 // (LatticeValueSource::mode()). Light intensities, kd, ks, the camera and the image are not in
 // it: they do not change the values.
 uint64_t light_mesh_key(const Scene& scene, const Lattice& lattice, std::string_view mode);

@@ -91,10 +91,11 @@ class Searcher {
     for (int axis = 0; axis < 3; ++axis) {
       lo[axis] = lattice_.index_at_or_above(axis, box.lo[axis] - near_);
       hi[axis] = lattice_.index_at_or_below(axis, box.hi[axis] + near_);
-      if (!packable(lo[axis], hi[axis], 0)) {
+      if (!packable(lattice_.key_index(axis, lo[axis]), lattice_.key_index(axis, hi[axis]), 0)) {
         std::ostringstream os;
         os << "light mesh step h = " << lattice_.step()
-           << " is too small for the scene's extent: lattice coordinates exceed +-2^20";
+           << " is too small for the scene's extent: lattice coordinates exceed +-2^20 steps "
+              "from the scene's centre";
         throw UsageError(os.str());
       }
     }
@@ -141,10 +142,20 @@ class Searcher {
   // The lattice coordinate with index iu on axis U, iv on axis U + 1 and iw on axis U + 2 (mod
   // 3); U is a template parameter so that no array is indexed at run time in the inner loop.
   template <int U>
-  static LatticeCoord coord(int64_t iu, int64_t iv, int64_t iw) {
-    if constexpr (U == 0) return {int32_t(iu), int32_t(iv), int32_t(iw)};
-    if constexpr (U == 1) return {int32_t(iw), int32_t(iu), int32_t(iv)};
-    if constexpr (U == 2) return {int32_t(iv), int32_t(iw), int32_t(iu)};
+  LatticeCoord coord(int64_t iu, int64_t iv, int64_t iw) const {
+    if constexpr (U == 0) return lattice_.coord_at(iu, iv, iw);
+    if constexpr (U == 1) return lattice_.coord_at(iw, iu, iv);
+    if constexpr (U == 2) return lattice_.coord_at(iv, iw, iu);
+  }
+
+  // The restricting set's bricks over the absolute index box [lo, hi].
+  bool open_window(BrickWindow& window, const int64_t lo[3], const int64_t hi[3]) const {
+    int64_t key_lo[3], key_hi[3];
+    for (int axis = 0; axis < 3; ++axis) {
+      key_lo[axis] = lattice_.key_index(axis, lo[axis]);
+      key_hi[axis] = lattice_.key_index(axis, hi[axis]);
+    }
+    return window.open(*only_, key_lo, key_hi);
   }
 
   // Consecutive triangles of one group (a patch of a tessellated ball: mesh order keeps
@@ -197,7 +208,7 @@ class Searcher {
       hi[axis] = lattice_.index_at_or_below(axis, c.box.hi[axis] + near_);
     }
     BrickWindow window;
-    const bool windowed = only_ && window.open(*only_, lo, hi);
+    const bool windowed = only_ && open_window(window, lo, hi);
     if (windowed && !window.any()) return;
     const Vec3 middle = (c.box.lo + c.box.hi) * 0.5;
     const double reach = length(c.box.hi - middle) + near_;
@@ -205,7 +216,7 @@ class Searcher {
     for (int64_t a = lo[0]; a <= hi[0]; ++a)
       for (int64_t b = lo[1]; b <= hi[1]; ++b)
         for (int64_t k3 = lo[2]; k3 <= hi[2]; ++k3) {
-          const LatticeCoord k{int32_t(a), int32_t(b), int32_t(k3)};
+          const LatticeCoord k = lattice_.coord_at(a, b, k3);
           const Vec3 x = lattice_.point(k);
           if (length_squared(x - middle) >= reach2) continue;
           if (only_ && !(windowed ? window.contains(k) : only_->find(k) != SparseLattice::kAbsent))
@@ -246,7 +257,7 @@ class Searcher {
     constexpr int w = (u + 2) % 3, vv = (u + 1) % 3;
     const int64_t u_lo = std::max(lo[u], slab_lo), u_hi = std::min(hi[u], slab_hi);
     BrickWindow window;
-    const bool windowed = only_ && window.open(*only_, lo, hi);
+    const bool windowed = only_ && open_window(window, lo, hi);
     if (windowed && !window.any()) return;  // no point of the set anywhere near
     const double nlen = length(n);
     const bool flat = nlen > 0.0 && std::isfinite(nlen);
@@ -298,7 +309,7 @@ class Searcher {
     const Vec3& o = lattice_.origin();
     auto scan = [&](int64_t a, int64_t b, int64_t c_lo, int64_t c_hi) {
       for (int64_t c = std::max(c_lo, lo[2]); c <= std::min(c_hi, hi[2]); ++c) {
-        const LatticeCoord k{int32_t(a), int32_t(b), int32_t(c)};
+        const LatticeCoord k = lattice_.coord_at(a, b, c);
         consider(k, group, out, [&] {
           return sq(distance_to_sphere_surface(lattice_.point(k), s.centre, s.radius));
         });

@@ -129,6 +129,34 @@ else
   fail "cache rejection: $(grep cache l4.json l5.json)"
 fi
 expect_error "radius factor below sqrt(3)/2" "radius_factor|radius factor" -- "$LMM" render "$scenes/paper/spheres.json" --method lmm --radius-factor 0.5 -q
+expect_error "radius factor above 8" "'radius_factor' must be <= 8" -- "$LMM" render "$scenes/paper/spheres.json" --method lmm --radius-factor 1e6 -q
+expect_error "step whose radius overflows" "step h = 1e\+300 is too large" -- "$LMM" render "$scenes/paper/spheres.json" --method lmm --step 1e300 -q
+expect_error "step longer than the scene" "larger than the scene" -- "$LMM" render "$scenes/paper/spheres.json" --method lmm --step 100 -q
+expect_error "light mesh above the memory limit" "would hold about .* lattice points .*--force" -- "$LMM" render "$scenes/paper/spheres.json" --method lmm --step 1e-4 --lattice-points all -q
+# The header's counts against the file's size: refused at the count, before any allocation.
+printf 'ply\nformat binary_little_endian 1.0\nelement vertex 100000000\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n' > huge_count.ply
+head -c 1000 /dev/zero >> huge_count.ply
+bad_scene huge_count '{"format": 1, "camera": {"eye": [0, 0, -5], "look_at": [0, 0, 0], "fov": 40, "resolution": [8, 6]},
+ "lights": [{"position": [0, 5, 0], "intensity": 1}], "materials": {"m": {"kd": 1}},
+ "shapes": [{"type": "mesh", "file": "huge_count.ply", "material": "m"}]}'
+out=$("$LMM" render bad_huge_count.json -q 2>&1 >/dev/null)
+if [ $? -ne 0 ] && printf '%s' "$out" | grep -q "huge_count.ply:3:16: error: PLY element 'vertex' declares 100000000 items"; then
+  ok "PLY header counts larger than the file are a located error"
+else
+  fail "PLY header counts larger than the file: $out"
+fi
+# Lattice keys count from the scene's centre: the paper scene 1e6 from the origin renders by LMM.
+sed -e 's/"eye": \[0, 6, -12\]/"eye": [1000000, 6, -12]/' -e 's/"look_at": \[0, 1, 0\]/"look_at": [1000000, 1, 0]/' \
+    -e 's/"position": \[0, 10, 4\]/"position": [1000000, 10, 4]/' -e 's/"min": \[-6, -0.5, -6\], "max": \[6, 0, 6\]/"min": [999994, -0.5, -6], "max": [1000006, 0, 6]/' \
+    -e 's/"centre": \[-2, 1, 0\]/"centre": [999998, 1, 0]/' -e 's/"centre": \[2, 2, 0\]/"centre": [1000002, 2, 0]/' \
+    "$scenes/paper/spheres.json" > far.json
+if grep -q 999994 far.json && grep -q 1000002 far.json &&
+   "$LMM" render far.json --method lmm --res 32x24 -q -o out/far.exr --stats-json far_stats.json &&
+   grep -q '"needed_points"' far_stats.json; then
+  ok "a scene 1e6 from the origin renders with LMM"
+else
+  fail "a scene 1e6 from the origin renders with LMM"
+fi
 
 warned=$("$LMM" render "$scenes/paper/spheres.json" --method lmm --step 0.3 --res 16x12 -o out/nc.exr \
   --light-mesh-cache not_a_folder/mesh.lmc 2>&1 >/dev/null)

@@ -221,6 +221,12 @@ TEST(SceneLoader, LightRenderAndLightMeshErrors) {
                "'radius_factor' must be >= sqrt(3)/2 = 0.866 (a sphere of radius kl*h can then "
                "contain no lattice point), found 0.8",
                "0.8");
+  // The candidate work per shaded point grows as kl^3: 101 or 1e6 never finished.
+  expect_error(scene_with(R"("integrator": {"light_mesh": {"radius_factor": 101}})"),
+               "'radius_factor' must be <= 8 (Psi's work per shaded point grows as kl^3", "101");
+  EXPECT_EQ(parse(scene_with(R"("integrator": {"light_mesh": {"radius_factor": 8}})"))
+                .integrator.light_mesh.radius_factor,
+            kMaxRadiusFactor);
   EXPECT_EQ(
       parse(scene_with(R"("integrator": {"light_mesh": {"radius_factor": 0.8660254037844386}})"))
           .integrator.light_mesh.radius_factor,

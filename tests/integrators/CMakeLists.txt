@@ -8,4 +8,5 @@ lmm_test(integrators_tests SOURCES
   view_points_test.cpp
   shading_test.cpp
   instancing_test.cpp
+  resource_limits_test.cpp
   LIBS lmm_integrators)

@@ -213,6 +213,44 @@ TEST(LightMeshProperties, EmptyInterpolationSetFallsBackToRrta) {
   EXPECT_GT(rrta.image.rgb(16, 16).g, 0.0);
 }
 
+// The scene moved by `offset`: every position, the camera and the lights.
+Scene translated(Scene scene, const Vec3& offset) {
+  for (TriangleMesh& mesh : scene.meshes)
+    for (uint32_t i = 0; i < mesh.vertex_count(); ++i) mesh.set_vertex(i, mesh.vertex(i) + offset);
+  for (Sphere& s : scene.spheres) s.centre = s.centre + offset;
+  for (PointLight& light : scene.lights) light.position = light.position + offset;
+  scene.camera.eye = scene.camera.eye + offset;
+  scene.camera.look_at = scene.camera.look_at + offset;
+  return scene;
+}
+
+// Lattice keys count from the scene's centre, not world 0: the paper's scene (extent 12) far
+// from the origin has as many lattice steps to key as at the origin. Before, 1e6 away (6.7e6
+// steps of 0.15) it was refused for exceeding +-2^20 steps. The lattice does not move with the
+// scene (its origin is fixed in world space), so the translated mesh samples the scene at
+// shifted points: the images differ, but LMM's error against RRTA of the same scene stays at
+// the untranslated level. At 1e4 float positions are exact to 1e-3 (h / 150), a tight check;
+// at 1e6 to 0.06, so only the order of the error there.
+TEST(LightMeshKeys, DistantSceneRendersWithTheErrorOfTheSceneAtTheOrigin) {
+  const Scene scene = test::paper_scene(1.0, 96, 72);
+  const double error = rmse(render(scene, "lmm", 0.15).image, render(scene, "rrta", 0.15).image);
+  for (double distance : {1e4, 1e6}) {
+    const Scene far = translated(scene, Vec3{distance, -0.5 * distance, 0.25 * distance});
+    const Rendered lmm = render(far, "lmm", 0.15);
+    const double far_error = rmse(lmm.image, render(far, "rrta", 0.15).image);
+    if (distance == 1e4) {
+      EXPECT_LT(lmm.counters.lattice_fallbacks, lmm.counters.shading_points / 100);
+      EXPECT_NEAR(far_error, error, 0.25 * error);
+    } else {
+      // Spawn points sit 2^-20 * 1e6 ~ 1 (6.7 h) off their surface here, which hides some
+      // shaded points' lattice points (measured: 4% fall back, error 2.7x); a lattice keyed
+      // wrongly would miss nearly every point.
+      EXPECT_LT(lmm.counters.lattice_fallbacks, lmm.counters.shading_points / 10);
+      EXPECT_LT(far_error, 4.0 * error);
+    }
+  }
+}
+
 TEST(LightMeshProperties, IdenticalForAnyThreadCount) {
   const Scene scene = test::paper_scene(1.0, 96, 72);
   Image one;

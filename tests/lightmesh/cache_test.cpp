@@ -52,7 +52,7 @@ class Cache : public ::testing::Test {
 
   LightMesh build() const {
     StraightTransmittanceSource source(scene, *tracer);
-    return LightMesh::build(scene, Lattice::from_settings(settings), source);
+    return LightMesh::build(scene, Lattice::for_scene(settings, scene.bounds()), source);
   }
   uint64_t key() const { return light_mesh_key(scene, settings, "straight"); }
 
@@ -122,7 +122,7 @@ TEST_F(Cache, RoundTripIsIdentical) {
 // A mesh with several channels per light (refracted mode's arrival directions) comes back whole.
 TEST_F(Cache, RoundTripKeepsChannels) {
   const MultiChannelSource source;
-  const LightMesh mesh = LightMesh::build(scene, Lattice::from_settings(settings), source);
+  const LightMesh mesh = LightMesh::build(scene, Lattice::for_scene(settings, scene.bounds()), source);
   ASSERT_EQ(mesh.channels(), kRefractedChannels);
   const uint64_t k = light_mesh_key(scene, settings, source.mode());
   write_light_mesh_cache(path, mesh, k);
@@ -268,7 +268,7 @@ TEST_F(Cache, MissingOrForeignFileIsRejectedWithAReason) {
 
 TEST_F(Cache, LoadOrBuildUsesAValidCacheAndRebuildsOtherwise) {
   StraightTransmittanceSource source(scene, *tracer);
-  const Lattice lattice = Lattice::from_settings(settings);
+  const Lattice lattice = Lattice::for_scene(settings, scene.bounds());
   LightMeshLoad first = load_or_build_light_mesh(scene, lattice, source, path);
   EXPECT_FALSE(first.from_cache);
   EXPECT_NE(first.note.find("cannot open"), std::string::npos) << first.note;  // no file yet

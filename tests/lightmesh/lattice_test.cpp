@@ -39,7 +39,70 @@ TEST(Lattice, RejectsNonPositiveStep) {
   EXPECT_THROW(Lattice(std::nan(""), 1.5), UsageError);
   LightMeshSettings s;
   s.step = -1;
-  EXPECT_THROW(Lattice::from_settings(s), UsageError);
+  EXPECT_THROW(Lattice::for_scene(s, Bounds3{}), UsageError);
+}
+
+TEST(Lattice, RejectsRadiusFactorAboveTheWorkLimit) {
+  EXPECT_NO_THROW(Lattice(0.1, kMaxRadiusFactor));
+  EXPECT_THROW(Lattice(0.1, 101), UsageError);
+  EXPECT_THROW(Lattice(0.1, 1e6), UsageError);
+}
+
+// A step of 1e300 made r^2 infinite, and Psi's row extents then converted infinity to int64
+// (undefined; UBSan in for_each_candidate). The lattice refuses a radius whose square
+// overflows, and a scene's lattice any step longer than the scene.
+TEST(Lattice, RejectsStepsWhoseRadiusOverflowsOrThatExceedTheScene) {
+  EXPECT_THROW(Lattice(1e300, 1.5), UsageError);
+  EXPECT_NO_THROW(Lattice(1e150, 1.5));
+  LightMeshSettings s;
+  Bounds3 scene;
+  scene.extend({-6, -0.5, -6});
+  scene.extend({6, 4, 6});
+  s.step = 1e300;
+  EXPECT_THROW(Lattice::for_scene(s, scene), UsageError);
+  s.step = 20;  // longer than the diagonal, 17.6
+  EXPECT_THROW(Lattice::for_scene(s, scene), UsageError);
+  s.step = 17;
+  EXPECT_NO_THROW(Lattice::for_scene(s, scene));
+  // A huge but accepted radius still gives a well-defined query: the four lattice points within
+  // r of P (the corner near P and its neighbours towards P) are found.
+  const Lattice huge(1e150, 1.0);
+  size_t visited = 0;
+  const Vec3 p = huge.point({0, 0, 0}) + Vec3{1e149, 1e149, 1e149};
+  for_each_candidate(nullptr, huge, p, [&](uint32_t, const LatticeCoord&, const Vec3&,
+                                           const Vec3&) { ++visited; });
+  EXPECT_EQ(visited, 4u);
+}
+
+// Keys count from the anchor near the scene's centre, which is a multiple of the brick edge:
+// the same points as unanchored (positions bit for bit), the same bricks, and a scene far from
+// world 0 keys as compactly as one at the origin.
+TEST(Lattice, ScenesKeyFromTheirCentreWithoutMovingPoints) {
+  LightMeshSettings s;
+  s.step = 0.15;
+  Bounds3 near_origin;
+  near_origin.extend({-6, -0.5, -6});
+  near_origin.extend({6, 4, 6});
+  const Lattice plain(0.15, 1.5);
+  for (const Vec3& offset : {Vec3{0, 0, 0}, Vec3{1e6, -5e5, 2.5e5}, Vec3{-3e9, 1, 7e12}}) {
+    Bounds3 b;
+    b.extend(near_origin.lo + offset);
+    b.extend(near_origin.hi + offset);
+    const Lattice l = Lattice::for_scene(s, b);
+    for (int axis = 0; axis < 3; ++axis) EXPECT_EQ(l.anchor()[axis] % kBrickEdge, 0);
+    const Vec3 centre = (b.lo + b.hi) * 0.5;
+    for (int axis = 0; axis < 3; ++axis) {
+      const int64_t i = l.index_at_or_above(axis, centre[axis]);
+      ASSERT_TRUE(packable(l.key_index(axis, i), 0, 0));
+      EXPECT_LE(std::abs(l.key_index(axis, i)), 8);
+    }
+    if (std::abs(offset.z) > 1e9) continue;  // absolute indices beyond int32 below
+    const LatticeCoord k{3, -7, 11};
+    const LatticeCoord absolute{int32_t(l.absolute_index(0, 3)), int32_t(l.absolute_index(1, -7)),
+                                int32_t(l.absolute_index(2, 11))};
+    EXPECT_EQ(l.point(k), plain.point(absolute));
+    EXPECT_EQ(local_index_of(k), local_index_of(absolute));
+  }
 }
 
 TEST(Lattice, PointsAreTheOriginPlusMultiplesOfTheStep) {

@@ -48,6 +48,7 @@ struct RenderArgs {
   bool wavefront_spheres = false;
   std::optional<std::string> lmm_directions;
   std::optional<std::string> lattice_points;
+  std::optional<std::string> psi_weight;
   std::optional<double> step;
   std::optional<double> radius_factor;
   std::optional<std::string> light_mesh_cache;
@@ -83,6 +84,7 @@ std::vector<std::string> overrides_from(const RenderArgs& args) {
   number("integrator.light_mesh.radius_factor", args.radius_factor);
   text("integrator.light_mesh.lattice_points", args.lattice_points);
   text("integrator.light_mesh.directions", args.lmm_directions);
+  text("integrator.light_mesh.weight", args.psi_weight);
   // A path on the command line is relative to the working directory, one in the file to the
   // scene's: made absolute here, it resolves to itself.
   if (args.light_mesh_cache)
@@ -263,6 +265,10 @@ CLI::App* add_render_command(CLI::App& root) {
   cmd->add_option(
       "--radius-factor", args->radius_factor,
       "Interpolation radius factor kl, r = kl*h (LMM; at least sqrt(3)/2, default 1.5)");
+  cmd->add_option("--psi-weight", args->psi_weight,
+                  "LMM: average the interpolation set's values plainly as the paper does (mean, "
+                  "the default) or weighted by a kernel that falls smoothly to 0 at the radius "
+                  "(smooth: penumbrae without steps)");
   cmd->add_option("--light-mesh-cache", args->light_mesh_cache,
                   "Read the preprocessed light mesh from this file when it matches, else write it");
   cmd->add_option("--lattice-points", args->lattice_points,

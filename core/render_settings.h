@@ -43,11 +43,20 @@ inline constexpr EnumNames<LmmDirections, 2> kLmmDirectionsNames{
     "LMM directions",
     {{{LmmDirections::Arrival, "arrival"}, {LmmDirections::Straight, "straight"}}}};
 
+// How Psi averages the survivors' values (formula 5): the paper's plain mean (mean), or a mean
+// weighted by a compact kernel of the distance to P that falls smoothly to 0 at the radius
+// (smooth), so that a lattice point entering or leaving the sphere changes the shade gradually
+// instead of by 1/m (docs/light-meshes-method.md, section 3).
+enum class PsiWeight { Mean, Smooth };
+inline constexpr EnumNames<PsiWeight, 2> kPsiWeightNames{
+    "Psi weight", {{{PsiWeight::Mean, "mean"}, {PsiWeight::Smooth, "smooth"}}}};
+
 inline std::string_view to_string(RenderMethod v) { return kRenderMethodNames.name(v); }
 inline std::string_view to_string(ShadowMode v) { return kShadowModeNames.name(v); }
 inline std::string_view to_string(CausticWeight v) { return kCausticWeightNames.name(v); }
 inline std::string_view to_string(LatticePoints v) { return kLatticePointsNames.name(v); }
 inline std::string_view to_string(LmmDirections v) { return kLmmDirectionsNames.name(v); }
+inline std::string_view to_string(PsiWeight v) { return kPsiWeightNames.name(v); }
 
 // The smallest interpolation radius factor kl: below sqrt(3)/2 a point at the centre of a lattice
 // cell has no lattice point within kl * h.
@@ -62,6 +71,7 @@ struct LightMeshSettings {
   std::string cache;           // file of the preprocessed light mesh; empty: none
   LatticePoints lattice_points = LatticePoints::Auto;
   LmmDirections directions = LmmDirections::Arrival;
+  PsiWeight weight = PsiWeight::Mean;  // an interpolation choice: not in the cache key
 };
 
 // Refracted mode's path search (docs/refracted-paths.md), shared by both methods.

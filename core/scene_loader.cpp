@@ -200,7 +200,8 @@ RenderSettings read_render(const JsonValue& value) {
 
 LightMeshSettings read_light_mesh(const JsonValue& value, const std::string& base_dir) {
   const JsonObjectReader reader(value, "light_mesh",
-                                {"step", "radius_factor", "cache", "lattice_points", "directions"});
+                                {"step", "radius_factor", "cache", "lattice_points", "directions",
+                                 "weight"});
   LightMeshSettings s;
   s.step = optional_number(reader, "step", s.step, kPositive, "must be > 0");
   s.radius_factor = optional_number(
@@ -213,6 +214,7 @@ LightMeshSettings read_light_mesh(const JsonValue& value, const std::string& bas
   }
   s.lattice_points = optional_enum(reader, "lattice_points", s.lattice_points, kLatticePointsNames);
   s.directions = optional_enum(reader, "directions", s.directions, kLmmDirectionsNames);
+  s.weight = optional_enum(reader, "weight", s.weight, kPsiWeightNames);
   return s;
 }
 

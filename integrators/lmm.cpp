@@ -48,6 +48,7 @@ class LmmIntegrator final : public Integrator {
   void record_settings(SettingsRecord& record) const override {
     record.set("step", settings_.light_mesh.step);
     record.set("radius_factor", settings_.light_mesh.radius_factor);
+    record.set("psi_weight", std::string(to_string(settings_.light_mesh.weight)));
   }
 
   void record_shading(const RenderCounters& c, Stats& shading) const override {
@@ -89,7 +90,8 @@ class LmmIntegrator final : public Integrator {
       warn(context_.warn, "the light mesh was not cached: " + load.write_error);
     mesh_.emplace(std::move(load.mesh));
     lighting_ = std::make_unique<LightMeshLighting>(scene_, tracer_, *mesh_, paths_.get(),
-                                                    settings_.caustic_weight);
+                                                    settings_.caustic_weight,
+                                                    settings_.light_mesh.weight);
 
     const LightMeshStats& s = mesh_->stats();
     Stats& section = stats.section("light_mesh");
@@ -175,12 +177,14 @@ class LmmIntegrator final : public Integrator {
 
 LightMeshLighting::LightMeshLighting(const Scene& scene, const RayTracer& tracer,
                                      const LightMesh& mesh, const LightPathFinder* paths,
-                                     CausticWeight weight)
+                                     CausticWeight weight, PsiWeight psi_weight)
     : scene_(scene),
       tracer_(tracer),
       mesh_(mesh),
       fallback_(scene, tracer, paths, weight),
-      lights_(scene.lights) {}
+      lights_(scene.lights) {
+  psi_options_.weight = psi_weight;
+}
 
 Rgb LightMeshLighting::shade(const ShadingPoint& sp, RenderCounters& counters) const {
   if (reflects_no_direct_light(*sp.material)) return {};
@@ -188,7 +192,7 @@ Rgb LightMeshLighting::shade(const ShadingPoint& sp, RenderCounters& counters) c
   means.resize(mesh_.columns());
   // The geometric normal decides the visible half-space (step 2 of Psi): an interpolated normal
   // may lean across the surface and admit lattice points behind it.
-  const InterpolationResult r = mesh_.interpolate(sp.surface, sp.geometric_normal, tracer_, means);
+  const InterpolationResult r = mesh_.interpolate(sp.surface, sp.geometric_normal, tracer_, means, psi_options_);
   counters.segment_tests += r.segment_tests;
   if (r.m == 0) {
     ++counters.lattice_fallbacks;

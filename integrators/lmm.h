@@ -17,10 +17,11 @@ namespace lmm {
 class LightMeshLighting final : public DirectLighting {
  public:
   // All must outlive this object. With `paths` (refracted mode) the fallback for an empty
-  // interpolation set is formula (3) instead of (1).
+  // interpolation set is formula (3) instead of (1). `psi_weight`: how Psi averages its set.
   LightMeshLighting(const Scene& scene, const RayTracer& tracer, const LightMesh& mesh,
                     const LightPathFinder* paths = nullptr,
-                    CausticWeight weight = CausticWeight::Paper);
+                    CausticWeight weight = CausticWeight::Paper,
+                    PsiWeight psi_weight = PsiWeight::Mean);
   Rgb shade(const ShadingPoint& point, RenderCounters& counters) const override;
 
  private:
@@ -31,6 +32,7 @@ class LightMeshLighting final : public DirectLighting {
   const LightMesh& mesh_;
   ShadowRayLighting fallback_;
   LightTable lights_;
+  InterpolationOptions psi_options_;
 };
 
 std::unique_ptr<Integrator> make_lmm_integrator(const Scene& scene, const RayTracer& tracer,

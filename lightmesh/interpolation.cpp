@@ -99,6 +99,31 @@ bool LightMesh::clear_of(const SoleSurface& s, const Vec3& x, const Vec3& origin
   return length_squared(oc + d * t) - s.radius * s.radius > margin;
 }
 
+bool LightMesh::smooth_means(std::span<const uint32_t> visible, std::span<const double> distance2,
+                             std::span<double> mean_values) const {
+  const double r = d_.lattice.radius();
+  const double r2 = r * r;
+  thread_local std::vector<double> weights;
+  weights.resize(visible.size());
+  double total = 0.0;
+  for (size_t j = 0; j < visible.size(); ++j) {
+    weights[j] = smooth_psi_weight(distance2[j], r2);
+    total += weights[j];
+  }
+  if (!(total > 0.0)) return false;
+  const double inv_total = 1.0 / total;
+  const size_t columns = d_.columns();
+  // Offsets from the first survivor's value, so that survivors of one value give exactly that
+  // value (property P1), whatever the rounding of the weights.
+  for (size_t i = 0; i < columns; ++i) {
+    const double base = value(visible[0], i);
+    double sum = 0.0;
+    for (size_t j = 1; j < visible.size(); ++j) sum += weights[j] * (value(visible[j], i) - base);
+    mean_values[i] = base + sum * inv_total;
+  }
+  return true;
+}
+
 InterpolationResult LightMesh::interpolate(const SurfacePoint& sp, const Vec3& side_normal,
                                            const RayTracer& tracer, std::span<double> mean_values,
                                            const InterpolationOptions& options) const {
@@ -127,6 +152,9 @@ InterpolationResult LightMesh::query(const Vec3& position, const Vec3& side_norm
   InlineBuffer<uint32_t, kInlineCandidates> visible;  // survivors known without a test
   InlineBuffer<uint32_t, kInlineCandidates> tested;   // points whose segment is traced
   InlineBuffer<Segment, kInlineCandidates> segments;
+  // |x - P|^2 of each point of `visible` and `tested`, for the smooth weight only.
+  const bool smooth = options.weight == PsiWeight::Smooth;
+  InlineBuffer<double, kInlineCandidates> visible_d2, tested_d2;
 
   // Steps 1-2 of Psi: D(P) = stored points with |x - P| < r, then drop dot(n, x - P) < 0.
   const bool inside = for_each_candidate(
@@ -143,9 +171,11 @@ InterpolationResult LightMesh::query(const Vec3& position, const Vec3& side_norm
         if (options.skip_provably_visible &&
             provably_visible(index, x, spawn_origin, position, side_normal, face_normal)) {
           visible.push_back(index);
+          if (smooth) visible_d2.push_back(length_squared(d));
         } else {
           tested.push_back(index);
           segments.push_back({spawn_origin, x});
+          if (smooth) tested_d2.push_back(length_squared(d));
         }
       });
   if (!inside) {
@@ -161,7 +191,10 @@ InterpolationResult LightMesh::query(const Vec3& position, const Vec3& side_norm
   for (size_t i = 0; i < segments.size(); ++i) blocked.push_back(0);
   if (segments.size() > 0) tracer.occluded(segments.span(), blocked.span());
   for (size_t i = 0; i < tested.size(); ++i)
-    if (!blocked[i]) visible.push_back(tested[i]);
+    if (!blocked[i]) {
+      visible.push_back(tested[i]);
+      if (smooth) visible_d2.push_back(tested_d2[i]);
+    }
 
   // Steps 4-5: the mean over the survivors, a row of values per survivor (contiguous, so the
   // light loop vectorises). Summation runs in survivor order, which is deterministic.
@@ -169,9 +202,11 @@ InterpolationResult LightMesh::query(const Vec3& position, const Vec3& side_norm
   result.m = uint32_t(visible.size());
   // Integer sums (an affine palette, as every straight-mode mesh has, or fixed point) write each
   // mean; the float paths accumulate into it.
-  if (result.m == 0 || (!d_.palette.empty() && !palette_affine_))
+  const bool weighted =
+      smooth && result.m > 0 && smooth_means(visible.span(), visible_d2.span(), mean_values);
+  if (!weighted && (result.m == 0 || (!d_.palette.empty() && !palette_affine_)))
     std::fill(mean_values.begin(), mean_values.end(), 0.0);
-  if (result.m > 0) {
+  if (!weighted && result.m > 0) {
     const uint16_t* values = d_.values.data();
     const double inv_m = 1.0 / double(result.m);
     if (!decoded_.empty()) {

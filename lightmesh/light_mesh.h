@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "accel/ray_tracer.h"
+#include "core/render_settings.h"
 #include "core/scene.h"
 #include "lightmesh/lattice.h"
 #include "lightmesh/needed_points.h"
@@ -77,9 +78,20 @@ struct InterpolationOptions {
   // the segment stays outside (or inside) that sphere. Off: every front point is tested (for
   // measurement and tests).
   bool skip_provably_visible = true;
+  // Mean: the paper's mean over the survivors (formula 5). Smooth: the mean weighted by
+  // w = (1 - |x - P|^2 / r^2)^2, so that a survivor near the sphere's edge counts little
+  // (smooth_psi_weight()).
+  PsiWeight weight = PsiWeight::Mean;
   // If set, receives the survivors' lattice coordinates (tests, debugging).
   std::vector<LatticeCoord>* survivors = nullptr;
 };
+
+// The smooth weight of a survivor at squared distance d2 from P, for radius r (squared: r2): a
+// compact kernel, 1 at P, falling to 0 with zero slope at the sphere's edge.
+inline double smooth_psi_weight(double d2, double r2) {
+  const double t = 1.0 - d2 / r2;
+  return t > 0.0 ? t * t : 0.0;
+}
 
 class LightMesh {
  public:
@@ -136,6 +148,10 @@ class LightMesh {
                         const Vec3& side_normal, bool face_normal) const;
   bool clear_of(const SoleSurface& s, const Vec3& x, const Vec3& origin, const Vec3& position,
                 const Vec3& side_normal, bool face_normal) const;
+  // The smooth weight's means (InterpolationOptions::weight) over `visible`; false when every
+  // weight is 0 (the plain mean then).
+  bool smooth_means(std::span<const uint32_t> visible, std::span<const double> distance2,
+                    std::span<double> mean_values) const;
   InterpolationResult query(const Vec3& position, const Vec3& side_normal,
                             const Vec3& spawn_origin, bool face_normal, const RayTracer& tracer,
                             std::span<double> mean_values,

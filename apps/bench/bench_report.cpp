@@ -447,19 +447,22 @@ ReportResult write_report(const std::vector<BenchRow>& rows, const ReportOptions
     const Pair& p = frontier.front();
     md << fmt::format("## LMM's error against time over (h, kl) ({}, {}x{}; RRTA {} s)\n\n",
                       p.rrta->scene, p.rrta->width, p.rrta->height, seconds(p.rrta->total_s));
-    md << "| h | kl | LMM s | preprocess s | RMSE | rel. MSE | PSNR dB | max error |\n"
-          "|---|---|---|---|---|---|---|---|\n";
-    std::map<double, Series> by_kl;
+    md << "Psi's weight: `mean` is the paper's plain mean (method `lmm`), `smooth` the kernel "
+          "that fades each lattice point out towards the sphere's edge (method `lmm-smooth`).\n\n";
+    md << "| weight | h | kl | LMM s | preprocess s | RMSE | rel. MSE | PSNR dB | max error |\n"
+          "|---|---|---|---|---|---|---|---|---|\n";
+    std::map<std::pair<std::string, double>, Series> by_kl;
     for (const BenchRow* l : p.lmm) {
-      md << fmt::format("| {:.3g} | {:.3g} | {} | {} | {:.4f} | {:.5f} | {} | {:.3f} |\n", l->step,
-                        l->kl, seconds(l->total_s), seconds(l->preprocess_s), l->rmse, l->rel_mse,
-                        psnr(l->psnr_db), l->max_err);
-      Series& s = by_kl[l->kl];
-      s.title = fmt::format("LMM, kl = {:.3g}", l->kl);
+      const std::string weight = l->method == "lmm-smooth" ? "smooth" : "mean";
+      md << fmt::format("| {} | {:.3g} | {:.3g} | {} | {} | {:.4f} | {:.5f} | {} | {:.3f} |\n",
+                        weight, l->step, l->kl, seconds(l->total_s), seconds(l->preprocess_s),
+                        l->rmse, l->rel_mse, psnr(l->psnr_db), l->max_err);
+      Series& s = by_kl[{weight, l->kl}];
+      s.title = fmt::format("LMM {}, kl = {:.3g}", weight, l->kl);
       s.points.push_back({l->total_s, l->rmse});
     }
     std::vector<Series> series;
-    for (auto& [kl, s] : by_kl) series.push_back(s);
+    for (auto& [key, s] : by_kl) series.push_back(s);
     const std::string rrta_line = fmt::format(
         "set arrow from {:.9g}, graph 0 to {:.9g}, graph 1 nohead lw 2 dt 2\n"
         "set label 'RRTA time' at {:.9g}, graph 0.95 offset 0.5,0\n",

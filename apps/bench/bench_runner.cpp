@@ -26,6 +26,9 @@ namespace {
 
 struct LmmSetting {
   double step, kl;
+  PsiWeight weight = PsiWeight::Mean;
+  // The row's method: "lmm" for the paper's mean, "lmm-smooth" for the smooth Psi weight.
+  std::string method() const { return weight == PsiWeight::Mean ? "lmm" : "lmm-smooth"; }
 };
 
 // One scene at one resolution and shadow mode: RRTA once, LMM at each setting.
@@ -157,6 +160,7 @@ RenderJobResult run_once(const Config& c, const std::string& method, const LmmSe
   if (s) {
     settings.light_mesh.step = s->step;
     settings.light_mesh.radius_factor = s->kl;
+    settings.light_mesh.weight = s->weight;
   }
   return run_render_job(c.scene, settings);
 }
@@ -221,7 +225,7 @@ void run_config(const Config& c, int repeats, const BenchOptions& o, BenchResult
   }
   rows.push_back(row_of(c, "rrta", nullptr, rrta, &rrta.last.image));
   for (size_t i = 0; i < c.lmm.size(); ++i)
-    rows.push_back(row_of(c, "lmm", &c.lmm[i], lmm[i], &rrta.last.image));
+    rows.push_back(row_of(c, c.lmm[i].method(), &c.lmm[i], lmm[i], &rrta.last.image));
   if (c.sheet && !c.lmm.empty()) {
     std::string warning;
     const BenchRow& r = rows[rows.size() - 1 - c.lmm.size()];
@@ -290,8 +294,10 @@ std::vector<Config> configs(const BenchOptions& o, const Plan& p,
       out.push_back(paper_config("resolution", 4, res, ShadowMode::Straight, one));
   if (wanted("frontier")) {
     std::vector<LmmSetting> settings;
-    for (double h : p.frontier_steps)
-      for (double kl : p.frontier_kls) settings.push_back({h, kl});
+    // Both of Psi's weights at every (h, kl): the paper's mean and the smooth kernel.
+    for (PsiWeight weight : {PsiWeight::Mean, PsiWeight::Smooth})
+      for (double h : p.frontier_steps)
+        for (double kl : p.frontier_kls) settings.push_back({h, kl, weight});
     out.push_back(paper_config("frontier", 4, p.base_resolution, ShadowMode::Straight, settings));
   }
   // The representative configurations, whose images go into contact sheets: the most lights of

@@ -69,12 +69,28 @@ fs::path* TinyBench::dir = nullptr;
 
 TEST_F(TinyBench, EverySweepHasItsRowsWithRrtaFirst) {
   // lights 1 and 4, refracted 1, resolutions 32x18 and 64x36, one frontier setting, 1000
-  // triangles: each an RRTA row and an LMM row.
-  ASSERT_EQ(rows->size(), 14u);
+  // triangles: each an RRTA row and an LMM row; the frontier also an LMM row with the smooth
+  // Psi weight, right after its mean row.
+  ASSERT_EQ(rows->size(), 15u);
   std::multiset<std::string> sweeps;
-  for (size_t i = 0; i < rows->size(); i += 2) {
-    const BenchRow& r = (*rows)[i];
-    const BenchRow& l = (*rows)[i + 1];
+  std::vector<const BenchRow*> pairs;
+  for (size_t i = 0; i < rows->size(); ++i)
+    if ((*rows)[i].method != "lmm-smooth") pairs.push_back(&(*rows)[i]);
+  ASSERT_EQ(pairs.size(), 14u);
+  for (size_t i = 0; i < rows->size(); ++i) {
+    if ((*rows)[i].method != "lmm-smooth") continue;
+    const BenchRow& mean = (*rows)[i - 1];
+    const BenchRow& smooth = (*rows)[i];
+    EXPECT_EQ(smooth.sweep, "frontier");
+    EXPECT_EQ(mean.method, "lmm");
+    EXPECT_EQ(mean.step, smooth.step);
+    EXPECT_EQ(mean.kl, smooth.kl);
+    EXPECT_GT(smooth.rmse, 0.0);
+    EXPECT_NE(smooth.rmse, mean.rmse);  // a different image
+  }
+  for (size_t i = 0; i < pairs.size(); i += 2) {
+    const BenchRow& r = *pairs[i];
+    const BenchRow& l = *pairs[i + 1];
     sweeps.insert(r.sweep);
     EXPECT_EQ(r.method, "rrta");
     EXPECT_EQ(l.method, "lmm");

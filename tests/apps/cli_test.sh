@@ -153,6 +153,18 @@ expect_error "unknown caustic weight" "caustic weight 'bogus'" -- "$LMM" render 
 expect_error "unknown shadow mode" "shadow mode 'bent'" -- "$LMM" render "$scenes/paper/spheres.json" --shadows bent -q
 expect_error "max crossings out of range" "max.crossings' must be in \\[1, 64\\]" -- "$LMM" render "$scenes/paper/spheres.json" --shadows refracted --max-crossings 0 -q
 expect_error "unknown lmm directions" "LMM directions 'sideways'" -- "$LMM" render "$scenes/paper/spheres.json" --method lmm --shadows refracted --lmm-directions sideways -q
+expect_error "unknown Psi weight" "Psi weight 'gaussian'" -- "$LMM" render "$scenes/paper/spheres.json" --method lmm --psi-weight gaussian -q
+# The smooth Psi weight: recorded in the summary, and a different image from the default mean.
+if "$LMM" render "$scenes/paper/spheres.json" --method lmm --step 0.3 --res 80x60 -q -o out/pm.exr \
+     --stats-json pm.json &&
+   "$LMM" render "$scenes/paper/spheres.json" --method lmm --step 0.3 --res 80x60 -q -o out/ps.exr \
+     --psi-weight smooth --stats-json ps.json &&
+   grep -q '"psi_weight": "mean"' pm.json && grep -q '"psi_weight": "smooth"' ps.json &&
+   ! "$LMM" compare out/pm.exr out/ps.exr --json | grep -Eq '"rmse": *0(\.0)?[,}]'; then
+  ok "--psi-weight smooth is recorded and changes the image"
+else
+  fail "--psi-weight smooth: $(head -c 300 ps.json)"
+fi
 
 # 8b. The instancing example renders, its summary naming the stored triangles beside the rendered.
 if "$LMM" render "$scenes/instancing/sphere_grid.json" -o out/i.exr --res 80x45 -q --stats-json i.json &&

@@ -34,13 +34,15 @@ struct Prepared {
   std::unique_ptr<Integrator> integrator;
 };
 
-Prepared prepare(const Scene& scene, const std::string& method, double step, double kl) {
+Prepared prepare(const Scene& scene, const std::string& method, double step, double kl,
+                 PsiWeight weight = PsiWeight::Mean) {
   Prepared p;
   p.tracer = make_embree_tracer(scene);
   IntegratorSettings settings;
   settings.method = kRenderMethodNames.parse(method);
   settings.light_mesh.step = step;
   settings.light_mesh.radius_factor = kl;
+  settings.light_mesh.weight = weight;
   p.integrator = make_integrator(scene, *p.tracer, settings);
   Stats stats;
   p.integrator->prepare(stats);
@@ -48,23 +50,26 @@ Prepared prepare(const Scene& scene, const std::string& method, double step, dou
 }
 
 Rendered render(const Scene& scene, const std::string& method, double step, double kl = 1.5,
-                TileRenderOptions options = {}) {
-  const Prepared p = prepare(scene, method, step, kl);
+                TileRenderOptions options = {}, PsiWeight weight = PsiWeight::Mean) {
+  const Prepared p = prepare(scene, method, step, kl, weight);
   TileRenderResult r = render_tiles(scene, *p.tracer, p.integrator->direct_lighting(), options);
   return {std::move(r.image), r.counters};
 }
 
+// The paper's properties hold for both of Psi's weights (the plain mean and the smooth kernel).
+class LightMeshWeights : public ::testing::TestWithParam<PsiWeight> {};
+
 // P1: where the straight-segment visibility of the light is the same over the whole ball of
 // radius r around a pixel's shading point (so no RRTA shadow boundary is within r), LMM and RRTA
 // give the same pixel. Primary hits only, so that each pixel has one shading point.
-TEST(LightMeshProperties, P1IdenticalFarFromShadowBoundaries) {
+TEST_P(LightMeshWeights, P1IdenticalFarFromShadowBoundaries) {
   Scene scene = test::paper_scene(1.0, 200, 150);
   scene.render.max_depth = 1;
   const double step = 0.15, kl = 1.5, r = step * kl;
   TileRenderOptions options;
   options.aov_depth = true;
   const Rendered rrta = render(scene, "rrta", step, kl, options);
-  const Rendered lmm = render(scene, "lmm", step, kl);
+  const Rendered lmm = render(scene, "lmm", step, kl, {}, GetParam());
   const auto tracer = make_embree_tracer(scene);
   const PinholeCamera camera(scene.camera);
   const Vec3 light = scene.lights[0].position;
@@ -111,8 +116,9 @@ TEST(LightMeshProperties, P1IdenticalFarFromShadowBoundaries) {
 // Direct light on the floor along a line that crosses the opaque sphere's shadow, divided by the
 // unshadowed light: RRTA steps from 0 to 1, LMM ramps.
 std::vector<double> shadow_profile(const Scene& scene, const std::string& method, double step,
-                                   double kl, const std::vector<double>& xs, double z) {
-  const Prepared p = prepare(scene, method, step, kl);
+                                   double kl, const std::vector<double>& xs, double z,
+                                   PsiWeight weight = PsiWeight::Mean) {
+  const Prepared p = prepare(scene, method, step, kl, weight);
   const RayTracer* tracer = p.tracer.get();
   const Integrator* integrator = p.integrator.get();
   std::vector<double> profile;
@@ -174,16 +180,60 @@ TEST(LightMeshProperties, P2PenumbraIsMonotoneAndWidensWithRadius) {
   }
 }
 
-TEST(LightMeshProperties, P3ConvergesToRrtaAsStepDecreases) {
+TEST_P(LightMeshWeights, P3ConvergesToRrtaAsStepDecreases) {
   const Scene scene = test::paper_scene(1.0, 160, 120);
   const Image reference = render(scene, "rrta", 0.15).image;
   double previous = 1e9;
   for (double step : {0.3, 0.15, 0.075, 0.0375}) {
-    const double e = rmse(render(scene, "lmm", step, 1.5).image, reference);
+    const double e = rmse(render(scene, "lmm", step, 1.5, {}, GetParam()).image, reference);
     EXPECT_LT(e, previous) << "h " << step;
     previous = e;
   }
   EXPECT_LT(previous, 0.02);
+}
+
+INSTANTIATE_TEST_SUITE_P(PsiWeights, LightMeshWeights,
+                         ::testing::Values(PsiWeight::Mean, PsiWeight::Smooth),
+                         [](const ::testing::TestParamInfo<PsiWeight>& weight) {
+                           return std::string(to_string(weight.param));
+                         });
+
+// The plain mean changes by 1/m whenever a lattice point enters or leaves the interpolation
+// sphere, so a penumbra is a staircase of grey levels; the smooth weight lets each point fade in
+// from 0 at the sphere's edge. Along lines across the opaque sphere's shadow edge, the smooth
+// profile's largest jump between neighbouring samples (2 mm apart) is much smaller.
+TEST(LightMeshProperties, SmoothWeightRemovesPenumbraSteps) {
+  Scene scene = test::paper_scene();
+  scene.spheres.pop_back();  // the opaque sphere alone
+  std::vector<double> xs;
+  for (double x = -2.6; x >= -3.8; x -= 0.002) xs.push_back(x);
+  const double step = 0.15, kl = 1.5;
+  double mean_jump = 0, smooth_jump = 0;
+  for (double z : {-0.54, -0.44, -0.34}) {
+    const std::vector<double> mean =
+        shadow_profile(scene, "lmm", step, kl, xs, z, PsiWeight::Mean);
+    const std::vector<double> smooth =
+        shadow_profile(scene, "lmm", step, kl, xs, z, PsiWeight::Smooth);
+    for (size_t i = 1; i < xs.size(); ++i) {
+      mean_jump = std::max(mean_jump, std::abs(mean[i] - mean[i - 1]));
+      smooth_jump = std::max(smooth_jump, std::abs(smooth[i] - smooth[i - 1]));
+    }
+  }
+  EXPECT_GT(mean_jump, 0.03);  // the staircase exists
+  EXPECT_LT(smooth_jump, 0.5 * mean_jump);
+}
+
+// Over the paper scene's image, the smooth weight's error against RRTA is below the mean's at
+// the coarse steps where the mean's steps and lone edge points show most.
+TEST(LightMeshProperties, SmoothWeightIsCloserToRrtaThanTheMean) {
+  const Scene scene = test::paper_scene(1.0, 160, 120);
+  const Image reference = render(scene, "rrta", 0.15).image;
+  for (double step : {0.3, 0.15}) {
+    const double mean = rmse(render(scene, "lmm", step, 1.5, {}, PsiWeight::Mean).image, reference);
+    const double smooth =
+        rmse(render(scene, "lmm", step, 1.5, {}, PsiWeight::Smooth).image, reference);
+    EXPECT_LT(smooth, mean) << "h " << step;
+  }
 }
 
 // Under an opaque-free but semitransparent cover that sits between two lattice planes, every

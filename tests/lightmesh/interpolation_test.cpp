@@ -258,6 +258,93 @@ TEST(PsiMeans, EqualTheMeanOfTheSurvivorsValues) {
   EXPECT_GT(fractional, 10u);  // some points lie in penumbrae
 }
 
+// The smooth weight: the survivors' values weighted by (1 - |x - P|^2 / r^2)^2, normalised, over
+// the same interpolation set as the mean (semitransparent values, so the float paths run too).
+TEST(PsiSmoothWeight, EqualsTheKernelWeightedMeanOfTheSameSet) {
+  const Scene scene = reference_scene();
+  const auto tracer = make_brute_force_tracer(scene);
+  const LightMesh mesh =
+      LightMesh::build(scene, Lattice(0.15, 1.5), StraightTransmittanceSource(scene, *tracer));
+  const double r2 = mesh.lattice().radius() * mesh.lattice().radius();
+  std::vector<double> mean(2), smooth(2);
+  size_t differ = 0;
+  for (const ShadingPoint& p : shading_points(scene, *tracer, 300, 9)) {
+    std::vector<LatticeCoord> mean_set, smooth_set;
+    InterpolationOptions options;
+    options.survivors = &mean_set;
+    const InterpolationResult a = mesh.interpolate(p.sp, p.side_normal, *tracer, mean, options);
+    options.survivors = &smooth_set;
+    options.weight = PsiWeight::Smooth;
+    const InterpolationResult b = mesh.interpolate(p.sp, p.side_normal, *tracer, smooth, options);
+    ASSERT_EQ(a.m, b.m);
+    ASSERT_EQ(mean_set, smooth_set);
+    for (size_t light = 0; light < 2; ++light) {
+      double sum = 0.0, total = 0.0, lo = 1e9, hi = -1e9;
+      for (const LatticeCoord& k : smooth_set) {
+        const double w = smooth_psi_weight(length_squared(mesh.lattice().point(k) - p.sp.position), r2);
+        const double v = mesh.value(mesh.points().find(k), light);
+        sum += w * v;
+        total += w;
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      }
+      if (smooth_set.empty()) {
+        ASSERT_EQ(smooth[light], 0.0);
+        continue;
+      }
+      ASSERT_NEAR(smooth[light], sum / total, 1e-12);
+      ASSERT_GE(smooth[light], lo - 1e-15);
+      ASSERT_LE(smooth[light], hi + 1e-15);
+      differ += std::abs(smooth[light] - mean[light]) > 1e-3;
+    }
+  }
+  EXPECT_GT(differ, 10u);  // in penumbrae the two weights differ
+}
+
+// P1 for the smooth weight: where every survivor holds the same value, Psi gives exactly that
+// value, also a fractional one (a floor under a semitransparent sheet of kt 0.6, whose values are
+// kt as stored), whatever the rounding of the weights.
+TEST(PsiSmoothWeight, UniformValuesGiveThatValueExactly) {
+  Scene scene;
+  const uint32_t floor = add_material(scene, 0.0);
+  const uint32_t sheet = add_material(scene, 0.6);
+  add_quad(scene, {-3, -3, 0}, {6, 0, 0}, {0, 6, 0}, floor);
+  add_quad(scene, {-1, -1, 2}, {2, 0, 0}, {0, 2, 0}, sheet);
+  add_light(scene, {0.0, 0.0, 6.0});
+  const auto tracer = make_brute_force_tracer(scene);
+  const LightMesh mesh =
+      LightMesh::build(scene, Lattice(0.15, 1.5), StraightTransmittanceSource(scene, *tracer));
+  std::mt19937_64 rng(21);
+  InterpolationOptions options;
+  options.weight = PsiWeight::Smooth;
+  int lit = 0, covered = 0;
+  for (int i = 0; i < 400; ++i) {
+    SurfacePoint sp;
+    sp.position = lmtest::random_in_box(rng, {-2.8, -2.8, 0}, {2.8, 2.8, 0});
+    sp.geometric_normal = sp.shading_normal = {0, 0, 1};
+    sp.error_scale = 3.0;
+    // The sheet's shadow on the floor is [-1.5, 1.5]^2; keep r = 0.225 clear of its edge.
+    const double edge = std::max(std::abs(sp.position.x), std::abs(sp.position.y));
+    if (std::abs(edge - 1.5) < 0.3) continue;
+    double v = -1.0;
+    std::vector<LatticeCoord> set;
+    options.survivors = &set;
+    ASSERT_GT(mesh.interpolate(sp, {0, 0, 1}, *tracer, {&v, 1}, options).m, 3u);
+    const double stored = mesh.value(mesh.points().find(set[0]), 0);
+    for (const LatticeCoord& k : set) ASSERT_EQ(mesh.value(mesh.points().find(k), 0), stored);
+    ASSERT_EQ(v, stored) << sp.position.x << "," << sp.position.y;
+    if (edge < 1.5) {
+      ASSERT_NEAR(v, 0.6, 1e-6);
+      ++covered;
+    } else {
+      ASSERT_EQ(v, 1.0);
+      ++lit;
+    }
+  }
+  EXPECT_GT(covered, 50);
+  EXPECT_GT(lit, 50);
+}
+
 // A light straight above the edge x = e of an opaque half-plane, e midway between two lattice
 // columns: lattice points with x < e are in its shadow, those with x > e are lit, and no lattice
 // point is on the boundary.

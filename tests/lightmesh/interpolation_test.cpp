@@ -10,6 +10,8 @@
 #include <random>
 
 #include "accel/ray_tracer.h"
+#include "core/camera.h"
+#include "core/scene_loader.h"
 #include "core/shapes.h"
 #include "lightmesh/light_mesh.h"
 #include "tests/lightmesh/test_scenes.h"
@@ -343,6 +345,44 @@ TEST(PsiSmoothWeight, UniformValuesGiveThatValueExactly) {
   }
   EXPECT_GT(covered, 50);
   EXPECT_GT(lit, 50);
+}
+
+// Issue 16's "light inside the opaque umbra": on the paper scene at h 0.3, the floor point seen
+// by pixel (308, 353) lies 0.25 inside RRTA's umbra of the opaque ball, within r = 0.45 of its
+// edge. Psi's set there has 3 points (the rest lie below the floor or inside the ball), one of
+// them lit and at the sphere's very edge: the plain mean gives 1/3, a streak; the smooth weight
+// gives that point almost nothing. Every survivor is a correct one (the brute-force filter).
+TEST(PsiSmoothWeight, LoneLitPointAtTheSpheresEdgeBarelyCounts) {
+  const Scene scene = load_scene(std::string(LMM_SOURCE_DIR) + "/scenes/paper/spheres.json");
+  const auto tracer = make_embree_tracer(scene);
+  const LightMesh mesh =
+      LightMesh::build(scene, Lattice(0.3, 1.5), StraightTransmittanceSource(scene, *tracer));
+  const PinholeCamera camera(scene.camera);
+  const Ray ray = camera.ray(308.5, 353.5);
+  ShadingPoint p;
+  p.sp = scene.surface_at(ray, tracer->intersect(ray));
+  p.side_normal = p.sp.geometric_normal;
+  ASSERT_NEAR(p.sp.position.y, 0.0, 1e-9);  // the floor
+  const Vec3 light = scene.lights[0].position;
+  ASSERT_EQ(tracer->transmittance({p.sp.spawn_point(light - p.sp.position), light}), 0.0);
+  std::vector<double> mean(1), smooth(1);
+  std::vector<LatticeCoord> set;
+  const InterpolationResult r = interpolation_set(mesh, *tracer, p, mean, set);
+  EXPECT_EQ(set, brute_force_set(mesh, *tracer, p));
+  ASSERT_EQ(r.m, 3u);
+  int lit = 0;
+  for (const LatticeCoord& k : set)
+    if (mesh.value(mesh.points().find(k), 0) > 0.0) {
+      ++lit;
+      EXPECT_GT(length(mesh.lattice().point(k) - p.sp.position), 0.98 * mesh.lattice().radius());
+    }
+  EXPECT_EQ(lit, 1);
+  EXPECT_DOUBLE_EQ(mean[0], 1.0 / 3.0);
+  InterpolationOptions options;
+  options.weight = PsiWeight::Smooth;
+  mesh.interpolate(p.sp, p.side_normal, *tracer, smooth, options);
+  EXPECT_LT(smooth[0], 0.01);
+  EXPECT_GT(smooth[0], 0.0);
 }
 
 // A light straight above the edge x = e of an opaque half-plane, e midway between two lattice

@@ -31,3 +31,9 @@ add_executable(lmm_embree_microbench bench/embree_microbench.cpp)
 target_link_libraries(lmm_embree_microbench PRIVATE lmm_raw_throughput lmm_generate benchmark::benchmark)
 target_include_directories(lmm_embree_microbench PRIVATE ${PROJECT_SOURCE_DIR})
 set_target_properties(lmm_embree_microbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# The direct light delivered to a disc of a surface (integrators/surface_flux.h): LMM's caustic
+# flux against RRTA's, run by scripts/caustic_flux_sweep.sh.
+add_executable(lmm_flux flux_main.cpp)
+target_link_libraries(lmm_flux PRIVATE lmm_integrators CLI11::CLI11 fmt::fmt)
+set_target_properties(lmm_flux PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

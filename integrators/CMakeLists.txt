@@ -10,5 +10,6 @@ add_library(lmm_integrators STATIC
   refracted_path_source.cpp
   light_path_setup.cpp
   integrator_registry.cpp
-  render_job.cpp)
+  render_job.cpp
+  surface_flux.cpp)
 target_link_libraries(lmm_integrators PUBLIC lmm_lightmesh lmm_light_paths TBB::tbb)

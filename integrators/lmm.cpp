@@ -1,5 +1,6 @@
 #include "integrators/lmm.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <vector>
 
@@ -66,7 +67,7 @@ class LmmIntegrator final : public Integrator {
     const StraightTransmittanceSource straight(scene_, tracer_);
     std::optional<RefractedPathSource> refracted;
     if (paths_)
-      refracted.emplace(scene_, *paths_, settings_.caustic_weight,
+      refracted.emplace(scene_, tracer_, *paths_, settings_.caustic_weight, lattice_.step(),
                         settings_.light_mesh.directions == LmmDirections::Arrival);
     const LatticeValueSource& source =
         refracted ? static_cast<const LatticeValueSource&>(*refracted) : straight;
@@ -201,9 +202,14 @@ Rgb LightMeshLighting::shade(const ShadingPoint& sp, RenderCounters& counters) c
 
 Rgb LightMeshLighting::shade_with_arrival_directions(const ShadingPoint& sp,
                                                      std::span<const double> means) const {
-  // Formula (5) for the straight part; the refracted part seen along its mean arrival
-  // direction (the channels are described at kRefractedChannels).
+  // Formula (5) for the straight part; the refracted part from its mean irradiance vector m
+  // (the channels are described at kRefractedChannels). Each path k adds w_k n.l_k to the
+  // diffuse term, so the mean diffuse term is n.m exactly, however many directions the paths
+  // arrive from; r n.(m/|m|) would overstate it by r/|m| where they disagree (the focused core of
+  // a caustic, where paths cross). The Phong term is not linear in the direction: it takes the
+  // whole weight r along m's direction.
   const size_t lights = scene_.lights.size();
+  const Material& material = *sp.material;
   thread_local std::vector<double> straight;
   straight.resize(lights);
   Rgb refracted;
@@ -219,7 +225,16 @@ Rgb LightMeshLighting::shade_with_arrival_directions(const ShadingPoint& sp,
     const double m_length = length(m);
     // Directions that cancel out over the set carry no direction: the straight one then.
     const Vec3 l = m_length > 1e-6 * r ? m / m_length : to_light / distance;
-    refracted += local_illumination(sp, light, l, distance) * r;
+    if (!(dot(sp.normal, l) > 0.0)) continue;
+    const double scale = light_falloff(light, distance);
+    refracted += light.intensity * material.colour *
+                 (material.kd * std::max(0.0, dot(sp.normal, m)) * scale);
+    if (material.ks > 0.0) {
+      const double r_dot_v = dot(reflect(-l, sp.normal), sp.to_viewer);
+      if (r_dot_v > 0.0)
+        refracted += light.intensity * (material.ks * phong_power(r_dot_v, material.exponent) *
+                                        r * scale);
+    }
   }
   return weighted_local_illumination(sp, lights_, straight) + refracted;
 }

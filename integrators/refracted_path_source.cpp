@@ -13,48 +13,100 @@ std::string RefractedPathSource::mode() const {
          "/grid=" + std::to_string(o.wavefront_resolution) +
          "/exact_spheres=" + std::to_string(int(o.exact_spheres)) +
          "/max_gain=" + std::to_string(o.max_focusing_gain) +
-         (arrival_directions_ ? "/directions=arrival" : "/directions=straight");
+         (arrival_directions_ ? "/directions=arrival" : "/directions=straight") +
+         "/cell_samples=" + std::to_string(kCellSamples);
+}
+
+RefractedPathSource::Weights RefractedPathSource::weigh(const Vec3& x, size_t light,
+                                                        std::vector<LightPath>& found,
+                                                        LightPathCounters& counters) const {
+  const PointLight& l = scene_.lights.at(light);
+  found.clear();
+  paths_.find(x, light, found, counters);
+  const double distance = length(x - l.position);
+  Weights w;
+  for (const LightPath& p : found) {
+    double weight = p.transmittance;
+    if (weight_ == CausticWeight::Physical) {
+      const double free = l.falloff == Falloff::InverseSquare ? 1.0 / (distance * distance)
+                                                              : 1.0 / (p.length * p.length);
+      weight *= p.focusing / free;
+    }
+    if (p.refractions == 0) {
+      w.straight += weight;
+    } else {
+      w.refracted += weight;
+      w.towards += -p.arrival_direction * weight;
+    }
+  }
+  return w;
+}
+
+bool RefractedPathSource::may_be_focused(const Vec3& x, size_t light, const Weights& w) const {
+  if (weight_ != CausticWeight::Physical) return false;
+  if (w.refracted > 0.0) return true;
+  if (w.straight >= 1.0) return false;  // lit in full: outside every shadow
+  const Vec3 to_light = scene_.lights.at(light).position - x;
+  const double reach = std::min(1.5 * cell_, length(to_light));
+  return !tracer_.occluded(Segment{x, x + normalize(to_light) * reach});
+}
+
+uint64_t RefractedPathSource::average_over_cell(const Vec3& x, size_t light, Weights& w,
+                                                std::vector<LightPath>& found,
+                                                LightPathCounters& counters) const {
+  // The samples x sees: one on the far side of a surface (below the floor, inside the ball) is
+  // another region's light, which Psi keeps apart by its own visibility test.
+  std::vector<Segment> segments;
+  std::vector<Vec3> samples;
+  for (int i = 0; i < kCellSamples; ++i)
+    for (int j = 0; j < kCellSamples; ++j)
+      for (int k = 0; k < kCellSamples; ++k) {
+        const auto offset = [&](int n) { return cell_ * ((n + 0.5) / kCellSamples - 0.5); };
+        const Vec3 d{offset(i), offset(j), offset(k)};
+        if (d.x == 0.0 && d.y == 0.0 && d.z == 0.0) continue;  // x itself: already weighed
+        samples.push_back(x + d);
+        segments.push_back({x, x + d});
+      }
+  std::vector<uint8_t> blocked(segments.size());
+  tracer_.occluded(segments, blocked);
+  double refracted = w.refracted;
+  Vec3 towards = w.towards;
+  int count = 1;
+  for (size_t s = 0; s < samples.size(); ++s) {
+    if (blocked[s]) continue;
+    const Weights at = weigh(samples[s], light, found, counters);
+    refracted += at.refracted;
+    towards += at.towards;
+    ++count;
+  }
+  w.refracted = refracted / count;
+  w.towards = towards / double(count);
+  return segments.size();
 }
 
 uint64_t RefractedPathSource::evaluate(std::span<const Vec3> points, size_t light,
                                        std::span<float> out) const {
-  const PointLight& l = scene_.lights.at(light);
   LightPathCounters local;
+  uint64_t segments = 0;
   std::vector<LightPath> found;
   for (size_t k = 0; k < points.size(); ++k) {
-    found.clear();
-    paths_.find(points[k], light, found, local);
-    const double distance = length(points[k] - l.position);
-    double straight = 0.0, refracted = 0.0;
-    Vec3 towards{};
-    for (const LightPath& p : found) {
-      double w = p.transmittance;
-      if (weight_ == CausticWeight::Physical) {
-        const double free = l.falloff == Falloff::InverseSquare ? 1.0 / (distance * distance)
-                                                                : 1.0 / (p.length * p.length);
-        w *= p.focusing / free;
-      }
-      if (p.refractions == 0) {
-        straight += w;
-      } else {
-        refracted += w;
-        towards += -p.arrival_direction * w;
-      }
-    }
+    Weights w = weigh(points[k], light, found, local);
+    if (may_be_focused(points[k], light, w))
+      segments += 1 + average_over_cell(points[k], light, w, found, local);
     if (!arrival_directions_) {
-      out[k] = float(straight + refracted);
+      out[k] = float(w.straight + w.refracted);
       continue;
     }
     float* c = &out[k * kRefractedChannels];
-    c[0] = float(straight);
-    c[1] = float(refracted);
+    c[0] = float(w.straight);
+    c[1] = float(w.refracted);
     // Clamped: rounding must not push a channel below 0 or above r.
     for (int a = 0; a < 3; ++a)
-      c[2 + a] = float(std::clamp(0.5 * (refracted + towards[a]), 0.0, refracted));
+      c[2 + a] = float(std::clamp(0.5 * (w.refracted + w.towards[a]), 0.0, w.refracted));
   }
   std::lock_guard lock(mutex_);
   counters_.add(local);
-  return local.traces;
+  return local.traces + segments;
 }
 
 LightPathCounters RefractedPathSource::counters() const {

@@ -7,6 +7,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "core/scene.h"
 #include "integrators/light_paths/light_paths.h"
@@ -22,12 +23,32 @@ namespace lmm {
 // With arrival_directions the values are split into kRefractedChannels channels, so that the
 // refracted part of v can be seen along the mean direction it arrives from (see
 // kRefractedChannels) rather than along the straight direction to the light.
+//
+// The refracted part of a lattice point's value is the mean over its cell (the cube of side h
+// centred on it, sampled on a kCellSamples^3 grid, each sample counted only when the point sees
+// it), not the value at the point: with the physical weight the irradiance is singular on a
+// caustic (F -> infinity on its folds), and a point that happens to lie next to a fold would
+// otherwise light a whole disc of radius r through algorithm Psi, so that the caustic's flux
+// jumps from one h to the next. The mean is what Psi's average stands for; the straight part,
+// bounded by 1, stays a point value (its shadow edges stay as sharp as in straight mode). The
+// paper weight (a product of kt) is bounded and needs no mean. The mean costs kCellSamples^3
+// path searches, so it is taken only in cells that may hold focused light: where refracted light
+// reaches the point, or where the straight path does not (a shadow, whose cells hold the
+// caustics' folds: a cell on a fold's dark side has a dark centre and a bright part) unless a
+// surface within r faces the light in front of the point (inside an opaque body: dark throughout).
 class RefractedPathSource final : public LatticeValueSource {
  public:
-  // Both must outlive the source.
-  RefractedPathSource(const Scene& scene, const LightPathFinder& paths, CausticWeight weight,
-                      bool arrival_directions = false)
-      : scene_(scene), paths_(paths), weight_(weight), arrival_directions_(arrival_directions) {}
+  static constexpr int kCellSamples = 3;  // per axis; odd, so the point itself is a sample
+
+  // All must outlive the source; `cell` is the lattice step h.
+  RefractedPathSource(const Scene& scene, const RayTracer& tracer, const LightPathFinder& paths,
+                      CausticWeight weight, double cell, bool arrival_directions = false)
+      : scene_(scene),
+        tracer_(tracer),
+        paths_(paths),
+        weight_(weight),
+        cell_(cell),
+        arrival_directions_(arrival_directions) {}
 
   std::string mode() const override;
   std::optional<double> max_value() const override { return std::nullopt; }
@@ -39,9 +60,23 @@ class RefractedPathSource final : public LatticeValueSource {
   LightPathCounters counters() const;
 
  private:
+  struct Weights {
+    double straight = 0.0, refracted = 0.0;
+    Vec3 towards;  // sum of the refracted paths' w_j l_j
+  };
+  Weights weigh(const Vec3& x, size_t light, std::vector<LightPath>& found,
+                LightPathCounters& counters) const;
+  // Whether the cell of x may hold focused light (see the class comment).
+  bool may_be_focused(const Vec3& x, size_t light, const Weights& w) const;
+  // The refracted part of `w` (at x) replaced by its mean over x's cell; returns rays traced.
+  uint64_t average_over_cell(const Vec3& x, size_t light, Weights& w,
+                             std::vector<LightPath>& found, LightPathCounters& counters) const;
+
   const Scene& scene_;
+  const RayTracer& tracer_;
   const LightPathFinder& paths_;
   CausticWeight weight_;
+  double cell_;
   bool arrival_directions_;
   mutable std::mutex mutex_;
   mutable LightPathCounters counters_;

@@ -136,17 +136,16 @@ void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& so
     tbb::parallel_for(size_t(0), raw.size(),
                       [&](size_t i) { mesh.values[i] = quantise(raw[i], *bound); });
   } else {
-    // Scale at least 1, so that a mode whose values happen to stay <= 1 stores 0 and 1 exactly,
-    // as the straight mode does.
-    for (size_t column = 0; column < columns; ++column) {
-      double m = 1.0;
-      for (size_t p = 0; p < n; ++p) m = std::max(m, double(raw[p * columns + column]));
-      mesh.scale[column] = m;
-    }
-    tbb::parallel_for(size_t(0), n, [&](size_t p) {
-      for (size_t column = 0; column < columns; ++column)
-        mesh.values[p * columns + column] = quantise(raw[p * columns + column], mesh.scale[column]);
-    });
+    // Continuous values without a bound (refracted mode): a logarithmic palette, whose error is
+    // relative to each value, however small it is beside the largest (a caustic reaches hundreds
+    // of times the lit level; fixed point scaled by that maximum put contour rings into the dim
+    // refracted light).
+    float largest = 0.0f;
+    for (float v : raw) largest = std::max(largest, v);
+    mesh.palette = logarithmic_palette(largest);
+    mesh.scale.assign(columns, 1.0);
+    tbb::parallel_for(size_t(0), raw.size(),
+                      [&](size_t i) { mesh.values[i] = logarithmic_code(raw[i], mesh.palette); });
   }
   mesh.stats.preprocessing_segments = segments.load();
   mesh.stats.masked_values = masked.load();

@@ -50,8 +50,9 @@ struct LightMeshData {
   size_t channels = 1;           // values per (point, light): LatticeValueSource::channels()
   size_t columns() const { return light_count * channels; }
   std::vector<double> scale;     // per column: quantisation scale s_i (see quantisation.h)
-  // When not empty, values are indices into this sorted table of the distinct values of the
-  // whole mesh (lossless; see quantisation.h), and `scale` is unused.
+  // When not empty, values are indices into this sorted table: the distinct values of the whole
+  // mesh (lossless), or the logarithmic palette of continuous values (relative error 1.7e-4; see
+  // quantisation.h); `scale` is then unused.
   std::vector<float> palette;
   std::vector<uint16_t> values;  // row per point, columns() entries per row (light-major)
   std::vector<uint16_t> sole;    // per point, see NeededPoints::sole
@@ -109,7 +110,9 @@ class LightMesh {
     const uint16_t q = raw_value(point, column);
     return d_.palette.empty() ? dequantise(q, d_.scale[column]) : double(d_.palette[q]);
   }
-  bool lossless() const { return !d_.palette.empty(); }
+  // Values are palette codes: the exact palette of a few distinct values, or the logarithmic
+  // palette of continuous ones (quantisation.h); else fixed point with per-column scales.
+  bool palette_coded() const { return !d_.palette.empty(); }
   uint16_t raw_value(uint32_t point, size_t column) const {
     return d_.values[size_t(point) * d_.columns() + column];
   }

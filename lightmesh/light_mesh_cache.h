@@ -24,7 +24,7 @@
 
 namespace lmm {
 
-inline constexpr uint32_t kLightMeshCacheVersion = 5;
+inline constexpr uint32_t kLightMeshCacheVersion = 6;  // 6: logarithmic palette, cell means
 
 // Hash of everything the lattice values depend on: all geometry (vertex positions, indices,
 // sphere centres and radii), each primitive's kt (and eta, for any mode but "straight", since

@@ -18,11 +18,24 @@
 //     several refracted paths). The error bound is then 0.5 * s_i / 65535, still relative to the
 //     largest value, and 0 stays exact.
 // A per-light scale rather than float storage halves memory; memory grows as points * lights.
+// Fixed point is used only for sources with a bound (straight transmittance, <= 1) whose values
+// overflow the palette.
+//
+// Logarithmic palette, for continuous values without a bound (refracted mode) that overflow the
+// palette: code 0 is 0, code q > 0 is 2^((q - kLogCodeOfOne) / kLogCodesPerOctave), anchored so
+// that 1 (a fully lit point) and the powers of 2 are exact and the top code covers the largest
+// value (or is 1, when every value is below 1). The relative error of any value in range is at most 2^(1 / (2 * 2048)) - 1 = 1.7e-4,
+// however small the value is beside the largest: fixed point scaled by the maximum of a caustic
+// (hundreds of times the lit level) quantised the lit floor in steps of up to 0.84 %. The range
+// is 32 octaves (4e9) below the top code; values further below round to 0 or the smallest code.
+// It is stored as a palette (the table of the 65536 decoded values), so Psi and the cache read it
+// as any non-affine palette: 2 bytes per value, plus the 4-byte float copy Psi averages from.
 
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 namespace lmm {
 
@@ -41,6 +54,42 @@ inline double dequantise(uint16_t q, double scale) {
 // Largest |dequantise(quantise(v, s), s) - v| for 0 <= v <= s.
 inline constexpr double quantisation_error_bound(double scale) {
   return 0.5 * scale / kQuantisationLevels;
+}
+
+inline constexpr double kLogCodesPerOctave = 2048.0;
+
+// Relative error bound of logarithmic_code for values within its range: half a code, plus the
+// rounding of the palette's entries to float.
+inline double logarithmic_error_bound() {
+  return std::exp2(0.5 / kLogCodesPerOctave) - 1.0 + std::exp2(-24.0);
+}
+
+// The exponent offset (code of the value 1) that lets the top code 65535 cover `largest`.
+inline double logarithmic_code_of_one(double largest) {
+  const double octaves_above_one = largest > 0.0 ? std::ceil(std::log2(largest) * kLogCodesPerOctave) : 0.0;
+  return kQuantisationLevels - std::max(0.0, octaves_above_one);
+}
+
+// The table of decoded values: palette[0] = 0, palette[q] = 2^((q - code_of_one) / 2048).
+inline std::vector<float> logarithmic_palette(double largest) {
+  const double one = logarithmic_code_of_one(largest);
+  std::vector<float> palette(kMaxPaletteSize);
+  palette[0] = 0.0f;
+  for (size_t q = 1; q < kMaxPaletteSize; ++q)
+    palette[q] = float(std::exp2((double(q) - one) / kLogCodesPerOctave));
+  return palette;
+}
+
+// The code of v >= 0 in the palette of `palette` (nearest in log scale; 0 below half the
+// smallest entry).
+inline uint16_t logarithmic_code(float v, const std::vector<float>& palette) {
+  if (!(v > 0.5f * palette[1])) return 0;
+  const auto it = std::lower_bound(palette.begin() + 1, palette.end(), v);
+  if (it == palette.end()) return uint16_t(kMaxPaletteSize - 1);
+  const size_t q = size_t(it - palette.begin());
+  // Between entries q-1 and q: the nearer in ratio (entry 1 also absorbs values down to half).
+  if (q > 1 && double(v) * double(v) < double(*(it - 1)) * double(*it)) return uint16_t(q - 1);
+  return uint16_t(q);
 }
 
 }  // namespace lmm

@@ -61,7 +61,7 @@ class Preprocessing : public ::testing::Test {
 TEST_F(Preprocessing, ValuesAreStraightSegmentTransmittance) {
   const LightMesh mesh = build();
   // Straight mode has a handful of distinct values: the palette coding stores them exactly.
-  ASSERT_TRUE(mesh.lossless());
+  ASSERT_TRUE(mesh.palette_coded());
   const double eps = 1e-7;  // float storage of kt products
   // Near (-2, 0, 0.1): the light's segment crosses the kt 0.6 quad once.
   EXPECT_NEAR(stored_value(mesh, {-2, 0, 0.1}), 0.6, eps);
@@ -164,27 +164,47 @@ class SyntheticSource final : public LatticeValueSource {
   float poison_;
 };
 
-// Continuous values, more distinct ones than a palette holds: fixed point with per-light scales.
-TEST(PluggableSource, ValuesAboveOneUseAPerLightScale) {
+// Continuous values, more distinct ones than a palette holds, without a bound: the logarithmic
+// palette, whose error is relative to each value, so that small values beside a large maximum
+// (the lit floor beside a caustic) keep their precision. Fixed point scaled by the maximum fails
+// the check below wherever a value is small beside its light's maximum.
+TEST(PluggableSource, ContinuousValuesHaveABoundedRelativeError) {
   Scene scene = lmtest::floor_and_two_spheres(2);
   const Lattice lattice(0.05, 1.5);
   const LightMesh mesh = LightMesh::build(scene, lattice, SyntheticSource());
-  ASSERT_FALSE(mesh.lossless());
+  ASSERT_TRUE(mesh.palette_coded());
+  ASSERT_EQ(mesh.data().palette.size(), kMaxPaletteSize);
   ASSERT_EQ(mesh.light_count(), 2u);
-  double max0 = 0.0, max1 = 0.0;
-  mesh.points().for_each_point([&](uint32_t, const LatticeCoord& k) {
-    max0 = std::max(max0, double(float(SyntheticSource::expected(lattice.point(k), 0))));
-    max1 = std::max(max1, double(float(SyntheticSource::expected(lattice.point(k), 1))));
-  });
-  EXPECT_EQ(mesh.value_scale(0), max0);
-  EXPECT_EQ(mesh.value_scale(1), max1);
-  EXPECT_GT(max1, 3.0);
+  const double bound = logarithmic_error_bound();
+  EXPECT_LT(bound, 1.8e-4);
+  double worst = 0.0;
   mesh.points().for_each_point([&](uint32_t i, const LatticeCoord& k) {
-    for (size_t light = 0; light < 2; ++light)
-      ASSERT_NEAR(mesh.value(i, light), SyntheticSource::expected(lattice.point(k), light),
-                  quantisation_error_bound(mesh.value_scale(light)) + 1e-6);
+    for (size_t light = 0; light < 2; ++light) {
+      const double v = double(float(SyntheticSource::expected(lattice.point(k), light)));
+      ASSERT_GT(v, 0.0);
+      worst = std::max(worst, std::abs(mesh.value(i, light) - v) / v);
+    }
   });
+  EXPECT_LE(worst, bound * (1 + 1e-6));
   EXPECT_EQ(mesh.stats().preprocessing_segments, 2 * 2 * mesh.point_count());
+}
+
+TEST(Quantisation, LogarithmicPaletteIsExactAtZeroOneAndItsTopAndRelativeElsewhere) {
+  for (double largest : {0.3, 1.0, 360.0, 1e4}) {
+    const std::vector<float> palette = logarithmic_palette(largest);
+    EXPECT_EQ(palette[logarithmic_code(0.0f, palette)], 0.0f);
+    EXPECT_EQ(palette[logarithmic_code(1.0f, palette)], 1.0f) << largest;
+    EXPECT_GE(double(palette.back()), largest * (1 - 1e-7));
+    EXPECT_LT(double(palette.back()), std::max(1.0, largest) * 1.001);
+    // Values down to 2^-20 of the largest, each with a relative error within the bound.
+    double worst = 0.0;
+    for (double v = largest; v > largest * 1e-6; v *= 0.9993) {
+      const float f = float(v);
+      worst = std::max(worst, std::abs(double(palette[logarithmic_code(f, palette)]) - f) / f);
+    }
+    EXPECT_LE(worst, logarithmic_error_bound() * (1 + 1e-6)) << largest;
+    EXPECT_GT(worst, logarithmic_error_bound() * 0.9) << largest;  // the bound is tight
+  }
 }
 
 // A source with several values per (point, light): each channel is its own column with its own
@@ -216,7 +236,8 @@ TEST(PluggableSource, ChannelsAreStoredAndAveragedPerColumn) {
     for (size_t light = 0; light < 2; ++light)
       for (size_t c = 0; c < 3; ++c)
         ASSERT_NEAR(mesh.value(i, light * 3 + c), ThreeChannels::value(lattice.point(k), light, c),
-                    quantisation_error_bound(mesh.value_scale(light * 3 + c)) + 1e-5);
+                    logarithmic_error_bound() *
+                        ThreeChannels::value(lattice.point(k), light, c) + 1e-6);
   });
   // The interpolated means are the means of each column over the same set.
   const auto tracer = make_brute_force_tracer(scene);
@@ -245,7 +266,7 @@ TEST(PluggableSource, FewDistinctValuesAreStoredExactly) {
   const Lattice lattice(0.2, 1.5);
   const LightMesh mesh = LightMesh::build(scene, lattice, SyntheticSource());
   ASSERT_LT(mesh.point_count() * 2, kMaxPaletteSize);
-  ASSERT_TRUE(mesh.lossless());
+  ASSERT_TRUE(mesh.palette_coded());
   mesh.points().for_each_point([&](uint32_t i, const LatticeCoord& k) {
     for (size_t light = 0; light < 2; ++light)
       ASSERT_EQ(mesh.value(i, light), double(float(SyntheticSource::expected(lattice.point(k), light))));

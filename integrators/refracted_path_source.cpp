@@ -69,9 +69,11 @@ uint64_t RefractedPathSource::average_over_cell(const Vec3& x, size_t light, Wei
       }
   std::vector<uint8_t> blocked(segments.size());
   tracer_.occluded(segments, blocked);
-  double refracted = w.refracted;
-  Vec3 towards = w.towards;
-  int count = 1;
+  // With an odd count x itself is the middle sample.
+  const bool middle = kCellSamples % 2 == 1;
+  double refracted = middle ? w.refracted : 0.0;
+  Vec3 towards = middle ? w.towards : Vec3{};
+  int count = middle ? 1 : 0;
   for (size_t s = 0; s < samples.size(); ++s) {
     if (blocked[s]) continue;
     const Weights at = weigh(samples[s], light, found, counters);
@@ -79,6 +81,7 @@ uint64_t RefractedPathSource::average_over_cell(const Vec3& x, size_t light, Wei
     towards += at.towards;
     ++count;
   }
+  if (count == 0) return segments.size();  // x sees none of its cell: keep its own value
   w.refracted = refracted / count;
   w.towards = towards / double(count);
   return segments.size();

@@ -38,7 +38,7 @@ namespace lmm {
 // surface within r faces the light in front of the point (inside an opaque body: dark throughout).
 class RefractedPathSource final : public LatticeValueSource {
  public:
-  static constexpr int kCellSamples = 3;  // per axis; odd, so the point itself is a sample
+  static constexpr int kCellSamples = 2;  // per axis
 
   // All must outlive the source; `cell` is the lattice step h.
   RefractedPathSource(const Scene& scene, const RayTracer& tracer, const LightPathFinder& paths,

@@ -5,6 +5,7 @@ lmm_test(integrators_tests SOURCES
   render_invariants_test.cpp
   lmm_test.cpp
   refracted_test.cpp
+  caustic_flux_test.cpp
   view_points_test.cpp
   shading_test.cpp
   instancing_test.cpp

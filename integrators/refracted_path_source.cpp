@@ -46,9 +46,10 @@ bool RefractedPathSource::may_be_focused(const Vec3& x, size_t light, const Weig
   if (weight_ != CausticWeight::Physical) return false;
   if (w.refracted > 0.0) return true;
   if (w.straight >= 1.0) return false;  // lit in full: outside every shadow
-  const Vec3 to_light = scene_.lights.at(light).position - x;
-  const double reach = std::min(1.5 * cell_, length(to_light));
-  return !tracer_.occluded(Segment{x, x + normalize(to_light) * reach});
+  // In a shadow: of semitransparent surfaces only (where their caustics fall), not of an
+  // opaque one (inside an opaque body, or behind it: refracted light reaching there is found at
+  // the point itself).
+  return tracer_.transmittance(Segment{x, scene_.lights.at(light).position}) > 0.0;
 }
 
 uint64_t RefractedPathSource::average_over_cell(const Vec3& x, size_t light, Weights& w,

@@ -33,9 +33,8 @@ namespace lmm {
 // bounded by 1, stays a point value (its shadow edges stay as sharp as in straight mode). The
 // paper weight (a product of kt) is bounded and needs no mean. The mean costs kCellSamples^3
 // path searches, so it is taken only in cells that may hold focused light: where refracted light
-// reaches the point, or where the straight path does not (a shadow, whose cells hold the
-// caustics' folds: a cell on a fold's dark side has a dark centre and a bright part) unless a
-// surface within r faces the light in front of the point (inside an opaque body: dark throughout).
+// reaches the point, or in the shadow of semitransparent surfaces only (whose cells hold the
+// caustics' folds: a cell on a fold's dark side has a dark centre and a bright part).
 class RefractedPathSource final : public LatticeValueSource {
  public:
   static constexpr int kCellSamples = 2;  // per axis

@@ -1,0 +1,142 @@
+// The caustic of a glass ball under the physical weight, measured as the direct light delivered
+// to a disc of the floor (integrators/surface_flux.h): LMM's flux converges to RRTA's as h
+// shrinks, smoothly, and the 16-bit values keep the lit floor exact beside the caustic's peak.
+// The paper scene's sweep is scripts/caustic_flux_sweep.sh.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <memory>
+
+#include "integrators/integrator.h"
+#include "integrators/shading.h"
+#include "integrators/surface_flux.h"
+#include "test_scenes.h"
+
+namespace lmm {
+namespace {
+
+// A glass ball of radius 1 two units above a small floor, a light straight above it: the ball
+// focuses the light into a bright spot around the origin, inside its shadow (radius about 1.1).
+// With `shelf`, a lit quad level with the ball's top beside it: light leaves a ball of eta 1.5
+// at most 6 degrees above the horizontal, so no refracted path reaches it.
+Scene caustic_scene(bool shelf = false) {
+  Scene scene;
+  scene.name = "caustic";
+  scene.camera.width = 16;
+  scene.camera.height = 12;
+  scene.camera.eye = {0, 8, -6};
+  scene.camera.look_at = {0, 0, 0};
+  scene.lights.push_back({{0, 10, 0}, Rgb(100.0), Falloff::InverseSquare});
+  const uint32_t floor = test::add_material(scene, Material{"floor", Rgb(1.0), 0.8});
+  const uint32_t glass =
+      test::add_material(scene, Material{"glass", Rgb(1.0), 0.0, 0.0, 20, 0.0, 0.9, 1.5});
+  test::add_box(scene, {-1.5, -0.5, -1.5}, {1.5, 0, 1.5}, floor);
+  test::add_sphere(scene, {0, 2, 0}, 1.0, glass);
+  if (shelf) test::add_quad(scene, {1.3, 3.0, 1.0}, {1.7, 0, 0}, {0, 0, -2.0}, floor);
+  return scene;
+}
+
+struct Method {
+  RenderMethod method = RenderMethod::Rrta;
+  double step = 0.1;
+  LmmDirections directions = LmmDirections::Arrival;
+  ShadowMode shadows = ShadowMode::Refracted;
+};
+
+std::unique_ptr<Integrator> prepared(const Scene& scene, const RayTracer& tracer, const Method& m) {
+  IntegratorSettings settings;
+  settings.method = m.method;
+  settings.shadows = m.shadows;
+  settings.caustic_weight = CausticWeight::Physical;
+  settings.light_mesh.step = m.step;
+  settings.light_mesh.radius_factor = 1.5;
+  settings.light_mesh.directions = m.directions;
+  settings.light_mesh.lattice_points = LatticePoints::All;
+  auto integrator = make_integrator(scene, tracer, settings);
+  Stats stats;
+  integrator->prepare(stats);
+  return integrator;
+}
+
+double caustic_flux(const Method& m, int samples_per_radius = 40) {
+  const Scene scene = caustic_scene();
+  const auto tracer = make_embree_tracer(scene);
+  const auto integrator = prepared(scene, *tracer, m);
+  FluxDisc disc;
+  disc.centre = {0, 0, 0};
+  disc.radius = 1.0;
+  disc.samples_per_radius = samples_per_radius;
+  const SurfaceFlux f = integrate_direct_light(scene, *tracer, integrator->direct_lighting(), disc);
+  EXPECT_EQ(f.missed, 0u);
+  return f.flux;
+}
+
+// One sweep for both tests below (the lattice values are most of their time).
+const std::map<double, double>& lmm_fluxes() {
+  static const std::map<double, double> fluxes = [] {
+    std::map<double, double> f;
+    for (double h : {0.15, 0.1, 0.075, 0.05}) f[h] = caustic_flux({RenderMethod::Lmm, h});
+    return f;
+  }();
+  return fluxes;
+}
+
+// A lattice point next to a fold of the caustic is a point sample of a singular density: as a
+// point value it lit a whole disc of radius r, and the flux jumped by several per cent from one
+// h to the next. As the mean over its cell the flux settles smoothly.
+TEST(CausticFlux, LmmFluxVariesSmoothlyWithTheStep) {
+  const std::map<double, double>& f = lmm_fluxes();
+  double previous = 0.0;
+  for (auto it = f.rbegin(); it != f.rend(); ++it) {  // coarsest first
+    if (previous > 0.0)
+      EXPECT_TRUE(it->second >= previous || std::abs(it->second / previous - 1.0) < 0.02)
+          << "h " << it->first << ": " << it->second << " after " << previous;
+    previous = it->second;
+  }
+}
+
+// The diffuse term of the refracted light is n.m, m the interpolated irradiance vector: with
+// r n.(m/|m|) the focused core, where paths cross, came out brighter by r/|m|, and the flux
+// settled 10-14 % above RRTA's.
+TEST(CausticFlux, LmmFluxConvergesToRrtas) {
+  const double rrta = caustic_flux({RenderMethod::Rrta}, 160);
+  const double finest = lmm_fluxes().at(0.05);
+  EXPECT_NEAR(finest / rrta, 1.0, 0.01) << "LMM " << finest << ", RRTA " << rrta;
+}
+
+// Where no refracted light reaches, the refracted mode's lattice values are 1 (the light seen
+// directly), as in straight mode, while the caustic's peak is hundreds of times that: a 16-bit
+// coding scaled by the maximum quantised them in steps of tenths of a per cent (formula 5 as
+// written: one channel, v = s + r).
+TEST(CausticFlux, LitFloorIsExactBesideTheCaustic) {
+  const Scene scene = caustic_scene(true);
+  const auto tracer = make_embree_tracer(scene);
+  const double step = 0.15;
+  const auto straight = prepared(
+      scene, *tracer, {RenderMethod::Lmm, step, LmmDirections::Straight, ShadowMode::Straight});
+  const auto refracted =
+      prepared(scene, *tracer, {RenderMethod::Lmm, step, LmmDirections::Straight});
+  RenderCounters counters;
+  int compared = 0;
+  for (int i = 0; i <= 20; ++i)
+    for (int j = 0; j <= 20; ++j) {
+      const Ray down{{1.35 + 1.6 * i / 20.0, 3.5, -0.95 + 1.9 * j / 20.0}, {0, -1, 0}};
+      const SurfaceHit hit = tracer->intersect(down);
+      ASSERT_TRUE(hit.hit);
+      const ShadingPoint sp = make_shading_point(scene, down, hit);
+      ASSERT_NEAR(sp.surface.position.y, 3.0, 1e-9);
+      const double s = straight->direct_lighting().shade(sp, counters).r;
+      const double r = refracted->direct_lighting().shade(sp, counters).r;
+      ASSERT_GT(s, 0.0);
+      // The issue asked for 0.1 %; 1 is a code of the logarithmic palette, so the ratio is 1 to
+      // float rounding.
+      EXPECT_NEAR(r / s, 1.0, 1e-6) << sp.surface.position.x << ", " << sp.surface.position.z;
+      ++compared;
+    }
+  EXPECT_EQ(compared, 441);
+}
+
+}  // namespace
+}  // namespace lmm

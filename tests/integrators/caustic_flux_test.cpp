@@ -8,6 +8,7 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <vector>
 
 #include "integrators/integrator.h"
 #include "integrators/shading.h"
@@ -17,8 +18,10 @@
 namespace lmm {
 namespace {
 
-// A glass ball of radius 1 two units above a small floor, a light straight above it: the ball
-// focuses the light into a bright spot around the origin, inside its shadow (radius about 1.1).
+// A glass ball of radius 1 three units above a small floor, a light straight above it: the ball
+// focuses the light about 1.9 below its centre, so on the floor the paths through it have
+// crossed: a bright ring (a fold) and a core lit from several directions at once, inside its
+// shadow (radius about 1.4).
 // With `shelf`, a lit quad level with the ball's top beside it: light leaves a ball of eta 1.5
 // at most 6 degrees above the horizontal, so no refracted path reaches it.
 Scene caustic_scene(bool shelf = false) {
@@ -33,8 +36,8 @@ Scene caustic_scene(bool shelf = false) {
   const uint32_t glass =
       test::add_material(scene, Material{"glass", Rgb(1.0), 0.0, 0.0, 20, 0.0, 0.9, 1.5});
   test::add_box(scene, {-1.5, -0.5, -1.5}, {1.5, 0, 1.5}, floor);
-  test::add_sphere(scene, {0, 2, 0}, 1.0, glass);
-  if (shelf) test::add_quad(scene, {1.3, 3.0, 1.0}, {1.7, 0, 0}, {0, 0, -2.0}, floor);
+  test::add_sphere(scene, {0, 3, 0}, 1.0, glass);
+  if (shelf) test::add_quad(scene, {1.3, 4.0, 1.0}, {1.7, 0, 0}, {0, 0, -2.0}, floor);
   return scene;
 }
 
@@ -66,7 +69,7 @@ double caustic_flux(const Method& m, int samples_per_radius = 40) {
   const auto integrator = prepared(scene, *tracer, m);
   FluxDisc disc;
   disc.centre = {0, 0, 0};
-  disc.radius = 1.0;
+  disc.radius = 1.4;
   disc.samples_per_radius = samples_per_radius;
   const SurfaceFlux f = integrate_direct_light(scene, *tracer, integrator->direct_lighting(), disc);
   EXPECT_EQ(f.missed, 0u);
@@ -84,17 +87,20 @@ const std::map<double, double>& lmm_fluxes() {
 }
 
 // A lattice point next to a fold of the caustic is a point sample of a singular density: as a
-// point value it lit a whole disc of radius r, and the flux jumped by several per cent from one
-// h to the next. As the mean over its cell the flux settles smoothly.
+// point value it could light a whole disc of radius r, and the flux jump from one h to the next.
+// As the mean over its cell the flux settles smoothly: monotone in h, or steps within 2 %.
 TEST(CausticFlux, LmmFluxVariesSmoothlyWithTheStep) {
-  const std::map<double, double>& f = lmm_fluxes();
-  double previous = 0.0;
-  for (auto it = f.rbegin(); it != f.rend(); ++it) {  // coarsest first
-    if (previous > 0.0)
-      EXPECT_TRUE(it->second >= previous || std::abs(it->second / previous - 1.0) < 0.02)
-          << "h " << it->first << ": " << it->second << " after " << previous;
-    previous = it->second;
+  std::vector<double> f;
+  for (auto it = lmm_fluxes().rbegin(); it != lmm_fluxes().rend(); ++it) f.push_back(it->second);
+  bool rising = true, falling = true, small_steps = true;
+  for (size_t i = 1; i < f.size(); ++i) {
+    rising = rising && f[i] >= f[i - 1];
+    falling = falling && f[i] <= f[i - 1];
+    small_steps = small_steps && std::abs(f[i] / f[i - 1] - 1.0) < 0.02;
   }
+  EXPECT_TRUE(rising || falling || small_steps)
+      << "fluxes for h 0.15, 0.1, 0.075, 0.05: " << f[0] << " " << f[1] << " " << f[2] << " "
+      << f[3];
 }
 
 // The diffuse term of the refracted light is n.m, m the interpolated irradiance vector: with
@@ -122,11 +128,11 @@ TEST(CausticFlux, LitFloorIsExactBesideTheCaustic) {
   int compared = 0;
   for (int i = 0; i <= 20; ++i)
     for (int j = 0; j <= 20; ++j) {
-      const Ray down{{1.35 + 1.6 * i / 20.0, 3.5, -0.95 + 1.9 * j / 20.0}, {0, -1, 0}};
+      const Ray down{{1.35 + 1.6 * i / 20.0, 4.5, -0.95 + 1.9 * j / 20.0}, {0, -1, 0}};
       const SurfaceHit hit = tracer->intersect(down);
       ASSERT_TRUE(hit.hit);
       const ShadingPoint sp = make_shading_point(scene, down, hit);
-      ASSERT_NEAR(sp.surface.position.y, 3.0, 1e-9);
+      ASSERT_NEAR(sp.surface.position.y, 4.0, 1e-9);
       const double s = straight->direct_lighting().shade(sp, counters).r;
       const double r = refracted->direct_lighting().shade(sp, counters).r;
       ASSERT_GT(s, 0.0);

@@ -1,5 +1,5 @@
 #pragma once
-// 16-bit storage of lattice values: 2 bytes per (point, light), in one of two codings.
+// 16-bit storage of lattice values: 2 bytes per (point, light), in one of three codings.
 //
 // Palette (lossless): when the whole mesh has at most 65536 distinct values, each is stored as
 // an index into a table of them. Straight-segment transmittance takes only a handful of values
@@ -7,29 +7,23 @@
 // RRTA exactly where the interpolation set sees one visibility (property P1 holds to float
 // rounding, not to the 7.6e-6 of the fixed point below: 0.36 would be off by 2e-5 relative).
 //
-// Fixed point, otherwise (refracted mode: continuous values):
-// A value v of light i is stored as q = round(v / s_i * 65535), s_i the light's scale:
-//   - s_i = 1 when every value of the light is <= 1 (straight-segment transmittance, a product of
-//     kt factors). Then 0 and 1, the values of nearly every point (free or blocked segments), are
-//     exact, and any other value, e.g. kt^2, is off by at most 0.5/65535 = 7.63e-6, 500 times
-//     below the 1/255 step of an 8-bit image: 16 bits lose nothing visible. The interpolated
-//     mean of formula 5 is exact on the stored integers, so its error has the same bound.
-//   - s_i = max v for light i when values exceed 1 (formula 4 with refraction: u + a sum over
-//     several refracted paths). The error bound is then 0.5 * s_i / 65535, still relative to the
-//     largest value, and 0 stays exact.
-// A per-light scale rather than float storage halves memory; memory grows as points * lights.
-// Fixed point is used only for sources with a bound (straight transmittance, <= 1) whose values
-// overflow the palette.
-//
 // Logarithmic palette, for continuous values without a bound (refracted mode) that overflow the
-// palette: code 0 is 0, code q > 0 is 2^((q - kLogCodeOfOne) / kLogCodesPerOctave), anchored so
-// that 1 (a fully lit point) and the powers of 2 are exact and the top code covers the largest
-// value (or is 1, when every value is below 1). The relative error of any value in range is at most 2^(1 / (2 * 2048)) - 1 = 1.7e-4,
-// however small the value is beside the largest: fixed point scaled by the maximum of a caustic
-// (hundreds of times the lit level) quantised the lit floor in steps of up to 0.84 %. The range
-// is 32 octaves (4e9) below the top code; values further below round to 0 or the smallest code.
-// It is stored as a palette (the table of the 65536 decoded values), so Psi and the cache read it
-// as any non-affine palette: 2 bytes per value, plus the 4-byte float copy Psi averages from.
+// palette: code 0 is 0, code q > 0 is 2^((q - code_of_one) / 2048), anchored so that 1 (a fully
+// lit point) and the powers of 2 are exact and the top code covers the largest value (or is 1,
+// when every value is below 1). Any value within 32 octaves (4e9) of the top code is off by at
+// most 2^(1 / 4096) - 1 = 1.7e-4 of itself, however small it is beside the largest; values
+// further below round to 0 or the smallest code. (Fixed point scaled by the maximum, the coding
+// before, quantised the lit floor beside a caustic hundreds of times brighter in steps of up to
+// 0.84 %.) It is stored as a palette (the table of the 65536 decoded values), so Psi and the
+// cache read it as any non-affine palette: 2 bytes per value, plus the 4-byte float copy Psi
+// averages from while the mesh is in memory.
+//
+// Fixed point, for a source with a bound (straight transmittance, <= 1) whose values overflow
+// the palette: a value v of column i is stored as q = round(v / s_i * 65535), s_i = the bound.
+// Then 0 and 1, the values of nearly every point (free or blocked segments), are exact, and any
+// other value, e.g. kt^2, is off by at most 0.5/65535 = 7.63e-6, 500 times below the 1/255 step
+// of an 8-bit image. The interpolated mean of formula 5 is exact on the stored integers, so its
+// error has the same bound.
 
 #include <algorithm>
 #include <cmath>

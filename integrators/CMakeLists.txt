@@ -11,5 +11,6 @@ add_library(lmm_integrators STATIC
   light_path_setup.cpp
   resource_limits.cpp
   integrator_registry.cpp
-  render_job.cpp)
+  render_job.cpp
+  surface_flux.cpp)
 target_link_libraries(lmm_integrators PUBLIC lmm_lightmesh lmm_light_paths TBB::tbb)

@@ -1,5 +1,6 @@
 #include "lightmesh/light_mesh_cache.h"
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -135,13 +136,47 @@ std::vector<unsigned char> encode_payload(const LightMesh& mesh) {
   return w.bytes();
 }
 
+std::string text(double v) {
+  std::ostringstream os;
+  os.precision(17);
+  os << v;
+  return os.str();
+}
+
+bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+void check_surface(const SoleSurface& p) {
+  const bool scalars = std::isfinite(p.offset) && std::isfinite(p.tolerance) &&
+                       p.tolerance >= 0.0 && finite(p.normal) && finite(p.centre) &&
+                       std::isfinite(p.radius) && std::isfinite(p.first_max) &&
+                       std::isfinite(p.second_min);
+  if (!scalars) throw Error("a sole surface with a non-finite or negative field");
+  switch (p.kind) {
+    case SoleSurface::Kind::Plane:
+      if (!(std::abs(length(p.normal) - 1.0) <= 1e-9))
+        throw Error("a plane sole surface whose normal is not a unit vector");
+      break;
+    case SoleSurface::Kind::Sphere:
+    case SoleSurface::Kind::ConvexMesh:
+      if (!(p.radius > 0.0)) throw Error("a sphere or convex sole surface with radius <= 0");
+      break;
+    case SoleSurface::Kind::Pair:
+      if (!(std::abs(length(p.normal) - 1.0) <= 1e-9))
+        throw Error("a pair sole surface whose slab normal is not a unit vector");
+      break;
+  }
+}
+
 LightMesh decode_payload(const std::vector<unsigned char>& payload) {
   Reader r(payload);
   const double step = r.get<double>();
   const double radius_factor = r.get<double>();
   const Vec3 origin = r.get<Vec3>();
+  if (!finite(origin)) throw Error("the lattice origin is not finite");
+  // Lattice's own checks (step > 0, kl >= sqrt(3)/2, both finite) throw UsageError, an Error.
   LightMeshData d{Lattice(step, radius_factor, origin)};
   d.near_distance = r.get<double>();
+  if (!std::isfinite(d.near_distance)) throw Error("the near distance is not finite");
   d.channels = r.get<uint64_t>();
   if (d.channels == 0 || d.channels > 64) throw Error("implausible channel count");
   const size_t columns = r.get_count(sizeof(double));
@@ -149,8 +184,19 @@ LightMesh decode_payload(const std::vector<unsigned char>& payload) {
   d.light_count = columns / d.channels;
   d.scale.resize(columns);
   r.get_array(d.scale.data(), columns);
+  for (double s : d.scale)
+    if (!(std::isfinite(s) && s > 0.0)) throw Error("a value scale is not finite and > 0: " + text(s));
   d.palette.resize(r.get_count(sizeof(float)));
+  // Codes are uint16: a longer palette has entries no value can name.
+  if (d.palette.size() > 65536) throw Error("a palette longer than 65536 entries");
   r.get_array(d.palette.data(), d.palette.size());
+  for (size_t q = 0; q < d.palette.size(); ++q) {
+    const float v = d.palette[q];
+    if (!(std::isfinite(v) && v >= 0.0f))
+      throw Error("palette entry " + std::to_string(q) + " is not finite and >= 0: " + text(v));
+    if (q > 0 && !(d.palette[q - 1] < v))
+      throw Error("the palette is not strictly ascending at entry " + std::to_string(q));
+  }
 
   std::vector<Brick> bricks(r.get_count(sizeof(BrickRecord)));
   for (Brick& b : bricks) {
@@ -178,13 +224,59 @@ LightMesh decode_payload(const std::vector<unsigned char>& payload) {
     p.members[1] = uint16_t(rec.members >> 16);
     p.first_max = rec.first_max;
     p.second_min = rec.second_min;
+    check_surface(p);
   }
   d.stats.dense_points = r.get<uint64_t>();
   d.stats.search_seconds = r.get<double>();
   d.stats.preprocessing_seconds = r.get<double>();
   d.stats.preprocessing_segments = r.get<uint64_t>();
+  for (double seconds : {d.stats.search_seconds, d.stats.preprocessing_seconds})
+    if (!(std::isfinite(seconds) && seconds >= 0.0))
+      throw Error("a recorded time is not finite and >= 0");
   if (!r.at_end()) throw Error("trailing bytes after the payload");
-  return LightMesh(std::move(d));  // validates the sizes against each other
+  // Validates the sizes against each other, the surface ids and the codes against the palette.
+  return LightMesh(std::move(d));
+}
+
+// The payload against the scene it is read for: the key says the inputs were the same, but only
+// the contents say what the mesh is.
+void check_against(const LightMesh& mesh, const LightMeshCacheExpectation& e) {
+  const Lattice& l = mesh.lattice();
+  if (l.step() != e.lattice.step() || l.radius_factor() != e.lattice.radius_factor())
+    throw Error("its lattice step " + text(l.step()) + " / radius factor " +
+                text(l.radius_factor()) + " differ from the scene's " + text(e.lattice.step()) +
+                " / " + text(e.lattice.radius_factor()));
+  const Vec3 &a = l.origin(), &b = e.lattice.origin();
+  if (a.x != b.x || a.y != b.y || a.z != b.z)
+    throw Error("its lattice origin (" + text(a.x) + ", " + text(a.y) + ", " + text(a.z) +
+                ") differs from the scene's (" + text(b.x) + ", " + text(b.y) + ", " + text(b.z) +
+                ")");
+  if (mesh.data().near_distance != e.near_distance)
+    throw Error("its near distance " + text(mesh.data().near_distance) + " differs from the scene's " +
+                text(e.near_distance));
+  if (mesh.light_count() != e.lights || mesh.channels() != e.channels)
+    throw Error("it holds " + std::to_string(mesh.light_count()) + " lights x " +
+                std::to_string(mesh.channels()) + " channels, the scene " +
+                std::to_string(e.lights) + " x " + std::to_string(e.channels));
+  if (e.max_value) {
+    const double limit = *e.max_value * (1.0 + 1e-6);
+    for (float v : mesh.data().palette)
+      if (!(double(v) <= limit))
+        throw Error("a palette entry " + text(v) + " exceeds the values' bound " +
+                    text(*e.max_value));
+    for (size_t c = 0; c < mesh.columns(); ++c)
+      if (!(mesh.value_scale(c) <= limit))
+        throw Error("a value scale " + text(mesh.value_scale(c)) + " exceeds the values' bound " +
+                    text(*e.max_value));
+  }
+  const Bounds3& box = e.point_bounds;
+  bool inside = true;
+  mesh.points().for_each_point([&](uint32_t, const LatticeCoord& k) {
+    const Vec3 x = l.point(k);
+    inside &= x.x >= box.lo.x && x.y >= box.lo.y && x.z >= box.lo.z && x.x <= box.hi.x &&
+              x.y <= box.hi.y && x.z <= box.hi.z;
+  });
+  if (!inside) throw Error("it stores lattice points outside the scene's surfaces' reach");
 }
 
 }  // namespace
@@ -284,8 +376,20 @@ void write_light_mesh_cache(const std::string& path, const LightMesh& mesh, uint
   }
 }
 
+LightMeshCacheExpectation light_mesh_cache_expectation(const Scene& scene, const Lattice& lattice,
+                                                       const LatticeValueSource& source) {
+  const double near = near_distance(scene, lattice);
+  Bounds3 box = scene.bounds();
+  // A needed point lies within r of a surface; the step's slack covers the rounding.
+  const double grow = near + lattice.step();
+  box.lo = box.lo - Vec3{grow, grow, grow};
+  box.hi = box.hi + Vec3{grow, grow, grow};
+  return {lattice, near, box, scene.lights.size(), source.channels(), source.max_value()};
+}
+
 std::optional<LightMesh> read_light_mesh_cache(const std::string& path, uint64_t expected_key,
-                                               std::string* reason) {
+                                               std::string* reason,
+                                               const LightMeshCacheExpectation* expect) {
   auto reject = [&](const std::string& why) -> std::optional<LightMesh> {
     if (reason) *reason = "light mesh cache " + path + " not used: " + why;
     return std::nullopt;
@@ -325,7 +429,9 @@ std::optional<LightMesh> read_light_mesh_cache(const std::string& path, uint64_t
   if (checksum(payload) != header.payload_checksum)
     return reject("checksum mismatch (corrupt file)");
   try {
-    return decode_payload(payload);
+    LightMesh mesh = decode_payload(payload);
+    if (expect) check_against(mesh, *expect);
+    return mesh;
   } catch (const Error& e) {
     return reject(std::string("inconsistent contents: ") + e.what());
   }
@@ -336,7 +442,8 @@ LightMeshLoad load_or_build_light_mesh(const Scene& scene, const Lattice& lattic
   if (path.empty()) return {LightMesh::build(scene, lattice, source), false, "", ""};
   const uint64_t key = light_mesh_key(scene, lattice, source.mode());
   std::string why;
-  if (std::optional<LightMesh> cached = read_light_mesh_cache(path, key, &why))
+  const LightMeshCacheExpectation expect = light_mesh_cache_expectation(scene, lattice, source);
+  if (std::optional<LightMesh> cached = read_light_mesh_cache(path, key, &why, &expect))
     return {std::move(*cached), true, "", ""};
   LightMeshLoad load{LightMesh::build(scene, lattice, source), false, why, ""};
   try {

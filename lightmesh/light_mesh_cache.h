@@ -38,11 +38,28 @@ uint64_t light_mesh_key(const Scene& scene, const LightMeshSettings& settings,
 // Writes atomically (a temporary file renamed over `path`). Throws IoError on failure.
 void write_light_mesh_cache(const std::string& path, const LightMesh& mesh, uint64_t key);
 
+// What a cache read for one scene must hold beyond its key. A cache file is input: one with
+// crafted contents and a recomputed checksum passes every header check, so its payload is checked
+// value by value against what the scene would build.
+struct LightMeshCacheExpectation {
+  Lattice lattice;        // step, radius factor and origin must be equal to these
+  double near_distance;   // lmm::near_distance() of the scene and lattice
+  Bounds3 point_bounds;   // every stored point must lie in it (the scene's box grown by that)
+  size_t lights;          // columns must be lights x channels
+  size_t channels;
+  std::optional<double> max_value;  // the value source's: palette entries must not exceed it
+};
+LightMeshCacheExpectation light_mesh_cache_expectation(const Scene& scene, const Lattice& lattice,
+                                                       const LatticeValueSource& source);
+
 // The cached mesh if `path` holds a complete, uncorrupted cache of the current version whose key equals
 // expected_key; otherwise nullopt and, if `reason` is given, why (missing file, not a cache,
-// other version, key mismatch, truncated, checksum mismatch, inconsistent contents).
+// other version, key mismatch, truncated, checksum mismatch, inconsistent contents). Every value
+// of the payload is checked (finite, in range, counts against the bytes left before anything is
+// allocated for them, indices against their tables), and with `expect` also against the scene.
 std::optional<LightMesh> read_light_mesh_cache(const std::string& path, uint64_t expected_key,
-                                               std::string* reason = nullptr);
+                                               std::string* reason = nullptr,
+                                               const LightMeshCacheExpectation* expect = nullptr);
 
 // What an integrator calls: the mesh from the cache at `path` if it is valid for these inputs,
 // else built (and written to `path`). An empty path means no cache. A cache that cannot be

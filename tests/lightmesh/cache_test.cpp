@@ -1,12 +1,16 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
+#include <limits>
 
 #include "accel/ray_tracer.h"
 #include "core/shapes.h"
+#include "lightmesh/hash.h"
 #include "lightmesh/light_mesh_cache.h"
 #include "tests/lightmesh/test_scenes.h"
 
@@ -293,6 +297,119 @@ TEST_F(Cache, LoadOrBuildUsesAValidCacheAndRebuildsOtherwise) {
   EXPECT_EQ(unwritable.mesh.point_count(), first.mesh.point_count());
   EXPECT_NE(unwritable.write_error.find("cannot write"), std::string::npos)
       << unwritable.write_error;
+}
+
+// Byte offsets of the payload's fields in a cache file (layout in light_mesh_cache.h), for
+// crafting contents.
+struct PayloadLayout {
+  static constexpr size_t kChecksum = 32, kStep = 40, kOrigin = 56, kColumns = 96, kScales = 104;
+  size_t columns = 0, palette_count = 0, palette = 0, palette_size = 0;
+  size_t brick_count = 0, bricks = 0, bricks_size = 0, value_count = 0, values = 0;
+};
+
+template <class T>
+T peek(const std::vector<char>& bytes, size_t at) {
+  T v;
+  std::memcpy(&v, bytes.data() + at, sizeof(T));
+  return v;
+}
+template <class T>
+void poke(std::vector<char>& bytes, size_t at, T v) {
+  std::memcpy(bytes.data() + at, &v, sizeof(T));
+}
+
+PayloadLayout layout_of(const std::vector<char>& bytes) {
+  PayloadLayout l;
+  l.columns = peek<uint64_t>(bytes, PayloadLayout::kColumns);
+  l.palette_count = PayloadLayout::kScales + 8 * l.columns;
+  l.palette_size = peek<uint64_t>(bytes, l.palette_count);
+  l.palette = l.palette_count + 8;
+  l.brick_count = l.palette + 4 * l.palette_size;
+  l.bricks_size = peek<uint64_t>(bytes, l.brick_count);
+  l.bricks = l.brick_count + 8;
+  l.value_count = l.bricks + 16 * l.bricks_size;
+  l.values = l.value_count + 8;
+  return l;
+}
+
+// Rewrites the header's checksum the way write_light_mesh_cache computes it (Hasher64 of the
+// payload), so that crafted contents pass every header check.
+void reseal(std::vector<char>& bytes) {
+  Hasher64 h;
+  h.bytes(bytes.data() + 40, bytes.size() - 40);
+  poke<uint64_t>(bytes, PayloadLayout::kChecksum, h.digest());
+}
+
+// A cache is input: crafted contents under a recomputed checksum (NaN or negative palette
+// entries, a lattice other than the scene's, codes past the palette, counts past the file,
+// points far from every surface) are rejected with the file and the reason, then recomputed and
+// rewritten, never used.
+TEST_F(Cache, CraftedContentsUnderAValidChecksumAreRejectedAndRecomputed) {
+  StraightTransmittanceSource source(scene, *tracer);
+  const Lattice lattice = Lattice::from_settings(settings);
+  const LightMeshLoad built = load_or_build_light_mesh(scene, lattice, source, path);
+  const std::vector<char> bytes = file_bytes();
+  const PayloadLayout at = layout_of(bytes);
+  ASSERT_GE(at.palette_size, 2u);  // straight values: 0, 1 and the kt products
+  ASSERT_GE(at.bricks_size, 2u);
+  ASSERT_EQ(peek<uint64_t>(bytes, at.value_count), built.mesh.point_count() * at.columns);
+  const LightMeshCacheExpectation expect = light_mesh_cache_expectation(scene, lattice, source);
+  {
+    std::string why;
+    ASSERT_TRUE(read_light_mesh_cache(path, key(), &why, &expect)) << why;  // the layout is right
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  struct Case {
+    const char* reason;
+    std::function<void(std::vector<char>&)> craft;
+  };
+  const std::vector<Case> cases = {
+      {"palette entry 1 is not finite", [&](auto& b) { poke(b, at.palette + 4, float(nan)); }},
+      {"palette entry 0 is not finite and >= 0", [&](auto& b) { poke(b, at.palette, -1.0f); }},
+      {"exceeds the values' bound",
+       [&](auto& b) { poke(b, at.palette + 4 * (at.palette_size - 1), 2.0f); }},
+      {"value scale", [&](auto& b) { poke(b, PayloadLayout::kScales, double(INFINITY)); }},
+      {"lattice origin",
+       [&](auto& b) {
+         poke(b, PayloadLayout::kOrigin,
+              peek<double>(b, PayloadLayout::kOrigin) + 0.5 * settings.step);
+       }},
+      {"lattice origin is not finite", [&](auto& b) { poke(b, PayloadLayout::kOrigin + 8, nan); }},
+      {"lattice step", [&](auto& b) { poke(b, PayloadLayout::kStep, 0.5 * settings.step); }},
+      {"outside its palette", [&](auto& b) { poke(b, at.values, uint16_t(at.palette_size)); }},
+      {"inconsistent with size",
+       [&](auto& b) { poke(b, at.value_count, uint64_t(1) << 40); }},
+      {"outside the scene",
+       [&](auto& b) {
+         // The last brick moved to the far end of the lattice (still sorted, still packable).
+         const size_t last = at.bricks + 16 * (at.bricks_size - 1);
+         const uint64_t far_x = ((uint64_t(1) << kBrickBits) - 2) << (2 * kBrickBits);
+         const uint64_t key = peek<uint64_t>(b, last);
+         poke(b, last, (key & ((uint64_t(1) << (2 * kBrickBits)) - 1)) | far_x);
+       }},
+  };
+  for (const Case& c : cases) {
+    std::vector<char> crafted = bytes;
+    c.craft(crafted);
+    reseal(crafted);
+    write_bytes(crafted);
+    std::string why;
+    EXPECT_FALSE(read_light_mesh_cache(path, key(), &why, &expect)) << c.reason;
+    EXPECT_NE(why.find(c.reason), std::string::npos) << why;
+    const LightMeshLoad load = load_or_build_light_mesh(scene, lattice, source, path);
+    EXPECT_FALSE(load.from_cache) << c.reason;
+    EXPECT_NE(load.note.find(path), std::string::npos) << load.note;
+    EXPECT_NE(load.note.find(c.reason), std::string::npos) << load.note;
+    EXPECT_TRUE(load.mesh.data().values == built.mesh.data().values) << c.reason;
+    // Rewritten: the file is a valid cache again.
+    EXPECT_TRUE(read_light_mesh_cache(path, key(), &why, &expect)) << c.reason << ": " << why;
+  }
+  // Values that are wrong for any scene are refused even without the scene to compare with.
+  std::vector<char> crafted = bytes;
+  poke(crafted, at.palette, float(nan));
+  reseal(crafted);
+  write_bytes(crafted);
+  EXPECT_FALSE(read_light_mesh_cache(path, key()));
 }
 
 }  // namespace

@@ -139,6 +139,11 @@ const LoadedPrototypes& prototypes_of(const MeshFile& f, ShapeContext& context, 
   if (const auto it = context.prototypes.find(key); it != context.prototypes.end())
     return it->second;
   ObjModel model = load_model(f, context);
+  // Before the degenerate triangles go: a triangle with a NaN or infinite corner has no finite
+  // area, so it was dropped as degenerate (and the file accepted) instead of reported. In object
+  // space: a NaN here would also vanish from the bounds the placements are checked by.
+  for (const TriangleMesh& mesh : model.meshes)
+    check_finite(mesh, *f.file_value, "mesh " + json_quote(f.file));
   // Zero area is judged in object space: a transform that flattens a triangle of non-zero area
   // is singular, and singular transforms are refused.
   drop_degenerate(model.meshes, f, context);
@@ -148,8 +153,6 @@ const LoadedPrototypes& prototypes_of(const MeshFile& f, ShapeContext& context, 
   loaded.missing_material_libraries = std::move(model.missing_material_libraries);
   for (TriangleMesh& mesh : model.meshes) {
     if (mesh.triangle_count() == 0) continue;
-    // In object space: a NaN here would vanish from the bounds the placements are checked by.
-    check_finite(mesh, *f.file_value, "mesh " + json_quote(f.file));
     loaded.file_material.push_back(mesh.material);
     mesh.material = 0;  // unused: each instance has its own
     scene.prototypes.push_back(std::move(mesh));

@@ -83,6 +83,24 @@ TEST(Instances, ShapesNamingOneFileShareItsPrototype) {
   EXPECT_EQ(s.triangle_count(), 8u);
 }
 
+// A prototype's NaN or infinite vertex is the same located error as a mesh's: the triangles
+// touching it have no finite area, and were dropped as degenerate before the check (a file whose
+// every triangle touches one was then "a mesh with no triangles of non-zero area").
+TEST(Instances, NonFinitePrototypeVerticesAreLocatedErrors) {
+  TempDir tmp;
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n";
+  for (const char* bad : {"nan", "inf", "-inf"}) {
+    tmp.write("quad.ply", header + "0 0 0\n1 0 0\n1 " + bad + " 0\n0 1 0\n3 0 1 2\n3 0 2 3\n");
+    for (const std::string& shape :
+         {std::string(R"("type": "instances", "transforms": [[]])"), std::string(R"("type": "mesh")")})
+      expect_error(one_shape("{" + shape + R"(, "file": "quad.ply", "material": "white"})"),
+                   "mesh \"quad.ply\" has a non-finite vertex position (vertex 2", "\"quad.ply\"",
+                   tmp.dir());
+  }
+}
+
 TEST(Instances, ErrorsPointAtTheOffendingValue) {
   TempDir tmp;
   tmp.write("quad.ply", small_ply());

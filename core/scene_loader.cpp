@@ -77,24 +77,50 @@ Vec3 scene_point(const JsonValue& value, std::string_view name) {
   return p;
 }
 
-const auto kNonNegative = [](double v) { return v >= 0.0; };
 const auto kPositive = [](double v) { return v > 0.0; };
 
-// [r, g, b] with every component >= 0.
-Rgb non_negative_rgb(const JsonValue& value, std::string_view name) {
+// Bounds on every scalar that multiplies into radiance, so that no product of them overflows
+// float (3.4e38) on its way through the Whitted tree: a light's term at a shaded point is at most
+// intensity * colour * (kd + ks) = 1e15 * 1e3 * 2e3 = 2e21 times the falloff, and each branch
+// of the tree weighs it by kr or kt <= 1. Finite values near the double range (intensity 1e300)
+// passed the old ">= 0" checks and overflowed to inf and NaN in the float image. The radiant
+// quantities (intensity, ambient, background) share the coordinates' 1e15; the reflectances
+// allow a thousand times more than any physical one.
+constexpr double kMaxRadiant = 1e15;
+constexpr double kMaxReflectance = 1e3;
+constexpr double kMaxMirror = 1.0;  // kr > 1 amplified light at every bounce of a mirror pair
+
+std::string range_rule(double max) {
+  std::ostringstream os;
+  os << "must be in [0, " << max << "]";
+  return os.str();
+}
+
+auto in_range(double max) {
+  return [max](double v) { return v >= 0.0 && v <= max; };
+}
+
+// [r, g, b] with every component in [0, max].
+Rgb bounded_rgb(const JsonValue& value, std::string_view name, double max) {
   const Rgb c = json_rgb(value, name);
   for (size_t i = 0; i < 3; ++i) {
     const JsonValue& component = value.items()[i];
-    if (component.as_number() < 0.0)
-      fail(component, quote_name(std::string(name) + "[" + std::to_string(i) + "]") +
-                          " must be >= 0, found " + component.number_text());
+    const double v = component.as_number();
+    if (!(v >= 0.0 && v <= max))
+      fail(component, quote_name(std::string(name) + "[" + std::to_string(i) + "]") + " " +
+                          range_rule(max) + ", found " + component.number_text());
   }
   return c;
 }
 
-Rgb optional_rgb(const JsonObjectReader& reader, std::string_view key, Rgb fallback) {
+Rgb optional_rgb(const JsonObjectReader& reader, std::string_view key, Rgb fallback, double max) {
   const JsonValue* v = reader.find(key);
-  return v ? non_negative_rgb(*v, key) : fallback;
+  return v ? bounded_rgb(*v, key, max) : fallback;
+}
+
+double optional_bounded(const JsonObjectReader& reader, std::string_view key, double fallback,
+                        double max) {
+  return optional_number(reader, key, fallback, in_range(max), range_rule(max).c_str());
 }
 
 void read_format(const JsonValue& root) {
@@ -152,9 +178,10 @@ PointLight read_light(const JsonValue& value) {
   light.position = scene_point(reader.require("position"), "position");
   if (const JsonValue* intensity = reader.find("intensity")) {
     if (intensity->is_number())
-      light.intensity = Rgb(checked_number(*intensity, "intensity", kNonNegative, "must be >= 0"));
+      light.intensity = Rgb(checked_number(*intensity, "intensity", in_range(kMaxRadiant),
+                                           range_rule(kMaxRadiant).c_str()));
     else if (intensity->is_array())
-      light.intensity = non_negative_rgb(*intensity, "intensity");
+      light.intensity = bounded_rgb(*intensity, "intensity", kMaxRadiant);
     else
       fail(*intensity,
            "expected a number or [r, g, b] for 'intensity', found " + intensity->describe());
@@ -169,11 +196,11 @@ Material read_material(const JsonMember& member) {
                                 {"colour", "kd", "ks", "exponent", "kr", "kt", "eta"});
   Material m;
   m.name = member.key;
-  m.colour = optional_rgb(reader, "colour", m.colour);
-  m.kd = optional_number(reader, "kd", m.kd, kNonNegative, "must be >= 0");
-  m.ks = optional_number(reader, "ks", m.ks, kNonNegative, "must be >= 0");
+  m.colour = optional_rgb(reader, "colour", m.colour, kMaxReflectance);
+  m.kd = optional_bounded(reader, "kd", m.kd, kMaxReflectance);
+  m.ks = optional_bounded(reader, "ks", m.ks, kMaxReflectance);
   m.exponent = optional_number(reader, "exponent", m.exponent, kPositive, "must be > 0");
-  m.kr = optional_number(reader, "kr", m.kr, kNonNegative, "must be >= 0");
+  m.kr = optional_bounded(reader, "kr", m.kr, kMaxMirror);
   m.kt = optional_number(
       reader, "kt", m.kt, [](double v) { return v >= 0.0 && v <= 1.0; }, "must be in [0, 1]");
   m.eta = optional_number(
@@ -193,8 +220,8 @@ RenderSettings read_render(const JsonValue& value) {
       "must be in [0, 1)");
   r.samples_per_pixel = optional_int(
       reader, "spp", r.samples_per_pixel, [](int v) { return v >= 1; }, "must be >= 1");
-  r.background = optional_rgb(reader, "background", r.background);
-  r.ambient = optional_rgb(reader, "ambient", r.ambient);
+  r.background = optional_rgb(reader, "background", r.background, kMaxRadiant);
+  r.ambient = optional_rgb(reader, "ambient", r.ambient, kMaxRadiant);
   return r;
 }
 

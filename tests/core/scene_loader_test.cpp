@@ -142,21 +142,50 @@ TEST(SceneLoader, MaterialErrors) {
   const auto material = [](const std::string& body) {
     return scene_with(R"("materials": {"m": {)" + body + "}}");
   };
-  expect_error(material(R"("kd": -0.5)"), "'kd' must be >= 0, found -0.5", "-0.5");
-  expect_error(material(R"("ks": -1)"), "'ks' must be >= 0, found -1", "-1");
-  expect_error(material(R"("kr": -1)"), "'kr' must be >= 0, found -1", "-1");
+  expect_error(material(R"("kd": -0.5)"), "'kd' must be in [0, 1000], found -0.5", "-0.5");
+  expect_error(material(R"("ks": -1)"), "'ks' must be in [0, 1000], found -1", "-1");
+  expect_error(material(R"("kr": -1)"), "'kr' must be in [0, 1], found -1", "-1");
   expect_error(material(R"("kt": -0.1)"), "'kt' must be in [0, 1], found -0.1", "-0.1");
   expect_error(material(R"("kt": 1.5)"), "'kt' must be in [0, 1], found 1.5", "1.5");
   expect_error(material(R"("eta": 0)"), "'eta' must be in [0.001, 1000], found 0", "0}");
   expect_error(material(R"("eta": 1e34)"), "'eta' must be in [0.001, 1000], found 1e34", "1e34");
   expect_error(material(R"("exponent": -3)"), "'exponent' must be > 0, found -3", "-3");
-  expect_error(material(R"("colour": [1, -0.5, 1])"), "'colour[1]' must be >= 0, found -0.5",
+  expect_error(material(R"("colour": [1, -0.5, 1])"), "'colour[1]' must be in [0, 1000], found -0.5",
                "-0.5");
   expect_error(material(R"("kd": "high")"), "expected a number for 'kd', found string \"high\"",
                "\"high\"");
   expect_error(scene_with(R"("materials": {"": {}})"), "a material name must not be empty", "\"\"");
   expect_error(scene_with(R"("materials": [])"),
                "expected an object (name -> material) for 'materials'", "[]");
+}
+
+// Finite values whose products overflow float: intensity 1e300 times a colour of 1e10 rendered
+// NaN pixels. Every scalar that multiplies into radiance is bounded where the scene says it.
+TEST(SceneLoader, RadianceFactorsBeyondTheirBoundsAreLocatedErrors) {
+  const auto material = [](const std::string& body) {
+    return scene_with(R"("materials": {"m": {)" + body + "}}");
+  };
+  const auto light = [](const std::string& intensity) {
+    return scene_with(R"("lights": [{"position": [0, 1, 0], "intensity": )" + intensity + "}]");
+  };
+  expect_error(light("1e300"), "'intensity' must be in [0, 1e+15], found 1e300", "1e300");
+  expect_error(light("[1, 2e15, 1]"), "'intensity[1]' must be in [0, 1e+15], found 2e15", "2e15");
+  expect_error(material(R"("colour": [1, 1, 1e10])"),
+               "'colour[2]' must be in [0, 1000], found 1e10", "1e10");
+  expect_error(material(R"("kd": 1e300)"), "'kd' must be in [0, 1000], found 1e300", "1e300");
+  expect_error(material(R"("ks": 1001)"), "'ks' must be in [0, 1000], found 1001", "1001");
+  expect_error(material(R"("kr": 1.5)"), "'kr' must be in [0, 1], found 1.5", "1.5");
+  expect_error(scene_with(R"("render": {"ambient": [1e16, 0, 0]})"),
+               "'ambient[0]' must be in [0, 1e+15], found 1e16", "1e16");
+  expect_error(scene_with(R"("render": {"background": [0, 1e300, 0]})"),
+               "'background[1]' must be in [0, 1e+15], found 1e300", "1e300");
+  // The bounds themselves are accepted.
+  const Scene at_bounds = parse(scene_with(
+      R"("lights": [{"position": [0, 1, 0], "intensity": 1e15}],
+         "materials": {"m": {"colour": [1000, 1000, 1000], "kd": 1000, "ks": 1000, "kr": 1}},
+         "render": {"ambient": [1e15, 1e15, 1e15], "background": [1e15, 0, 0]})"));
+  EXPECT_EQ(at_bounds.lights.at(0).intensity.r, 1e15);
+  EXPECT_EQ(at_bounds.materials.at(0).kr, 1.0);
 }
 
 TEST(SceneLoader, CameraErrors) {
@@ -193,9 +222,9 @@ TEST(SceneLoader, CameraErrors) {
 
 TEST(SceneLoader, LightRenderAndLightMeshErrors) {
   expect_error(scene_with(R"("lights": [{"position": [0, 1, 0], "intensity": -2}])"),
-               "'intensity' must be >= 0, found -2", "-2");
+               "'intensity' must be in [0, 1e+15], found -2", "-2");
   expect_error(scene_with(R"("lights": [{"position": [0, 1, 0], "intensity": [1, -2, 1]}])"),
-               "'intensity[1]' must be >= 0, found -2", "-2");
+               "'intensity[1]' must be in [0, 1e+15], found -2", "-2");
   expect_error(scene_with(R"("lights": [{"position": [0, 1, 0], "intensity": "bright"}])"),
                "expected a number or [r, g, b] for 'intensity', found string \"bright\"",
                "\"bright\"");
@@ -212,7 +241,7 @@ TEST(SceneLoader, LightRenderAndLightMeshErrors) {
   expect_error(scene_with(R"("render": {"min_weight": 1})"),
                "'min_weight' must be in [0, 1), found 1", "1}");
   expect_error(scene_with(R"("render": {"background": [0, 0, -1]})"),
-               "'background[2]' must be >= 0, found -1", "-1");
+               "'background[2]' must be in [0, 1e+15], found -1", "-1");
   expect_error(scene_with(R"("integrator": {"light_mesh": {"step": 0}})"),
                "'step' must be > 0, found 0", "0}");
   expect_error(scene_with(R"("integrator": {"light_mesh": {"step": -0.1}})"),

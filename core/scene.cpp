@@ -11,6 +11,16 @@ Vec3 SurfacePoint::spawn_point(const Vec3& direction) const {
   return position + geometric_normal * (side * offset);
 }
 
+Vec3 shadow_segment_end(const Vec3& from, const Vec3& light) {
+  const Vec3 back = from - light;
+  const double distance = length(back);
+  const double magnitude =
+      std::max({max_abs_component(from), max_abs_component(light), distance});
+  const double offset = kRelativeSpawnOffset * magnitude;
+  if (!(distance > offset)) return from;
+  return light + back * (offset / distance);
+}
+
 uint32_t TriangleMesh::add_vertex(const Vec3& p) {
   const size_t i = vertex_count_;
   resize_vertices(i + 1);

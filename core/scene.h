@@ -206,4 +206,13 @@ inline constexpr double kMinEta = 1e-3, kMaxEta = 1e3;
 // point (a few ulps), small against any feature of the scene.
 inline constexpr double kRelativeSpawnOffset = 1.0 / (1 << 20);
 
+// Where a shadow segment from `from` towards a point light at `light` stops: short of the light
+// by kRelativeSpawnOffset times the magnitude of the coordinates involved. A light may lie
+// exactly on a surface (a lamp put on the floor at y = 0): the segment then ends, or starts, on
+// that surface, and float rounding decided pixel by pixel whether the surface through the light
+// blocked its own light. Stopped short, the surface through the light never counts, on either
+// side, as it would not for a light a hair above it. A `from` closer to the light than that
+// returns `from` itself (an empty segment: visible).
+Vec3 shadow_segment_end(const Vec3& from, const Vec3& light);
+
 }  // namespace lmm

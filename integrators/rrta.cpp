@@ -86,7 +86,8 @@ Rgb ShadowRayLighting::shade(const ShadingPoint& sp, RenderCounters& counters) c
   for (size_t i = 0; i < n_lights; ++i) {
     const Vec3 to_light = scene_.lights[i].position - sp.surface.position;
     if (dot(to_light, sp.normal) <= 0.0) continue;
-    segments.push_back({sp.surface.spawn_point(to_light), scene_.lights[i].position});
+    const Vec3 from = sp.surface.spawn_point(to_light);
+    segments.push_back({from, shadow_segment_end(from, scene_.lights[i].position)});
     light_of.push_back(uint32_t(i));
   }
   counters.shadow_rays += segments.size();

@@ -213,6 +213,34 @@ TEST(LightMeshProperties, EmptyInterpolationSetFallsBackToRrta) {
   EXPECT_GT(rrta.image.rgb(16, 16).g, 0.0);
 }
 
+double mean_green(const Image& image) {
+  double sum = 0;
+  for (int y = 0; y < image.height(); ++y)
+    for (int x = 0; x < image.width(); ++x) sum += image.rgb(x, y).g;
+  return sum / (double(image.width()) * image.height());
+}
+
+// A light exactly on a surface: the paper scene's light put on the floor (y = 0) in front of the
+// balls. Its segments start (LMM's lattice values, traced from the light) or end (RRTA's shadow
+// rays) on the floor, and the floor blocked them: LMM rendered black and RRTA speckled, while
+// 1e-6 above the floor both lit the balls. On the floor, each must now agree with itself above it
+// and with the other as closely as above it.
+TEST(LightMeshProperties, ALightLyingOnASurfaceLightsAsJustAboveIt) {
+  Scene on = test::paper_scene(1.0, 64, 48);
+  on.lights[0].position = {0, 0, -3};
+  Scene above = on;
+  above.lights[0].position.y = 1e-6;
+  const Image rrta_on = render(on, "rrta", 0.15).image, lmm_on = render(on, "lmm", 0.15).image;
+  const Image rrta_above = render(above, "rrta", 0.15).image;
+  const Image lmm_above = render(above, "lmm", 0.15).image;
+  const double lit = mean_green(rrta_above);
+  ASSERT_GT(lit, 0.01);
+  EXPECT_GT(mean_green(lmm_on), 0.9 * lit);
+  EXPECT_LT(rmse(lmm_on, rrta_on), std::max(10.0 * rmse(lmm_above, rrta_above), 1e-6));
+  EXPECT_LT(rmse(rrta_on, rrta_above), 0.05 * lit);
+  EXPECT_LT(rmse(lmm_on, lmm_above), 0.05 * lit);
+}
+
 TEST(LightMeshProperties, IdenticalForAnyThreadCount) {
   const Scene scene = test::paper_scene(1.0, 96, 72);
   Image one;

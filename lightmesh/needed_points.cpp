@@ -100,10 +100,30 @@ class Searcher {
     }
   }
 
+  // With given points, a primitive whose lattice box has more columns than the given set has
+  // bricks is searched over those bricks instead of its own columns: a sky dome of radius 1e4
+  // around a scene at h = 0.15 walks 1.8e10 columns, while a frame reads a few thousand points
+  // of it. Either walk considers every given point within the near distance, so the result is
+  // the same; this one costs the view's size, not the primitive's area.
+  bool searched_over_given_points(uint32_t prim) const {
+    if (!only_) return false;
+    int64_t lo[3], hi[3];
+    int s;
+    ranges(prim, lo, hi, s);
+    const int t = (s + 1) % 3;
+    const double columns = double(hi[s] - lo[s] + 1) * double(hi[t] - lo[t] + 1);
+    return columns > double(only_->brick_count());
+  }
+
   void search(const WorkItem& item, ItemPoints& out) const {
     const bool whole = item.slab_lo == INT64_MIN && item.slab_hi == INT64_MAX;
     Cluster cluster;
     for (uint32_t prim = item.first; prim < item.last;) {
+      if (whole && searched_over_given_points(prim)) {
+        search_given_points(prim, out);
+        ++prim;
+        continue;
+      }
       if (prim >= triangle_count_) {
         search_sphere(prim - triangle_count_, item.slab_lo, item.slab_hi, out);
         ++prim;
@@ -285,6 +305,38 @@ class Searcher {
     }
   }
 
+  void search_given_points(uint32_t prim, ItemPoints& out) const {
+    int64_t lo[3], hi[3];
+    int axis;
+    ranges(prim, lo, hi, axis);
+    const bool sphere = prim >= triangle_count_;
+    const size_t sphere_index = sphere ? prim - triangle_count_ : 0;
+    const uint32_t group =
+        sphere ? groups_.sphere_group(sphere_index) : groups_.triangle[prim];
+    Vec3 v[3];
+    if (!sphere) triangle(prim, v);
+    auto squared_distance = [&](const Vec3& x) {
+      if (!sphere) return squared_distance_to_triangle(x, v[0], v[1], v[2]);
+      const Sphere& s = scene_.spheres[sphere_index];
+      return sq(distance_to_sphere_surface(x, s.centre, s.radius));
+    };
+    for (const Brick& brick : only_->bricks()) {
+      const LatticeCoord corner = coord_of(brick.key, 0);
+      bool overlaps = true;
+      for (int a = 0; a < 3; ++a)
+        overlaps &= int64_t(corner[a]) + kBrickEdge - 1 >= lo[a] && int64_t(corner[a]) <= hi[a];
+      if (!overlaps) continue;
+      SparseLattice::for_each_point_in(brick, [&](uint32_t, const LatticeCoord& k) {
+        for (int a = 0; a < 3; ++a)
+          if (k[a] < lo[a] || k[a] > hi[a]) return;
+        const PointKey key = point_key_of(k);
+        if (out.settled(key, group)) return;
+        const double d2 = squared_distance(lattice_.point(k));
+        if (d2 < near2_) out.merge(key, group, d2 < need2_);
+      });
+    }
+  }
+
   // Walks the (x, y) columns; in each, the points within `near` of the sphere's surface form
   // at most two z intervals (through the shell above and below the centre).
   void search_sphere(size_t index, int64_t slab_lo, int64_t slab_hi, ItemPoints& out) const {
@@ -348,6 +400,11 @@ std::vector<WorkItem> plan_work(const Searcher& searcher) {
     const int t = (s + 1) % 3;  // the second column axis
     const int64_t width = std::max<int64_t>(hi[s] - lo[s] + 1, 1);
     const int64_t columns = width * std::max<int64_t>(hi[t] - lo[t] + 1, 1);
+    if (searcher.searched_over_given_points(prim)) {
+      items.push_back({prim, prim + 1, INT64_MIN, INT64_MAX});
+      pending = 0;
+      continue;
+    }
     if (columns > kColumnsPerItem) {
       const int64_t per_slab = std::max<int64_t>(1, kColumnsPerItem / (columns / width));
       for (int64_t a = lo[s]; a <= hi[s]; a += per_slab)

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "accel/ray_tracer.h"
+#include "core/stats.h"
 #include "integrators/integrator.h"
 #include "integrators/tile_renderer.h"
 #include "test_scenes.h"
@@ -88,6 +89,33 @@ TEST(ViewLatticePoints, AutoChoosesTheViewOnlyWhenValuesOutnumberTheSamples) {
   const ViewRender large = render(test::paper_scene(1.0, 320, 240), LatticePoints::Auto,
                                   ShadowMode::Straight, 0.6);
   EXPECT_EQ(large.stats.find_section("light_mesh_view_pass"), nullptr);
+}
+
+// A sky dome (an opaque sphere of radius 1e4 around the scene) has 1.7e11 lattice points near it
+// at h = 0.15, and a frame reads a few thousand of them. The view's search walked every lattice
+// column of the dome's box (1.8e10) and took minutes even at 32x24; RRTA takes a fraction of a
+// second. Auto must take the view, and the view's mesh must hold only what the frame reads.
+TEST(ViewLatticePoints, ASkyDomeAddsOnlyThePointsTheFrameReads) {
+  Scene scene = test::paper_scene(1.0, 32, 24);
+  const ViewRender without = render(scene, LatticePoints::View, ShadowMode::Straight, 0.15);
+  const uint32_t sky = test::add_material(scene, Material{"sky", Rgb(0.5, 0.6, 0.8), 0.5});
+  test::add_sphere(scene, {0, 0, 0}, 1e4, sky);
+  const Timer timer;
+  const ViewRender with = render(scene, LatticePoints::Auto, ShadowMode::Straight, 0.15);
+  const double seconds = timer.seconds();
+  ASSERT_NE(with.stats.find_section("light_mesh_view_pass"), nullptr);  // auto took the view
+  const double added = light_mesh_number(with.stats, "needed_points") -
+                       light_mesh_number(without.stats, "needed_points");
+  // A shaded point reads at most the 7^3 lattice points of its box at kl = 1.5; the dome is seen
+  // in about half the pixels.
+  EXPECT_GT(added, 0.0);
+  EXPECT_LT(added, 32.0 * 24.0 * 343.0);
+  EXPECT_LT(seconds, 30.0);  // about 0.1 s; minutes before
+  // The dome is lit: the light's values were computed for the dome points the frame reads.
+  double sky_pixels = 0;
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 32; ++x) sky_pixels += with.image.rgb(x, y).g > 0.0;
+  EXPECT_GT(sky_pixels, 0.0);
 }
 
 TEST(ViewLatticePoints, AViewOfNothingNeedsNoPoints) {

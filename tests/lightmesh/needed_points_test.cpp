@@ -118,30 +118,34 @@ TEST(NeededPoints, EmptyClosedBoxNeedsNoInteriorPoints) {
 
 // A view's search (lattice_use.h) keeps exactly the needed points among the given ones, each
 // with its sole surface from the whole search; given points not near any surface are dropped.
+// Every third point: the primitives walk their own columns. Every 97th: the given points have
+// fewer bricks than the floor and the spheres have columns, so those walk the given bricks.
 TEST(NeededPoints, SearchAmongGivenPointsAgreesWithTheWholeSearch) {
   Scene scene = lmtest::floor_and_two_spheres();
   add_box(scene, {2, 2, 0}, {3, 3, 1}, 0);
   const Lattice lattice(0.1, 1.5);
   const NeededPoints whole = find_needed_points(scene, lattice);
   ASSERT_GT(whole.keys.size(), 1000u);
-  // Every third needed point, and as many lattice points far from everything.
-  std::vector<PointKey> given;
-  for (size_t i = 0; i < whole.keys.size(); i += 3) given.push_back(whole.keys[i]);
-  const size_t near_count = given.size();
-  for (int i = 0; i < 50; ++i) given.push_back(point_key_of(LatticeCoord{i, 400, -i}));
-  std::sort(given.begin(), given.end());
-  const SparseLattice only(given);
-  const NeededPoints some = find_needed_points(scene, lattice, &only);
-  ASSERT_EQ(some.keys.size(), near_count);
-  for (size_t j = 0; j < some.keys.size(); ++j) {
-    ASSERT_EQ(some.keys[j], whole.keys[3 * j]);
-    const uint16_t a = some.sole[j], b = whole.sole[3 * j];
-    ASSERT_EQ(a == kNoSoleSurface, b == kNoSoleSurface) << j;
-    if (a == kNoSoleSurface) continue;
-    const SoleSurface &x = some.surfaces[a], &y = whole.surfaces[b];
-    EXPECT_EQ(int(x.kind), int(y.kind));
-    EXPECT_EQ(x.offset, y.offset);
-    EXPECT_EQ(x.radius, y.radius);
+  for (size_t stride : {size_t(3), size_t(97)}) {
+    // Every stride-th needed point, and 50 lattice points far from everything.
+    std::vector<PointKey> given;
+    for (size_t i = 0; i < whole.keys.size(); i += stride) given.push_back(whole.keys[i]);
+    const size_t near_count = given.size();
+    for (int i = 0; i < 50; ++i) given.push_back(point_key_of(LatticeCoord{i, 400, -i}));
+    std::sort(given.begin(), given.end());
+    const SparseLattice only(given);
+    const NeededPoints some = find_needed_points(scene, lattice, &only);
+    ASSERT_EQ(some.keys.size(), near_count) << stride;
+    for (size_t j = 0; j < some.keys.size(); ++j) {
+      ASSERT_EQ(some.keys[j], whole.keys[stride * j]);
+      const uint16_t a = some.sole[j], b = whole.sole[stride * j];
+      ASSERT_EQ(a == kNoSoleSurface, b == kNoSoleSurface) << j;
+      if (a == kNoSoleSurface) continue;
+      const SoleSurface &x = some.surfaces[a], &y = whole.surfaces[b];
+      EXPECT_EQ(int(x.kind), int(y.kind));
+      EXPECT_EQ(x.offset, y.offset);
+      EXPECT_EQ(x.radius, y.radius);
+    }
   }
   EXPECT_GT(estimated_needed_points(scene, lattice), 0.5 * double(whole.keys.size()));
   EXPECT_LT(estimated_needed_points(scene, lattice), 2.0 * double(whole.keys.size()));

@@ -7,5 +7,6 @@ lmm_test(integrators_tests SOURCES
   refracted_test.cpp
   view_points_test.cpp
   shading_test.cpp
+  stiff_cases_test.cpp
   instancing_test.cpp
   LIBS lmm_integrators)

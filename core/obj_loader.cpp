@@ -15,6 +15,7 @@
 #include <unordered_map>
 
 #include "core/mesh_io.h"
+#include "core/scene_loader.h"
 
 namespace lmm {
 
@@ -43,7 +44,15 @@ class MtlReader : public tinyobj::MaterialReader {
   std::filesystem::path dir_;
 };
 
-Material to_material(const tinyobj::material_t& m) {
+// `path`: the OBJ file, for the error of a coefficient beyond the scene format's bounds (its
+// MTL's lines are not known here).
+Material to_material(const tinyobj::material_t& m, const std::string& path) {
+  for (const auto& [name, rgb] : {std::pair{"Kd", m.diffuse}, std::pair{"Ks", m.specular}})
+    for (int i = 0; i < 3; ++i)
+      if (!(double(rgb[i]) <= kMaxReflectance))  // false for NaN
+        throw SceneError({path, 0, 0}, "material " + json_quote(m.name) + " of its MTL has " +
+                                           name + " component " + std::to_string(rgb[i]) +
+                                           " beyond the bound 1000 on reflectances");
   Material out;
   out.name = m.name;
   const Rgb diffuse(std::max(0.0f, m.diffuse[0]), std::max(0.0f, m.diffuse[1]),
@@ -62,7 +71,7 @@ Material to_material(const tinyobj::material_t& m) {
     out.kt = std::max({0.0f, m.transmittance[0], m.transmittance[1], m.transmittance[2]});
   }
   out.kt = std::min(out.kt, 1.0);
-  if (m.illum == 3 || m.illum == 5 || m.illum == 7) out.kr = out.ks;
+  if (m.illum == 3 || m.illum == 5 || m.illum == 7) out.kr = std::min(out.ks, kMaxMirror);
   return out;
 }
 
@@ -228,7 +237,7 @@ ObjModel load_obj(const std::string& path) {
 
   ObjModel model;
   model.missing_material_libraries = mtl.missing;
-  for (const tinyobj::material_t& m : materials) model.materials.push_back(to_material(m));
+  for (const tinyobj::material_t& m : materials) model.materials.push_back(to_material(m, path));
   const uint32_t default_material = static_cast<uint32_t>(model.materials.size());
   if (!warn.empty()) model.warnings.push_back(trimmed(warn));
 

@@ -50,6 +50,12 @@ PointLight key_light(const Camera& camera, const Bounds3& bounds, double scale) 
   light.position = camera.eye + back * (0.5 * radius) + Vec3{0.0, radius, 0.0};
   light.intensity = Rgb(scale * length_squared(light.position - centre));
   light.falloff = Falloff::InverseSquare;
+  // A model a billion units across would need an intensity beyond the bound on radiant values:
+  // the same irradiance at the centre without the falloff.
+  if (!(light.intensity.r <= kMaxRadiant)) {
+    light.intensity = Rgb(scale);
+    light.falloff = Falloff::None;
+  }
   return light;
 }
 
@@ -88,6 +94,7 @@ JsonValue obj_scene_json(const std::string& mesh_file, const Bounds3& bounds,
   JsonValue l = JsonValue::make_object(where);
   l.set("position", JsonValue::make_vec3(light.position, where), where);
   l.set("intensity", number(light.intensity.r), where);
+  if (light.falloff == Falloff::None) l.set("falloff", string("none"), where);
   lights.append(std::move(l));
   root.set("lights", std::move(lights), where);
 

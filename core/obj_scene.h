@@ -18,7 +18,8 @@ Camera frame_bounds(const Bounds3& bounds, double fov_degrees = 40.0, int width 
                     int height = 600);
 
 // A point light above and behind `camera`, with inverse-square intensity chosen so that a surface
-// at the centre of `bounds` facing the light receives irradiance 1 (times `scale`).
+// at the centre of `bounds` facing the light receives irradiance 1 (times `scale`); for a model
+// so large that this intensity would exceed kMaxRadiant, the same irradiance without falloff.
 PointLight key_light(const Camera& camera, const Bounds3& bounds, double scale = 1.0);
 
 // The "camera" object of a scene file, every number written by `number` (generated scenes round

@@ -15,6 +15,17 @@ namespace lmm {
 
 struct ObjModel;
 
+// Bounds on every scalar that multiplies into radiance, so that no product of them overflows
+// float (3.4e38) on its way through the Whitted tree: a light's term at a shaded point is at most
+// intensity * colour * (kd + ks) = 1e15 * 1e3 * 2e3 = 2e21 times the falloff, and each branch
+// of the tree weighs it by kr or kt <= 1. Finite values near the double range (intensity 1e300)
+// passed the old ">= 0" checks and overflowed to inf and NaN in the float image. The radiant
+// quantities (intensity, ambient, background) share the coordinates' 1e15; the reflectances
+// (colour, kd, ks; an MTL's Kd and Ks) allow a thousand times more than any physical one.
+inline constexpr double kMaxRadiant = 1e15;
+inline constexpr double kMaxReflectance = 1e3;
+inline constexpr double kMaxMirror = 1.0;  // kr > 1 amplified light at every bounce of two mirrors
+
 struct SceneLoadOptions {
   // "dotted.path=value" assignments from -D, applied in order to the JSON tree before it is
   // interpreted (see apply_json_override).

@@ -235,6 +235,8 @@ JsonValue mesh_scene_json(const MeshSceneSpec& spec) {
     JsonValue light = JsonValue::make_object(where);
     light.set("position", vec3(p), where);
     light.set("intensity", number(key.intensity.r), where);
+    if (key.falloff == Falloff::None)
+      light.set("falloff", JsonValue::make_string("none", where), where);
     lights.append(std::move(light));
   }
   root.set("lights", std::move(lights), where);

@@ -218,6 +218,31 @@ TEST(ObjLoader, MtlMaterialsMapToWhittedMaterials) {
   EXPECT_EQ(model.bounds().hi, Vec3(1, 1, 1));
 }
 
+// MTL coefficients multiply into radiance like a scene's: Kd or Ks beyond the bound on
+// reflectances is an error naming the OBJ file and the material; an illum-3 mirror's Ks becomes
+// at most kr = 1.
+TEST(ObjLoader, MtlCoefficientsBeyondTheReflectanceBoundAreErrors) {
+  TempDir tmp;
+  const std::string faces = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl hot\nf 1 2 3\n";
+  for (const char* line : {"Kd 1 1e30 1", "Ks 2e3 0 0", "Ks 1 1 3e38"}) {
+    tmp.write("m.mtl", std::string("newmtl hot\n") + line + "\n");
+    const std::string obj = tmp.write("m.obj", faces);
+    try {
+      load_obj(obj);
+      ADD_FAILURE() << "no error for " << line;
+    } catch (const SceneError& e) {
+      EXPECT_EQ(e.where().file, obj);
+      EXPECT_NE(e.message().find("material \"hot\" of its MTL has " + std::string(line, 2)),
+                std::string::npos)
+          << e.message();
+    }
+  }
+  tmp.write("m.mtl", "newmtl hot\nKs 5 5 5\nillum 3\n");
+  const ObjModel model = load_obj(tmp.write("m.obj", faces));
+  EXPECT_EQ(model.materials.at(0).ks, 5.0);
+  EXPECT_EQ(model.materials.at(0).kr, 1.0);
+}
+
 TEST(ObjLoader, ErrorsNameTheObjFile) {
   TempDir tmp;
   const std::string bad = tmp.write("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 9\n");

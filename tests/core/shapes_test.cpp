@@ -327,6 +327,18 @@ TEST(ObjScene, DirectObjFramesTheModelAndUsesItsMaterials) {
   EXPECT_EQ(o.lights[0].intensity, Rgb(3.0));
 }
 
+// A model 1e10 across would need a key light of intensity 1e20 under inverse-square falloff,
+// beyond the bound on radiant values: it gets the same irradiance at the centre without falloff.
+TEST(ObjScene, AHugeModelsKeyLightStaysWithinTheIntensityBound) {
+  TempDir tmp;
+  const std::string obj = tmp.write(
+      "huge.obj", "v 0 0 0\nv 2e10 0 0\nv 2e10 2e10 0\nv 0 2e10 0\nf 1 2 3 4\n");
+  const Scene s = load_scene(obj);
+  ASSERT_EQ(s.lights.size(), 1u);
+  EXPECT_EQ(s.lights[0].falloff, Falloff::None);
+  EXPECT_EQ(s.lights[0].intensity, Rgb(1.0));
+}
+
 TEST(SceneLoader, ObjMeshShapesUseTheirMtlOrTheGivenMaterial) {
   TempDir tmp;
   tmp.write("m.mtl", "newmtl a\nKd 0.5 0.5 0.5\nnewmtl b\nKd 0.1 0.2 0.4\n");

@@ -137,7 +137,10 @@ void RefractiveTracer::trace(const Vec3& origin, const Vec3& direction, LightRay
   segment.origin = origin;
   segment.direction = direction;
   segment.key = 0x243f6a8885a308d3ull;
-  Ray ray{origin, direction, 0.0, kInfinity};
+  // Surfaces within the spawn offset of the light do not count, as for straight shadow segments
+  // (shadow_segment_end): a light lying exactly on a floor was blocked by the floor at t = 0.
+  const double start = kRelativeSpawnOffset * std::max(max_abs_component(origin), scale_);
+  Ray ray{origin, direction, start, kInfinity};
   int refracting = 0;
   bool have_last = false;
   SurfaceHit last;  // the surface the ray last crossed: a plane is never hit twice by a line

@@ -103,8 +103,10 @@ expect_error "unwritable stats" "cannot .*not_a_folder/s\.json" -- "$LMM" render
 expect_error "reference of another size" "--reference 'out/small\.exr' is 8x6, the render 16x12" -- "$LMM" render "$scenes/paper/spheres.json" --res 16x12 -o out/r16.exr --reference out/small.exr -q
 expect_error "a device is no scene" "'/dev/zero' is not a regular file" -- "$LMM" render /dev/zero -q
 
-expect_error "overflowing intensities" "pixels are not finite .*nothing was written" -- "$LMM" render "$scenes/paper/spheres.json" --res 8x6 -o out/inf.exr -D 'lights.0.intensity=[1e300,1e300,1e300]' -q
-[ ! -e out/inf.exr ] && ok "no EXR is written for a non-finite render" || fail "out/inf.exr was written"
+# Intensities whose products overflow float are refused where they are given, before any render
+# (the render's own check for non-finite pixels stays behind it).
+expect_error "overflowing intensities" "lights.0.intensity=.*'intensity\[0\]' must be in \[0, 1e\+15\], found 1e300" -- "$LMM" render "$scenes/paper/spheres.json" --res 8x6 -o out/inf.exr -D 'lights.0.intensity=[1e300,1e300,1e300]' -q
+[ ! -e out/inf.exr ] && ok "no EXR is written for an overflowing scene" || fail "out/inf.exr was written"
 
 # 7. LMM renders with soft shadows, reports its error against RRTA, and reuses a light-mesh cache.
 "$LMM" render "$scenes/paper/spheres.json" --method lmm --step 0.15 -o out/l1.exr --res 160x120 -q \

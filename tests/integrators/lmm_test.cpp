@@ -5,9 +5,11 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "accel/ray_tracer.h"
@@ -221,24 +223,38 @@ double mean_green(const Image& image) {
 }
 
 // A light exactly on a surface: the paper scene's light put on the floor (y = 0) in front of the
-// balls. Its segments start (LMM's lattice values, traced from the light) or end (RRTA's shadow
-// rays) on the floor, and the floor blocked them: LMM rendered black and RRTA speckled, while
-// 1e-6 above the floor both lit the balls. On the floor, each must now agree with itself above it
-// and with the other as closely as above it.
+// balls. Its segments start (LMM's lattice values and the refracted mode's light rays, traced
+// from the light) or end (RRTA's shadow rays) on the floor, and the floor blocked them: LMM
+// rendered black and RRTA speckled, while 1e-6 above the floor both lit the balls. On the floor,
+// each must now agree with itself above it and with the other as closely as above it, with
+// straight and with refracted shadows.
 TEST(LightMeshProperties, ALightLyingOnASurfaceLightsAsJustAboveIt) {
   Scene on = test::paper_scene(1.0, 64, 48);
   on.lights[0].position = {0, 0, -3};
   Scene above = on;
   above.lights[0].position.y = 1e-6;
-  const Image rrta_on = render(on, "rrta", 0.15).image, lmm_on = render(on, "lmm", 0.15).image;
-  const Image rrta_above = render(above, "rrta", 0.15).image;
-  const Image lmm_above = render(above, "lmm", 0.15).image;
-  const double lit = mean_green(rrta_above);
-  ASSERT_GT(lit, 0.01);
-  EXPECT_GT(mean_green(lmm_on), 0.9 * lit);
-  EXPECT_LT(rmse(lmm_on, rrta_on), std::max(10.0 * rmse(lmm_above, rrta_above), 1e-6));
-  EXPECT_LT(rmse(rrta_on, rrta_above), 0.05 * lit);
-  EXPECT_LT(rmse(lmm_on, lmm_above), 0.05 * lit);
+  for (ShadowMode shadows : {ShadowMode::Straight, ShadowMode::Refracted}) {
+    auto image = [&](const Scene& scene, RenderMethod method) {
+      const auto tracer = make_embree_tracer(scene);
+      IntegratorSettings settings;
+      settings.method = method;
+      settings.shadows = shadows;
+      const auto integrator = make_integrator(scene, *tracer, settings);
+      Stats stats;
+      integrator->prepare(stats);
+      return render_tiles(scene, *tracer, integrator->direct_lighting(), {}).image;
+    };
+    const Image rrta_on = image(on, RenderMethod::Rrta), lmm_on = image(on, RenderMethod::Lmm);
+    const Image rrta_above = image(above, RenderMethod::Rrta);
+    const Image lmm_above = image(above, RenderMethod::Lmm);
+    const std::string mode(to_string(shadows));
+    const double lit = mean_green(rrta_above);
+    ASSERT_GT(lit, 0.01) << mode;
+    EXPECT_GT(mean_green(lmm_on), 0.9 * lit) << mode;
+    EXPECT_LT(rmse(lmm_on, rrta_on), std::max(2.0 * rmse(lmm_above, rrta_above), 1e-6)) << mode;
+    EXPECT_LT(rmse(rrta_on, rrta_above), 0.05 * lit) << mode;
+    EXPECT_LT(rmse(lmm_on, lmm_above), 0.05 * lit) << mode;
+  }
 }
 
 TEST(LightMeshProperties, IdenticalForAnyThreadCount) {

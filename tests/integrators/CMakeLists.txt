@@ -8,6 +8,7 @@ lmm_test(integrators_tests SOURCES
   caustic_flux_test.cpp
   view_points_test.cpp
   shading_test.cpp
+  stiff_cases_test.cpp
   instancing_test.cpp
   resource_limits_test.cpp
   LIBS lmm_integrators)

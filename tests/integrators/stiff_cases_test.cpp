@@ -91,8 +91,8 @@ TEST_P(StiffCases, EveryPixelFiniteAndNonNegativeInAllFourModes) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, StiffCases, ::testing::Range(size_t(0), stiff_cases().size()),
-                         [](const ::testing::TestParamInfo<size_t>& info) {
-                           return stiff_cases()[info.param].name;
+                         [](const ::testing::TestParamInfo<size_t>& case_info) {
+                           return stiff_cases()[case_info.param].name;
                          });
 
 }  // namespace

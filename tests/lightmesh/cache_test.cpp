@@ -302,7 +302,8 @@ TEST_F(Cache, LoadOrBuildUsesAValidCacheAndRebuildsOtherwise) {
 // Byte offsets of the payload's fields in a cache file (layout in light_mesh_cache.h), for
 // crafting contents.
 struct PayloadLayout {
-  static constexpr size_t kChecksum = 32, kStep = 40, kOrigin = 56, kColumns = 96, kScales = 104;
+  static constexpr size_t kChecksum = 32, kStep = 40, kOrigin = 56, kAnchor = 80, kColumns = 120,
+                          kScales = 128;
   size_t columns = 0, palette_count = 0, palette = 0, palette_size = 0;
   size_t brick_count = 0, bricks = 0, bricks_size = 0, value_count = 0, values = 0;
 };
@@ -346,7 +347,7 @@ void reseal(std::vector<char>& bytes) {
 // rewritten, never used.
 TEST_F(Cache, CraftedContentsUnderAValidChecksumAreRejectedAndRecomputed) {
   StraightTransmittanceSource source(scene, *tracer);
-  const Lattice lattice = Lattice::from_settings(settings);
+  const Lattice lattice = Lattice::for_scene(settings, scene.bounds());
   const LightMeshLoad built = load_or_build_light_mesh(scene, lattice, source, path);
   const std::vector<char> bytes = file_bytes();
   const PayloadLayout at = layout_of(bytes);
@@ -376,6 +377,8 @@ TEST_F(Cache, CraftedContentsUnderAValidChecksumAreRejectedAndRecomputed) {
        }},
       {"lattice origin is not finite", [&](auto& b) { poke(b, PayloadLayout::kOrigin + 8, nan); }},
       {"lattice step", [&](auto& b) { poke(b, PayloadLayout::kStep, 0.5 * settings.step); }},
+      {"lattice key anchor",
+       [&](auto& b) { poke(b, PayloadLayout::kAnchor, peek<int64_t>(b, PayloadLayout::kAnchor) + 4); }},
       {"outside its palette", [&](auto& b) { poke(b, at.values, uint16_t(at.palette_size)); }},
       {"inconsistent with size",
        [&](auto& b) { poke(b, at.value_count, uint64_t(1) << 40); }},

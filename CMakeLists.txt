@@ -7,6 +7,8 @@ endif()
 
 option(LMM_NATIVE "Compile with -march=native (binaries then only run on this CPU family)" OFF)
 option(LMM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(LMM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (-O1 -g; UB aborts)" OFF)
+option(LMM_FUZZ "Build only the libFuzzer targets of tests/fuzz (clang) and the libraries they read with" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -28,6 +30,21 @@ target_compile_options(lmm_flags INTERFACE
   -ffp-contract=off
   $<$<CONFIG:Release>:-O3>
   $<$<BOOL:${LMM_NATIVE}>:-march=native>)
+# Sanitized builds instrument every lmm target (the system libraries stay uninstrumented); their
+# -O1 comes after any -O3 of the build type, so it is what the compiler uses.
+# Undefined behaviour aborts instead of printing and going on, so that it fails the test.
+set(LMM_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer)
+if(LMM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "LMM_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  target_compile_options(lmm_flags INTERFACE ${LMM_SANITIZER_FLAGS} -fsanitize=fuzzer-no-link -O1 -g)
+  target_link_options(lmm_flags INTERFACE ${LMM_SANITIZER_FLAGS})
+elseif(LMM_SANITIZE)
+  target_compile_options(lmm_flags INTERFACE ${LMM_SANITIZER_FLAGS} -O1 -g)
+  target_link_options(lmm_flags INTERFACE ${LMM_SANITIZER_FLAGS})
+endif()
 target_include_directories(lmm_flags INTERFACE ${PROJECT_SOURCE_DIR})
 
 find_package(TBB REQUIRED)
@@ -54,6 +71,11 @@ find_package(embree 3.13 REQUIRED)
 add_subdirectory(core)
 add_subdirectory(accel)
 add_subdirectory(lightmesh)
+# A fuzzing build is only the readers' libraries and their fuzzers.
+if(LMM_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 add_subdirectory(integrators)
 add_subdirectory(apps)
 

@@ -17,6 +17,9 @@ namespace lmm {
 // properties and elements are skipped. Normals are kept only if all of nx, ny, nz exist.
 // The mesh's name is the file stem and material 0; zero-area triangles are kept.
 TriangleMesh load_ply(const std::string& path);
+// The same from the file's bytes already in memory; `path` names it in errors and gives the
+// mesh its name.
+TriangleMesh parse_ply(std::string data, const std::string& path);
 
 // An OBJ file split by material.
 struct ObjModel {
@@ -41,6 +44,9 @@ struct ObjModel {
 // Reads an OBJ file and the MTL libraries it names (relative to the OBJ's directory). Polygons
 // are triangulated as fans (convex polygons are assumed).
 ObjModel load_obj(const std::string& path);
+// The same from the OBJ text already in memory; `path` names it in errors and its directory is
+// where the MTL libraries are looked for.
+ObjModel parse_obj(std::string text, const std::string& path);
 
 // Writes binary little-endian PLY: float x y z (and nx ny nz when the mesh has normals), faces as
 // "list uchar uint vertex_indices". Throws IoError when the file cannot be written.

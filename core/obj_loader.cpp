@@ -87,8 +87,8 @@ int line_in_message(const std::string& message) {
 }
 
 // The first "f" line with a vertex index outside 1..count (or -count..-1), for error messages.
-int find_bad_face_line(const std::string& path, size_t count) {
-  std::ifstream in(path);
+int find_bad_face_line(const std::string& text, size_t count) {
+  std::istringstream in(text);
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
     if (line.size() < 2 || line[0] != 'f' || (line[1] != ' ' && line[1] != '\t')) continue;
@@ -209,9 +209,15 @@ void check_finite_coordinates(const std::string& text, const std::string& path) 
 ObjModel load_obj(const std::string& path) {
   std::ifstream file(path, std::ios::binary);
   if (!file) throw SceneError({path, 0, 0}, "cannot open OBJ file");
-  std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  return parse_obj(
+      std::string(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()), path);
+}
+
+ObjModel parse_obj(std::string text, const std::string& path) {
   check_finite_coordinates(text, path);
-  std::istringstream in(std::move(text));
+  // Copied, not moved: `text` is read again to locate a bad face index, which tinyobjloader
+  // does not.
+  std::istringstream in(text);
   MtlReader mtl(std::filesystem::path(path).parent_path());
   tinyobj::attrib_t attrib;
   std::vector<tinyobj::shape_t> shapes;
@@ -254,7 +260,7 @@ ObjModel load_obj(const std::string& path) {
       for (size_t i = 0; i < n; ++i) {
         const tinyobj::index_t& c = corners[i];
         if (c.vertex_index < 0 || static_cast<size_t>(c.vertex_index) >= vertex_count) {
-          const int line = find_bad_face_line(path, vertex_count);
+          const int line = find_bad_face_line(text, vertex_count);
           throw SceneError({path, line, line ? 1 : 0},
                            "face refers to a vertex that does not exist (the file has " +
                                std::to_string(vertex_count) + " vertices)");

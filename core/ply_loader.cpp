@@ -449,8 +449,10 @@ std::string read_whole_file(const std::string& path) {
 
 }  // namespace
 
-TriangleMesh load_ply(const std::string& path) {
-  return PlyReader(path, read_whole_file(path)).read();
+TriangleMesh load_ply(const std::string& path) { return parse_ply(read_whole_file(path), path); }
+
+TriangleMesh parse_ply(std::string data, const std::string& path) {
+  return PlyReader(path, std::move(data)).read();
 }
 
 }  // namespace lmm

@@ -1,5 +1,6 @@
 #include "lightmesh/light_mesh_cache.h"
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -60,6 +61,8 @@ class Reader {
   void get_array(T* out, uint64_t count) {
     static_assert(std::is_trivially_copyable_v<T>);
     if (count > (bytes_.size() - pos_) / sizeof(T)) throw Error("contents inconsistent with size");
+    // An empty array's data() may be null, and memcpy from or to null is undefined even for 0 bytes.
+    if (count == 0) return;
     std::memcpy(out, bytes_.data() + pos_, count * sizeof(T));
     pos_ += count * sizeof(T);
   }
@@ -286,20 +289,31 @@ void write_light_mesh_cache(const std::string& path, const LightMesh& mesh, uint
 
 std::optional<LightMesh> read_light_mesh_cache(const std::string& path, uint64_t expected_key,
                                                std::string* reason) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    if (reason) *reason = "light mesh cache " + path + " not used: cannot open the file";
+    return std::nullopt;
+  }
+  in.seekg(0, std::ios::end);
+  std::vector<unsigned char> file(size_t(std::max<std::streamoff>(in.tellg(), 0)));
+  in.seekg(0, std::ios::beg);
+  if (!in.read(reinterpret_cast<char*>(file.data()), std::streamsize(file.size()))) {
+    if (reason) *reason = "light mesh cache " + path + " not used: read error";
+    return std::nullopt;
+  }
+  return parse_light_mesh_cache(file, path, expected_key, reason);
+}
+
+std::optional<LightMesh> parse_light_mesh_cache(std::span<const unsigned char> file,
+                                                const std::string& path, uint64_t expected_key,
+                                                std::string* reason) {
   auto reject = [&](const std::string& why) -> std::optional<LightMesh> {
     if (reason) *reason = "light mesh cache " + path + " not used: " + why;
     return std::nullopt;
   };
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return reject("cannot open the file");
-  in.seekg(0, std::ios::end);
-  const std::streamoff file_size = in.tellg();
-  in.seekg(0, std::ios::beg);
-
   Header header{};
-  if (file_size < std::streamoff(sizeof(header)) ||
-      !in.read(reinterpret_cast<char*>(&header), sizeof(header)))
-    return reject("truncated (shorter than the header)");
+  if (file.size() < sizeof(header)) return reject("truncated (shorter than the header)");
+  std::memcpy(&header, file.data(), sizeof(header));
   if (std::memcmp(header.magic, kMagic, sizeof(kMagic)) != 0)
     return reject("not a light mesh cache file (bad magic)");
   if (header.reserved != 0) return reject("damaged header (reserved field not zero)");
@@ -313,15 +327,13 @@ std::optional<LightMesh> read_light_mesh_cache(const std::string& path, uint64_t
     return reject(
         "key mismatch: it was computed for different geometry, materials, lights, "
         "step, radius or shadow mode");
-  if (uint64_t(file_size) - sizeof(header) != header.payload_size) {
+  if (file.size() - sizeof(header) != header.payload_size) {
     std::ostringstream os;
-    os << "size mismatch: " << (uint64_t(file_size) - sizeof(header))
-       << " payload bytes, header says " << header.payload_size << " (truncated or damaged)";
+    os << "size mismatch: " << (file.size() - sizeof(header)) << " payload bytes, header says "
+       << header.payload_size << " (truncated or damaged)";
     return reject(os.str());
   }
-  std::vector<unsigned char> payload(header.payload_size);
-  if (!in.read(reinterpret_cast<char*>(payload.data()), std::streamsize(payload.size())))
-    return reject("read error");
+  const std::vector<unsigned char> payload(file.begin() + sizeof(header), file.end());
   if (checksum(payload) != header.payload_checksum)
     return reject("checksum mismatch (corrupt file)");
   try {

@@ -15,6 +15,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -43,6 +44,10 @@ void write_light_mesh_cache(const std::string& path, const LightMesh& mesh, uint
 // other version, key mismatch, truncated, checksum mismatch, inconsistent contents).
 std::optional<LightMesh> read_light_mesh_cache(const std::string& path, uint64_t expected_key,
                                                std::string* reason = nullptr);
+// The same from the file's bytes already in memory; `path` names them in the reason.
+std::optional<LightMesh> parse_light_mesh_cache(std::span<const unsigned char> file,
+                                                const std::string& path, uint64_t expected_key,
+                                                std::string* reason = nullptr);
 
 // What an integrator calls: the mesh from the cache at `path` if it is valid for these inputs,
 // else built (and written to `path`). An empty path means no cache. A cache that cannot be

@@ -4,8 +4,10 @@ lmm_test(core_scene_tests SOURCES
   shapes_test.cpp
   instances_test.cpp
   mesh_loader_test.cpp
+  readers_from_memory_test.cpp
   mesh_generator_test.cpp
-  LIBS lmm_core lmm_generate)
+  LIBS lmm_core lmm_generate
+  SLOW PlyLoader.MillionTriangleBinaryLoadsFast)
 lmm_test(core_image_tests SOURCES
   image_io_test.cpp
   image_compare_test.cpp

@@ -8,4 +8,12 @@ lmm_test(integrators_tests SOURCES
   view_points_test.cpp
   shading_test.cpp
   instancing_test.cpp
-  LIBS lmm_integrators)
+  LIBS lmm_integrators
+  SLOW RefractedShadows.IdenticalForAnyThreadCount
+       RefractedShadows.SmoothGlassMeshCastsARefractedShadowInBothMethods
+       RefractedShadows.LmmConvergesToRrtaAsTheStepShrinks
+       RefractedShadows.ArrivalDirectionsBringLmmCloserToRrta
+       RefractedShadows.AFacetedRefractorIsReportedThroughTheWarningSink
+       ViewLatticePoints.* Instancing.RendersAsTransformedCopies*
+       LightMeshProperties.P1* LightMeshProperties.P2* LightMeshProperties.P3*
+       Shading.PhongPowerInPlaceMatchesPow Shading.WeightedSumOverManyLightsEqualsTheSumOfOneLightTerms)

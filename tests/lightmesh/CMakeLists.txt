@@ -4,5 +4,6 @@ lmm_test(lightmesh_tests SOURCES
   preprocessing_test.cpp
   interpolation_test.cpp
   cache_test.cpp
+  cache_from_memory_test.cpp
   instancing_test.cpp
   LIBS lmm_lightmesh)

@@ -7,4 +7,10 @@ lmm_test(light_path_tests SOURCES
   light_paths_cases_test.cpp
   light_paths_stiff_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/accel/test_scenes.cpp
-  LIBS lmm_light_paths)
+  LIBS lmm_light_paths
+  SLOW LightPathCases.* LightPathFinder.TessellatedSphereConvergesToExactSolver
+       LightPathFinder.WavefrontOnAnalyticSphereMatchesExactSolver
+       LightPathFinder.PathVerticesLieOnTheSurfacesAndObeySnell
+       SpherePaths.NoPathMissedAgainstADenseForwardFan SpherePaths.GridRefinementFindsTheSamePaths
+       SpherePaths.FluxThrough* SpherePaths.RandomPathsRetraceThroughXAndObeySnell
+       SpherePaths.StiffCasesStayFiniteAndFast)

@@ -24,7 +24,9 @@ seeds_for() {
   local dir="$build/fuzz-seeds/$1"
   rm -rf "$dir" && mkdir -p "$dir"
   case $1 in
-    scene_fuzzer) find "$root/scenes" "$corpus/scene" -name '*.json' -exec cp {} "$dir/" \; ;;
+    # Not scenes/models: the real model it loads takes a second per input.
+    scene_fuzzer) find "$root/scenes/paper" "$root/scenes/instancing" "$corpus/scene" -name '*.json' \
+                    -exec cp {} "$dir/" \; ;;
     ply_fuzzer) cp "$corpus"/ply/*.ply "$dir/" ;;
     obj_fuzzer) cp "$corpus"/obj/* "$dir/" ;;
     light_mesh_cache_fuzzer) "$build/tests/fuzz/make_cache_seeds" "$dir" ;;

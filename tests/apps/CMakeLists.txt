@@ -2,7 +2,7 @@
 add_test(NAME cli_end_to_end
   COMMAND ${CMAKE_COMMAND} -E env LMM=$<TARGET_FILE:lmm> LMM_SOURCE_DIR=${PROJECT_SOURCE_DIR}
           bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh)
-set_tests_properties(cli_end_to_end PROPERTIES TIMEOUT 300)
+set_tests_properties(cli_end_to_end PROPERTIES TIMEOUT 300 LABELS fast)
 
 # The bench sweeps and the report on the tiny test preset; the real model and its sweep.
 lmm_test(bench_tests SOURCES bench_test.cpp model_scene_test.cpp LIBS lmm_bench

@@ -15,6 +15,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -60,6 +61,11 @@ LightMeshCacheExpectation light_mesh_cache_expectation(const Scene& scene, const
 std::optional<LightMesh> read_light_mesh_cache(const std::string& path, uint64_t expected_key,
                                                std::string* reason = nullptr,
                                                const LightMeshCacheExpectation* expect = nullptr);
+// The same from the file's bytes already in memory; `path` names them in the reason.
+std::optional<LightMesh> parse_light_mesh_cache(std::span<const unsigned char> file,
+                                                const std::string& path, uint64_t expected_key,
+                                                std::string* reason = nullptr,
+                                                const LightMeshCacheExpectation* expect = nullptr);
 
 // What an integrator calls: the mesh from the cache at `path` if it is valid for these inputs,
 // else built (and written to `path`). An empty path means no cache. A cache that cannot be

@@ -11,4 +11,12 @@ lmm_test(integrators_tests SOURCES
   stiff_cases_test.cpp
   instancing_test.cpp
   resource_limits_test.cpp
-  LIBS lmm_integrators)
+  LIBS lmm_integrators
+  SLOW RefractedShadows.IdenticalForAnyThreadCount
+       RefractedShadows.SmoothGlassMeshCastsARefractedShadowInBothMethods
+       RefractedShadows.LmmConvergesToRrtaAsTheStepShrinks
+       RefractedShadows.ArrivalDirectionsBringLmmCloserToRrta
+       RefractedShadows.AFacetedRefractorIsReportedThroughTheWarningSink
+       ViewLatticePoints.* Instancing.RendersAsTransformedCopies*
+       LightMeshProperties.P1* LightMeshProperties.P2* LightMeshProperties.P3*
+       Shading.PhongPowerInPlaceMatchesPow Shading.WeightedSumOverManyLightsEqualsTheSumOfOneLightTerms)

@@ -27,7 +27,7 @@ void expect_same_mesh(const TriangleMesh& a, const TriangleMesh& b) {
 }
 
 TEST(ReadersFromMemory, PlyBytesReadAsTheFile) {
-  for (const std::string path :
+  for (const std::string& path :
        {std::string(LMM_SOURCE_DIR) + "/scenes/instancing/sphere.ply",
         std::string(LMM_SOURCE_DIR) + "/tests/fuzz/corpus/ply/tetrahedron_ascii.ply",
         std::string(LMM_SOURCE_DIR) + "/tests/fuzz/corpus/ply/doubles_binary_be.ply"}) {

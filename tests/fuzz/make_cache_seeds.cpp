@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
     const auto tracer = make_brute_force_tracer(scene);
     LightMeshSettings settings;
     settings.step = 0.4;
-    const Lattice lattice = Lattice::from_settings(settings);
+    const Lattice lattice = Lattice::for_scene(settings, scene.bounds());
     const StraightTransmittanceSource straight(scene, *tracer);
     const FiveChannelSource five;
     for (const LatticeValueSource* source : {static_cast<const LatticeValueSource*>(&straight),

@@ -28,7 +28,7 @@ TEST(CacheFromMemory, BytesAreAcceptedAndRejectedAsTheFileIs) {
   LightMeshSettings settings;
   settings.step = 0.3;
   const StraightTransmittanceSource source(scene, *tracer);
-  const LightMesh mesh = LightMesh::build(scene, Lattice::from_settings(settings), source);
+  const LightMesh mesh = LightMesh::build(scene, Lattice::for_scene(settings, scene.bounds()), source);
   const uint64_t key = light_mesh_key(scene, settings, source.mode());
   write_light_mesh_cache(path, mesh, key);
   std::ifstream in(path, std::ios::binary);
@@ -73,7 +73,7 @@ TEST(CacheFromMemory, EmptyArraysReadBack) {
   LightMeshSettings settings;
   settings.step = 0.5;
   const StraightTransmittanceSource source(scene, *tracer);
-  const LightMesh mesh = LightMesh::build(scene, Lattice::from_settings(settings), source);
+  const LightMesh mesh = LightMesh::build(scene, Lattice::for_scene(settings, scene.bounds()), source);
   ASSERT_TRUE(mesh.data().scale.empty());
   const fs::path dir = fs::path(LMM_BINARY_DIR) / "cache_from_memory_test_empty";
   fs::remove_all(dir);

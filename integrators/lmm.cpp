@@ -77,10 +77,7 @@ class LmmIntegrator final : public Integrator {
     const bool cache_existed = !cache.empty() && std::filesystem::exists(cache);
     // A cache serves other views too, so it always holds every point.
     bool view_points = false;
-    // For every choice of points: a frame's mesh stores fewer, but its search still walks the
-    // lattice over every surface.
-    check_light_mesh_estimate(estimate_light_mesh(scene_, lattice_, columns(source)),
-                              context_.force);
+    if (!cache.empty()) check_whole_mesh_estimate(source);
     LightMeshLoad load = cache.empty() ? build_without_cache(source, stats, view_points)
                                        : load_or_build_light_mesh(scene_, lattice_, source, cache);
     const bool computed = !load.from_cache;
@@ -130,6 +127,14 @@ class LmmIntegrator final : public Integrator {
   }
 
  private:
+  // Every point near a surface: the area estimate. A frame's points are checked once its view
+  // pass has recorded them (their search walks only the frame's bricks), so a sky dome around a
+  // small view is not refused for the dome's area.
+  void check_whole_mesh_estimate(const LatticeValueSource& source) const {
+    check_light_mesh_estimate(estimate_light_mesh(scene_, lattice_, columns(source)),
+                              context_.force);
+  }
+
   LightMeshLoad build_without_cache(const LatticeValueSource& source, Stats& stats,
                                     bool& view_points) const {
     using Choice = LatticePoints;
@@ -145,6 +150,7 @@ class LmmIntegrator final : public Integrator {
       view_points = points * double(scene_.lights.size()) > 8.0 * samples;
     }
     if (!view_points) {
+      check_whole_mesh_estimate(source);
       LightMeshData d = LightMesh::find_points(scene_, lattice_);
       compute_light_mesh_values(d, source);
       return {LightMesh(std::move(d)), false, "", ""};
@@ -159,6 +165,10 @@ class LmmIntegrator final : public Integrator {
     pass_options.keep_image = false;
     const TileRenderResult pass = render_tiles(scene_, tracer_, recorder, pass_options);
     const LatticeUse::Points used = use.take();
+    check_light_mesh_estimate(
+        estimate_light_mesh(double(used.points.point_count()), scene_.lights.size(),
+                            columns(source)),
+        context_.force);
     LightMeshData d = LightMesh::find_points(scene_, lattice_, &used.points);
     const LightMask mask = used.mask_for(d.points);
     Stats& section = stats.section("light_mesh_view_pass");

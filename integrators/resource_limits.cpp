@@ -36,18 +36,23 @@ uint64_t preprocessing_memory_limit() {
 }
 
 LightMeshEstimate estimate_light_mesh(const Scene& scene, const Lattice& lattice, size_t columns) {
-  LightMeshEstimate e;
   // The area estimate, capped by the lattice points of the scene's box grown by r (a dense
   // array is the most any surface can need).
   Bounds3 box = scene.bounds();
-  if (box.empty()) return e;
+  if (box.empty()) return {};
   const double r = lattice.radius();
   const double h = lattice.step();
   double dense = 1.0;
   for (int axis = 0; axis < 3; ++axis) dense *= std::floor((box.hi[axis] - box.lo[axis] + 2 * r) / h) + 1;
-  e.points = std::min(estimated_needed_points(scene, lattice), dense);
-  e.segments = e.points * double(scene.lights.size());
-  e.bytes = e.points * (kSearchBytesPerPoint + 2.0 + 2.0 * double(columns));
+  return estimate_light_mesh(std::min(estimated_needed_points(scene, lattice), dense),
+                             scene.lights.size(), columns);
+}
+
+LightMeshEstimate estimate_light_mesh(double points, size_t lights, size_t columns) {
+  LightMeshEstimate e;
+  e.points = points;
+  e.segments = points * double(lights);
+  e.bytes = points * (kSearchBytesPerPoint + 2.0 + 2.0 * double(columns));
   return e;
 }
 

@@ -26,6 +26,8 @@ struct LightMeshEstimate {
 };
 // The whole mesh (every needed point): `columns` values per point (lights x channels).
 LightMeshEstimate estimate_light_mesh(const Scene& scene, const Lattice& lattice, size_t columns);
+// A mesh of `points` lattice points (e.g. those a frame's view pass recorded).
+LightMeshEstimate estimate_light_mesh(double points, size_t lights, size_t columns);
 
 // Bytes of the refracted-path wavefronts: (path_grid + 1)^2 grid rays per (light, refractor
 // searched by wavefront), at least two ray tubes of one segment each (a lower bound: refinement

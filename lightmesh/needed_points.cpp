@@ -331,6 +331,12 @@ class Searcher {
       const Sphere& s = scene_.spheres[sphere_index];
       return sq(distance_to_sphere_surface(x, s.centre, s.radius));
     };
+    // The bricks' coordinates count from the key anchor, the primitive's ranges in absolute
+    // indices.
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = lattice_.key_index(a, lo[a]);
+      hi[a] = lattice_.key_index(a, hi[a]);
+    }
     for (const Brick& brick : only_->bricks()) {
       const LatticeCoord corner = coord_of(brick.key, 0);
       bool overlaps = true;

@@ -28,26 +28,30 @@ std::string prepare_error(const Scene& scene, const IntegratorSettings& settings
   return "";
 }
 
-// The paper scene at h = 1e-4 would need ~1.1e11 lattice points (terabytes): refused at
-// once, in every lattice-points mode (a frame's mesh stores fewer, but its search still walks
-// the lattice over every surface), instead of growing until the machine runs out of memory.
+// The paper scene at h = 1e-4 would need ~1.1e11 lattice points over all its surfaces
+// (terabytes): refused at once, instead of growing until the machine runs out of memory.
 TEST(ResourceLimits, LightMeshFarAboveMemoryIsRefusedAtOnce) {
   const Scene scene = test::paper_scene(1.0, 32, 24);
   IntegratorSettings settings;
   settings.method = RenderMethod::Lmm;
   settings.light_mesh.step = 1e-4;
-  for (LatticePoints points : {LatticePoints::All, LatticePoints::View, LatticePoints::Auto}) {
+  settings.light_mesh.lattice_points = LatticePoints::All;
+  const auto start = std::chrono::steady_clock::now();
+  const std::string error = prepare_error(scene, settings);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
+  EXPECT_NE(error.find("the light mesh would hold about 1.12e+11 lattice points"),
+            std::string::npos)
+      << error;
+  EXPECT_NE(error.find("--force"), std::string::npos) << error;
+  // A frame's own points are few at any step (a view pass records them and the search walks
+  // only their bricks): the same step renders this 32x24 view, and auto picks it.
+  for (LatticePoints points : {LatticePoints::View, LatticePoints::Auto}) {
     settings.light_mesh.lattice_points = points;
-    const auto start = std::chrono::steady_clock::now();
-    const std::string error = prepare_error(scene, settings);
-    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
-    EXPECT_NE(error.find("the light mesh would hold about 1.12e+11 lattice points"),
-              std::string::npos)
-        << error;
-    EXPECT_NE(error.find("--force"), std::string::npos) << error;
+    EXPECT_EQ(prepare_error(scene, settings), "") << to_string(points);
   }
   // The default step is far below the limit.
   settings.light_mesh.step = 0.15;
+  settings.light_mesh.lattice_points = LatticePoints::All;
   EXPECT_EQ(prepare_error(scene, settings), "");
 }
 

@@ -19,4 +19,6 @@ lmm_test(integrators_tests SOURCES
        RefractedShadows.AFacetedRefractorIsReportedThroughTheWarningSink
        ViewLatticePoints.* Instancing.RendersAsTransformedCopies*
        LightMeshProperties.P1* LightMeshProperties.P2* LightMeshProperties.P3*
-       Shading.PhongPowerInPlaceMatchesPow Shading.WeightedSumOverManyLightsEqualsTheSumOfOneLightTerms)
+       Shading.PhongPowerInPlaceMatchesPow Shading.WeightedSumOverManyLightsEqualsTheSumOfOneLightTerms
+       CausticFlux.* Scenes/StiffCases.* PsiWeights/* LightMeshKeys.*
+       LightMeshProperties.ALightLyingOnASurface* LightMeshProperties.SmoothWeight*)

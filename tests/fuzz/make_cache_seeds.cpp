@@ -13,26 +13,12 @@
 #include "core/shapes.h"
 #include "lightmesh/light_mesh_cache.h"
 #include "lightmesh/value_source.h"
+#include "tests/lightmesh/multi_channel_source.h"
 
 namespace {
 
 using namespace lmm;
 
-// Five smooth functions of the point per light, so the values use the whole palette.
-class FiveChannelSource final : public LatticeValueSource {
- public:
-  std::string mode() const override { return "refracted/seed"; }
-  std::optional<double> max_value() const override { return std::nullopt; }
-  size_t channels() const override { return kRefractedChannels; }
-  uint64_t evaluate(std::span<const Vec3> points, size_t light,
-                    std::span<float> out) const override {
-    for (size_t k = 0; k < points.size(); ++k)
-      for (size_t c = 0; c < kRefractedChannels; ++c)
-        out[k * kRefractedChannels + c] =
-            float(double(light) + double(c) * std::fabs(points[k].x - points[k].z));
-    return points.size();
-  }
-};
 
 Scene seed_scene() {
   Scene scene;
@@ -76,7 +62,7 @@ int main(int argc, char** argv) {
     settings.step = 0.4;
     const Lattice lattice = Lattice::for_scene(settings, scene.bounds());
     const StraightTransmittanceSource straight(scene, *tracer);
-    const FiveChannelSource five;
+    const lmtest::MultiChannelSource five;
     for (const LatticeValueSource* source : {static_cast<const LatticeValueSource*>(&straight),
                                              static_cast<const LatticeValueSource*>(&five)}) {
       const std::string name = source->channels() == 1 ? "straight.lmc" : "five_channels.lmc";

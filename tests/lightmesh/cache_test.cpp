@@ -12,6 +12,7 @@
 #include "core/shapes.h"
 #include "lightmesh/hash.h"
 #include "lightmesh/light_mesh_cache.h"
+#include "tests/lightmesh/multi_channel_source.h"
 #include "tests/lightmesh/test_scenes.h"
 
 namespace lmm {
@@ -19,23 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Several channels per light, as refracted mode's arrival directions store (the real source
-// lives above lightmesh/, in integrators/): each channel a different function of the point, so
-// that a cache mixing up channels or lights fails the comparison.
-class MultiChannelSource final : public LatticeValueSource {
- public:
-  std::string mode() const override { return "refracted/test"; }
-  std::optional<double> max_value() const override { return std::nullopt; }
-  size_t channels() const override { return kRefractedChannels; }
-  uint64_t evaluate(std::span<const Vec3> points, size_t light,
-                    std::span<float> out) const override {
-    for (size_t k = 0; k < points.size(); ++k)
-      for (size_t c = 0; c < kRefractedChannels; ++c)
-        out[k * kRefractedChannels + c] =
-            float(1.0 + double(light) + double(c) * std::fabs(points[k].x + 2.0 * points[k].z));
-    return points.size();
-  }
-};
+using lmtest::MultiChannelSource;
 
 LightMeshSettings coarse_settings() {
   LightMeshSettings settings;

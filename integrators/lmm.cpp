@@ -252,12 +252,8 @@ Rgb LightMeshLighting::shade_with_arrival_directions(const ShadingPoint& sp,
     const double scale = light_falloff(light, distance);
     refracted += light.intensity * material.colour *
                  (material.kd * std::max(0.0, dot(sp.normal, m)) * scale);
-    if (material.ks > 0.0) {
-      const double r_dot_v = dot(reflect(-l, sp.normal), sp.to_viewer);
-      if (r_dot_v > 0.0)
-        refracted += light.intensity * (material.ks * phong_power(r_dot_v, material.exponent) *
-                                        r * scale);
-    }
+    if (const double highlight = phong_highlight(sp, l); highlight > 0.0)
+      refracted += light.intensity * (highlight * r * scale);
   }
   return weighted_local_illumination(sp, lights_, straight) + refracted;
 }

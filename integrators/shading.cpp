@@ -24,16 +24,21 @@ double light_falloff(const PointLight& light, double distance) {
   return light.falloff == Falloff::InverseSquare ? 1.0 / (distance * distance) : 1.0;
 }
 
+double phong_highlight(const ShadingPoint& sp, const Vec3& to_light) {
+  const Material& m = *sp.material;
+  if (!(m.ks > 0.0)) return 0.0;
+  const double r_dot_v = dot(reflect(-to_light, sp.normal), sp.to_viewer);
+  return r_dot_v > 0.0 ? m.ks * phong_power(r_dot_v, m.exponent) : 0.0;
+}
+
 Rgb local_illumination(const ShadingPoint& sp, const PointLight& light, const Vec3& to_light,
                        double distance) {
   const double n_dot_l = dot(sp.normal, to_light);
   if (n_dot_l <= 0.0) return {};
   const Material& m = *sp.material;
   Rgb reflected = m.colour * (m.kd * n_dot_l);
-  if (m.ks > 0.0) {
-    const double r_dot_v = dot(reflect(-to_light, sp.normal), sp.to_viewer);
-    if (r_dot_v > 0.0) reflected += Rgb(m.ks * phong_power(r_dot_v, m.exponent));
-  }
+  if (const double highlight = phong_highlight(sp, to_light); highlight > 0.0)
+    reflected += Rgb(highlight);
   return light.intensity * reflected * light_falloff(light, distance);
 }
 

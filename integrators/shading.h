@@ -32,6 +32,10 @@ double light_falloff(const PointLight& light, double distance);
 Rgb local_illumination(const ShadingPoint& sp, const PointLight& light, const Vec3& to_light,
                        double distance);
 
+// The Phong term's factor ks * max(0, r.v)^exponent for light from unit direction `to_light`
+// (0 without a highlight); Q's and refracted LMM's specular part.
+double phong_highlight(const ShadingPoint& sp, const Vec3& to_light);
+
 // x^exponent for the Phong term (x in [0,1]).
 double phong_power(double x, double exponent);
 

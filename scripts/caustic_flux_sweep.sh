@@ -3,7 +3,7 @@
 # the direct light delivered to a disc of radius 1 of the floor around the glass ball's caustic
 # in scenes/paper/spheres.json (build/lmm_flux, integrators/surface_flux.h).
 # Usage: scripts/caustic_flux_sweep.sh [STEPS...]   (default 0.15 0.1 0.075 0.05)
-# Env: LMM_FLUX (default build/lmm_flux), SCENE, CENTRE ("2.5 0 -1": where the line from the light
+# Env: LMM_FLUX (default build/lmm_flux), EXTRA (more -D options for both methods), SCENE, CENTRE ("2.5 0 -1": where the line from the light
 # through the ball's centre meets the floor), SAMPLES (grid points per radius, default 100).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -13,7 +13,7 @@ read -r -a centre <<<"${CENTRE:-2.5 0 -1}"
 samples=${SAMPLES:-100}
 steps=("$@")
 [ ${#steps[@]} -gt 0 ] || steps=(0.15 0.1 0.075 0.05)
-common=(-D integrator.shadows=refracted -D integrator.caustic_weight=physical
+common=(-D integrator.shadows=refracted -D integrator.caustic_weight=physical ${EXTRA:-}
         --centre "${centre[@]}" --radius 1)
 rrta=$("$flux" "$scene" "${common[@]}" -D integrator.method=rrta --samples $((4 * samples)) | awk '{print $2}')
 printf '%-8s %-10s %-10s %-8s %s\n' h lmm_flux rrta_flux ratio prepare_s

@@ -8,12 +8,18 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <optional>
+#include <span>
+#include <string>
 #include <vector>
 
+#include "accel/ray_tracer.h"
 #include "core/shapes.h"
 #include "integrators/integrator.h"
+#include "integrators/lmm.h"
 #include "integrators/render_job.h"
 #include "integrators/shading.h"
+#include "lightmesh/light_mesh.h"
 #include "test_scenes.h"
 
 namespace lmm {
@@ -230,6 +236,58 @@ TEST(RefractedShadows, SmoothGlassMeshCastsARefractedShadowInBothMethods) {
     ASSERT_NE(paths, nullptr);
     EXPECT_EQ(paths->number("wavefronts"), 1.0);
   }
+}
+
+// Refracted light that reaches the lattice from two directions at once: every lattice point holds
+// r = 1 split evenly between the unit directions l1 and l2 of two paths, so its mean irradiance
+// vector is m = (l1 + l2) / 2, shorter than r. The diffuse term is the sum over the paths of
+// w_k n.l_k = n.m; r n.(m/|m|) would give 1 / cos(45 deg) = 1.41 times more here.
+class TwoArrivalDirections final : public LatticeValueSource {
+ public:
+  static Vec3 m() { return (normalize(Vec3{1, 1, 0}) + normalize(Vec3{-1, 1, 0})) * 0.5; }
+  std::string mode() const override { return "refracted/two-directions"; }
+  std::optional<double> max_value() const override { return std::nullopt; }
+  size_t channels() const override { return kRefractedChannels; }
+  uint64_t evaluate(std::span<const Vec3> points, size_t, std::span<float> out) const override {
+    const Vec3 mean = m();
+    const double r = 1.0;
+    for (size_t k = 0; k < points.size(); ++k) {
+      float* c = &out[k * kRefractedChannels];
+      c[0] = 0.0f;  // no straight path
+      c[1] = float(r);
+      c[2] = float(0.5 * (r + mean.x));
+      c[3] = float(0.5 * (r + mean.y));
+      c[4] = float(0.5 * (r + mean.z));
+    }
+    return points.size();
+  }
+};
+
+TEST(RefractedLmm, DiffuseTermOfPathsFromSeveralDirectionsIsNDotTheMeanIrradianceVector) {
+  Scene scene;
+  const uint32_t floor = test::add_material(scene, Material{"floor", Rgb(1.0), 0.8});
+  test::add_quad(scene, {-2, 0, 2}, {4, 0, 0}, {0, 0, -4}, floor);  // normal +y
+  const PointLight light{{0.5, 4, 0}, Rgb(10.0), Falloff::InverseSquare};
+  scene.lights.push_back(light);
+  const std::unique_ptr<RayTracer> tracer = make_embree_tracer(scene);
+  const LightMesh mesh = LightMesh::build(scene, Lattice(0.2, 1.5), TwoArrivalDirections());
+  const LightMeshLighting lighting(scene, *tracer, mesh);
+
+  const Ray down{{0.13, 3, 0.27}, {0, -1, 0}};
+  const SurfaceHit hit = tracer->intersect(down);
+  ASSERT_TRUE(hit.hit);
+  const ShadingPoint sp = make_shading_point(scene, down, hit);
+  RenderCounters counters;
+  const Rgb shaded = lighting.shade(sp, counters);
+  ASSERT_EQ(counters.lattice_fallbacks, 0u);
+
+  const double distance = length(light.position - sp.surface.position);
+  const double n_dot_m = dot(sp.normal, TwoArrivalDirections::m());
+  ASSERT_NEAR(n_dot_m, std::sqrt(0.5), 1e-12);
+  const double expected = 10.0 * 0.8 * n_dot_m / (distance * distance);
+  // The values pass through the 16-bit logarithmic palette (relative error below 2e-4).
+  EXPECT_NEAR(shaded.r, expected, 1e-3 * expected);
+  EXPECT_NEAR(shaded.g, expected, 1e-3 * expected);
 }
 
 }  // namespace

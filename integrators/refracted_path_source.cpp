@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <vector>
 
+#include "integrators/light_paths/footprint_mean.h"
+
 namespace lmm {
 
 std::string RefractedPathSource::mode() const {
@@ -14,19 +16,27 @@ std::string RefractedPathSource::mode() const {
          "/exact_spheres=" + std::to_string(int(o.exact_spheres)) +
          "/max_gain=" + std::to_string(o.max_focusing_gain) +
          (arrival_directions_ ? "/directions=arrival" : "/directions=straight") +
-         "/cell_samples=" + std::to_string(kCellSamples);
+         "/cell_samples=" + std::to_string(kCellSamples) + "/sample_means=fold";
 }
 
 RefractedPathSource::Weights RefractedPathSource::weigh(const Vec3& x, size_t light,
                                                         std::vector<LightPath>& found,
-                                                        LightPathCounters& counters) const {
+                                                        LightPathCounters& counters,
+                                                        double footprint) const {
   const PointLight& l = scene_.lights.at(light);
   found.clear();
   paths_.find(x, light, found, counters);
   const double distance = length(x - l.position);
+  thread_local std::vector<double> factors;
+  factors.assign(found.size(), 1.0);
+  if (footprint > 0.0 && weight_ == CausticWeight::Physical) {
+    const Vec3 axes[3] = {{footprint, 0, 0}, {0, footprint, 0}, {0, 0, footprint}};
+    footprint_mean_factors(paths_, x, light, axes, found, factors, counters);
+  }
   Weights w;
-  for (const LightPath& p : found) {
-    double weight = p.transmittance;
+  for (size_t k = 0; k < found.size(); ++k) {
+    const LightPath& p = found[k];
+    double weight = p.transmittance * factors[k];
     if (weight_ == CausticWeight::Physical) {
       const double free = l.falloff == Falloff::InverseSquare ? 1.0 / (distance * distance)
                                                               : 1.0 / (p.length * p.length);
@@ -77,7 +87,8 @@ uint64_t RefractedPathSource::average_over_cell(const Vec3& x, size_t light, Wei
   int count = middle ? 1 : 0;
   for (size_t s = 0; s < samples.size(); ++s) {
     if (blocked[s]) continue;
-    const Weights at = weigh(samples[s], light, found, counters);
+    // Each sample stands for its part of the cell: its weights are their means over that part.
+    const Weights at = weigh(samples[s], light, found, counters, cell_ / kCellSamples);
     refracted += at.refracted;
     towards += at.towards;
     ++count;

@@ -29,12 +29,15 @@ namespace lmm {
 // it), not the value at the point: with the physical weight the irradiance is singular on a
 // caustic (F -> infinity on its folds), and a point that happens to lie next to a fold would
 // otherwise light a whole disc of radius r through algorithm Psi, so that the caustic's flux
-// jumps from one h to the next. The mean is what Psi's average stands for; the straight part,
-// bounded by 1, stays a point value (its shadow edges stay as sharp as in straight mode). The
-// paper weight (a product of kt) is bounded and needs no mean. The mean costs kCellSamples^3
-// path searches, so it is taken only in cells that may hold focused light: where refracted light
-// reaches the point, or in the shadow of semitransparent surfaces only (whose cells hold the
-// caustics' folds: a cell on a fold's dark side has a dark centre and a bright part).
+// jumps from one h to the next. Each sample is itself the mean over its part of the cell under
+// the fold model of integrators/light_paths/footprint_mean.h (a point sample of the singular
+// density next to a fold would still be one). The mean is what Psi's average stands for; the
+// straight part, bounded by 1, stays a point value (its shadow edges stay as sharp as in straight
+// mode). The paper weight (a product of kt) is bounded and needs no mean. The mean costs
+// kCellSamples^3 path searches (each with up to 3 more for its fold model), so it is taken only in
+// cells that may hold focused light: where refracted light reaches the point, or in the shadow of
+// semitransparent surfaces only (whose cells hold the caustics' folds: a cell on a fold's dark side
+// has a dark centre and a bright part).
 class RefractedPathSource final : public LatticeValueSource {
  public:
   static constexpr int kCellSamples = 2;  // per axis
@@ -64,12 +67,12 @@ class RefractedPathSource final : public LatticeValueSource {
     Vec3 towards;  // sum of the refracted paths' w_j l_j
   };
   Weights weigh(const Vec3& x, size_t light, std::vector<LightPath>& found,
-                LightPathCounters& counters) const;
+                LightPathCounters& counters, double footprint = 0.0) const;
   // Whether the cell of x may hold focused light (see the class comment).
   bool may_be_focused(const Vec3& x, size_t light, const Weights& w) const;
   // The refracted part of `w` (at x) replaced by its mean over x's cell; returns rays traced.
-  uint64_t average_over_cell(const Vec3& x, size_t light, Weights& w,
-                             std::vector<LightPath>& found, LightPathCounters& counters) const;
+  uint64_t average_over_cell(const Vec3& x, size_t light, Weights& w, std::vector<LightPath>& found,
+                             LightPathCounters& counters) const;
 
   const Scene& scene_;
   const RayTracer& tracer_;

@@ -57,14 +57,25 @@ Rgb ShadowRayLighting::shade_refracted(const ShadingPoint& sp, RenderCounters& c
   // The receiver just off the surface on the shaded side, so that the surface itself does not
   // end the last segment a rounding error early.
   const Vec3 x = sp.surface.spawn_point(sp.geometric_normal);
+  thread_local std::vector<double> weights, factors;
   Rgb sum;
   for (size_t i = 0; i < scene_.lights.size(); ++i) {
     found.clear();
     paths_->find(x, i, found, counters.paths);
-    for (const LightPath& path : found) {
-      const double w = path.weight(weight_);
-      if (!(w > 0.0)) continue;
-      sum += local_illumination(sp, scene_.lights[i], -path.arrival_direction, path.length) * w;
+    weights.resize(found.size());
+    for (size_t k = 0; k < found.size(); ++k) weights[k] = found[k].weight(weight_);
+    // A pixel's caustic is its footprint's mean, not its centre's sample of a singular density.
+    if (weight_ == CausticWeight::Physical && !sp.footprint.empty()) {
+      const Vec3 axes[2] = {sp.footprint.u, sp.footprint.v};
+      factors.resize(found.size());
+      footprint_mean_factors(*paths_, x, i, axes, found, factors, counters.paths);
+      for (size_t k = 0; k < found.size(); ++k) weights[k] *= factors[k];
+    }
+    for (size_t k = 0; k < found.size(); ++k) {
+      if (!(weights[k] > 0.0)) continue;
+      const LightPath& path = found[k];
+      sum += local_illumination(sp, scene_.lights[i], -path.arrival_direction, path.length) *
+             weights[k];
     }
   }
   counters.path_search_ns += uint64_t(timer.nanoseconds());

@@ -8,6 +8,7 @@
 #include "core/colour.h"
 #include "core/math.h"
 #include "core/scene.h"
+#include "integrators/light_paths/footprint_mean.h"
 
 namespace lmm {
 
@@ -18,6 +19,8 @@ struct ShadingPoint {
   Vec3 normal;            // shading normal turned towards the side the ray arrived from
   Vec3 geometric_normal;  // geometric normal turned the same way
   Vec3 to_viewer;         // unit, from the point back along the arriving ray
+  // The surface patch the sample stands for, at camera rays' hits (empty elsewhere).
+  ReceiverFootprint footprint;
 };
 
 // Builds the shading frame for a hit of `ray`.
@@ -44,8 +47,8 @@ double phong_power(double x, double exponent);
 struct LightTable {
   explicit LightTable(const std::vector<PointLight>& lights);
   size_t size() const { return x.size(); }
-  std::vector<float> x, y, z;  // positions
-  std::vector<float> r, g, b;  // intensities
+  std::vector<float> x, y, z;         // positions
+  std::vector<float> r, g, b;         // intensities
   std::vector<float> inverse_square;  // 1 for inverse-square falloff, 0 for none
 };
 

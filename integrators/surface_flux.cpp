@@ -38,7 +38,9 @@ SurfaceFlux integrate_direct_light(const Scene& scene, const RayTracer& tracer,
         ++sum.missed;
         continue;
       }
-      const Rgb light = lighting.shade(make_shading_point(scene, probe, hit), counters);
+      ShadingPoint sp = make_shading_point(scene, probe, hit);
+      sp.footprint = {u * cell, v * cell};  // the grid cell the point stands for
+      const Rgb light = lighting.shade(sp, counters);
       sum.flux += (light.r + light.g + light.b) / 3.0;
       ++sum.points;
     }

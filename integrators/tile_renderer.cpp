@@ -5,6 +5,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cmath>
 #include <span>
 
 #include "core/camera.h"
@@ -97,13 +98,22 @@ class TileRenderer {
     const int n = block.size();
     Ray rays[kBlockPixels];
     SurfaceHit hits[kBlockPixels];
-    for (int i = 0; i < n; ++i) rays[i] = camera_.ray(block.pixel_x(i) + dx, block.pixel_y(i) + dy);
+    RayDifferentials differentials[kBlockPixels];
+    // One sample's share of the pixel: a cell of the stratified grid (stratified_sample_offset).
+    const int columns = int(std::ceil(std::sqrt(double(samples_)) - 1e-9));
+    const double cell_x = 1.0 / columns, cell_y = 1.0 / ((samples_ + columns - 1) / columns);
+    for (int i = 0; i < n; ++i) {
+      const double px = block.pixel_x(i) + dx, py = block.pixel_y(i) + dy;
+      rays[i] = camera_.ray(px, py);
+      differentials[i] = {camera_.ray(px + cell_x, py).direction - rays[i].direction,
+                          camera_.ray(px, py + cell_y).direction - rays[i].direction};
+    }
     tracer_.intersect_coherent(std::span<const Ray>(rays, size_t(n)),
                                std::span<SurfaceHit>(hits, size_t(n)));
     for (int i = 0; i < n; ++i) {
       const uint64_t before = traced_rays(counters);
-      block.sum[i] +=
-          walker_.trace_camera_ray(rays[i], hits[i], counters, k == 0 ? &block.first[i] : nullptr);
+      block.sum[i] += walker_.trace_camera_ray(
+          rays[i], hits[i], counters, k == 0 ? &block.first[i] : nullptr, &differentials[i]);
       block.traced[i] += traced_rays(counters) - before;
     }
   }

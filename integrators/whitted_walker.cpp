@@ -1,6 +1,24 @@
 #include "integrators/whitted_walker.h"
 
+#include <cmath>
+
 namespace lmm {
+namespace {
+
+// Where the neighbouring sample cells' rays meet the hit's tangent plane, as offsets from the hit.
+ReceiverFootprint footprint_at(const Ray& ray, const RayDifferentials& d, const Vec3& p,
+                               const Vec3& n) {
+  const auto offset = [&](const Vec3& direction) {
+    const double across = dot(n, direction);
+    if (!(std::abs(across) > 1e-6 * length(direction))) return Vec3{};  // grazing: unknown
+    return ray.origin + direction * (dot(n, p - ray.origin) / across) - p;
+  };
+  ReceiverFootprint f{offset(ray.direction + d.dx), offset(ray.direction + d.dy)};
+  if (f.empty()) return {};
+  return f;
+}
+
+}  // namespace
 
 WhittedWalker::WhittedWalker(const Scene& scene, const RayTracer& tracer,
                              const DirectLighting& lighting)
@@ -12,10 +30,11 @@ Rgb WhittedWalker::trace_camera_ray(const Ray& ray, RenderCounters& counters,
   return trace(ray, 1, 1.0, counters, info);
 }
 
-Rgb WhittedWalker::trace_camera_ray(const Ray& ray, const SurfaceHit& hit,
-                                    RenderCounters& counters, PrimaryHitInfo* info) const {
+Rgb WhittedWalker::trace_camera_ray(const Ray& ray, const SurfaceHit& hit, RenderCounters& counters,
+                                    PrimaryHitInfo* info,
+                                    const RayDifferentials* differentials) const {
   ++counters.primary_rays;
-  return shade_hit(ray, hit, 1, 1.0, counters, info);
+  return shade_hit(ray, hit, 1, 1.0, counters, info, differentials);
 }
 
 Rgb WhittedWalker::trace(const Ray& ray, int depth, double weight, RenderCounters& counters,
@@ -24,10 +43,13 @@ Rgb WhittedWalker::trace(const Ray& ray, int depth, double weight, RenderCounter
 }
 
 Rgb WhittedWalker::shade_hit(const Ray& ray, const SurfaceHit& hit, int depth, double weight,
-                             RenderCounters& counters, PrimaryHitInfo* info) const {
+                             RenderCounters& counters, PrimaryHitInfo* info,
+                             const RayDifferentials* differentials) const {
   if (!hit.hit) return scene_.render.background;
 
-  const ShadingPoint sp = make_shading_point(scene_, ray, hit);
+  ShadingPoint sp = make_shading_point(scene_, ray, hit);
+  if (differentials)
+    sp.footprint = footprint_at(ray, *differentials, sp.surface.position, sp.geometric_normal);
   const Material& m = *sp.material;
   if (info) {
     info->hit = true;

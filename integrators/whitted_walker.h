@@ -15,21 +15,29 @@ struct PrimaryHitInfo {
   Vec3 normal;
 };
 
+// How a camera ray's direction changes from one sample cell to the next along the image's x and
+// y: what its hit's footprint is measured from.
+struct RayDifferentials {
+  Vec3 dx, dy;
+};
+
 class WhittedWalker {
  public:
   WhittedWalker(const Scene& scene, const RayTracer& tracer, const DirectLighting& lighting);
 
   // Radiance along a camera ray (unit direction).
   Rgb trace_camera_ray(const Ray& ray, RenderCounters& counters, PrimaryHitInfo* info) const;
-  // The same, given the ray's closest hit (traced with others, RayTracer::intersect_coherent).
+  // The same, given the ray's closest hit (traced with others, RayTracer::intersect_coherent),
+  // and optionally the ray's differentials (the primary hit's footprint).
   Rgb trace_camera_ray(const Ray& ray, const SurfaceHit& hit, RenderCounters& counters,
-                       PrimaryHitInfo* info) const;
+                       PrimaryHitInfo* info, const RayDifferentials* differentials = nullptr) const;
 
  private:
   Rgb trace(const Ray& ray, int depth, double weight, RenderCounters& counters,
             PrimaryHitInfo* info) const;
   Rgb shade_hit(const Ray& ray, const SurfaceHit& hit, int depth, double weight,
-                RenderCounters& counters, PrimaryHitInfo* info) const;
+                RenderCounters& counters, PrimaryHitInfo* info,
+                const RayDifferentials* differentials = nullptr) const;
 
   const Scene& scene_;
   const RayTracer& tracer_;

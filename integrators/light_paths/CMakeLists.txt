@@ -6,5 +6,6 @@ add_library(lmm_light_paths STATIC
   light_path_trace.cpp
   path_wavefront.cpp
   path_tubes.cpp
-  light_paths.cpp)
+  light_paths.cpp
+  footprint_mean.cpp)
 target_link_libraries(lmm_light_paths PUBLIC lmm_accel TBB::tbb)

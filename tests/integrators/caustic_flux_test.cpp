@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -13,6 +14,7 @@
 #include "integrators/integrator.h"
 #include "integrators/shading.h"
 #include "integrators/surface_flux.h"
+#include "integrators/tile_renderer.h"
 #include "test_scenes.h"
 
 namespace lmm {
@@ -98,9 +100,8 @@ TEST(CausticFlux, LmmFluxVariesSmoothlyWithTheStep) {
     falling = falling && f[i] <= f[i - 1];
     small_steps = small_steps && std::abs(f[i] / f[i - 1] - 1.0) < 0.02;
   }
-  EXPECT_TRUE(rising || falling || small_steps)
-      << "fluxes for h 0.15, 0.1, 0.075, 0.05: " << f[0] << " " << f[1] << " " << f[2] << " "
-      << f[3];
+  EXPECT_TRUE(rising || falling || small_steps) << "fluxes for h 0.15, 0.1, 0.075, 0.05: " << f[0]
+                                                << " " << f[1] << " " << f[2] << " " << f[3];
 }
 
 // The diffuse term of the refracted light is n.m, m the interpolated irradiance vector: with
@@ -110,6 +111,39 @@ TEST(CausticFlux, LmmFluxConvergesToRrtas) {
   const double rrta = caustic_flux({RenderMethod::Rrta}, 160);
   const double finest = lmm_fluxes().at(0.05);
   EXPECT_NEAR(finest / rrta, 1.0, 0.01) << "LMM " << finest << ", RRTA " << rrta;
+}
+
+// RRTA's physical caustic at 1 spp against 16, in close views of the paper scene's glass-ball
+// caustic (the paper's camera, 8 degrees wide: its pixels are those of the paper's 800 x 600
+// view) moved by fractions of a pixel between views. A sample's weight as a point value of the
+// singular density at the caustic's fold put single pixels at 100-400 times the lit floor beside
+// neighbours at a few per cent, and moved the caustic's flux by 2.5-10 %; as the mean over the
+// sample's footprint (integrators/light_paths/footprint_mean.h) it stays within 2 %, and no 1 spp
+// pixel is far above the brightest of the 16 spp image, whose samples' footprints are 16 times
+// smaller.
+TEST(CausticFlux, RrtaCausticAtOneSamplePerPixelMatchesSixteen) {
+  for (int view = 0; view < 3; ++view) {
+    Scene scene = test::paper_scene(1.0, 160, 120);
+    scene.camera.look_at = {2.3 + 0.0054 * view, 0, -1.2 + 0.0038 * view};
+    scene.camera.vertical_fov_degrees = 8;
+    const auto tracer = make_embree_tracer(scene);
+    const auto integrator = prepared(scene, *tracer, {RenderMethod::Rrta});
+    double flux[2], brightest[2];
+    for (int spp : {1, 16}) {
+      scene.render.samples_per_pixel = spp;
+      const Image image = render_tiles(scene, *tracer, integrator->direct_lighting(), {}).image;
+      double sum = 0.0, max = 0.0;
+      for (int y = 0; y < image.height(); ++y)
+        for (int x = 0; x < image.width(); ++x) {
+          sum += image.rgb(x, y).g;
+          max = std::max(max, image.rgb(x, y).g);
+        }
+      flux[spp == 16] = sum;
+      brightest[spp == 16] = max;
+    }
+    EXPECT_NEAR(flux[0] / flux[1], 1.0, 0.02) << "view " << view;
+    EXPECT_LT(brightest[0], 1.5 * brightest[1]) << "view " << view;
+  }
 }
 
 // Where no refracted light reaches, the refracted mode's lattice values are 1 (the light seen

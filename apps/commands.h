@@ -3,8 +3,19 @@
 // Callbacks throw lmm::Error (or CLI11's errors); main() alone prints and chooses the exit code.
 
 #include <CLI/CLI.hpp>
+#include <stdexcept>
+#include <string>
 
 namespace lmm {
+
+// A command that ran to the end but whose verdict is "no" (compare --fail-above): main() prints
+// the message and exits with kVerdictExitStatus, which scripts tell apart from errors (1) and
+// usage errors (2).
+class NegativeVerdict : public std::runtime_error {
+ public:
+  explicit NegativeVerdict(const std::string& message) : std::runtime_error(message) {}
+};
+inline constexpr int kVerdictExitStatus = 3;
 
 CLI::App* add_render_command(CLI::App& root);
 CLI::App* add_compare_command(CLI::App& root);

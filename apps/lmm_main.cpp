@@ -28,6 +28,9 @@ int main(int argc, char** argv) {
     if (e.get_exit_code() == 0) return app.exit(e);
     std::fprintf(stderr, "lmm: error: %s (see --help)\n", e.what());
     return 2;
+  } catch (const lmm::NegativeVerdict& e) {
+    std::fprintf(stderr, "lmm: %s\n", e.what());
+    return lmm::kVerdictExitStatus;
   } catch (const lmm::Error& e) {
     std::fprintf(stderr, "lmm: %s\n", e.what());
     return 1;

@@ -1,7 +1,5 @@
 #include "core/image_compare.h"
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -17,70 +15,84 @@ ImageSizeMismatch::ImageSizeMismatch(int a_width, int a_height, int b_width, int
     : Error(fmt::format("size mismatch: A is {}x{}, B is {}x{}", a_width, a_height, b_width,
                         b_height)) {}
 
-namespace {
-
-// A copy rather than a wrapper around the plane's memory: wrapping needs a non-const pointer,
-// and one copy is cheap next to the render that produced the image.
-OIIO::ImageBuf to_image_buf(const ImagePlane& plane) {
-  OIIO::ImageSpec spec(plane.width(), plane.height(), plane.channels(), OIIO::TypeDesc::FLOAT);
-  OIIO::ImageBuf buf(spec);
-  if (!buf.set_pixels(buf.roi(), OIIO::TypeDesc::FLOAT, plane.data().data())) {
-    throw Error("cannot compare images: " + buf.geterror());
-  }
-  return buf;
+std::vector<uint8_t> mask_of_plane(const ImagePlane& plane) {
+  std::vector<uint8_t> mask(size_t(plane.width()) * size_t(plane.height()), 0);
+  for (int y = 0; y < plane.height(); ++y)
+    for (int x = 0; x < plane.width(); ++x) {
+      bool counts = false;
+      for (float v : plane.pixel(x, y)) counts = counts || v > 0.0f;
+      mask[size_t(y) * size_t(plane.width()) + size_t(x)] = counts;
+    }
+  return mask;
 }
 
-}  // namespace
-
-ImageComparison compare_images(const Image& a, const Image& b) {
+ImageComparison compare_images(const Image& a, const Image& b, std::span<const uint8_t> mask) {
   if (a.width() != b.width() || a.height() != b.height()) {
     throw ImageSizeMismatch(a.width(), a.height(), b.width(), b.height());
   }
+  const size_t pixels = size_t(a.width()) * size_t(a.height());
+  if (!mask.empty() && mask.size() != pixels)
+    throw Error(
+        fmt::format("the mask has {} pixels where the images have {}", mask.size(), pixels));
   ImageComparison result;
   result.width = a.width();
   result.height = a.height();
   if (a.empty()) return result;
 
-  // ImageBufAlgo has no relative MSE; the same pass counts the non-finite samples, which also
-  // decide below whether OIIO's error flag means a real failure.
   std::span<const float> pa = a.beauty().data();
   std::span<const float> pb = b.beauty().data();
-  double rel_sum = 0;
-  for (std::size_t i = 0; i < pa.size(); ++i) {
-    const double va = pa[i];
-    const double vb = pb[i];
-    if (!std::isfinite(va) || !std::isfinite(vb)) {
-      ++result.non_finite_samples;
-      continue;
+  double sum2 = 0.0, sum_abs = 0.0, rel_sum = 0.0;
+  size_t samples = 0;
+  for (size_t pixel = 0; pixel < pixels; ++pixel) {
+    if (!mask.empty() && !mask[pixel]) continue;
+    ++result.compared_pixels;
+    for (size_t c = 0; c < 3; ++c) {
+      const size_t i = pixel * 3 + c;
+      const double va = pa[i], vb = pb[i];
+      ++samples;
+      if (!std::isfinite(va) || !std::isfinite(vb)) {
+        // The first non-finite sample is where the error is: report it there.
+        if (result.non_finite_samples++ == 0) {
+          result.max_diff_x = int(pixel % size_t(a.width()));
+          result.max_diff_y = int(pixel / size_t(a.width()));
+          result.max_diff_channel = int(c);
+        }
+        continue;
+      }
+      const double d = va - vb;
+      sum2 += d * d;
+      sum_abs += std::abs(d);
+      rel_sum += d * d / (vb * vb + kRelMseEpsilon);
+      if (std::abs(d) > result.max_abs_diff && result.non_finite_samples == 0) {
+        result.max_abs_diff = std::abs(d);
+        result.max_diff_x = int(pixel % size_t(a.width()));
+        result.max_diff_y = int(pixel / size_t(a.width()));
+        result.max_diff_channel = int(c);
+      }
     }
-    const double d = va - vb;
-    rel_sum += d * d / (vb * vb + kRelMseEpsilon);
   }
-  // A sample that is not a number has no error to average: like OIIO's rmse, the mean is then
-  // infinite, never the mean of the finite rest (which would read as a match).
-  result.rel_mse = result.non_finite_samples > 0 ? std::numeric_limits<double>::infinity()
-                                                 : rel_sum / static_cast<double>(pa.size());
-
-  const OIIO::ImageBuf buf_a = to_image_buf(a.beauty());
-  const OIIO::ImageBuf buf_b = to_image_buf(b.beauty());
-  // compare() flags `error` whenever a difference exceeds failthresh; we want statistics, not
-  // a verdict, so no finite difference may count as a failure.
-  constexpr float kNeverFail = std::numeric_limits<float>::max();
-  const OIIO::ImageBufAlgo::CompareResults oiio =
-      OIIO::ImageBufAlgo::compare(buf_a, buf_b, kNeverFail, kNeverFail);
-  // A NaN or infinity also sets `error`; then OIIO still fills in the statistics (RMSE and max
-  // difference become infinite, located at a non-finite sample), which is worth reporting.
-  if (oiio.error && result.non_finite_samples == 0) {
-    throw Error("cannot compare images: " + OIIO::geterror());
+  // A sample that is not a number has no error to average: the means are then infinite (PSNR
+  // NaN), never the means of the finite rest (which would read as a match).
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (result.non_finite_samples > 0) {
+    result.mse = result.rmse = result.rel_mse = result.rel_rmse = kInf;
+    result.mean_abs_diff = result.max_abs_diff = kInf;
+    result.psnr = std::numeric_limits<double>::quiet_NaN();
+    return result;
   }
-  result.rmse = oiio.rms_error;
-  result.mse = oiio.rms_error * oiio.rms_error;
-  result.mean_abs_diff = oiio.meanerror;
-  result.max_abs_diff = oiio.maxerror;
-  result.max_diff_x = oiio.maxx;
-  result.max_diff_y = oiio.maxy;
-  result.max_diff_channel = oiio.maxc;
-  result.psnr = oiio.rms_error == 0 ? std::numeric_limits<double>::infinity() : oiio.PSNR;
+  if (samples == 0) {
+    result.psnr = kInf;  // nothing compared: no difference either
+    return result;
+  }
+  const double n = double(samples);
+  result.mse = sum2 / n;
+  result.rmse = std::sqrt(result.mse);
+  result.rel_mse = rel_sum / n;
+  result.rel_rmse = std::sqrt(result.rel_mse);
+  result.mean_abs_diff = sum_abs / n;
+  // Peak 1 (the lit level of a white diffuse surface), not the images' maximum: an HDR caustic
+  // hundreds of times brighter must not make a large error look small.
+  result.psnr = result.mse == 0.0 ? kInf : -10.0 * std::log10(result.mse);
   return result;
 }
 

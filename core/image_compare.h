@@ -1,8 +1,11 @@
 #pragma once
 // Numerical comparison of a rendered image against a reference, over the beauty RGB channels.
 
+#include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
+#include <vector>
 
 #include "core/error.h"
 #include "core/image.h"
@@ -12,10 +15,13 @@ namespace lmm {
 struct ImageComparison {
   int width = 0;
   int height = 0;
-  double mse = 0;      // Mean over pixels and R,G,B of (a - b)^2.
-  double rmse = 0;     // sqrt(mse).
-  double rel_mse = 0;  // Mean over pixels and R,G,B of (a - b)^2 / (b^2 + 1e-2), b = reference.
-  double psnr = 0;     // 10 log10(1 / mse) in dB (peak 1.0); +infinity when the images are equal.
+  double mse = 0;       // Mean over pixels and R,G,B of (a - b)^2.
+  double rmse = 0;      // sqrt(mse).
+  double rel_mse = 0;   // Mean over pixels and R,G,B of (a - b)^2 / (b^2 + 1e-2), b = reference.
+  double rel_rmse = 0;  // sqrt(rel_mse): an error relative to the reference's level.
+  // 10 log10(1 / mse) in dB: peak 1.0, whatever the images' maximum; +infinity when equal.
+  double psnr = 0;
+  long long compared_pixels = 0;  // all pixels, or those the mask keeps
   double mean_abs_diff = 0;
   double max_abs_diff = 0;
   // Where max_abs_diff occurs: pixel (x, y) with y = 0 the top row, channel 0..2 = R,G,B.
@@ -41,8 +47,14 @@ class ImageSizeMismatch : public Error {
   ImageSizeMismatch(int a_width, int a_height, int b_width, int b_height);
 };
 
-// a is the image under test, b the reference (rel_mse divides by b). Throws ImageSizeMismatch.
-ImageComparison compare_images(const Image& a, const Image& b);
+// a is the image under test, b the reference (rel_mse divides by b). With a mask (one entry per
+// pixel, row by row from the top), only the pixels whose entry is nonzero count. Throws
+// ImageSizeMismatch, and Error for a mask of another size.
+ImageComparison compare_images(const Image& a, const Image& b, std::span<const uint8_t> mask = {});
+
+// A mask of the pixels where any channel of `plane` is above 0: a depth AOV's hits, or a
+// black-and-white mask image.
+std::vector<uint8_t> mask_of_plane(const ImagePlane& plane);
 
 // Reads both EXRs and compares them. Throws IoError or ImageSizeMismatch.
 ImageComparison compare_files(const std::filesystem::path& a_path,

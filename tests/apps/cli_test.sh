@@ -51,6 +51,28 @@ fi
 "$LMM" compare out/a.exr out/c.exr >/dev/null 2>&1
 [ $? -eq 1 ] && ok "compare exits 1 on size mismatch" || fail "compare exits 1 on size mismatch"
 
+# 3b. compare's verdict for scripts: exit 3 above --fail-above, 0 at or below it; --mask depth
+# counts only the pixels where the reference's depth AOV records a hit (the paper scene's sky is
+# black in both images, so the RMSE over the hits is the larger).
+"$LMM" render "$scenes/paper/spheres.json" -o out/lm.exr --res 160x120 -q --method lmm --aov depth
+"$LMM" compare out/lm.exr out/a.exr --fail-above 1e-9 >/dev/null 2>fa.txt
+rc_above=$?
+"$LMM" compare out/lm.exr out/a.exr --fail-above 10 >/dev/null 2>&1
+rc_below=$?
+"$LMM" render "$scenes/paper/spheres.json" -o out/ad.exr --res 160x120 -q --aov depth
+json_number() { sed -n "s/.*\"$1\": *\([-0-9.eE+]*\).*/\1/p"; }
+all=$("$LMM" compare out/lm.exr out/ad.exr --json | json_number rmse)
+hits=$("$LMM" compare out/lm.exr out/ad.exr --json --mask depth | json_number rmse)
+kept=$("$LMM" compare out/lm.exr out/ad.exr --json --mask depth | json_number compared_pixels)
+if [ $rc_above -eq 3 ] && grep -q "above --fail-above" fa.txt && [ $rc_below -eq 0 ] &&
+   [ -n "$kept" ] && [ "$kept" -gt 0 ] && [ "$kept" -lt 19200 ] &&
+   awk -v a="$all" -v h="$hits" 'BEGIN { exit !(h > a) }'; then
+  ok "compare --fail-above exits 3 above the threshold; --mask depth keeps the hits"
+else
+  fail "compare --fail-above / --mask: rc $rc_above/$rc_below, rmse $all vs masked $hits ($kept px), $(cat fa.txt)"
+fi
+expect_error "compare --mask depth without a depth AOV" "has no depth AOV" -- "$LMM" compare out/lm.exr out/a.exr --mask depth
+
 # 4. -D overrides a scene value by its dotted path.
 "$LMM" render "$scenes/paper/spheres.json" -o out/d.exr -q -D 'camera.resolution=[40,30]'
 if oiiotool --info out/d.exr 2>/dev/null | grep -q "40 x   30\|40 x 30"; then

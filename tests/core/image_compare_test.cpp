@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "core/error.h"
 #include "core/image_io.h"
@@ -229,6 +230,48 @@ TEST(HeatMapTest, RejectsMismatchedSizesAndABadScale) {
   EXPECT_THROW(difference_heat_map(a, b, 0.1), ImageSizeMismatch);
   EXPECT_THROW(difference_heat_map(a, a, 0.0), Error);
   EXPECT_THROW(difference_heat_map(a, a, std::numeric_limits<double>::quiet_NaN()), Error);
+}
+
+// An HDR image (a caustic at 200 times the lit level): PSNR is 10 log10(1 / MSE), peak 1, so a
+// large error reads as one; with the images' maximum as the peak it would read 46 dB better.
+TEST(ImageCompareTest, PsnrHasPeakOneWhateverTheImagesMaximum) {
+  Image reference = constant_image(4, 4, Rgb(0.5));
+  reference.set_rgb(2, 1, Rgb(200.0));
+  Image test = reference;
+  test.set_rgb(0, 0, Rgb(1.0));  // an error of 0.5 in every channel of one pixel of 16
+  const ImageComparison r = compare_images(test, reference);
+  const double mse = 0.25 / 16.0;
+  EXPECT_NEAR(r.mse, mse, 1e-12);
+  EXPECT_NEAR(r.psnr, -10.0 * std::log10(mse), 1e-9);  // 18.06 dB
+  EXPECT_NEAR(r.rel_rmse, std::sqrt(r.rel_mse), 1e-15);
+  EXPECT_NEAR(r.rel_mse, 0.25 / (0.25 + kRelMseEpsilon) / 16.0, 1e-12);
+}
+
+// With a mask only the kept pixels count: the error outside it is not seen, and the means are
+// over the kept pixels alone.
+TEST(ImageCompareTest, AMaskKeepsOnlyItsPixels) {
+  const Image b = gradient_image(4, 3);
+  Image a = b;
+  a.set_rgb(3, 2, a.rgb(3, 2) + Rgb(0.75));  // outside the mask
+  a.set_rgb(1, 0, a.rgb(1, 0) + Rgb(0.25));  // inside
+  std::vector<uint8_t> mask(12, 0);
+  mask[0 * 4 + 1] = 1;
+  mask[1 * 4 + 2] = 1;
+  const ImageComparison r = compare_images(a, b, mask);
+  EXPECT_EQ(r.compared_pixels, 2);
+  EXPECT_NEAR(r.mse, 3 * 0.0625 / 6.0, 1e-7);
+  EXPECT_NEAR(r.max_abs_diff, 0.25, 1e-6);
+  EXPECT_EQ(r.max_diff_x, 1);
+  EXPECT_EQ(r.max_diff_y, 0);
+  EXPECT_EQ(compare_images(a, b).compared_pixels, 12);
+  EXPECT_THROW(compare_images(a, b, std::vector<uint8_t>(11, 1)), Error);
+  // A mask from an image plane: pixels where any channel is above 0.
+  ImagePlane plane("depth", 4, 3, {"Z"});
+  plane.at(2, 1) = 3.5f;
+  plane.at(0, 2) = -1.0f;
+  const std::vector<uint8_t> from_plane = mask_of_plane(plane);
+  ASSERT_EQ(from_plane.size(), 12u);
+  for (size_t i = 0; i < 12; ++i) EXPECT_EQ(from_plane[i], i == 1 * 4 + 2 ? 1 : 0) << i;
 }
 
 }  // namespace

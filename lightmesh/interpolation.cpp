@@ -33,6 +33,30 @@ LMM_VECTOR_CLONES void affine_means(const uint32_t* __restrict sums, double step
                                     double* __restrict out, size_t n) {
   for (size_t i = 0; i < n; ++i) out[i] = double(sums[i]) * step + offset;
 }
+// The smooth weight's loops: a survivor's row as offsets from the first survivor's (`base`),
+// weighted; offsets of equal values are exactly 0, which keeps property P1 for any weights.
+LMM_VECTOR_CLONES void add_weighted_offsets(const float* __restrict row,
+                                            const float* __restrict base, double weight,
+                                            double* __restrict sums, size_t n) {
+  for (size_t i = 0; i < n; ++i) sums[i] += weight * (double(row[i]) - double(base[i]));
+}
+LMM_VECTOR_CLONES void add_weighted_offsets(const uint16_t* __restrict row,
+                                            const uint16_t* __restrict base, double weight,
+                                            double* __restrict sums, size_t n) {
+  for (size_t i = 0; i < n; ++i)
+    sums[i] += weight * double(int32_t(row[i]) - int32_t(base[i]));
+}
+LMM_VECTOR_CLONES void offset_means(const float* __restrict base, const double* __restrict sums,
+                                    double inv_total, double* __restrict out, size_t n) {
+  for (size_t i = 0; i < n; ++i) out[i] = double(base[i]) + sums[i] * inv_total;
+}
+// Codes of an affine palette: value = offset + step * code.
+LMM_VECTOR_CLONES void affine_offset_means(const uint16_t* __restrict base,
+                                           const double* __restrict sums, double inv_total,
+                                           double step, double offset, double* __restrict out,
+                                           size_t n) {
+  for (size_t i = 0; i < n; ++i) out[i] = offset + step * (double(base[i]) + sums[i] * inv_total);
+}
 
 }  // namespace detail
 
@@ -113,13 +137,47 @@ bool LightMesh::smooth_means(std::span<const uint32_t> visible, std::span<const 
   if (!(total > 0.0)) return false;
   const double inv_total = 1.0 / total;
   const size_t columns = d_.columns();
-  // Offsets from the first survivor's value, so that survivors of one value give exactly that
-  // value (property P1), whatever the rounding of the weights.
-  for (size_t i = 0; i < columns; ++i) {
-    const double base = value(visible[0], i);
-    double sum = 0.0;
-    for (size_t j = 1; j < visible.size(); ++j) sum += weights[j] * (value(visible[j], i) - base);
-    mean_values[i] = base + sum * inv_total;
+  // Weighted sums of the rows' offsets from the first survivor's row, row by row as the mean's
+  // loops are (contiguous, vectorised, in survivor order), so that survivors of one value give
+  // exactly that value (property P1), whatever the rounding of the weights.
+  thread_local std::vector<double> sums;
+  sums.assign(columns, 0.0);
+  double* acc = sums.data();
+  const size_t first = size_t(visible[0]) * columns;
+  if (!decoded_.empty()) {
+    const float* base = decoded_.data() + first;
+    for (size_t j = 1; j < visible.size(); ++j)
+      detail::add_weighted_offsets(decoded_.data() + size_t(visible[j]) * columns, base,
+                                   weights[j], acc, columns);
+    detail::offset_means(base, acc, inv_total, mean_values.data(), columns);
+    return true;
+  }
+  const uint16_t* values = d_.values.data();
+  const uint16_t* base = values + first;
+  if (!d_.palette.empty() && !palette_affine_) {
+    // A palette too large to decode: a lookup per value (a gather).
+    const float* palette = d_.palette.data();
+    for (size_t j = 1; j < visible.size(); ++j) {
+      const uint16_t* row = values + size_t(visible[j]) * columns;
+      for (size_t i = 0; i < columns; ++i)
+        acc[i] += weights[j] * (double(palette[row[i]]) - double(palette[base[i]]));
+    }
+    for (size_t i = 0; i < columns; ++i)
+      mean_values[i] = double(palette[base[i]]) + acc[i] * inv_total;
+    return true;
+  }
+  // Codes: their offsets are exact integers. The mean code maps back as value() does, so a
+  // zero offset gives value() exactly.
+  for (size_t j = 1; j < visible.size(); ++j)
+    detail::add_weighted_offsets(values + size_t(visible[j]) * columns, base, weights[j], acc,
+                                 columns);
+  if (palette_affine_) {
+    detail::affine_offset_means(base, acc, inv_total, palette_step_, palette_offset_,
+                                mean_values.data(), columns);
+  } else {
+    for (size_t i = 0; i < columns; ++i)
+      mean_values[i] =
+          (double(base[i]) + acc[i] * inv_total) * (d_.scale[i] / kQuantisationLevels);
   }
   return true;
 }

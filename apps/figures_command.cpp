@@ -122,6 +122,8 @@ void run_figures(const FiguresArgs& args) {
     if (settings.method == RenderMethod::Lmm) {
       settings.light_mesh.step = v.step;
       settings.light_mesh.radius_factor = v.kl;
+      // The paper's figures: its formula (5), the plain mean, not this renderer's default.
+      settings.light_mesh.weight = PsiWeight::Mean;
     }
     slot = std::make_unique<Rendered>();
     slot->job = run_render_job(scene, settings);

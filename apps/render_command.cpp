@@ -268,9 +268,9 @@ CLI::App* add_render_command(CLI::App& root) {
       "--radius-factor", args->radius_factor,
       "Interpolation radius factor kl, r = kl*h (LMM; in [sqrt(3)/2, 8], default 1.5)");
   cmd->add_option("--psi-weight", args->psi_weight,
-                  "LMM: average the interpolation set's values plainly as the paper does (mean, "
-                  "the default) or weighted by a kernel that falls smoothly to 0 at the radius "
-                  "(smooth: penumbrae without steps)");
+                  "LMM: average the interpolation set's values weighted by a kernel that falls "
+                  "smoothly to 0 at the radius (smooth, the default: penumbrae without steps) or "
+                  "plainly as the paper's formula (5) does (mean)");
   cmd->add_option("--light-mesh-cache", args->light_mesh_cache,
                   "Read the preprocessed light mesh from this file when it matches, else write it");
   cmd->add_option("--lattice-points", args->lattice_points,

@@ -43,10 +43,11 @@ inline constexpr EnumNames<LmmDirections, 2> kLmmDirectionsNames{
     "LMM directions",
     {{{LmmDirections::Arrival, "arrival"}, {LmmDirections::Straight, "straight"}}}};
 
-// How Psi averages the survivors' values (formula 5): the paper's plain mean (mean), or a mean
-// weighted by a compact kernel of the distance to P that falls smoothly to 0 at the radius
-// (smooth), so that a lattice point entering or leaving the sphere changes the shade gradually
-// instead of by 1/m (docs/light-meshes-method.md, section 3).
+// How Psi averages the survivors' values: the paper's plain mean of formula (5) (mean), or a
+// mean weighted by a compact kernel of the distance to P that falls smoothly to 0 at the radius
+// (smooth, the default), so that a lattice point entering or leaving the sphere changes the
+// shade gradually instead of by 1/m: no lit streaks where one lattice point at the sphere's edge
+// sees the light (docs/light-meshes-method.md, section 3).
 enum class PsiWeight { Mean, Smooth };
 inline constexpr EnumNames<PsiWeight, 2> kPsiWeightNames{
     "Psi weight", {{{PsiWeight::Mean, "mean"}, {PsiWeight::Smooth, "smooth"}}}};
@@ -75,7 +76,7 @@ struct LightMeshSettings {
   std::string cache;           // file of the preprocessed light mesh; empty: none
   LatticePoints lattice_points = LatticePoints::Auto;
   LmmDirections directions = LmmDirections::Arrival;
-  PsiWeight weight = PsiWeight::Mean;  // an interpolation choice: not in the cache key
+  PsiWeight weight = PsiWeight::Smooth;  // an interpolation choice: not in the cache key
 };
 
 // Refracted mode's path search (docs/refracted-paths.md), shared by both methods.

@@ -21,7 +21,7 @@ class LightMeshLighting final : public DirectLighting {
   LightMeshLighting(const Scene& scene, const RayTracer& tracer, const LightMesh& mesh,
                     const LightPathFinder* paths = nullptr,
                     CausticWeight weight = CausticWeight::Paper,
-                    PsiWeight psi_weight = PsiWeight::Mean);
+                    PsiWeight psi_weight = PsiWeight::Smooth);
   Rgb shade(const ShadingPoint& point, RenderCounters& counters) const override;
 
  private:

@@ -79,10 +79,10 @@ struct InterpolationOptions {
   // the segment stays outside (or inside) that sphere. Off: every front point is tested (for
   // measurement and tests).
   bool skip_provably_visible = true;
-  // Mean: the paper's mean over the survivors (formula 5). Smooth: the mean weighted by
-  // w = (1 - |x - P|^2 / r^2)^2, so that a survivor near the sphere's edge counts little
-  // (smooth_psi_weight()).
-  PsiWeight weight = PsiWeight::Mean;
+  // Smooth (the default): the mean weighted by w = (1 - |x - P|^2 / r^2)^2, so that a survivor
+  // near the sphere's edge counts little (smooth_psi_weight()). Mean: the paper's plain mean
+  // over the survivors (formula 5).
+  PsiWeight weight = PsiWeight::Smooth;
   // If set, receives the survivors' lattice coordinates (tests, debugging).
   std::vector<LatticeCoord>* survivors = nullptr;
 };

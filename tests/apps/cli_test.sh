@@ -184,16 +184,32 @@ expect_error "unknown shadow mode" "shadow mode 'bent'" -- "$LMM" render "$scene
 expect_error "max crossings out of range" "max.crossings' must be in \\[1, 64\\]" -- "$LMM" render "$scenes/paper/spheres.json" --shadows refracted --max-crossings 0 -q
 expect_error "unknown lmm directions" "LMM directions 'sideways'" -- "$LMM" render "$scenes/paper/spheres.json" --method lmm --shadows refracted --lmm-directions sideways -q
 expect_error "unknown Psi weight" "Psi weight 'gaussian'" -- "$LMM" render "$scenes/paper/spheres.json" --method lmm --psi-weight gaussian -q
-# The smooth Psi weight: recorded in the summary, and a different image from the default mean.
-if "$LMM" render "$scenes/paper/spheres.json" --method lmm --step 0.3 --res 80x60 -q -o out/pm.exr \
-     --stats-json pm.json &&
+# Psi's weight: smooth by default (the same image as --psi-weight smooth), the paper's mean on
+# request, each recorded in the summary, and the two images differ.
+if "$LMM" render "$scenes/paper/spheres.json" --method lmm --step 0.3 --res 80x60 -q -o out/pd.exr \
+     --stats-json pd.json &&
    "$LMM" render "$scenes/paper/spheres.json" --method lmm --step 0.3 --res 80x60 -q -o out/ps.exr \
      --psi-weight smooth --stats-json ps.json &&
-   grep -q '"psi_weight": "mean"' pm.json && grep -q '"psi_weight": "smooth"' ps.json &&
+   "$LMM" render "$scenes/paper/spheres.json" --method lmm --step 0.3 --res 80x60 -q -o out/pm.exr \
+     --psi-weight mean --stats-json pm.json &&
+   grep -q '"psi_weight": "smooth"' pd.json && grep -q '"psi_weight": "smooth"' ps.json &&
+   grep -q '"psi_weight": "mean"' pm.json &&
+   "$LMM" compare out/pd.exr out/ps.exr --json | grep -Eq '"rmse": *0(\.0)?[,}]' &&
    ! "$LMM" compare out/pm.exr out/ps.exr --json | grep -Eq '"rmse": *0(\.0)?[,}]'; then
-  ok "--psi-weight smooth is recorded and changes the image"
+  ok "--psi-weight: smooth by default, mean on request, recorded, different images"
 else
-  fail "--psi-weight smooth: $(head -c 300 ps.json)"
+  fail "--psi-weight: $(head -c 300 pd.json) $(head -c 300 pm.json)"
+fi
+# `lmm figures` reproduces the paper, whose formula (5) is the plain mean: figure 3's LMM render
+# is the image of --psi-weight mean, not of the default.
+if "$LMM" figures --scenes "$scenes/paper" --only 3 --res 40x30 -o fig > /dev/null &&
+   "$LMM" render "$scenes/paper/spheres.json" --method lmm --psi-weight mean --res 40x30 -q \
+     -o out/fm.exr &&
+   "$LMM" compare fig/spheres_lmm_straight_h0.15_kl1.5.exr out/fm.exr --json |
+     grep -Eq '"rmse": *0(\.0)?[,}]'; then
+  ok "figures render LMM with the paper's mean"
+else
+  fail "figures render LMM with the paper's mean"
 fi
 
 # 8b. The instancing example renders, its summary naming the stored triangles beside the rendered.

@@ -14,6 +14,7 @@
 
 #include "accel/ray_tracer.h"
 #include "core/camera.h"
+#include "core/scene_loader.h"
 #include "integrators/integrator.h"
 #include "integrators/lmm.h"
 #include "integrators/rrta.h"
@@ -30,6 +31,9 @@ struct Rendered {
   RenderCounters counters;
 };
 
+// Psi's weight when a test names none: the renderer's default.
+constexpr PsiWeight kDefaultWeight = LightMeshSettings{}.weight;
+
 // A tracer and a prepared integrator (for LMM: its light mesh built) for the scene.
 struct Prepared {
   std::unique_ptr<RayTracer> tracer;
@@ -37,7 +41,7 @@ struct Prepared {
 };
 
 Prepared prepare(const Scene& scene, const std::string& method, double step, double kl,
-                 PsiWeight weight = PsiWeight::Mean) {
+                 PsiWeight weight = kDefaultWeight) {
   Prepared p;
   p.tracer = make_embree_tracer(scene);
   IntegratorSettings settings;
@@ -52,7 +56,7 @@ Prepared prepare(const Scene& scene, const std::string& method, double step, dou
 }
 
 Rendered render(const Scene& scene, const std::string& method, double step, double kl = 1.5,
-                TileRenderOptions options = {}, PsiWeight weight = PsiWeight::Mean) {
+                TileRenderOptions options = {}, PsiWeight weight = kDefaultWeight) {
   const Prepared p = prepare(scene, method, step, kl, weight);
   TileRenderResult r = render_tiles(scene, *p.tracer, p.integrator->direct_lighting(), options);
   return {std::move(r.image), r.counters};
@@ -119,7 +123,7 @@ TEST_P(LightMeshWeights, P1IdenticalFarFromShadowBoundaries) {
 // unshadowed light: RRTA steps from 0 to 1, LMM ramps.
 std::vector<double> shadow_profile(const Scene& scene, const std::string& method, double step,
                                    double kl, const std::vector<double>& xs, double z,
-                                   PsiWeight weight = PsiWeight::Mean) {
+                                   PsiWeight weight = kDefaultWeight) {
   const Prepared p = prepare(scene, method, step, kl, weight);
   const RayTracer* tracer = p.tracer.get();
   const Integrator* integrator = p.integrator.get();
@@ -144,6 +148,7 @@ double penumbra_width(const std::vector<double>& xs, const std::vector<double>& 
   return std::abs(hi - lo);
 }
 
+// With the paper's plain mean (the smooth weight's profile is tested for its steps below).
 TEST(LightMeshProperties, P2PenumbraIsMonotoneAndWidensWithRadius) {
   Scene scene = test::paper_scene();
   scene.spheres.pop_back();  // the opaque sphere alone
@@ -158,7 +163,7 @@ TEST(LightMeshProperties, P2PenumbraIsMonotoneAndWidensWithRadius) {
   auto mean_width = [&](const std::string& method, double step, double kl) {
     double sum = 0;
     for (double line_z : zs)
-      sum += penumbra_width(xs, shadow_profile(scene, method, step, kl, xs, line_z));
+      sum += penumbra_width(xs, shadow_profile(scene, method, step, kl, xs, line_z, PsiWeight::Mean));
     return sum / double(zs.size());
   };
   const double hard_width = mean_width("rrta", 0.15, 1.5);
@@ -169,7 +174,8 @@ TEST(LightMeshProperties, P2PenumbraIsMonotoneAndWidensWithRadius) {
     EXPECT_GT(width, previous_width * 1.5) << "h " << step << " kl " << kl;
     EXPECT_GT(width, step * kl * 0.5);
     previous_width = width;
-    const std::vector<double> soft = shadow_profile(scene, "lmm", step, kl, xs, z);
+    const std::vector<double> soft =
+        shadow_profile(scene, "lmm", step, kl, xs, z, PsiWeight::Mean);
     // Monotone up to the lattice's discreteness: the profile never drops by more than a small
     // fraction while it climbs out of the shadow.
     double running_max = 0;
@@ -235,6 +241,67 @@ TEST(LightMeshProperties, SmoothWeightIsCloserToRrtaThanTheMean) {
     const double smooth =
         rmse(render(scene, "lmm", step, 1.5, {}, PsiWeight::Smooth).image, reference);
     EXPECT_LT(smooth, mean) << "h " << step;
+  }
+}
+
+// Issue 16's streak: on scenes/paper/spheres.json, at the opaque ball's base, pixels of one row
+// inside RRTA's umbra (visibility 0) were lit with the paper's mean: half of Psi's sphere lies
+// below the floor and the lattice points inside the ball are hidden, so m is 3 (h 0.3) or 6
+// (h 0.15), and one lit lattice point near the sphere's edge gives 1/3 or 1/6 of the light as
+// soon as it enters the set. The default weight must leave the umbra nearly dark there. The
+// pixels are those of the streak in the scene's own 800x600 view; the middle one is the world
+// point of the issue's analysis (docs/results/notes.md, Issue 16).
+TEST(LightMeshProperties, DefaultWeightLeavesNoStreakInTheOpaqueUmbra) {
+  const Scene scene = load_scene(std::string(LMM_SOURCE_DIR) + "/scenes/paper/spheres.json");
+  ASSERT_EQ(scene.camera.width, 800);
+  const auto tracer = make_embree_tracer(scene);
+  const PinholeCamera camera(scene.camera);
+  struct Streak {
+    double step;
+    int y;
+    std::vector<int> xs;
+    Vec3 middle;  // the world point of xs[1]
+    // The most light the default weight may leave there, as a fraction of the unshadowed light.
+    // Lit lattice points only enter the set at the sphere's edge, where the lit side of the
+    // shadow's boundary begins: at s = 0.442 of r = 0.45 (0.98 r, h 0.3) and 0.200 of r = 0.225
+    // (0.89 r, h 0.15) at the middle pixels, and beyond 0.96 r and 0.87 r along the streaks. The
+    // kernel (1 - s^2/r^2)^2 gives such a point at most 0.0062 and 0.059, 1/37 and 1/4 of the
+    // mean weight 8/35 of a point uniform in the ball, so where the plain mean gives one lit
+    // point of m = 3 (h 0.3) or 6 (h 0.15) 1/3 or 1/6, the smooth weight gives about 1/37 * 1/3
+    // = 0.009 or 1/4 * 1/6 = 0.042. The bounds are twice that, for the other points' distances.
+    double bound;
+  };
+  const Streak streaks[] = {{0.3, 353, {307, 308, 309, 310}, {-1.498, 0, 0.122}, 0.02},
+                            {0.15, 346, {226, 227, 228}, {-2.875, 0, 0.385}, 0.08}};
+  for (const Streak& streak : streaks) {
+    IntegratorSettings settings = scene.integrator;  // as `lmm render` starts from the scene's
+    settings.method = RenderMethod::Lmm;
+    settings.light_mesh.step = streak.step;
+    settings.light_mesh.radius_factor = 1.5;
+    IntegratorSettings mean = settings;
+    mean.light_mesh.weight = PsiWeight::Mean;
+    const auto by_default = make_integrator(scene, *tracer, settings);
+    const auto by_mean = make_integrator(scene, *tracer, mean);
+    Stats stats;
+    by_default->prepare(stats);
+    by_mean->prepare(stats);
+    for (size_t i = 0; i < streak.xs.size(); ++i) {
+      const Ray ray = camera.ray(streak.xs[i] + 0.5, streak.y + 0.5);
+      const ShadingPoint sp = make_shading_point(scene, ray, tracer->intersect(ray));
+      const Vec3 p = sp.surface.position;
+      ASSERT_NEAR(p.y, 0.0, 1e-9);  // the floor
+      if (i == 1) ASSERT_LT(length(p - streak.middle), 2e-3) << streak.step;
+      const Vec3 to_light = scene.lights[0].position - p;
+      ASSERT_EQ(tracer->transmittance({sp.surface.spawn_point(to_light), scene.lights[0].position}),
+                0.0);  // RRTA's umbra
+      const double unshadowed =
+          local_illumination(sp, scene.lights[0], normalize(to_light), length(to_light)).g;
+      RenderCounters counters;
+      const double smooth = by_default->direct_lighting().shade(sp, counters).g / unshadowed;
+      const double plain = by_mean->direct_lighting().shade(sp, counters).g / unshadowed;
+      EXPECT_GE(plain, 0.1) << "h " << streak.step << " pixel " << streak.xs[i];  // the streak
+      EXPECT_LE(smooth, streak.bound) << "h " << streak.step << " pixel " << streak.xs[i];
+    }
   }
 }
 
@@ -347,15 +414,18 @@ TEST(LightMeshProperties, ALightLyingOnASurfaceLightsAsJustAboveIt) {
 
 TEST(LightMeshProperties, IdenticalForAnyThreadCount) {
   const Scene scene = test::paper_scene(1.0, 96, 72);
-  Image one;
-  {
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
-    one = render(scene, "lmm", 0.15).image;
+  for (PsiWeight weight : {PsiWeight::Smooth, PsiWeight::Mean}) {
+    Image one;
+    {
+      tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+      one = render(scene, "lmm", 0.15, 1.5, {}, weight).image;
+    }
+    const Image many = render(scene, "lmm", 0.15, 1.5, {}, weight).image;
+    EXPECT_EQ(std::memcmp(one.beauty().data().data(), many.beauty().data().data(),
+                          one.beauty().data().size_bytes()),
+              0)
+        << to_string(weight);
   }
-  const Image many = render(scene, "lmm", 0.15).image;
-  EXPECT_EQ(std::memcmp(one.beauty().data().data(), many.beauty().data().data(),
-                        one.beauty().data().size_bytes()),
-            0);
 }
 
 }  // namespace

@@ -72,11 +72,13 @@ std::vector<LatticeCoord> brute_force_set(const LightMesh& mesh, const RayTracer
   return set;
 }
 
-// Psi's survivors for P, sorted into `got`, and the query's result.
+// Psi's survivors for P, sorted into `got`, and the query's result; `means` with the paper's
+// plain mean, which callers can check by hand.
 InterpolationResult interpolation_set(const LightMesh& mesh, const RayTracer& tracer,
                                       const ShadingPoint& p, std::vector<double>& means,
                                       std::vector<LatticeCoord>& got, bool skip = true) {
   InterpolationOptions options;
+  options.weight = PsiWeight::Mean;
   options.skip_provably_visible = skip;
   options.survivors = &got;
   const InterpolationResult r = mesh.interpolate(p.sp, p.side_normal, tracer, means, options);
@@ -246,6 +248,7 @@ TEST(PsiMeans, EqualTheMeanOfTheSurvivorsValues) {
   for (const ShadingPoint& p : shading_points(scene, *tracer, 300, 9)) {
     std::vector<LatticeCoord> set;
     InterpolationOptions options;
+    options.weight = PsiWeight::Mean;
     options.survivors = &set;
     const InterpolationResult r = mesh.interpolate(p.sp, p.side_normal, *tracer, means, options);
     for (size_t light = 0; light < 2; ++light) {
@@ -273,6 +276,7 @@ TEST(PsiSmoothWeight, EqualsTheKernelWeightedMeanOfTheSameSet) {
   for (const ShadingPoint& p : shading_points(scene, *tracer, 300, 9)) {
     std::vector<LatticeCoord> mean_set, smooth_set;
     InterpolationOptions options;
+    options.weight = PsiWeight::Mean;
     options.survivors = &mean_set;
     const InterpolationResult a = mesh.interpolate(p.sp, p.side_normal, *tracer, mean, options);
     options.survivors = &smooth_set;
@@ -420,7 +424,9 @@ TEST(PsiMeans, HandComputedHalfShadow) {
     sp.geometric_normal = sp.shading_normal = {0, 0, 1};
     sp.error_scale = 3.0;
     double mean = -1.0;
-    const InterpolationResult r = mesh.interpolate(sp, {0, 0, 1}, *tracer, {&mean, 1});
+    InterpolationOptions options;
+    options.weight = PsiWeight::Mean;  // the count by hand is the plain mean's
+    const InterpolationResult r = mesh.interpolate(sp, {0, 0, 1}, *tracer, {&mean, 1}, options);
     EXPECT_EQ(r.m, uint32_t(all));
     EXPECT_EQ(r.segment_tests, 0u);  // nothing but the floor near P: every test skipped
     EXPECT_DOUBLE_EQ(mean, double(lit) / all) << offset;

@@ -247,6 +247,7 @@ TEST(PluggableSource, ChannelsAreStoredAndAveragedPerColumn) {
   sp.error_scale = 4.0;
   std::vector<LatticeCoord> survivors;
   InterpolationOptions options;
+  options.weight = PsiWeight::Mean;  // the plain mean, checked below
   options.survivors = &survivors;
   std::vector<double> means(6);
   const InterpolationResult r = mesh.interpolate(sp, {0, 0, 1}, *tracer, means, options);

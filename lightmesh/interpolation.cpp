@@ -43,8 +43,7 @@ LMM_VECTOR_CLONES void add_weighted_offsets(const float* __restrict row,
 LMM_VECTOR_CLONES void add_weighted_offsets(const uint16_t* __restrict row,
                                             const uint16_t* __restrict base, double weight,
                                             double* __restrict sums, size_t n) {
-  for (size_t i = 0; i < n; ++i)
-    sums[i] += weight * double(int32_t(row[i]) - int32_t(base[i]));
+  for (size_t i = 0; i < n; ++i) sums[i] += weight * double(int32_t(row[i]) - int32_t(base[i]));
 }
 LMM_VECTOR_CLONES void offset_means(const float* __restrict base, const double* __restrict sums,
                                     double inv_total, double* __restrict out, size_t n) {
@@ -147,8 +146,8 @@ bool LightMesh::smooth_means(std::span<const uint32_t> visible, std::span<const 
   if (!decoded_.empty()) {
     const float* base = decoded_.data() + first;
     for (size_t j = 1; j < visible.size(); ++j)
-      detail::add_weighted_offsets(decoded_.data() + size_t(visible[j]) * columns, base,
-                                   weights[j], acc, columns);
+      detail::add_weighted_offsets(decoded_.data() + size_t(visible[j]) * columns, base, weights[j],
+                                   acc, columns);
     detail::offset_means(base, acc, inv_total, mean_values.data(), columns);
     return true;
   }
@@ -176,8 +175,7 @@ bool LightMesh::smooth_means(std::span<const uint32_t> visible, std::span<const 
                                 mean_values.data(), columns);
   } else {
     for (size_t i = 0; i < columns; ++i)
-      mean_values[i] =
-          (double(base[i]) + acc[i] * inv_total) * (d_.scale[i] / kQuantisationLevels);
+      mean_values[i] = (double(base[i]) + acc[i] * inv_total) * (d_.scale[i] / kQuantisationLevels);
   }
   return true;
 }

@@ -4,6 +4,8 @@
 # and LMM's error against the RRTA image. One run, same machine, methods interleaved per count.
 # Usage: scripts/bench_lights.sh [WxH] [STEP] [GRID_SIDES...]   (defaults 1280x720 0.15 1 2 4 8 16)
 # SHADOWS=refracted [WEIGHT=physical] compares both methods with refracted shadow paths.
+# PSI_WEIGHT=mean: LMM with the paper's plain mean (the tables in docs/results/notes.md measured
+# before the smooth weight became the default).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 res=${1:-1280x720}
@@ -14,6 +16,7 @@ sides=("$@")
 shadows=${SHADOWS:-straight}
 weight=${WEIGHT:-paper}
 flags=(--shadows "$shadows" --caustic-weight "$weight")
+psi_weight=${PSI_WEIGHT:-smooth}
 out=out/bench_lights_${shadows}_${weight}
 mkdir -p "$out"
 python3 scenes/paper/make_many_light_scenes.py "$out" "${sides[@]}" >/dev/null
@@ -26,7 +29,7 @@ for n in "${sides[@]}"; do
   scene="$out/spheres_${count}_lights.json"
   "$lmm" render "$scene" --res "$res" -q "${flags[@]}" -o "$out/rrta_$count.exr" \
     --stats-json "$out/rrta_$count.json"
-  "$lmm" render "$scene" --res "$res" -q "${flags[@]}" --method lmm --step "$step" -o "$out/lmm_$count.exr" \
+  "$lmm" render "$scene" --res "$res" -q "${flags[@]}" --method lmm --step "$step" --psi-weight "$psi_weight" -o "$out/lmm_$count.exr" \
     --stats-json "$out/lmm_$count.json" --reference "$out/rrta_$count.exr"
   r=$(total "$out/rrta_$count.json"); l=$(total "$out/lmm_$count.json")
   printf "%-7s %-10.3f %-10.3f %-9.2f %-9.5f %-8.2f\n" "$count" "$r" "$l" \

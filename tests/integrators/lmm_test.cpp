@@ -163,7 +163,8 @@ TEST(LightMeshProperties, P2PenumbraIsMonotoneAndWidensWithRadius) {
   auto mean_width = [&](const std::string& method, double step, double kl) {
     double sum = 0;
     for (double line_z : zs)
-      sum += penumbra_width(xs, shadow_profile(scene, method, step, kl, xs, line_z, PsiWeight::Mean));
+      sum +=
+          penumbra_width(xs, shadow_profile(scene, method, step, kl, xs, line_z, PsiWeight::Mean));
     return sum / double(zs.size());
   };
   const double hard_width = mean_width("rrta", 0.15, 1.5);
@@ -174,8 +175,7 @@ TEST(LightMeshProperties, P2PenumbraIsMonotoneAndWidensWithRadius) {
     EXPECT_GT(width, previous_width * 1.5) << "h " << step << " kl " << kl;
     EXPECT_GT(width, step * kl * 0.5);
     previous_width = width;
-    const std::vector<double> soft =
-        shadow_profile(scene, "lmm", step, kl, xs, z, PsiWeight::Mean);
+    const std::vector<double> soft = shadow_profile(scene, "lmm", step, kl, xs, z, PsiWeight::Mean);
     // Monotone up to the lattice's discreteness: the profile never drops by more than a small
     // fraction while it climbs out of the shadow.
     double running_max = 0;

@@ -351,6 +351,68 @@ TEST(PsiSmoothWeight, UniformValuesGiveThatValueExactly) {
   EXPECT_GT(lit, 50);
 }
 
+// The smooth weight sums rows in each coding of the values: fixed point, an affine palette (codes
+// summed as integers) and one that is not (decoded to floats). Each must give the kernel-weighted
+// mean of value() over the survivors, in every column.
+TEST(PsiSmoothWeight, EveryValueCodingGivesTheKernelWeightedMean) {
+  Scene scene;
+  add_quad(scene, {-1, -1, 0}, {2, 0, 0}, {0, 2, 0}, add_material(scene, 0.0));
+  add_light(scene, {0.0, 0.0, 3.0});
+  const auto tracer = make_brute_force_tracer(scene);
+  const LightMesh built =
+      LightMesh::build(scene, Lattice(0.15, 1.5), StraightTransmittanceSource(scene, *tracer));
+  const double r2 = built.lattice().radius() * built.lattice().radius();
+  struct Coding {
+    const char* name;
+    std::vector<float> palette;  // empty: fixed point
+  };
+  const Coding codings[] = {{"fixed point", {}},
+                            {"affine palette", {0.0f, 0.25f, 0.5f, 0.75f, 1.0f}},
+                            {"palette", {0.0f, 0.1f, 0.3f, 0.7f, 1.0f}}};
+  for (const Coding& coding : codings) {
+    LightMeshData d = built.data();
+    d.channels = 5;
+    d.palette = coding.palette;
+    d.scale.resize(d.columns());
+    for (size_t c = 0; c < d.columns(); ++c) d.scale[c] = 1.0 + double(c);
+    d.values.resize(d.points.point_count() * d.columns());
+    // Values that change from point to point and column to column: five levels.
+    for (size_t i = 0; i < d.values.size(); ++i) {
+      const uint16_t level = uint16_t((i / d.columns() * 7 + i % d.columns() * 3) % 5);
+      d.values[i] = coding.palette.empty() ? uint16_t(level * 16000) : level;
+    }
+    const LightMesh mesh(std::move(d));
+    std::mt19937_64 rng(5);
+    std::vector<double> means(mesh.columns());
+    int mixed = 0;
+    for (int n = 0; n < 200; ++n) {
+      SurfacePoint sp;
+      sp.position = lmtest::random_in_box(rng, {-0.8, -0.8, 0}, {0.8, 0.8, 0});
+      sp.geometric_normal = sp.shading_normal = {0, 0, 1};
+      sp.error_scale = 3.0;
+      std::vector<LatticeCoord> set;
+      InterpolationOptions options;
+      options.weight = PsiWeight::Smooth;
+      options.survivors = &set;
+      ASSERT_GT(mesh.interpolate(sp, {0, 0, 1}, *tracer, means, options).m, 1u);
+      for (size_t c = 0; c < mesh.columns(); ++c) {
+        double sum = 0.0, total = 0.0, lo = 1e9, hi = -1e9;
+        for (const LatticeCoord& k : set) {
+          const double w = smooth_psi_weight(length_squared(mesh.lattice().point(k) - sp.position), r2);
+          const double v = mesh.value(mesh.points().find(k), c);
+          sum += w * v;
+          total += w;
+          lo = std::min(lo, v);
+          hi = std::max(hi, v);
+        }
+        ASSERT_NEAR(means[c], sum / total, 1e-12 * mesh.value_scale(c)) << coding.name << " " << c;
+        mixed += hi > lo;
+      }
+    }
+    EXPECT_GT(mixed, 100) << coding.name;  // most sets hold several levels
+  }
+}
+
 // Issue 16's "light inside the opaque umbra": on the paper scene at h 0.3, the floor point seen
 // by pixel (308, 353) lies 0.25 inside RRTA's umbra of the opaque ball, within r = 0.45 of its
 // edge. Psi's set there has 3 points (the rest lie below the floor or inside the ball), one of

@@ -134,6 +134,9 @@ TEST_F(TinyBench, TheErrorReferenceIsTheRrtaRender) {
   job.method = RenderMethod::Lmm;
   job.light_mesh.step = lmm.step;
   job.light_mesh.radius_factor = lmm.kl;
+  // Method `lmm` is Psi with the paper's mean, whatever the renderer's default weight.
+  ASSERT_EQ(lmm.method, "lmm");
+  job.light_mesh.weight = PsiWeight::Mean;
   const ImageComparison e = compare_images(run_render_job(scene, job).image, reference);
   EXPECT_GT(lmm.rmse, 0.0);
   EXPECT_NEAR(lmm.rmse, e.rmse, 1e-6 * e.rmse);

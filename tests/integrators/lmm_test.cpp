@@ -349,13 +349,17 @@ Scene translated(Scene scene, const Vec3& offset) {
 // scene (its origin is fixed in world space), so the translated mesh samples the scene at
 // shifted points: the images differ, but LMM's error against RRTA of the same scene stays at
 // the untranslated level. At 1e4 float positions are exact to 1e-3 (h / 150), a tight check;
-// at 1e6 to 0.06, so only the order of the error there.
+// at 1e6 to 0.06, so only the order of the error there. With the paper's mean, whose errors the
+// bounds below were measured with (the smooth weight's error at 1e6 is 5x its error at the
+// origin, 0.116 against 0.023; the test is about the keys, not the weight).
 TEST(LightMeshKeys, DistantSceneRendersWithTheErrorOfTheSceneAtTheOrigin) {
   const Scene scene = test::paper_scene(1.0, 96, 72);
-  const double error = rmse(render(scene, "lmm", 0.15).image, render(scene, "rrta", 0.15).image);
+  const PsiWeight mean = PsiWeight::Mean;
+  const double error =
+      rmse(render(scene, "lmm", 0.15, 1.5, {}, mean).image, render(scene, "rrta", 0.15).image);
   for (double distance : {1e4, 1e6}) {
     const Scene far = translated(scene, Vec3{distance, -0.5 * distance, 0.25 * distance});
-    const Rendered lmm = render(far, "lmm", 0.15);
+    const Rendered lmm = render(far, "lmm", 0.15, 1.5, {}, mean);
     const double far_error = rmse(lmm.image, render(far, "rrta", 0.15).image);
     if (distance == 1e4) {
       EXPECT_LT(lmm.counters.lattice_fallbacks, lmm.counters.shading_points / 100);

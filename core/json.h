@@ -155,8 +155,10 @@ class JsonObjectReader {
 // it is interpreted. The value is JSON, or a string when it does not parse as JSON. Path parts
 // index arrays when the container is an array; missing object keys are created (with objects for
 // the intermediate parts). Values and errors carry the location "<-D path=value>:1:col", columns
-// counting within "path=value". A malformed assignment throws UsageError; a path that cannot be
-// followed (index out of range, a scalar in the way) throws SceneError.
+// counting within "path=value". "path+=value" appends the value to the array at path (a missing
+// object key becomes a one-element array), e.g. -D 'shapes+={"type":"sphere",...}'. A malformed
+// assignment throws UsageError; a path that cannot be followed (index out of range, a scalar in
+// the way, an append to a non-array) throws SceneError.
 void apply_json_override(JsonValue& root, std::string_view assignment);
 
 }  // namespace lmm

@@ -185,8 +185,13 @@ void apply_json_override(JsonValue& root, std::string_view assignment) {
   if (eq == std::string_view::npos || eq == 0)
     throw UsageError("-D expects path=value (e.g. -D camera.fov=30), found '" +
                      std::string(assignment) + "'");
-  const std::string_view path = assignment.substr(0, eq);
+  // "path+=value" appends value to the array at path (an absent key becomes a new array).
+  const bool append = assignment[eq - 1] == '+';
+  const std::string_view path = assignment.substr(0, append ? eq - 1 : eq);
   const std::string_view value_text = assignment.substr(eq + 1);
+  if (path.empty())
+    throw UsageError("-D expects path+=value (e.g. -D 'shapes+={...}'), found '" +
+                     std::string(assignment) + "'");
 
   std::string shown(assignment);
   if (shown.size() > 60) shown = shown.substr(0, 57) + "...";
@@ -223,8 +228,25 @@ void apply_json_override(JsonValue& root, std::string_view assignment) {
     const Part& part = parts[i];
     const bool last = i + 1 == parts.size();
     const std::string container = walked.empty() ? "the scene" : quote_name(walked);
+    // The array that path+=value appends to (node's member or element `part`), or nullptr.
+    const auto append_to = [&](JsonValue* target) {
+      if (!target->is_array())
+        throw SceneError(part.where, "cannot append to '" + std::string(path) + "': it is " +
+                                         type_name(*target) + ", not an array");
+      target->append(std::move(value));
+    };
     if (node->is_object()) {
       JsonValue* child = node->find(part.name);
+      if (last && append) {
+        if (child) {
+          append_to(child);
+        } else {
+          JsonValue array = JsonValue::make_array(part.where);
+          array.append(std::move(value));
+          node->set(std::string(part.name), std::move(array), part.where);
+        }
+        return;
+      }
       if (last) {
         node->set(std::string(part.name), std::move(value), part.where);
         return;
@@ -242,6 +264,10 @@ void apply_json_override(JsonValue& root, std::string_view assignment) {
         throw SceneError(part.where, "index " + std::to_string(index) + " is out of range: " +
                                          container + " has " + std::to_string(node->size()) +
                                          (node->size() == 1 ? " element" : " elements"));
+      if (last && append) {
+        append_to(&node->items()[index]);
+        return;
+      }
       if (last) {
         node->items()[index] = std::move(value);
         return;

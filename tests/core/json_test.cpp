@@ -311,5 +311,32 @@ TEST(JsonOverride, ErrorsNameTheOverride) {
   EXPECT_THROW(apply_json_override(v, "camera..fov=3"), UsageError);
 }
 
+// path+=value appends to an array (a light or a shape added from the command line), creates a
+// one-element array for a missing key, and refuses anything that is not an array.
+TEST(JsonOverride, AppendsToArrays) {
+  JsonValue v = parse_json(
+      R"({"shapes": [{"type": "sphere"}], "camera": {"fov": 40}, "lists": [[1]]})", "t.json");
+  apply_json_override(v, R"(shapes+={"type": "quad", "material": "floor"})");
+  apply_json_override(v, "lights+={\"position\": [0, 5, 0]}");
+  apply_json_override(v, "lists.0+=2");
+  const JsonValue& shapes = *v.find("shapes");
+  ASSERT_EQ(shapes.size(), 2u);
+  EXPECT_EQ(shapes.items()[0].find("type")->as_string(), "sphere");
+  EXPECT_EQ(shapes.items()[1].find("type")->as_string(), "quad");
+  EXPECT_EQ(shapes.items()[1].where().file,
+            R"(<-D shapes+={"type": "quad", "material": "floor"}>)");
+  ASSERT_TRUE(v.find("lights")->is_array());
+  EXPECT_EQ(v.find("lights")->size(), 1u);
+  EXPECT_EQ(v.find("lists")->items()[0].items()[1].as_number(), 2.0);
+  try {
+    apply_json_override(v, "camera.fov+=3");
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_EQ(e.message(), "cannot append to 'camera.fov': it is a number, not an array");
+  }
+  EXPECT_THROW(apply_json_override(v, "camera+=3"), SceneError);
+  EXPECT_THROW(apply_json_override(v, "+=3"), UsageError);
+}
+
 }  // namespace
 }  // namespace lmm

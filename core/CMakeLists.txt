@@ -10,6 +10,7 @@ set(CORE_SCENE_SOURCES
   json_value.cpp
   json_reader.cpp
   scene_loader.cpp
+  light_array.cpp
   transform.cpp
   shapes.cpp
   mesh_shapes.cpp

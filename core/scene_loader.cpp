@@ -6,6 +6,7 @@
 #include <optional>
 #include <sstream>
 
+#include "core/light_array.h"
 #include "core/mesh_io.h"
 #include "core/obj_scene.h"
 #include "core/shapes.h"
@@ -73,7 +74,8 @@ Enum optional_enum(const JsonObjectReader& reader, std::string_view key, Enum fa
 Vec3 scene_point(const JsonValue& value, std::string_view name) {
   const Vec3 p = json_vec3(value, name);
   if (!in_scene_range(p))
-    fail(value, quote_name(name) + " " + value.dump() + " is beyond the tracer's range (|x| <= 1e15)");
+    fail(value,
+         quote_name(name) + " " + value.dump() + " is beyond the tracer's range (|x| <= 1e15)");
   return p;
 }
 
@@ -161,22 +163,93 @@ Camera read_camera(const JsonValue& value) {
   return camera;
 }
 
-PointLight read_light(const JsonValue& value) {
-  const JsonObjectReader reader(value, "light", {"position", "intensity", "falloff"});
+Rgb read_intensity(const JsonObjectReader& reader, Rgb fallback) {
+  const JsonValue* intensity = reader.find("intensity");
+  if (!intensity) return fallback;
+  if (intensity->is_number())
+    return Rgb(checked_number(*intensity, "intensity", in_range(kMaxRadiant),
+                              range_rule(kMaxRadiant).c_str()));
+  if (intensity->is_array()) return bounded_rgb(*intensity, "intensity", kMaxRadiant);
+  fail(*intensity,
+       "expected a number or [r, g, b] for 'intensity', found " + intensity->describe());
+}
+
+// A direction of the array's plane: finite and not zero.
+Vec3 nonzero_vector(const JsonValue& value, std::string_view name) {
+  const Vec3 d = json_vec3(value, name);
+  if (!is_finite(d) || !(length(d) > 0.0) || !in_scene_range(d))
+    fail(value, quote_name(name) + " must be a finite, nonzero vector, found " + value.dump());
+  return d;
+}
+
+void read_light_array(const JsonObjectReader& reader, std::vector<PointLight>& lights) {
+  LightArray a;
+  const JsonValue& shape = reader.require("shape");
+  const std::string& shape_name = json_string(shape, "shape");
+  a.centre = scene_point(reader.require("centre"), "centre");
+  if (shape_name == "rectangle") {
+    if (reader.find("normal") || reader.find("radius"))
+      fail(reader.object(), "a rectangle light_array takes 'edges', not 'normal' or 'radius'");
+    const JsonValue& edges = reader.require("edges");
+    if (!edges.is_array() || edges.size() != 2)
+      fail(edges, "expected two edge vectors [[x, y, z], [x, y, z]] for 'edges', found " +
+                      edges.describe());
+    a.u = nonzero_vector(edges.items()[0], "edges[0]");
+    a.v = nonzero_vector(edges.items()[1], "edges[1]");
+    if (!(length(cross(a.u, a.v)) > 1e-9 * length(a.u) * length(a.v)))
+      fail(edges, "the two 'edges' " + edges.dump() + " are parallel: they span no rectangle");
+  } else if (shape_name == "disc") {
+    a.shape = LightArray::Shape::Disc;
+    if (reader.find("edges"))
+      fail(reader.object(), "a disc light_array takes 'normal' and 'radius', not 'edges'");
+    const Vec3 n = normalize(nonzero_vector(reader.require("normal"), "normal"));
+    const double radius =
+        checked_number(reader.require("radius"), "radius", kPositive, "must be > 0");
+    const Vec3 helper = std::abs(n.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+    a.u = normalize(cross(helper, n)) * radius;
+    a.v = cross(n, normalize(a.u)) * radius;
+  } else {
+    fail(shape, "unknown light_array shape '" + shape_name + "': expected 'rectangle' or 'disc'");
+  }
+  const JsonValue& count = reader.require("count");
+  if (!count.is_array() || count.size() != 2)
+    fail(count, "expected [n, m] for 'count', found " + count.describe());
+  for (size_t i = 0; i < 2; ++i) {
+    a.count[i] = json_int(count.items()[i], i == 0 ? "count[0]" : "count[1]");
+    if (a.count[i] < 1 || a.count[i] > kMaxLightArrayLights)
+      fail(count.items()[i], "'count' entries must be in [1, " +
+                                 std::to_string(kMaxLightArrayLights) + "], found " + count.dump());
+  }
+  if (int64_t(a.count[0]) * a.count[1] > kMaxLightArrayLights)
+    fail(count, "a light_array has at most " + std::to_string(kMaxLightArrayLights) +
+                    " lights, found " + count.dump());
+  a.total_intensity = read_intensity(reader, a.total_intensity);
+  a.falloff = optional_enum(reader, "falloff", a.falloff, kFalloffNames);
+  a.jitter = optional_number(reader, "jitter", 0.0, in_range(1.0), "must be in [0, 1]");
+  a.seed = uint64_t(optional_int(
+      reader, "seed", 0, [](int v) { return v >= 0; }, "must be >= 0"));
+  for (const PointLight& light : expand_light_array(a)) lights.push_back(light);
+}
+
+// One entry of "lights": a point light, or a light_array expanded to its point lights.
+void read_light(const JsonValue& value, std::vector<PointLight>& lights) {
+  const JsonValue* type = value.is_object() ? value.find("type") : nullptr;
+  const std::string type_name = type ? json_string(*type, "type") : "point";
+  if (type_name == "light_array") {
+    read_light_array(JsonObjectReader(value, "light_array",
+                                      {"type", "shape", "centre", "edges", "normal", "radius",
+                                       "count", "intensity", "falloff", "jitter", "seed"}),
+                     lights);
+    return;
+  }
+  if (type_name != "point")
+    fail(*type, "unknown light type '" + type_name + "': expected 'point' or 'light_array'");
+  const JsonObjectReader reader(value, "light", {"type", "position", "intensity", "falloff"});
   PointLight light;
   light.position = scene_point(reader.require("position"), "position");
-  if (const JsonValue* intensity = reader.find("intensity")) {
-    if (intensity->is_number())
-      light.intensity = Rgb(checked_number(*intensity, "intensity", in_range(kMaxRadiant),
-                                           range_rule(kMaxRadiant).c_str()));
-    else if (intensity->is_array())
-      light.intensity = bounded_rgb(*intensity, "intensity", kMaxRadiant);
-    else
-      fail(*intensity,
-           "expected a number or [r, g, b] for 'intensity', found " + intensity->describe());
-  }
+  light.intensity = read_intensity(reader, light.intensity);
   light.falloff = optional_enum(reader, "falloff", light.falloff, kFalloffNames);
-  return light;
+  lights.push_back(light);
 }
 
 Material read_material(const JsonMember& member) {
@@ -215,9 +288,9 @@ RenderSettings read_render(const JsonValue& value) {
 }
 
 LightMeshSettings read_light_mesh(const JsonValue& value, const std::string& base_dir) {
-  const JsonObjectReader reader(value, "light_mesh",
-                                {"step", "radius_factor", "cache", "lattice_points", "directions",
-                                 "weight"});
+  const JsonObjectReader reader(
+      value, "light_mesh",
+      {"step", "radius_factor", "cache", "lattice_points", "directions", "weight"});
   LightMeshSettings s;
   s.step = optional_number(reader, "step", s.step, kPositive, "must be > 0");
   s.radius_factor = optional_number(
@@ -282,7 +355,7 @@ Scene interpret_scene(const JsonValue& root, const std::string& file_name,
   scene.camera = read_camera(reader.require("camera"));
   if (const JsonValue* lights = reader.find("lights"))
     for (const JsonValue& light : json_array(*lights, "lights").items())
-      scene.lights.push_back(read_light(light));
+      read_light(light, scene.lights);
 
   ShapeContext context;
   context.base_dir = base_dir;

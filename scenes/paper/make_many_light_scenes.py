@@ -4,6 +4,7 @@ its one light replaced by an n x n grid of point lights over a 4 x 4 horizontal 
 (0, 10, 4), total intensity kept at 120 (an area light imitated by point lights)."""
 import json
 import os
+import re
 import sys
 
 here = os.path.dirname(os.path.abspath(__file__))
@@ -17,16 +18,15 @@ for n in sides:
     scene = dict(base)
     count = n * n
     scene["name"] = f"spheres_{count}_lights"
-    lights = []
-    for i in range(n):
-        for j in range(n):
-            x = -2.0 + 4.0 * (i + 0.5) / n
-            z = 2.0 + 4.0 * (j + 0.5) / n
-            lights.append({"position": [round(x, 6), 10, round(z, 6)],
-                           "intensity": 120.0 / count})
-    scene["lights"] = lights
+    # One light_array (docs/scene-format.md): the same lights, in the same order, as writing
+    # out the n x n points at x = -2 + 4 (i + 0.5) / n, z = 2 + 4 (j + 0.5) / n.
+    scene["lights"] = [{"type": "light_array", "shape": "rectangle", "centre": [0, 10, 4],
+                        "edges": [[4, 0, 0], [0, 0, 4]], "count": [n, n], "intensity": 120}]
     path = os.path.join(out_dir, f"spheres_{count}_lights.json")
+    text = json.dumps(scene, indent=1)
+    # Arrays of numbers on one line, as in spheres.json.
+    text = re.sub(r"\[\s*([-0-9.e,\s]+?)\s*\]",
+                  lambda m: "[" + ", ".join(v.strip() for v in m.group(1).split(",")) + "]", text)
     with open(path, "w") as f:
-        json.dump(scene, f, indent=1)
-        f.write("\n")
+        f.write(text + "\n")
     print("wrote", path)

@@ -1,6 +1,7 @@
 lmm_test(core_scene_tests SOURCES
   json_test.cpp
   scene_loader_test.cpp
+  light_array_test.cpp
   shapes_test.cpp
   instances_test.cpp
   mesh_loader_test.cpp

@@ -56,6 +56,9 @@ struct RenderArgs {
   int spp = 0;
   int threads = 0;
   std::string stats_json;
+  bool no_preview = false;
+  double exposure = 0.0;
+  std::string tonemap = "clamp";
   std::vector<std::string> defines;
   std::vector<std::string> aovs;
   bool no_progress = false;
@@ -177,7 +180,16 @@ void run_render(const RenderArgs& args) {
   // Everything that can fail after the render is checked before it: a long render must not end
   // in "cannot write".
   const std::string output = args.output.empty() ? default_output(scene) : args.output;
-  const std::string preview = preview_path_for(output);
+  // The format by extension (an unknown one is refused here, not after the render); a .png or
+  // .jpg output is the preview itself, beside any other a PNG preview unless --no-preview.
+  const ImageFormat format = image_format_for(output);
+  const bool output_is_preview = format == ImageFormat::Png || format == ImageFormat::Jpeg;
+  const std::string preview = output_is_preview ? output
+                              : args.no_preview ? std::string()
+                                                : preview_path_for(output);
+  PreviewOptions preview_options;
+  preview_options.exposure_ev = args.exposure;
+  preview_options.tonemap = *kTonemapNames.find(args.tonemap);
   for (const std::string& file : {output, preview, args.stats_json})
     if (!file.empty()) check_writable(file);
   std::optional<Image> reference;
@@ -210,12 +222,14 @@ void run_render(const RenderArgs& args) {
 
   timer.reset();
   result.metadata.set("parse_s", parse_s);
-  write_exr(output, result.image, result.metadata);
-  write_png_preview(preview, result.image);
+  if (format == ImageFormat::Exr) write_exr(output, result.image, result.metadata);
+  if (format == ImageFormat::Hdr || format == ImageFormat::Tiff)
+    write_float_image(output, result.image, format, result.metadata);
+  if (!preview.empty()) write_preview(preview, result.image, preview_options);
   phases.set("write_s", timer.seconds());
   phases.set("total_s", total_timer.seconds());
   stats.set("output", output);
-  stats.set("preview", preview);
+  if (!preview.empty()) stats.set("preview", preview);
 
   if (!args.stats_json.empty()) stats.write_json(args.stats_json);
   if (!args.quiet) std::printf("%s", stats.summary().c_str());
@@ -226,11 +240,23 @@ void run_render(const RenderArgs& args) {
 CLI::App* add_render_command(CLI::App& root) {
   auto args = std::make_shared<RenderArgs>();
   CLI::App* cmd = root.add_subcommand(
-      "render", "Render a scene (.json scene file or an .obj model) to an EXR and a PNG preview");
+      "render",
+      "Render a scene (.json scene file or an .obj model) to an EXR (or HDR, TIFF, PNG, JPEG) "
+      "and a PNG preview");
   cmd->add_option("scene", args->scene_path, "Scene file (.json) or OBJ model (.obj)")->required();
   cmd->add_option("-o,--output", args->output,
-                  "Output EXR path; the PNG preview is written beside it "
-                  "(default: out/<scene>_<method>.exr)");
+                  "Output image; the format by extension: .exr (float, AOVs, metadata), .hdr or "
+                  ".tif (float RGB), .png or .jpg (the tone-mapped preview alone). Beside an "
+                  ".exr/.hdr/.tif a PNG preview is written (default: out/<scene>_<method>.exr)");
+  cmd->add_flag("--no-preview", args->no_preview, "Write no PNG preview beside the output");
+  cmd->add_option("--exposure", args->exposure,
+                  "Preview exposure in stops: radiance times 2^EV before tone mapping (default 0)")
+      ->type_name("EV")
+      ->check(CLI::Range(-64.0, 64.0));
+  cmd->add_option("--tonemap", args->tonemap,
+                  "Preview tone mapping: clamp (to [0, 1], the default) or filmic (an ACES-like "
+                  "curve that rolls highlights off towards white)")
+      ->check(CLI::IsMember({"clamp", "filmic"}));
   // Defaults are the scene's "integrator" block's (docs/scene-format.md), so none is shown here.
   cmd->add_option("--method", args->method,
                   "Rendering method: rrta (Whitted ray tracing, the default) or lmm (light meshes "
@@ -264,9 +290,8 @@ CLI::App* add_render_command(CLI::App& root) {
   cmd->add_option("--aov", args->aovs, "Extra EXR channels: depth, normal, shadow_rays")
       ->delimiter(',');
   cmd->add_option("--step", args->step, "Light-mesh lattice step h (LMM; default 0.15)");
-  cmd->add_option(
-      "--radius-factor", args->radius_factor,
-      "Interpolation radius factor kl, r = kl*h (LMM; in [sqrt(3)/2, 8], default 1.5)");
+  cmd->add_option("--radius-factor", args->radius_factor,
+                  "Interpolation radius factor kl, r = kl*h (LMM; in [sqrt(3)/2, 8], default 1.5)");
   cmd->add_option("--psi-weight", args->psi_weight,
                   "LMM: average the interpolation set's values weighted by a kernel that falls "
                   "smoothly to 0 at the radius (smooth, the default: penumbrae without steps) or "

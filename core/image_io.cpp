@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <limits>
 #include <system_error>
@@ -196,16 +197,79 @@ std::uint8_t linear_to_srgb8(float linear) {
   return static_cast<std::uint8_t>(std::lround(encoded * 255.0));
 }
 
-void write_png_preview(const fs::path& path, const Image& image) {
+float tonemapped(float linear, const PreviewOptions& options) {
+  if (!(linear > 0.0f)) return 0.0f;
+  const double x = double(linear) * std::exp2(options.exposure_ev);
+  if (options.tonemap == Tonemap::Clamp) return float(std::min(x, 1.0));
+  // Narkowicz 2015, "ACES Filmic Tone Mapping Curve".
+  const double y = (x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14);
+  return float(std::clamp(y, 0.0, 1.0));
+}
+
+namespace {
+
+void write_8bit(const fs::path& path, const Image& image, const PreviewOptions& options,
+                bool jpeg) {
   check_writable_image(path, image);
   std::span<const float> src = image.beauty().data();
   std::vector<std::uint8_t> pixels(src.size());
-  std::transform(src.begin(), src.end(), pixels.begin(), linear_to_srgb8);
+  std::transform(src.begin(), src.end(), pixels.begin(),
+                 [&](float v) { return linear_to_srgb8(tonemapped(v, options)); });
 
   OIIO::ImageSpec spec(image.width(), image.height(), 3, OIIO::TypeDesc::UINT8);
   spec.attribute("oiio:ColorSpace", "sRGB");  // Makes the PNG writer tag the file as sRGB.
   spec.attribute("Software", "lmm");
-  write_pixels_atomically(path, "png", spec, OIIO::TypeDesc::UINT8, pixels.data());
+  if (jpeg) spec.attribute("CompressionQuality", 95);
+  write_pixels_atomically(path, jpeg ? "jpeg" : "png", spec, OIIO::TypeDesc::UINT8, pixels.data());
+}
+
+}  // namespace
+
+void write_preview(const fs::path& path, const Image& image, const PreviewOptions& options) {
+  const ImageFormat format = image_format_for(path);
+  if (format != ImageFormat::Png && format != ImageFormat::Jpeg)
+    throw UsageError(fmt::format("a preview is a .png or .jpg, not '{}'", path.string()));
+  write_8bit(path, image, options, format == ImageFormat::Jpeg);
+}
+
+void write_png_preview(const fs::path& path, const Image& image) {
+  write_8bit(path, image, {}, false);
+}
+
+ImageFormat image_format_for(const fs::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
+  if (ext == ".exr") return ImageFormat::Exr;
+  if (ext == ".png") return ImageFormat::Png;
+  if (ext == ".jpg" || ext == ".jpeg") return ImageFormat::Jpeg;
+  if (ext == ".hdr") return ImageFormat::Hdr;
+  if (ext == ".tif" || ext == ".tiff") return ImageFormat::Tiff;
+  throw UsageError(fmt::format(
+      "cannot write '{}': unknown image format '{}' (expected .exr, .png, .jpg, .hdr or .tif)",
+      path.string(), ext.empty() ? std::string("no extension") : ext));
+}
+
+void write_float_image(const fs::path& path, const Image& image, ImageFormat format,
+                       const ImageMetadata& metadata) {
+  check_writable_image(path, image);
+  if (format != ImageFormat::Hdr && format != ImageFormat::Tiff)
+    throw UsageError(
+        fmt::format("'{}': only .hdr and .tif are written as float RGB", path.string()));
+  OIIO::ImageSpec spec(image.width(), image.height(), 3, OIIO::TypeDesc::FLOAT);
+  spec.attribute("Software", "lmm");
+  for (const auto& [key, value] : metadata.entries()) {
+    const std::string name = std::string(kMetadataPrefix) + key;
+    if (const auto* text = std::get_if<std::string>(&value))
+      spec.attribute(name, *text);
+    else if (const auto* number = std::get_if<double>(&value))
+      spec.attribute(name, float(*number));
+    else
+      spec.attribute(name, std::to_string(std::get<std::int64_t>(value)));
+  }
+  std::span<const float> src = image.beauty().data();
+  write_pixels_atomically(path, format == ImageFormat::Hdr ? "hdr" : "tiff", spec,
+                          OIIO::TypeDesc::FLOAT, src.data());
 }
 
 std::string preview_path_for(const fs::path& exr_path) {

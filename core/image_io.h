@@ -1,5 +1,6 @@
 #pragma once
-// Image files: lossless 32-bit float OpenEXR for results, an 8-bit sRGB PNG for a quick look.
+// Image files: lossless 32-bit float OpenEXR for results (or float HDR/TIFF of the beauty), an
+// 8-bit sRGB PNG or JPEG preview for a quick look.
 //
 // EXR channel layout follows OpenEXR's layer convention: the beauty is the unprefixed R, G, B
 // channels and each AOV plane P with channel suffixes S is stored as "P.S" (depth.Z, normal.X,
@@ -17,6 +18,7 @@
 #include <variant>
 #include <vector>
 
+#include "core/enum_names.h"
 #include "core/image.h"
 
 namespace lmm {
@@ -71,9 +73,41 @@ inline constexpr std::string_view kMetadataPrefix = "lmm:";
 void write_exr(const std::filesystem::path& path, const Image& image,
                const ImageMetadata& metadata = {});
 
-// 8-bit RGB PNG of the beauty plane: each channel clamped to [0,1] (NaN -> 0) and encoded with
-// the sRGB transfer function. AOVs are not written.
+// How a preview maps linear radiance to the display: scaled by 2^exposure_ev, then clamped to
+// [0, 1] (clamp) or through a filmic curve (Narkowicz's fit of ACES's, which rolls off towards
+// white, so that a caustic at 100 times the lit floor keeps its shape instead of clipping).
+enum class Tonemap { Clamp, Filmic };
+inline constexpr EnumNames<Tonemap, 2> kTonemapNames{
+    "tone map", {{{Tonemap::Clamp, "clamp"}, {Tonemap::Filmic, "filmic"}}}};
+struct PreviewOptions {
+  double exposure_ev = 0.0;
+  Tonemap tonemap = Tonemap::Clamp;
+};
+
+// The display value in [0, 1] (still linear; NaN -> 0) of a linear radiance.
+float tonemapped(float linear, const PreviewOptions& options);
+
+// 8-bit RGB preview of the beauty plane, tone-mapped and encoded with the sRGB transfer
+// function: PNG, or JPEG (quality 95) for a .jpg/.jpeg path. AOVs are not written.
+void write_preview(const std::filesystem::path& path, const Image& image,
+                   const PreviewOptions& options = {});
+// A PNG with the default options (clamp, exposure 0), whatever the path's extension.
 void write_png_preview(const std::filesystem::path& path, const Image& image);
+
+// The file formats a render can be written as, picked by the output's extension.
+enum class ImageFormat {
+  Exr,   // 32-bit float, every AOV, the metadata (write_exr)
+  Png,   // 8-bit preview (write_preview)
+  Jpeg,  // 8-bit preview
+  Hdr,   // Radiance RGBE float beauty
+  Tiff   // 32-bit float beauty
+};
+// By extension, case-insensitive: .exr, .png, .jpg/.jpeg, .hdr, .tif/.tiff. Anything else is a
+// UsageError listing these.
+ImageFormat image_format_for(const std::filesystem::path& path);
+// The beauty plane as float RGB in an HDR or TIFF file (with the metadata as attributes).
+void write_float_image(const std::filesystem::path& path, const Image& image, ImageFormat format,
+                       const ImageMetadata& metadata = {});
 
 // The 8-bit sRGB code for a linear value, as write_png_preview stores it.
 std::uint8_t linear_to_srgb8(float linear);

@@ -73,6 +73,21 @@ else
 fi
 expect_error "compare --mask depth without a depth AOV" "has no depth AOV" -- "$LMM" compare out/lm.exr out/a.exr --mask depth
 
+# 3c. The output's format by extension: .png alone, .hdr/.tif float with a preview, --no-preview,
+# and an unknown extension refused before any rendering.
+mkdir -p fmt
+"$LMM" render "$scenes/paper/spheres.json" --res 40x30 -q -o fmt/only.png --tonemap filmic --exposure 1
+"$LMM" render "$scenes/paper/spheres.json" --res 40x30 -q -o fmt/f.hdr
+"$LMM" render "$scenes/paper/spheres.json" --res 40x30 -q -o fmt/f.tif --no-preview
+if [ -s fmt/only.png ] && [ ! -e fmt/only.exr ] && [ -s fmt/f.hdr ] && [ -s fmt/f.png ] &&
+   [ -s fmt/f.tif ] && [ ! -e fmt/f.tif.png ] && [ "$(ls fmt | grep -c '^f\.')" -eq 3 ] &&
+   oiiotool --info fmt/f.tif | grep -q "float"; then
+  ok "-o picks the format by extension; --no-preview"
+else
+  fail "-o by extension: $(ls fmt)"
+fi
+expect_error "unknown output format" "unknown image format '.bmp'" -- "$LMM" render "$scenes/paper/spheres.json" -q -o fmt/x.bmp
+
 # 4. -D overrides a scene value by its dotted path.
 "$LMM" render "$scenes/paper/spheres.json" -o out/d.exr -q -D 'camera.resolution=[40,30]'
 if oiiotool --info out/d.exr 2>/dev/null | grep -q "40 x   30\|40 x 30"; then

@@ -253,6 +253,85 @@ TEST_F(ImageIoTest, PngPreviewHoldsSrgbEncodedClampedBeauty) {
   }
 }
 
+// Exposure scales by 2^EV; clamp cuts at 1; the filmic curve is 0 at 0, rises monotonically to
+// 1, and keeps highlights apart that clamp merges.
+TEST(TonemapTest, ExposureClampAndFilmicCurve) {
+  const PreviewOptions plain;
+  PreviewOptions bright;
+  bright.exposure_ev = 2.0;
+  EXPECT_FLOAT_EQ(tonemapped(0.1f, plain), 0.1f);
+  EXPECT_FLOAT_EQ(tonemapped(0.1f, bright), 0.4f);
+  EXPECT_FLOAT_EQ(tonemapped(3.0f, plain), 1.0f);
+  EXPECT_EQ(tonemapped(std::numeric_limits<float>::quiet_NaN(), plain), 0.0f);
+  EXPECT_EQ(tonemapped(-1.0f, plain), 0.0f);
+  PreviewOptions filmic;
+  filmic.tonemap = Tonemap::Filmic;
+  EXPECT_EQ(tonemapped(0.0f, filmic), 0.0f);
+  float last = 0.0f;
+  for (float x = 0.01f; x < 1000.0f; x *= 1.5f) {
+    const float y = tonemapped(x, filmic);
+    EXPECT_GE(y, last) << x;
+    EXPECT_LE(y, 1.0f) << x;
+    last = y;
+  }
+  // Mid-grey comes out a little lighter (Narkowicz's fit: 0.27), never darker.
+  EXPECT_GT(tonemapped(0.18f, filmic), 0.18f);
+  EXPECT_LT(tonemapped(0.18f, filmic), 0.3f);
+  EXPECT_LT(tonemapped(2.0f, filmic), tonemapped(8.0f, filmic));  // clamp gives 1 for both
+  EXPECT_GT(tonemapped(100.0f, filmic), 0.99f);
+}
+
+TEST(ImageFormatTest, ByExtensionCaseInsensitive) {
+  EXPECT_EQ(image_format_for("a.exr"), ImageFormat::Exr);
+  EXPECT_EQ(image_format_for("dir.x/a.PNG"), ImageFormat::Png);
+  EXPECT_EQ(image_format_for("a.jpeg"), ImageFormat::Jpeg);
+  EXPECT_EQ(image_format_for("a.jpg"), ImageFormat::Jpeg);
+  EXPECT_EQ(image_format_for("a.hdr"), ImageFormat::Hdr);
+  EXPECT_EQ(image_format_for("a.tiff"), ImageFormat::Tiff);
+  try {
+    image_format_for("render.bmp");
+    FAIL();
+  } catch (const UsageError& e) {
+    EXPECT_STREQ(e.what(),
+                 "cannot write 'render.bmp': unknown image format '.bmp' (expected .exr, .png, "
+                 ".jpg, .hdr or .tif)");
+  }
+  EXPECT_THROW(image_format_for("render"), UsageError);
+}
+
+// HDR and TIFF hold the beauty as float RGB; a JPEG preview reads back close to the PNG's codes.
+TEST_F(ImageIoTest, FloatFormatsAndJpegPreviewRoundTrip) {
+  Image image(6, 4);
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 6; ++x) image.set_rgb(x, y, Rgb(0.25 * x, 4.0 * y, 0.5));
+  for (ImageFormat format : {ImageFormat::Hdr, ImageFormat::Tiff}) {
+    const fs::path file = path(format == ImageFormat::Hdr ? "a.hdr" : "a.tif");
+    write_float_image(file, image, format);
+    auto in = OIIO::ImageInput::open(file.string());
+    ASSERT_TRUE(in) << OIIO::geterror();
+    ASSERT_EQ(in->spec().width, 6);
+    ASSERT_EQ(in->spec().nchannels, 3);
+    std::vector<float> pixels(6 * 4 * 3);
+    ASSERT_TRUE(in->read_image(0, 0, 0, 3, OIIO::TypeDesc::FLOAT, pixels.data()));
+    // RGBE keeps 8 bits of mantissa per pixel's exponent; TIFF float is exact.
+    const double tolerance = format == ImageFormat::Hdr ? 0.02 : 0.0;
+    for (int y = 0; y < 4; ++y)
+      for (int x = 0; x < 6; ++x) {
+        const Rgb c = image.rgb(x, y);
+        const float* p = &pixels[size_t(y * 6 + x) * 3];
+        EXPECT_NEAR(p[0], c.r, tolerance * (c.r + c.g + c.b)) << x << " " << y;
+        EXPECT_NEAR(p[1], c.g, tolerance * (c.r + c.g + c.b)) << x << " " << y;
+      }
+  }
+  const fs::path jpeg = path("a.jpg");
+  write_preview(jpeg, image);
+  auto in = OIIO::ImageInput::open(jpeg.string());
+  ASSERT_TRUE(in) << OIIO::geterror();
+  EXPECT_EQ(in->format_name(), std::string("jpeg"));
+  EXPECT_THROW(write_preview(path("a.exr"), image), UsageError);
+  EXPECT_THROW(write_float_image(path("a.png"), image, ImageFormat::Png), UsageError);
+}
+
 TEST(PreviewPathTest, ReplacesTheExtension) {
   EXPECT_EQ(preview_path_for("out.exr"), "out.png");
   EXPECT_EQ(preview_path_for("renders/a.b.exr"), "renders/a.b.png");

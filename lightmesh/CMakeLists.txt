@@ -6,6 +6,7 @@ add_library(lmm_lightmesh STATIC
   sole_surfaces.cpp
   convex_meshes.cpp
   needed_points.cpp
+  needed_points_search.cpp
   sparse_lattice.cpp
   value_source.cpp
   light_mesh.cpp

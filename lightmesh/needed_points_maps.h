@@ -1,6 +1,6 @@
 #pragma once
-// Internal to the needed-point search (needed_points.cpp): the per-work-item map of the points
-// found so far, and the window of restricting-set bricks over one primitive's box.
+// Internal to the needed-point search (needed_points_search.h): the per-work-item map of the
+// points found so far, and the window of restricting-set bricks over one primitive's box.
 
 #include <algorithm>
 #include <cstdint>

@@ -45,6 +45,7 @@ struct RenderArgs {
   std::optional<std::string> caustic_weight;
   std::optional<int> max_crossings;
   std::optional<int> path_grid;
+  std::optional<int> max_path_seeds;
   bool wavefront_spheres = false;
   std::optional<std::string> lmm_directions;
   std::optional<std::string> lattice_points;
@@ -80,6 +81,7 @@ std::vector<std::string> overrides_from(const RenderArgs& args) {
   text("integrator.caustic_weight", args.caustic_weight);
   number("integrator.light_paths.max_crossings", args.max_crossings);
   number("integrator.light_paths.path_grid", args.path_grid);
+  number("integrator.light_paths.max_seeds", args.max_path_seeds);
   if (args.wavefront_spheres) overrides.push_back("integrator.light_paths.exact_spheres=false");
   number("integrator.light_mesh.step", args.step);
   number("integrator.light_mesh.radius_factor", args.radius_factor);
@@ -245,6 +247,10 @@ CLI::App* add_render_command(CLI::App& root) {
   cmd->add_option("--path-grid", args->path_grid,
                   "Refracted mode: emission directions per side of each light's wavefront onto "
                   "a refracting mesh (2-4096, default 128)");
+  cmd->add_option("--max-path-seeds", args->max_path_seeds,
+                  "Refracted mode: Newton seeds (ray tubes holding the point) one query through "
+                  "one refracting mesh may try before it is cut short (0-1000000; default 0: 16 "
+                  "per --path-grid side)");
   cmd->add_flag("--wavefront-spheres", args->wavefront_spheres,
                 "Refracted mode: find paths through analytic spheres with the general wavefront "
                 "solver instead of the exact one (for comparisons)");

@@ -83,6 +83,9 @@ struct RefractedPathSettings {
   int max_crossings = 4;      // refracting surfaces one path may cross, in [1, 64]
   int path_grid = 128;        // emission directions per side of a light's wavefront, [2, 4096]
   bool exact_spheres = true;  // analytic spheres by the exact solver (else by the wavefront)
+  // Newton seeds per (point, light, refractor) query, [0, 1e6]; 0: 16 per grid side
+  // (LightPathOptions::max_seeds_per_query).
+  int max_seeds = 0;
 };
 
 struct IntegratorSettings {

@@ -239,7 +239,7 @@ LightMeshSettings read_light_mesh(const JsonValue& value, const std::string& bas
 
 RefractedPathSettings read_light_paths(const JsonValue& value) {
   const JsonObjectReader reader(value, "light_paths",
-                                {"max_crossings", "path_grid", "exact_spheres"});
+                                {"max_crossings", "path_grid", "exact_spheres", "max_seeds"});
   RefractedPathSettings s;
   s.max_crossings = optional_int(
       reader, "max_crossings", s.max_crossings, [](int v) { return v >= 1 && v <= 64; },
@@ -247,6 +247,9 @@ RefractedPathSettings read_light_paths(const JsonValue& value) {
   s.path_grid = optional_int(
       reader, "path_grid", s.path_grid, [](int v) { return v >= 2 && v <= 4096; },
       "must be in [2, 4096]");
+  s.max_seeds = optional_int(
+      reader, "max_seeds", s.max_seeds, [](int v) { return v >= 0 && v <= 1000000; },
+      "must be in [0, 1000000]");
   if (const JsonValue* exact = reader.find("exact_spheres"))
     s.exact_spheres = json_bool(*exact, "exact_spheres");
   return s;

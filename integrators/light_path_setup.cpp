@@ -1,5 +1,7 @@
 #include "integrators/light_path_setup.h"
 
+#include <string>
+
 #include "integrators/resource_limits.h"
 
 namespace lmm {
@@ -9,6 +11,7 @@ LightPathOptions light_path_options(const RefractedPathSettings& settings) {
   options.max_crossings = settings.max_crossings;
   options.wavefront_resolution = settings.path_grid;
   options.exact_spheres = settings.exact_spheres;
+  options.max_seeds_per_query = settings.max_seeds;
   return options;
 }
 
@@ -32,6 +35,7 @@ std::unique_ptr<LightPathFinder> prepare_light_paths(const Scene& scene, const R
   section.set("max_crossings", o.max_crossings);
   section.set("exact_spheres", o.exact_spheres);
   section.set("wavefront_resolution", o.wavefront_resolution);
+  section.set("max_seeds_per_query", finder->seed_budget());
   section.set("wavefronts", finder->wavefront_count());
   section.set("wavefront_rays", finder->wavefront_rays());
   section.set("wavefront_bytes", finder->wavefront_bytes());
@@ -56,6 +60,8 @@ void record_light_path_counters(const LightPathCounters& c, Stats& section) {
   section.set("tube_nodes", c.tube_nodes);
   section.set("tube_tests", c.tube_tests);
   section.set("tube_candidates", c.tube_candidates);
+  section.set("most_seeds_per_query", c.most_seeds_per_query);
+  section.set("truncated_queries", c.truncated_queries);
   section.set("duplicates", c.duplicates);
   section.set("newton_solves", c.newton_solves);
   section.set("newton_iterations", c.newton_iterations);
@@ -73,6 +79,27 @@ void record_light_path_counters(const LightPathCounters& c, Stats& section) {
   section.set("blocked_rate", candidates ? double(blocked) / double(candidates) : 0.0);
   section.set("solver_failure_rate",
               candidates ? double(failed - blocked) / double(candidates) : 0.0);
+}
+
+uint64_t truncated_path_queries(const Stats& stats) {
+  const Stats* paths = stats.find_section("light_paths");
+  if (!paths) return 0;
+  uint64_t truncated = 0;
+  for (const char* phase : {"lattice", "shading"})
+    if (const Stats* section = paths->find_section(phase))
+      if (section->contains("truncated_queries"))
+        truncated += uint64_t(section->number("truncated_queries"));
+  return truncated;
+}
+
+void warn_truncated_path_queries(uint64_t truncated, int max_seeds, const WarningSink& sink) {
+  if (truncated == 0) return;
+  warn(sink, std::to_string(truncated) +
+                 " refracted light-path queries were cut short at --max-path-seeds " +
+                 std::to_string(max_seeds) +
+                 " (Newton seeds per point, light and refractor): a refracting mesh puts more ray "
+                 "tubes than that over one point (a soup of tiny facets?), and the light through "
+                 "the rest is missing there (stats: light_paths.*.truncated_queries)");
 }
 
 }  // namespace lmm

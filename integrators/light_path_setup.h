@@ -26,6 +26,14 @@ std::unique_ptr<LightPathFinder> prepare_light_paths(const Scene& scene, const R
 // The counters of a search (paths per query, solver work, failures by reason) into `section`.
 void record_light_path_counters(const LightPathCounters& counters, Stats& section);
 
+// The refracted-path queries of a render cut at the seed budget (LightPathOptions::
+// max_seeds_per_query), in LMM's lattice preprocessing and at shading points, as `stats` holds
+// them (record_light_path_counters' "truncated_queries").
+uint64_t truncated_path_queries(const Stats& stats);
+
+// One warning for all of them: the light through the tubes left unseeded is missing there.
+void warn_truncated_path_queries(uint64_t truncated, int max_seeds, const WarningSink& warn);
+
 // Irradiance weight of one path in formula (3) relative to Q' at the path's length and arrival
 // direction: the product of kt (paper), times the focusing gain (physical).
 inline double path_weight(const LightPath& path, CausticWeight weight) {

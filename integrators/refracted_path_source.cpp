@@ -13,6 +13,7 @@ std::string RefractedPathSource::mode() const {
          "/grid=" + std::to_string(o.wavefront_resolution) +
          "/exact_spheres=" + std::to_string(int(o.exact_spheres)) +
          "/max_gain=" + std::to_string(o.max_focusing_gain) +
+         "/max_seeds=" + std::to_string(paths_.seed_budget()) +
          (arrival_directions_ ? "/directions=arrival" : "/directions=straight") +
          "/cell_samples=" + std::to_string(kCellSamples);
 }

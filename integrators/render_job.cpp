@@ -84,6 +84,9 @@ RenderJobResult run_render_job(const Scene& scene, const IntegratorSettings& set
   Stats& shading = stats.section("shading");
   shading.set("points", c.shading_points);
   integrator->record_shading(c, shading);
+  warn_truncated_path_queries(truncated_path_queries(stats),
+                              seed_budget_of(light_path_options(settings.paths)),
+                              options.warn);
   return out;
 }
 

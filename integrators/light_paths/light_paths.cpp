@@ -40,6 +40,8 @@ void LightPathCounters::add(const LightPathCounters& o) {
   singular_paths += o.singular_paths;
   culled_refractors += o.culled_refractors;
   tube_candidates += o.tube_candidates;
+  most_seeds_per_query = std::max(most_seeds_per_query, o.most_seeds_per_query);
+  truncated_queries += o.truncated_queries;
   tube_nodes += o.tube_nodes;
   tube_tests += o.tube_tests;
   newton_solves += o.newton_solves;
@@ -51,10 +53,11 @@ void LightPathCounters::add(const LightPathCounters& o) {
 
 struct LightPathFinder::Impl {
   Impl(const Scene& s, const RayTracer& t, const LightPathOptions& o)
-      : scene(s), options(o), tracer(s, t, o.max_crossings) {}
+      : scene(s), options(o), seed_budget(seed_budget_of(o)), tracer(s, t, o.max_crossings) {}
 
   const Scene& scene;
   LightPathOptions options;
+  int seed_budget;
   RefractiveTracer tracer;
   std::vector<Refractor> refractors;
   Vec3 union_centre;
@@ -220,8 +223,9 @@ void LightPathFinder::Impl::wavefront_paths(size_t light, uint32_t index, const 
   thread_local std::vector<TubeSeed> seeds;
   seeds.clear();
   const Wavefront& wavefront = *wavefronts[light][index];
-  wavefront.seeds(x, seeds, counters);
+  if (!wavefront.seeds(x, size_t(seed_budget), seeds, counters)) ++counters.truncated_queries;
   counters.tube_candidates += seeds.size();
+  counters.most_seeds_per_query = std::max<uint64_t>(counters.most_seeds_per_query, seeds.size());
   const size_t first_new = out.size();
   for (const TubeSeed& seed : seeds) {
     LightPath p;
@@ -251,6 +255,9 @@ LightPathFinder::LightPathFinder(const Scene& scene, const RayTracer& tracer,
                      std::to_string(options.wavefront_resolution));
   if (!(options.max_focusing_gain >= 1.0))
     throw UsageError("max focusing gain must be at least 1");
+  if (options.max_seeds_per_query < 0)
+    throw UsageError("max seeds per query must be at least 0 (0: by the grid), got " +
+                     std::to_string(options.max_seeds_per_query));
   const Timer timer;
   Impl& m = *impl_;
   m.collect_refractors();
@@ -364,6 +371,7 @@ size_t LightPathFinder::wavefront_bytes() const {
 
 double LightPathFinder::build_seconds() const { return impl_->build_seconds; }
 const LightPathOptions& LightPathFinder::options() const { return impl_->options; }
+int LightPathFinder::seed_budget() const { return impl_->seed_budget; }
 
 std::vector<std::string> LightPathFinder::faceted_refractors() const {
   // Once per name: the instances of one faceted mesh are one warning, not one per placement.

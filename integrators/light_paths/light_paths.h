@@ -43,7 +43,21 @@ struct LightPathOptions {
   bool exact_spheres = true;      // analytic spheres by the exact solver (else by the wavefront)
   // The physical weight's focusing gain is capped here (a receiver on a caustic has F = inf).
   double max_focusing_gain = 1000.0;
+  // Newton seeds (tubes containing x, one solve each) per (x, light, refractor) query; 0:
+  // kSeedsPerGridSide * wavefront_resolution (seed_budget_of). Past this many the query stops
+  // seeding and counts as truncated (docs/refracted-paths.md has the measurements).
+  int max_seeds_per_query = 0;
 };
+
+// A receiver on a caustic of a smooth refractor lies in a line of tubes across the grid, O(n)
+// of an n x n wavefront (4n on the axis behind a UV ball, where its pole's fan focuses); a
+// hostile mesh (a non-manifold refracting soup of many tiny facets) can put O(n^2) tubes over
+// one point. A budget linear in n keeps the first and bounds the second.
+inline constexpr int kSeedsPerGridSide = 16;
+inline int seed_budget_of(const LightPathOptions& o) {
+  return o.max_seeds_per_query > 0 ? o.max_seeds_per_query
+                                   : kSeedsPerGridSide * o.wavefront_resolution;
+}
 
 enum class PathSolver : uint8_t { Straight, ExactSphere, Wavefront };
 
@@ -82,7 +96,7 @@ inline constexpr EnumNames<PathFailure, size_t(PathFailure::Count)> kPathFailure
       {PathFailure::NotConverged, "not_converged"}}}};
 inline std::string_view to_string(PathFailure failure) { return kPathFailureNames.name(failure); }
 
-// Work done, summed over threads (integers: deterministic).
+// Work done, summed over threads (most_seeds_per_query: the maximum). Integers: deterministic.
 struct LightPathCounters {
   uint64_t queries = 0;                 // (x, light) pairs
   std::array<uint64_t, 4> paths_histogram{};  // queries with 0, 1, 2, 3+ paths
@@ -92,6 +106,8 @@ struct LightPathCounters {
   uint64_t singular_paths = 0;
   uint64_t culled_refractors = 0;       // (query, refractor) pairs skipped by the deviation bound
   uint64_t tube_candidates = 0;         // tubes containing x (Newton seeds)
+  uint64_t most_seeds_per_query = 0;    // the largest seed count of one (x, light, refractor)
+  uint64_t truncated_queries = 0;       // (x, light, refractor) queries cut at max_seeds_per_query
   uint64_t tube_nodes = 0;              // tube-tree nodes whose bound was tested
   uint64_t tube_tests = 0;              // tube triangles tested for containing x
   uint64_t newton_solves = 0;
@@ -129,6 +145,7 @@ class LightPathFinder {
   size_t wavefront_bytes() const;
   double build_seconds() const;
   const LightPathOptions& options() const;
+  int seed_budget() const;  // seed_budget_of(options())
   // Meshes that refract facet by facet (no vertex normals): the caller warns about them.
   std::vector<std::string> faceted_refractors() const;
 

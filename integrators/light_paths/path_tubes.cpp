@@ -131,9 +131,10 @@ bool TubeTree::holds(const Tube& tube, const Vec3& x, std::vector<TubeSeed>& out
   return true;
 }
 
-void TubeTree::seeds(const Vec3& x, std::vector<TubeSeed>& out,
+bool TubeTree::seeds(const Vec3& x, size_t limit, std::vector<TubeSeed>& out,
                      LightPathCounters& counters) const {
-  if (nodes_.empty()) return;
+  if (out.size() >= limit) return false;
+  if (nodes_.empty()) return true;
   uint32_t stack[128];
   int top = 0;
   stack[top++] = 0;
@@ -150,13 +151,14 @@ void TubeTree::seeds(const Vec3& x, std::vector<TubeSeed>& out,
     if (node.count > 0) {
       for (uint32_t t = node.first; t < node.first + node.count; ++t) {
         ++counters.tube_tests;
-        holds(tubes_[t], x, out);
+        if (holds(tubes_[t], x, out) && out.size() >= limit) return false;
       }
       continue;
     }
     stack[top++] = node.first;
     stack[top++] = node.first + 1;
   }
+  return true;
 }
 
 size_t TubeTree::bytes() const {

@@ -46,8 +46,10 @@ class TubeTree {
   // scale: the scene size (tolerances are relative to it).
   TubeTree(uint32_t face, uint32_t k, std::vector<Tube> tubes, double scale);
 
-  // Appends a seed for every tube that holds x (linearised, with a small margin).
-  void seeds(const Vec3& x, std::vector<TubeSeed>& out, LightPathCounters& counters) const;
+  // Appends a seed for every tube that holds x (linearised, with a small margin), stopping the
+  // walk when `out` reaches `limit` seeds; returns false if it stopped there.
+  bool seeds(const Vec3& x, size_t limit, std::vector<TubeSeed>& out,
+             LightPathCounters& counters) const;
 
   size_t size() const { return tubes_.size(); }
   size_t bytes() const;

@@ -237,9 +237,15 @@ const Wavefront::SegmentRecord* Wavefront::segment(uint32_t face, int i, int j, 
   return &r;
 }
 
-void Wavefront::seeds(const Vec3& x, std::vector<TubeSeed>& out,
+bool Wavefront::seeds(const Vec3& x, size_t max_seeds, std::vector<TubeSeed>& out,
                       LightPathCounters& counters) const {
-  for (const TubeTree& tree : trees_) tree.seeds(x, out, counters);
+  // One seed past the budget tells a truncated query from one that had exactly max_seeds.
+  const size_t limit = out.size() + max_seeds + 1;
+  for (const TubeTree& tree : trees_)
+    if (!tree.seeds(x, limit, out, counters)) break;
+  if (out.size() < limit) return true;
+  out.pop_back();
+  return false;
 }
 
 bool Wavefront::evaluate(const Vec3& x, const TubeSeed& seed, const Vec3& f1, const Vec3& f2,

@@ -33,7 +33,10 @@ class Wavefront {
   Wavefront(const RefractiveTracer& tracer, const Vec3& light, const Refractor& refractor,
             uint32_t refractor_index, int resolution, bool skip_lone_sphere);
 
-  void seeds(const Vec3& x, std::vector<TubeSeed>& out, LightPathCounters& counters) const;
+  // Appends a seed for each tube holding x, at most max_seeds of them (in tree order, so the
+  // same ones for any thread count). False when more tubes hold x: the walk stopped there.
+  bool seeds(const Vec3& x, size_t max_seeds, std::vector<TubeSeed>& out,
+             LightPathCounters& counters) const;
 
   // Newton on the emission direction from `seed`. On success fills `path` (focusing capped at
   // max_gain) and returns true; otherwise counts the reason.

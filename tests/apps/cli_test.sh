@@ -182,6 +182,20 @@ fi
 expect_error "unknown caustic weight" "caustic weight 'bogus'" -- "$LMM" render "$scenes/paper/spheres.json" --shadows refracted --caustic-weight bogus -q
 expect_error "unknown shadow mode" "shadow mode 'bent'" -- "$LMM" render "$scenes/paper/spheres.json" --shadows bent -q
 expect_error "max crossings out of range" "max.crossings' must be in \\[1, 64\\]" -- "$LMM" render "$scenes/paper/spheres.json" --shadows refracted --max-crossings 0 -q
+expect_error "max path seeds out of range" "max.seeds' must be in \\[0, 1000000\\]" -- "$LMM" render "$scenes/paper/spheres.json" --shadows refracted --max-path-seeds -1 -q
+# A grid far beyond any memory is refused by its range before anything is estimated or traced.
+expect_error "path grid out of range" "path.grid' must be in \\[2, 4096\\], found 65536" -- "$LMM" render "$scenes/paper/spheres.json" --shadows refracted --path-grid 65536 -q
+# Queries cut at the seed budget: one warning on stderr for the whole render, and the count in
+# the stats.
+warned=$("$LMM" render "$scenes/paper/spheres.json" --shadows refracted --wavefront-spheres \
+           --path-grid 32 --max-path-seeds 1 --res 40x30 -o out/cut.exr --stats-json cut.json \
+           --no-progress 2>&1 >/dev/null)
+if [ $? -eq 0 ] && [ "$(printf '%s\n' "$warned" | grep -c "queries were cut short at --max-path-seeds 1 ")" -eq 1 ] &&
+   grep -Eq '"truncated_queries": [1-9]' cut.json; then
+  ok "queries cut at the seed budget are one warning on stderr and counted in the stats"
+else
+  fail "seed budget: $warned"
+fi
 expect_error "unknown lmm directions" "LMM directions 'sideways'" -- "$LMM" render "$scenes/paper/spheres.json" --method lmm --shadows refracted --lmm-directions sideways -q
 expect_error "unknown Psi weight" "Psi weight 'gaussian'" -- "$LMM" render "$scenes/paper/spheres.json" --method lmm --psi-weight gaussian -q
 # The smooth Psi weight: recorded in the summary, and a different image from the default mean.

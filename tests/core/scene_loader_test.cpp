@@ -292,7 +292,8 @@ TEST(SceneLoader, IntegratorBlockDescribesTheRender) {
   EXPECT_TRUE(plain.integrator.light_mesh.cache.empty());
   const Scene s = parse(scene_with(R"("integrator": {"method": "lmm", "shadows": "refracted",
       "caustic_weight": "physical",
-      "light_paths": {"max_crossings": 2, "path_grid": 64, "exact_spheres": false},
+      "light_paths": {"max_crossings": 2, "path_grid": 64, "exact_spheres": false,
+                      "max_seeds": 12},
       "light_mesh": {"step": 0.1, "radius_factor": 2, "cache": "cache/mesh.lmc",
                      "lattice_points": "view", "directions": "straight"}})"),
                         "/scenes");
@@ -303,6 +304,7 @@ TEST(SceneLoader, IntegratorBlockDescribesTheRender) {
   EXPECT_EQ(i.paths.max_crossings, 2);
   EXPECT_EQ(i.paths.path_grid, 64);
   EXPECT_FALSE(i.paths.exact_spheres);
+  EXPECT_EQ(i.paths.max_seeds, 12);
   EXPECT_EQ(i.light_mesh.step, 0.1);
   EXPECT_EQ(i.light_mesh.radius_factor, 2.0);
   EXPECT_EQ(i.light_mesh.cache, "/scenes/cache/mesh.lmc");  // relative to the scene file
@@ -338,6 +340,8 @@ TEST(SceneLoader, IntegratorBlockErrorsAreLocated) {
                "'max_crossings' must be in [1, 64], found 0", "0}");
   expect_error(scene_with(R"("integrator": {"light_paths": {"path_grid": 5000}})"),
                "'path_grid' must be in [2, 4096], found 5000", "5000}");
+  expect_error(scene_with(R"("integrator": {"light_paths": {"max_seeds": -1}})"),
+               "'max_seeds' must be in [0, 1000000], found -1", "-1}");
   expect_error(scene_with(R"("integrator": {"light_mesh": {"cache": ""}})"),
                "'cache' must name a file", "\"\"");
   // The block's old place, at the top level, says where it went.

@@ -17,6 +17,7 @@ lmm_test(integrators_tests SOURCES
        RefractedShadows.LmmConvergesToRrtaAsTheStepShrinks
        RefractedShadows.ArrivalDirectionsBringLmmCloserToRrta
        RefractedShadows.AFacetedRefractorIsReportedThroughTheWarningSink
+       RefractedShadows.QueriesCutAtTheSeedBudgetAreReportedOnce
        ViewLatticePoints.* Instancing.RendersAsTransformedCopies*
        LightMeshProperties.P1* LightMeshProperties.P2* LightMeshProperties.P3*
        Shading.PhongPowerInPlaceMatchesPow Shading.WeightedSumOverManyLightsEqualsTheSumOfOneLightTerms

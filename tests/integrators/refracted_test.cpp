@@ -12,6 +12,8 @@
 
 #include "core/shapes.h"
 #include "integrators/integrator.h"
+#include "integrators/light_path_setup.h"
+#include "integrators/refracted_path_source.h"
 #include "integrators/render_job.h"
 #include "integrators/shading.h"
 #include "test_scenes.h"
@@ -252,6 +254,66 @@ TEST(RefractedShadows, AFacetedRefractorIsReportedThroughTheWarningSink) {
     ASSERT_EQ(warnings.size(), 1u) << to_string(method);
     EXPECT_EQ(warnings[0], "mesh 'sphere' has no vertex normals: it refracts facet by facet");
   }
+}
+
+// Queries cut at the seed budget are counted per phase and reported once per render, with the
+// count: a budget of one seed cuts every query where two tubes of the faceted ball hold x.
+TEST(RefractedShadows, QueriesCutAtTheSeedBudgetAreReportedOnce) {
+  Scene scene = glass_ball_scene(1.5, 16);
+  scene.meshes.back().normals.clear();
+  scene.camera.width = 16;
+  scene.camera.height = 12;
+  IntegratorSettings settings = scene.integrator;
+  settings.shadows = ShadowMode::Refracted;
+  settings.paths.path_grid = 16;
+  settings.paths.max_seeds = 1;
+  std::vector<std::string> warnings;
+  RenderJobOptions job;
+  job.warn = [&](const std::string& message) { warnings.push_back(message); };
+  for (const RenderMethod method : {RenderMethod::Rrta, RenderMethod::Lmm}) {
+    warnings.clear();
+    settings.method = method;
+    const RenderJobResult result = run_render_job(scene, settings, job);
+    const uint64_t truncated = truncated_path_queries(result.stats);
+    ASSERT_GT(truncated, 0u) << to_string(method);
+    const Stats* paths = result.stats.find_section("light_paths");
+    ASSERT_NE(paths, nullptr);
+    const Stats* phase = paths->find_section(method == RenderMethod::Lmm ? "lattice" : "shading");
+    ASSERT_NE(phase, nullptr);
+    EXPECT_EQ(phase->number("most_seeds_per_query"), 1.0) << to_string(method);
+    ASSERT_EQ(warnings.size(), 2u) << to_string(method);  // the faceted mesh, then the cut
+    EXPECT_EQ(
+        warnings[1].find(std::to_string(truncated) +
+                         " refracted light-path queries were cut short at --max-path-seeds 1 "),
+        0u)
+        << warnings[1];
+  }
+}
+
+// The budget changes the values a lattice point gets, so a cache made under another one is stale.
+TEST(RefractedShadows, TheSeedBudgetIsInTheLightMeshCacheKey) {
+  const Scene scene = glass_ball_scene(1.5, 16);
+  const auto tracer = make_embree_tracer(scene);
+  LightPathOptions options;
+  options.wavefront_resolution = 16;
+  const LightPathFinder ample(scene, *tracer, options);
+  options.max_seeds_per_query = 7;
+  const LightPathFinder small(scene, *tracer, options), same(scene, *tracer, options);
+  auto mode = [&](const LightPathFinder& paths) {
+    return RefractedPathSource(scene, *tracer, paths, CausticWeight::Paper, 0.15, true).mode();
+  };
+  EXPECT_NE(mode(ample), mode(small));
+  EXPECT_EQ(mode(small), mode(same));
+}
+
+// The scene file's defaults (core) are the solver's (integrators), which core cannot include.
+TEST(RefractedShadows, TheSettingsDefaultsAreTheSolversDefaults) {
+  const LightPathOptions from_settings = light_path_options(RefractedPathSettings{});
+  const LightPathOptions solver;
+  EXPECT_EQ(from_settings.max_crossings, solver.max_crossings);
+  EXPECT_EQ(from_settings.wavefront_resolution, solver.wavefront_resolution);
+  EXPECT_EQ(from_settings.exact_spheres, solver.exact_spheres);
+  EXPECT_EQ(from_settings.max_seeds_per_query, solver.max_seeds_per_query);
 }
 
 }  // namespace lmm

@@ -6,6 +6,7 @@ lmm_test(light_path_tests SOURCES
   light_paths_test.cpp
   light_paths_cases_test.cpp
   light_paths_stiff_test.cpp
+  light_paths_budget_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/accel/test_scenes.cpp
   LIBS lmm_light_paths
   SLOW LightPathCases.* LightPathFinder.TessellatedSphereConvergesToExactSolver

@@ -14,7 +14,8 @@
 //   A query finds the tubes that contain x (linearised), seeds Newton's method on the 2-D
 //   emission direction from there (Jacobian by finite differences of the double-precision
 //   trace, a step halved until the residual drops), and reads the focusing factor F = dOmega/dA
-//   off the converged Jacobian.
+//   off the converged Jacobian. At most seed_budget_of(options) seeds per query: past them the
+//   query is cut and counted (LightPathCounters::truncated_queries).
 // - Culling: a refractor is searched only if the deviation that a path through it would need
 //   (from the light's cone onto it to the direction towards x) is within what max_crossings
 //   refractions at its eta can turn. A scene with no refracting surface runs no search at all.

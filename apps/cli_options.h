@@ -2,7 +2,6 @@
 // Flag parsing shared by the subcommands.
 
 #include <CLI/CLI.hpp>
-
 #include <string>
 
 #include "core/progress.h"
@@ -22,5 +21,13 @@ bool stderr_is_terminal();
 
 // Progress text to stderr, flushed at once.
 ProgressSink stderr_progress_sink();
+
+// lmm's version, as --version prints it and outputs record it.
+inline constexpr const char* kLmmVersion = "lmm 0.1.0";
+
+// The process's command line, kept by main() so that outputs can record how they were made:
+// the arguments joined by spaces, each quoted for a POSIX shell where it needs it.
+void remember_command_line(int argc, const char* const* argv);
+const std::string& command_line();
 
 }  // namespace lmm

@@ -5,6 +5,7 @@
 #include <exception>
 #include <new>
 
+#include "apps/cli_options.h"
 #include "apps/commands.h"
 #include "core/error.h"
 
@@ -13,7 +14,8 @@ int main(int argc, char** argv) {
       "lmm: Whitted ray tracing (RRTA) and the light meshes method (LMM) for scenes with "
       "semitransparent surfaces"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "lmm 0.1.0");
+  app.set_version_flag("--version", lmm::kLmmVersion);
+  lmm::remember_command_line(argc, argv);
   lmm::add_render_command(app);
   lmm::add_compare_command(app);
   lmm::add_generate_command(app);

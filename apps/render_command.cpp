@@ -224,6 +224,14 @@ void run_render(const RenderArgs& args) {
 
   timer.reset();
   result.metadata.set("parse_s", parse_s);
+  // How the image was made: the program, its command line and the overrides it applied (the
+  // flags as the -D assignments they stand for), one per line.
+  result.metadata.set("version", kLmmVersion);
+  result.metadata.set("command_line", command_line());
+  std::string overrides;
+  for (const std::string& o : load_options.overrides)
+    overrides += (overrides.empty() ? "" : "\n") + o;
+  result.metadata.set("overrides", overrides);
   if (format == ImageFormat::Exr) write_exr(output, result.image, result.metadata);
   if (format == ImageFormat::Hdr || format == ImageFormat::Tiff)
     write_float_image(output, result.image, format, result.metadata);

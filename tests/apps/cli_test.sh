@@ -86,6 +86,14 @@ if [ -s fmt/only.png ] && [ ! -e fmt/only.exr ] && [ -s fmt/f.hdr ] && [ -s fmt/
 else
   fail "-o by extension: $(ls fmt)"
 fi
+"$LMM" render "$scenes/paper/spheres.json" --res 40x30 -q -o fmt/meta.exr -D 'camera.fov=30' -D 'name=a b' --method lmm
+if oiiotool --info -v fmt/meta.exr | grep -q "lmm:command_line: .*-D camera.fov=30 -D 'name=a b' --method lmm" &&
+   oiiotool --info -v fmt/meta.exr | grep -q 'lmm:version: "lmm ' &&
+   oiiotool --info -v fmt/meta.exr | grep -A3 'lmm:overrides' | grep -q 'integrator.method="lmm"'; then
+  ok "the EXR records lmm's version, the command line (shell-quoted) and the overrides"
+else
+  fail "EXR provenance: $(oiiotool --info -v fmt/meta.exr | grep -E 'lmm:(command|version|overrides)' -A2)"
+fi
 expect_error "unknown output format" "unknown image format '.bmp'" -- "$LMM" render "$scenes/paper/spheres.json" -q -o fmt/x.bmp
 
 # 4. -D overrides a scene value by its dotted path.

@@ -294,14 +294,24 @@ TEST(RefractedLmm, DiffuseTermOfPathsFromSeveralDirectionsIsNDotTheMeanIrradianc
 
 }  // namespace
 // Libraries do not print: a method's warnings reach the app through the job's sink.
+// A ball of 16 slices without vertex normals (it refracts facet by facet), small and coarse.
+struct FacetedBall {
+  Scene scene;
+  IntegratorSettings settings;
+};
+FacetedBall faceted_ball() {
+  FacetedBall b{glass_ball_scene(1.5, 16), {}};
+  b.scene.meshes.back().normals.clear();
+  b.scene.camera.width = 16;
+  b.scene.camera.height = 12;
+  b.settings = b.scene.integrator;
+  b.settings.shadows = ShadowMode::Refracted;
+  b.settings.paths.path_grid = 16;
+  return b;
+}
+
 TEST(RefractedShadows, AFacetedRefractorIsReportedThroughTheWarningSink) {
-  Scene scene = glass_ball_scene(1.5, 16);
-  scene.meshes.back().normals.clear();
-  scene.camera.width = 16;
-  scene.camera.height = 12;
-  IntegratorSettings settings = scene.integrator;
-  settings.shadows = ShadowMode::Refracted;
-  settings.paths.path_grid = 16;
+  auto [scene, settings] = faceted_ball();
   std::vector<std::string> warnings;
   RenderJobOptions job;
   job.warn = [&](const std::string& message) { warnings.push_back(message); };
@@ -317,13 +327,7 @@ TEST(RefractedShadows, AFacetedRefractorIsReportedThroughTheWarningSink) {
 // Queries cut at the seed budget are counted per phase and reported once per render, with the
 // count: a budget of one seed cuts every query where two tubes of the faceted ball hold x.
 TEST(RefractedShadows, QueriesCutAtTheSeedBudgetAreReportedOnce) {
-  Scene scene = glass_ball_scene(1.5, 16);
-  scene.meshes.back().normals.clear();
-  scene.camera.width = 16;
-  scene.camera.height = 12;
-  IntegratorSettings settings = scene.integrator;
-  settings.shadows = ShadowMode::Refracted;
-  settings.paths.path_grid = 16;
+  auto [scene, settings] = faceted_ball();
   settings.paths.max_seeds = 1;
   std::vector<std::string> warnings;
   RenderJobOptions job;

@@ -85,6 +85,24 @@ TEST(LightArray, JitterStaysInTheCellAndFollowsTheSeed) {
   EXPECT_EQ(moved, 100);
 }
 
+// The paper's many-light scenes are one light_array each: exactly the lights the explicit list
+// held (written out by the formula of scenes/paper/make_many_light_scenes.py), bit for bit.
+TEST(LightArray, ManyLightPaperScenesHoldTheExplicitGrid) {
+  for (int n : {8, 16}) {
+    const std::string file = std::string(LMM_SOURCE_DIR) + "/scenes/paper/spheres_" +
+                             std::to_string(n * n) + "_lights.json";
+    const Scene s = load_scene(file);
+    ASSERT_EQ(s.lights.size(), size_t(n * n)) << file;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        const PointLight& l = s.lights[size_t(i * n + j)];
+        EXPECT_EQ(l.position, Vec3(-2.0 + 4.0 * (i + 0.5) / n, 10, 2.0 + 4.0 * (j + 0.5) / n));
+        EXPECT_EQ(l.intensity, Rgb(120.0 / (n * n)));
+        EXPECT_EQ(l.falloff, Falloff::InverseSquare);
+      }
+  }
+}
+
 TEST(LightArray, BadArraysAreLocatedErrors) {
   const std::string base = R"({"type": "light_array", "centre": [0, 5, 0], )";
   std::string t = with_lights(base + R"("shape": "square", "count": [2, 2]})");

@@ -46,6 +46,7 @@ struct RenderArgs {
   std::optional<int> max_crossings;
   std::optional<int> path_grid;
   std::optional<int> max_path_seeds;
+  std::optional<int> light_samples;
   bool wavefront_spheres = false;
   std::optional<std::string> lmm_directions;
   std::optional<std::string> lattice_points;
@@ -85,6 +86,7 @@ std::vector<std::string> overrides_from(const RenderArgs& args) {
   number("integrator.light_paths.max_crossings", args.max_crossings);
   number("integrator.light_paths.path_grid", args.path_grid);
   number("integrator.light_paths.max_seeds", args.max_path_seeds);
+  number("integrator.light_samples", args.light_samples);
   if (args.wavefront_spheres) overrides.push_back("integrator.light_paths.exact_spheres=false");
   number("integrator.light_mesh.step", args.step);
   number("integrator.light_mesh.radius_factor", args.radius_factor);
@@ -281,6 +283,11 @@ CLI::App* add_render_command(CLI::App& root) {
   cmd->add_option("--path-grid", args->path_grid,
                   "Refracted mode: emission directions per side of each light's wavefront onto "
                   "a refracting mesh (2-4096, default 128)");
+  cmd->add_option("--light-samples", args->light_samples,
+                  "RRTA: K shadow rays per shading point, to lights drawn in proportion to their "
+                  "unshadowed contribution (an unbiased many-light estimate); 0 or K >= lights: "
+                  "every light")
+      ->type_name("K");
   cmd->add_option("--max-path-seeds", args->max_path_seeds,
                   "Refracted mode: Newton seeds (ray tubes holding the point) one query through "
                   "one refracting mesh may try before it is cut short (0-1000000; default 0: 16 "

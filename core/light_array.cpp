@@ -3,21 +3,14 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/random.h"
+
 namespace lmm {
 namespace {
 
-// splitmix64: a portable, seedable stream (std's distributions differ between libraries).
-uint64_t mix(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
-
 // A number in [-0.5, 0.5) for light `index`, coordinate `axis`.
 double jitter_offset(uint64_t seed, uint64_t index, int axis) {
-  const uint64_t bits = mix(mix(seed) ^ (index * 2 + uint64_t(axis)));
-  return double(bits >> 11) * 0x1.0p-53 - 0.5;
+  return uniform01(seed, index * 2 + uint64_t(axis)) - 0.5;
 }
 
 }  // namespace

@@ -89,8 +89,15 @@ struct RefractedPathSettings {
   int max_seeds = 0;
 };
 
+// The most shadow rays per shading point a light-sampling render may ask for.
+inline constexpr int kMaxLightSamples = 1 << 20;
+
 struct IntegratorSettings {
   RenderMethod method = RenderMethod::Rrta;
+  // RRTA only: trace this many shadow rays per shading point, to lights drawn in proportion to
+  // their unshadowed contribution Q(i,P) (unbiased: each weighted by 1 / (K p_i)); 0, or at least
+  // the number of lights, traces every light (exact RRTA). The many-light baseline.
+  int light_samples = 0;
   ShadowMode shadows = ShadowMode::Straight;
   CausticWeight caustic_weight = CausticWeight::Paper;
   RefractedPathSettings paths;

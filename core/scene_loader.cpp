@@ -330,11 +330,15 @@ RefractedPathSettings read_light_paths(const JsonValue& value) {
 
 IntegratorSettings read_integrator(const JsonValue& value, const std::string& base_dir) {
   const JsonObjectReader reader(
-      value, "integrator", {"method", "shadows", "caustic_weight", "light_paths", "light_mesh"});
+      value, "integrator",
+      {"method", "shadows", "caustic_weight", "light_samples", "light_paths", "light_mesh"});
   IntegratorSettings s;
   s.method = optional_enum(reader, "method", s.method, kRenderMethodNames);
   s.shadows = optional_enum(reader, "shadows", s.shadows, kShadowModeNames);
   s.caustic_weight = optional_enum(reader, "caustic_weight", s.caustic_weight, kCausticWeightNames);
+  s.light_samples = optional_int(
+      reader, "light_samples", 0, [](int v) { return v >= 0 && v <= kMaxLightSamples; },
+      ("must be in [0, " + std::to_string(kMaxLightSamples) + "]").c_str());
   if (const JsonValue* paths = reader.find("light_paths")) s.paths = read_light_paths(*paths);
   if (const JsonValue* mesh = reader.find("light_mesh"))
     s.light_mesh = read_light_mesh(*mesh, base_dir);

@@ -6,6 +6,7 @@ add_library(lmm_integrators STATIC
   shading.cpp
   tile_renderer.cpp
   rrta.cpp
+  light_sampling.cpp
   lmm.cpp
   refracted_path_source.cpp
   light_path_setup.cpp

@@ -43,7 +43,12 @@ class LmmIntegrator final : public Integrator {
         tracer_(tracer),
         settings_(settings),
         context_(context),
-        lattice_(Lattice::for_scene(settings.light_mesh, scene.bounds())) {}
+        lattice_(Lattice::for_scene(settings.light_mesh, scene.bounds())) {
+    if (settings.light_samples > 0)
+      throw UsageError(
+          "integrator.light_samples (--light-samples) is RRTA's many-light baseline; LMM "
+          "interpolates every light");
+  }
 
   std::string name() const override { return "lmm"; }
 
@@ -92,9 +97,9 @@ class LmmIntegrator final : public Integrator {
     if (!load.write_error.empty())
       warn(context_.warn, "the light mesh was not cached: " + load.write_error);
     mesh_.emplace(std::move(load.mesh));
-    lighting_ = std::make_unique<LightMeshLighting>(scene_, tracer_, *mesh_, paths_.get(),
-                                                    settings_.caustic_weight,
-                                                    settings_.light_mesh.weight);
+    lighting_ =
+        std::make_unique<LightMeshLighting>(scene_, tracer_, *mesh_, paths_.get(),
+                                            settings_.caustic_weight, settings_.light_mesh.weight);
 
     const LightMeshStats& s = mesh_->stats();
     Stats& section = stats.section("light_mesh");
@@ -165,10 +170,9 @@ class LmmIntegrator final : public Integrator {
     pass_options.keep_image = false;
     const TileRenderResult pass = render_tiles(scene_, tracer_, recorder, pass_options);
     const LatticeUse::Points used = use.take();
-    check_light_mesh_estimate(
-        estimate_light_mesh(double(used.points.point_count()), scene_.lights.size(),
-                            columns(source)),
-        context_.force);
+    check_light_mesh_estimate(estimate_light_mesh(double(used.points.point_count()),
+                                                  scene_.lights.size(), columns(source)),
+                              context_.force);
     LightMeshData d = LightMesh::find_points(scene_, lattice_, &used.points);
     const LightMask mask = used.mask_for(d.points);
     Stats& section = stats.section("light_mesh_view_pass");
@@ -212,7 +216,8 @@ Rgb LightMeshLighting::shade(const ShadingPoint& sp, RenderCounters& counters) c
   means.resize(mesh_.columns());
   // The geometric normal decides the visible half-space (step 2 of Psi): an interpolated normal
   // may lean across the surface and admit lattice points behind it.
-  const InterpolationResult r = mesh_.interpolate(sp.surface, sp.geometric_normal, tracer_, means, psi_options_);
+  const InterpolationResult r =
+      mesh_.interpolate(sp.surface, sp.geometric_normal, tracer_, means, psi_options_);
   counters.segment_tests += r.segment_tests;
   if (r.m == 0) {
     ++counters.lattice_fallbacks;

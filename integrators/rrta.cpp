@@ -1,10 +1,13 @@
 #include "integrators/rrta.h"
 
+#include <algorithm>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "core/error.h"
 #include "integrators/light_path_setup.h"
+#include "integrators/light_sampling.h"
 
 namespace lmm {
 
@@ -20,14 +23,22 @@ class RrtaIntegrator final : public Integrator {
                  const IntegratorContext& context)
       : scene_(scene), tracer_(tracer), settings_(settings), context_(context) {
     // Straight shadows need no preparation; refracted ones need the path finder first.
-    if (settings_.shadows == ShadowMode::Straight) lighting_.emplace(scene_, tracer_);
+    if (settings_.shadows == ShadowMode::Straight)
+      lighting_.emplace(scene_, tracer_, nullptr, settings_.caustic_weight,
+                        settings_.light_samples);
   }
   std::string name() const override { return "rrta"; }
+  void record_settings(SettingsRecord& record) const override {
+    // 0: every light (also when K is at least the number of lights).
+    const bool sampled = size_t(settings_.light_samples) < scene_.lights.size();
+    record.set("light_samples", sampled ? settings_.light_samples : 0);
+  }
 
   void prepare(Stats& stats) override {
     if (settings_.shadows == ShadowMode::Refracted)
       paths_ = prepare_light_paths(scene_, tracer_, settings_, context_, stats);
-    lighting_.emplace(scene_, tracer_, paths_.get(), settings_.caustic_weight);
+    lighting_.emplace(scene_, tracer_, paths_.get(), settings_.caustic_weight,
+                      settings_.light_samples);
   }
 
   const DirectLighting& direct_lighting() const override {
@@ -48,8 +59,23 @@ class RrtaIntegrator final : public Integrator {
 }  // namespace
 
 ShadowRayLighting::ShadowRayLighting(const Scene& scene, const RayTracer& tracer,
-                                     const LightPathFinder* paths, CausticWeight weight)
-    : scene_(scene), tracer_(tracer), paths_(paths), weight_(weight), lights_(scene.lights) {}
+                                     const LightPathFinder* paths, CausticWeight weight,
+                                     int light_samples)
+    : scene_(scene),
+      tracer_(tracer),
+      paths_(paths),
+      weight_(weight),
+      // Sampling at least as many lights as there are is tracing them all, exactly.
+      light_samples_(size_t(std::max(light_samples, 0)) < scene.lights.size() ? light_samples : 0),
+      lights_(scene.lights) {}
+
+std::span<const double> ShadowRayLighting::selection(const ShadingPoint& sp) const {
+  if (light_samples_ == 0) return {};
+  thread_local std::vector<double> drawn;
+  drawn.resize(scene_.lights.size());
+  draw_lights(sp, scene_.lights, light_samples_, drawn);
+  return drawn;
+}
 
 Rgb ShadowRayLighting::shade_refracted(const ShadingPoint& sp, RenderCounters& counters) const {
   thread_local std::vector<LightPath> found;
@@ -58,8 +84,11 @@ Rgb ShadowRayLighting::shade_refracted(const ShadingPoint& sp, RenderCounters& c
   // end the last segment a rounding error early.
   const Vec3 x = sp.surface.spawn_point(sp.geometric_normal);
   thread_local std::vector<double> weights, factors;
+  const std::span<const double> drawn = selection(sp);
   Rgb sum;
   for (size_t i = 0; i < scene_.lights.size(); ++i) {
+    if (!drawn.empty() && drawn[i] == 0.0) continue;
+    const double drawn_weight = drawn.empty() ? 1.0 : drawn[i];
     found.clear();
     paths_->find(x, i, found, counters.paths);
     weights.resize(found.size());
@@ -75,7 +104,7 @@ Rgb ShadowRayLighting::shade_refracted(const ShadingPoint& sp, RenderCounters& c
       if (!(weights[k] > 0.0)) continue;
       const LightPath& path = found[k];
       sum += local_illumination(sp, scene_.lights[i], -path.arrival_direction, path.length) *
-             weights[k];
+             (weights[k] * drawn_weight);
     }
   }
   counters.path_search_ns += uint64_t(timer.nanoseconds());
@@ -93,8 +122,11 @@ Rgb ShadowRayLighting::shade(const ShadingPoint& sp, RenderCounters& counters) c
   visibility.assign(n_lights, 0.0);
   segments.clear();
   light_of.clear();
-  // Shadow rays only towards lights in front of the shaded side: Q is zero for the others.
+  const std::span<const double> drawn = selection(sp);
+  // Shadow rays only towards lights in front of the shaded side (Q is zero for the others), and
+  // when sampling, only towards the lights drawn.
   for (size_t i = 0; i < n_lights; ++i) {
+    if (!drawn.empty() && drawn[i] == 0.0) continue;
     const Vec3 to_light = scene_.lights[i].position - sp.surface.position;
     if (dot(to_light, sp.normal) <= 0.0) continue;
     const Vec3 from = sp.surface.spawn_point(to_light);
@@ -110,6 +142,8 @@ Rgb ShadowRayLighting::shade(const ShadingPoint& sp, RenderCounters& counters) c
     tracer_.transmittance(segments, batch);
     for (size_t k = 0; k < segments.size(); ++k) visibility[light_of[k]] = double(batch[k]);
   }
+  if (!drawn.empty())
+    for (size_t i = 0; i < n_lights; ++i) visibility[i] *= drawn[i];
   return weighted_local_illumination(sp, lights_, visibility);
 }
 

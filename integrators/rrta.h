@@ -16,18 +16,23 @@ namespace lmm {
 class ShadowRayLighting final : public DirectLighting {
  public:
   // scene, tracer and paths (if given) must outlive this object.
+  // light_samples > 0 (and below the number of lights): K shadow queries per shading point to
+  // lights drawn by their unshadowed contribution (integrators/light_sampling.h).
   ShadowRayLighting(const Scene& scene, const RayTracer& tracer,
                     const LightPathFinder* paths = nullptr,
-                    CausticWeight weight = CausticWeight::Paper);
+                    CausticWeight weight = CausticWeight::Paper, int light_samples = 0);
   Rgb shade(const ShadingPoint& point, RenderCounters& counters) const override;
 
  private:
   Rgb shade_refracted(const ShadingPoint& point, RenderCounters& counters) const;
+  // The draw's weight per light (light_sampling.h), or empty when every light is traced.
+  std::span<const double> selection(const ShadingPoint& point) const;
 
   const Scene& scene_;
   const RayTracer& tracer_;
   const LightPathFinder* paths_;
   CausticWeight weight_;
+  int light_samples_;
   LightTable lights_;
 };
 

@@ -21,6 +21,10 @@ struct ShadingPoint {
   Vec3 to_viewer;         // unit, from the point back along the arriving ray
   // The surface patch the sample stands for, at camera rays' hits (empty elsewhere).
   ReceiverFootprint footprint;
+  // Names the sample's path through the Whitted tree (pixel, sample, branch): the key of the
+  // counter-based random numbers a sampling rule draws there, so that an image does not depend
+  // on which thread shaded what. 0 outside camera rays.
+  uint64_t sample_key = 0;
 };
 
 // Builds the shading frame for a hit of `ray`.

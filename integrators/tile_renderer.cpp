@@ -112,8 +112,11 @@ class TileRenderer {
                                std::span<SurfaceHit>(hits, size_t(n)));
     for (int i = 0; i < n; ++i) {
       const uint64_t before = traced_rays(counters);
-      block.sum[i] += walker_.trace_camera_ray(
-          rays[i], hits[i], counters, k == 0 ? &block.first[i] : nullptr, &differentials[i]);
+      const uint64_t pixel =
+          uint64_t(block.pixel_y(i)) * uint64_t(camera_.width()) + uint64_t(block.pixel_x(i));
+      block.sum[i] +=
+          walker_.trace_camera_ray(rays[i], hits[i], counters, k == 0 ? &block.first[i] : nullptr,
+                                   &differentials[i], camera_sample_key(pixel, k));
       block.traced[i] += traced_rays(counters) - before;
     }
   }

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/random.h"
+
 namespace lmm {
 namespace {
 
@@ -18,7 +20,17 @@ ReceiverFootprint footprint_at(const Ray& ray, const RayDifferentials& d, const 
   return f;
 }
 
+// A branch's key from its parent's: mixed, so that keys of different paths are unrelated.
+uint64_t branch_key(uint64_t parent, uint64_t branch) {
+  const uint64_t x = mix64(mix64(parent) ^ (branch + 1));
+  return x == 0 ? 1 : x;
+}
+
 }  // namespace
+
+uint64_t camera_sample_key(uint64_t pixel, uint32_t sample) {
+  return branch_key(pixel, uint64_t(sample) << 40);
+}
 
 WhittedWalker::WhittedWalker(const Scene& scene, const RayTracer& tracer,
                              const DirectLighting& lighting)
@@ -31,25 +43,26 @@ Rgb WhittedWalker::trace_camera_ray(const Ray& ray, RenderCounters& counters,
 }
 
 Rgb WhittedWalker::trace_camera_ray(const Ray& ray, const SurfaceHit& hit, RenderCounters& counters,
-                                    PrimaryHitInfo* info,
-                                    const RayDifferentials* differentials) const {
+                                    PrimaryHitInfo* info, const RayDifferentials* differentials,
+                                    uint64_t sample_key) const {
   ++counters.primary_rays;
-  return shade_hit(ray, hit, 1, 1.0, counters, info, differentials);
+  return shade_hit(ray, hit, 1, 1.0, counters, info, differentials, sample_key);
 }
 
 Rgb WhittedWalker::trace(const Ray& ray, int depth, double weight, RenderCounters& counters,
-                         PrimaryHitInfo* info) const {
-  return shade_hit(ray, tracer_.intersect(ray), depth, weight, counters, info);
+                         PrimaryHitInfo* info, uint64_t sample_key) const {
+  return shade_hit(ray, tracer_.intersect(ray), depth, weight, counters, info, nullptr, sample_key);
 }
 
 Rgb WhittedWalker::shade_hit(const Ray& ray, const SurfaceHit& hit, int depth, double weight,
                              RenderCounters& counters, PrimaryHitInfo* info,
-                             const RayDifferentials* differentials) const {
+                             const RayDifferentials* differentials, uint64_t sample_key) const {
   if (!hit.hit) return scene_.render.background;
 
   ShadingPoint sp = make_shading_point(scene_, ray, hit);
   if (differentials)
     sp.footprint = footprint_at(ray, *differentials, sp.surface.position, sp.geometric_normal);
+  sp.sample_key = sample_key;
   const Material& m = *sp.material;
   if (info) {
     info->hit = true;
@@ -71,7 +84,8 @@ Rgb WhittedWalker::shade_hit(const Ray& ray, const SurfaceHit& hit, int depth, d
       if (weight * m.kt >= scene_.render.min_weight) {
         ++counters.refraction_rays;
         Ray next{sp.surface.spawn_point(refracted), refracted};
-        radiance += m.kt * trace(next, depth + 1, weight * m.kt, counters, nullptr);
+        radiance += m.kt * trace(next, depth + 1, weight * m.kt, counters, nullptr,
+                                 sample_key ? branch_key(sample_key, 1) : 0);
       }
     } else {
       reflect_weight += m.kt;  // total internal reflection: the transmitted share is reflected
@@ -81,7 +95,8 @@ Rgb WhittedWalker::shade_hit(const Ray& ray, const SurfaceHit& hit, int depth, d
     const Vec3 reflected = reflect(d, sp.normal);
     ++counters.reflection_rays;
     Ray next{sp.surface.spawn_point(reflected), reflected};
-    radiance += reflect_weight * trace(next, depth + 1, weight * reflect_weight, counters, nullptr);
+    radiance += reflect_weight * trace(next, depth + 1, weight * reflect_weight, counters, nullptr,
+                                       sample_key ? branch_key(sample_key, 0) : 0);
   }
   return radiance;
 }

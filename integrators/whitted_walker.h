@@ -21,6 +21,10 @@ struct RayDifferentials {
   Vec3 dx, dy;
 };
 
+// The key of a camera sample's path (ShadingPoint::sample_key): pixel and sample, then one more
+// step per branch taken. Never 0.
+uint64_t camera_sample_key(uint64_t pixel, uint32_t sample);
+
 class WhittedWalker {
  public:
   WhittedWalker(const Scene& scene, const RayTracer& tracer, const DirectLighting& lighting);
@@ -30,14 +34,15 @@ class WhittedWalker {
   // The same, given the ray's closest hit (traced with others, RayTracer::intersect_coherent),
   // and optionally the ray's differentials (the primary hit's footprint).
   Rgb trace_camera_ray(const Ray& ray, const SurfaceHit& hit, RenderCounters& counters,
-                       PrimaryHitInfo* info, const RayDifferentials* differentials = nullptr) const;
+                       PrimaryHitInfo* info, const RayDifferentials* differentials = nullptr,
+                       uint64_t sample_key = 0) const;
 
  private:
   Rgb trace(const Ray& ray, int depth, double weight, RenderCounters& counters,
-            PrimaryHitInfo* info) const;
+            PrimaryHitInfo* info, uint64_t sample_key = 0) const;
   Rgb shade_hit(const Ray& ray, const SurfaceHit& hit, int depth, double weight,
                 RenderCounters& counters, PrimaryHitInfo* info,
-                const RayDifferentials* differentials = nullptr) const;
+                const RayDifferentials* differentials = nullptr, uint64_t sample_key = 0) const;
 
   const Scene& scene_;
   const RayTracer& tracer_;

@@ -96,6 +96,15 @@ else
 fi
 expect_error "unknown output format" "unknown image format '.bmp'" -- "$LMM" render "$scenes/paper/spheres.json" -q -o fmt/x.bmp
 
+# 3d. The many-light baseline: K shadow rays per shading point, recorded; refused with LMM.
+if "$LMM" render "$scenes/paper/spheres_256_lights.json" --res 64x48 -q --light-samples 8 \
+     -o out/ls.exr --stats-json ls.json && grep -q '"light_samples": 8' ls.json; then
+  ok "--light-samples 8 renders the 256-light scene and is recorded"
+else
+  fail "--light-samples 8: $(head -c 300 ls.json 2>&1)"
+fi
+expect_error "--light-samples with LMM" "RRTA's many-light baseline" -- "$LMM" render "$scenes/paper/spheres.json" -q --res 16x12 --method lmm --light-samples 2 -o out/lsl.exr
+
 # 4. -D overrides a scene value by its dotted path.
 "$LMM" render "$scenes/paper/spheres.json" -o out/d.exr -q -D 'camera.resolution=[40,30]'
 if oiiotool --info out/d.exr 2>/dev/null | grep -q "40 x   30\|40 x 30"; then

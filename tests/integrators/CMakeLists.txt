@@ -11,6 +11,7 @@ lmm_test(integrators_tests SOURCES
   stiff_cases_test.cpp
   instancing_test.cpp
   resource_limits_test.cpp
+  light_sampling_test.cpp
   LIBS lmm_integrators
   SLOW RefractedShadows.IdenticalForAnyThreadCount
        RefractedShadows.SmoothGlassMeshCastsARefractedShadowInBothMethods

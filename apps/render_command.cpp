@@ -18,6 +18,7 @@
 #include "accel/ray_tracer.h"
 #include "apps/cli_options.h"
 #include "apps/commands.h"
+#include "core/camera.h"
 #include "core/error.h"
 #include "core/image_compare.h"
 #include "core/image_io.h"
@@ -229,6 +230,14 @@ void run_render(const RenderArgs& args) {
   // How the image was made: the program, its command line and the overrides it applied (the
   // flags as the -D assignments they stand for), one per line.
   result.metadata.set("version", kLmmVersion);
+  const PinholeCamera camera(scene.camera);
+  const auto as_float = [](const std::array<double, 16>& m) {
+    ImageMetadata::Matrix f;
+    for (size_t i = 0; i < 16; ++i) f[i] = float(m[i]);
+    return f;
+  };
+  result.metadata.set_matrix("worldToCamera", as_float(camera.world_to_camera()));
+  result.metadata.set_matrix("worldToNDC", as_float(camera.world_to_ndc()));
   result.metadata.set("command_line", command_line());
   std::string overrides;
   for (const std::string& o : load_options.overrides)

@@ -61,6 +61,17 @@ std::optional<std::string> ImageMetadata::get_string(std::string_view key) const
   return std::get<std::string>(*v);
 }
 
+ImageMetadata& ImageMetadata::set_matrix(std::string name, const Matrix& m) {
+  if (name.empty()) throw Error("image metadata: a matrix needs a name");
+  for (auto& [existing, value] : matrices_)
+    if (existing == name) {
+      value = m;
+      return *this;
+    }
+  matrices_.emplace_back(std::move(name), m);
+  return *this;
+}
+
 std::optional<double> ImageMetadata::get_number(std::string_view key) const {
   const Value* v = find(key);
   if (v == nullptr) return std::nullopt;
@@ -184,6 +195,8 @@ void write_exr(const fs::path& path, const Image& image, const ImageMetadata& me
   spec.attribute("compression", "zip");
   spec.attribute("Software", "lmm");
   add_metadata_attributes(spec, metadata);
+  for (const auto& [name, m] : metadata.matrices())
+    spec.attribute(name, OIIO::TypeDesc::TypeMatrix44, m.data());
 
   write_pixels_atomically(path, "openexr", spec, OIIO::TypeDesc::FLOAT, pixels.data());
 }

@@ -7,6 +7,7 @@
 // normal.Y, normal.Z, shadow_rays.Y). Metadata keys K are stored as header attributes "lmm:K".
 // All failures throw lmm::IoError with the path in the message.
 
+#include <array>
 #include <concepts>
 #include <cstdint>
 #include <filesystem>
@@ -48,8 +49,14 @@ class ImageMetadata {
     return set(std::move(key), static_cast<std::int64_t>(value));
   }
 
+  // A standard OpenEXR 4x4 matrix attribute (worldToCamera, worldToNDC), written under its own
+  // name, unprefixed: row-major, for row vectors (p' = p M), as Imath's M44f.
+  using Matrix = std::array<float, 16>;
+  ImageMetadata& set_matrix(std::string name, const Matrix& m);
+  const std::vector<std::pair<std::string, Matrix>>& matrices() const { return matrices_; }
+
   const std::vector<Entry>& entries() const { return entries_; }
-  bool empty() const { return entries_.empty(); }
+  bool empty() const { return entries_.empty() && matrices_.empty(); }
   std::size_t size() const { return entries_.size(); }
   const Value* find(std::string_view key) const;
   // nullopt when the key is absent or holds the other kind of value.
@@ -60,6 +67,7 @@ class ImageMetadata {
   bool operator==(const ImageMetadata&) const = default;
 
  private:
+  std::vector<std::pair<std::string, Matrix>> matrices_;
   std::vector<Entry> entries_;
 };
 

@@ -89,8 +89,10 @@ fi
 "$LMM" render "$scenes/paper/spheres.json" --res 40x30 -q -o fmt/meta.exr -D 'camera.fov=30' -D 'name=a b' --method lmm
 if oiiotool --info -v fmt/meta.exr | grep -q "lmm:command_line: .*-D camera.fov=30 -D 'name=a b' --method lmm" &&
    oiiotool --info -v fmt/meta.exr | grep -q 'lmm:version: "lmm ' &&
+   oiiotool --info -v fmt/meta.exr | grep -q 'worldToCamera: ' &&
+   oiiotool --info -v fmt/meta.exr | grep -q 'worldToNDC: ' &&
    oiiotool --info -v fmt/meta.exr | grep -A3 'lmm:overrides' | grep -q 'integrator.method="lmm"'; then
-  ok "the EXR records lmm's version, the command line (shell-quoted) and the overrides"
+  ok "the EXR records lmm's version, the command line (shell-quoted), the overrides and the camera matrices"
 else
   fail "EXR provenance: $(oiiotool --info -v fmt/meta.exr | grep -E 'lmm:(command|version|overrides)' -A2)"
 fi

@@ -1,12 +1,15 @@
 // Vector math, Snell's law, the camera convention and error formatting.
 
+#include "core/math.h"
+
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <utility>
 
 #include "core/camera.h"
 #include "core/error.h"
-#include "core/math.h"
 #include "core/scene.h"
 
 namespace lmm {
@@ -52,8 +55,8 @@ TEST(Math, ReflectKeepsTangentAndFlipsNormalComponent) {
 }
 
 TEST(Math, OrthonormalBasisIsOrthonormal) {
-  for (const Vec3& n : {Vec3{0, 0, 1}, Vec3{0, 0, -1}, normalize(Vec3{1, 2, 3}),
-                        normalize(Vec3{-1e-9, 1, 0})}) {
+  for (const Vec3& n :
+       {Vec3{0, 0, 1}, Vec3{0, 0, -1}, normalize(Vec3{1, 2, 3}), normalize(Vec3{-1e-9, 1, 0})}) {
     Vec3 t, b;
     orthonormal_basis(n, t, b);
     EXPECT_NEAR(dot(t, n), 0, 1e-12);
@@ -118,4 +121,40 @@ TEST(Errors, SceneErrorNamesFileLineAndColumn) {
 }
 
 }  // namespace
+// OpenEXR's worldToCamera and worldToNDC (row vectors, p' = p M): the eye is the camera frame's
+// origin, a point on the view axis has x = y = 0 and z = its distance, and a point along the ray
+// of image position (px, py) lands on NDC (px / width, py / height) after the divide by w.
+TEST(PinholeCameraMatrices, InvertTheCameraRays) {
+  Camera c;
+  c.eye = {1, 6, -12};
+  c.look_at = {0, 1, 0.5};
+  c.vertical_fov_degrees = 35;
+  c.width = 320;
+  c.height = 200;
+  const PinholeCamera camera(c);
+  const auto apply = [](const std::array<double, 16>& m, const Vec3& p, double out[4]) {
+    for (int col = 0; col < 4; ++col)
+      out[col] = p.x * m[col] + p.y * m[4 + col] + p.z * m[8 + col] + m[12 + col];
+  };
+  double q[4];
+  apply(camera.world_to_camera(), c.eye, q);
+  EXPECT_NEAR(q[0], 0.0, 1e-12);
+  EXPECT_NEAR(q[1], 0.0, 1e-12);
+  EXPECT_NEAR(q[2], 0.0, 1e-12);
+  const Vec3 ahead = c.eye + normalize(c.look_at - c.eye) * 5.0;
+  apply(camera.world_to_camera(), ahead, q);
+  EXPECT_NEAR(q[0], 0.0, 1e-12);
+  EXPECT_NEAR(q[1], 0.0, 1e-12);
+  EXPECT_NEAR(q[2], 5.0, 1e-12);
+  for (const auto& [px, py] : {std::pair{0.0, 0.0}, {320.0, 200.0}, {17.5, 150.25}, {300.0, 3.0}}) {
+    const Ray r = camera.ray(px, py);
+    apply(camera.world_to_ndc(), r.at(7.3), q);
+    EXPECT_NEAR(q[0] / q[3], px / 320.0, 1e-12) << px << " " << py;
+    EXPECT_NEAR(q[1] / q[3], py / 200.0, 1e-12) << px << " " << py;
+  }
+  // Up in the world is up in the image: a point above the look-at point has a smaller NDC y.
+  apply(camera.world_to_ndc(), c.look_at + Vec3{0, 1, 0}, q);
+  EXPECT_LT(q[1] / q[3], 0.5);
+}
+
 }  // namespace lmm

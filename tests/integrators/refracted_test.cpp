@@ -293,14 +293,23 @@ TEST(RefractedLmm, DiffuseTermOfPathsFromSeveralDirectionsIsNDotTheMeanIrradianc
 }
 
 }  // namespace
-// Libraries do not print: a method's warnings reach the app through the job's sink.
-// A ball of 16 slices without vertex normals (it refracts facet by facet), small and coarse.
+// A ball of 16 slices without vertex normals (it refracts facet by facet), small and coarse,
+// rendered by a method with the warnings the job's sink received.
 struct FacetedBall {
   Scene scene;
   IntegratorSettings settings;
+  std::vector<std::string> warnings;
+
+  RenderJobResult render(RenderMethod method) {
+    warnings.clear();
+    settings.method = method;
+    RenderJobOptions job;
+    job.warn = [this](const std::string& message) { warnings.push_back(message); };
+    return run_render_job(scene, settings, job);
+  }
 };
 FacetedBall faceted_ball() {
-  FacetedBall b{glass_ball_scene(1.5, 16), {}};
+  FacetedBall b{glass_ball_scene(1.5, 16), {}, {}};
   b.scene.meshes.back().normals.clear();
   b.scene.camera.width = 16;
   b.scene.camera.height = 12;
@@ -310,32 +319,24 @@ FacetedBall faceted_ball() {
   return b;
 }
 
+// Libraries do not print: a method's warnings reach the app through the job's sink.
 TEST(RefractedShadows, AFacetedRefractorIsReportedThroughTheWarningSink) {
-  auto [scene, settings] = faceted_ball();
-  std::vector<std::string> warnings;
-  RenderJobOptions job;
-  job.warn = [&](const std::string& message) { warnings.push_back(message); };
+  FacetedBall ball = faceted_ball();
   for (const RenderMethod method : {RenderMethod::Rrta, RenderMethod::Lmm}) {
-    warnings.clear();
-    settings.method = method;
-    run_render_job(scene, settings, job);
-    ASSERT_EQ(warnings.size(), 1u) << to_string(method);
-    EXPECT_EQ(warnings[0], "mesh 'sphere' has no vertex normals: it refracts facet by facet");
+    ball.render(method);
+    ASSERT_EQ(ball.warnings.size(), 1u) << to_string(method);
+    EXPECT_EQ(ball.warnings[0], "mesh 'sphere' has no vertex normals: it refracts facet by facet");
   }
 }
 
 // Queries cut at the seed budget are counted per phase and reported once per render, with the
 // count: a budget of one seed cuts every query where two tubes of the faceted ball hold x.
 TEST(RefractedShadows, QueriesCutAtTheSeedBudgetAreReportedOnce) {
-  auto [scene, settings] = faceted_ball();
-  settings.paths.max_seeds = 1;
-  std::vector<std::string> warnings;
-  RenderJobOptions job;
-  job.warn = [&](const std::string& message) { warnings.push_back(message); };
+  FacetedBall ball = faceted_ball();
+  ball.settings.paths.max_seeds = 1;
+  const std::vector<std::string>& warnings = ball.warnings;
   for (const RenderMethod method : {RenderMethod::Rrta, RenderMethod::Lmm}) {
-    warnings.clear();
-    settings.method = method;
-    const RenderJobResult result = run_render_job(scene, settings, job);
+    const RenderJobResult result = ball.render(method);
     const uint64_t truncated = truncated_path_queries(result.stats);
     ASSERT_GT(truncated, 0u) << to_string(method);
     const Stats* paths = result.stats.find_section("light_paths");

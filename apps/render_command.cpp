@@ -245,7 +245,7 @@ void run_render(const RenderArgs& args) {
   result.metadata.set("overrides", overrides);
   if (format == ImageFormat::Exr) write_exr(output, result.image, result.metadata);
   if (format == ImageFormat::Hdr || format == ImageFormat::Tiff)
-    write_float_image(output, result.image, format, result.metadata);
+    write_float_image(output, result.image, format);
   if (!preview.empty()) write_preview(preview, result.image, preview_options);
   phases.set("write_s", timer.seconds());
   phases.set("total_s", total_timer.seconds());

@@ -263,23 +263,13 @@ ImageFormat image_format_for(const fs::path& path) {
       path.string(), ext.empty() ? std::string("no extension") : ext));
 }
 
-void write_float_image(const fs::path& path, const Image& image, ImageFormat format,
-                       const ImageMetadata& metadata) {
+void write_float_image(const fs::path& path, const Image& image, ImageFormat format) {
   check_writable_image(path, image);
   if (format != ImageFormat::Hdr && format != ImageFormat::Tiff)
     throw UsageError(
         fmt::format("'{}': only .hdr and .tif are written as float RGB", path.string()));
   OIIO::ImageSpec spec(image.width(), image.height(), 3, OIIO::TypeDesc::FLOAT);
   spec.attribute("Software", "lmm");
-  for (const auto& [key, value] : metadata.entries()) {
-    const std::string name = std::string(kMetadataPrefix) + key;
-    if (const auto* text = std::get_if<std::string>(&value))
-      spec.attribute(name, *text);
-    else if (const auto* number = std::get_if<double>(&value))
-      spec.attribute(name, float(*number));
-    else
-      spec.attribute(name, std::to_string(std::get<std::int64_t>(value)));
-  }
   std::span<const float> src = image.beauty().data();
   write_pixels_atomically(path, format == ImageFormat::Hdr ? "hdr" : "tiff", spec,
                           OIIO::TypeDesc::FLOAT, src.data());

@@ -113,9 +113,9 @@ enum class ImageFormat {
 // By extension, case-insensitive: .exr, .png, .jpg/.jpeg, .hdr, .tif/.tiff. Anything else is a
 // UsageError listing these.
 ImageFormat image_format_for(const std::filesystem::path& path);
-// The beauty plane as float RGB in an HDR or TIFF file (with the metadata as attributes).
-void write_float_image(const std::filesystem::path& path, const Image& image, ImageFormat format,
-                       const ImageMetadata& metadata = {});
+// The beauty plane as float RGB in an HDR or TIFF file. Their writers keep no custom attributes:
+// the render's metadata lives only in EXR outputs.
+void write_float_image(const std::filesystem::path& path, const Image& image, ImageFormat format);
 
 // The 8-bit sRGB code for a linear value, as write_png_preview stores it.
 std::uint8_t linear_to_srgb8(float linear);

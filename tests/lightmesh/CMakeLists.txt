@@ -3,6 +3,7 @@ lmm_test(lightmesh_tests SOURCES
   needed_points_test.cpp
   preprocessing_test.cpp
   interpolation_test.cpp
+  psi_smooth_weight_test.cpp
   cache_test.cpp
   cache_from_memory_test.cpp
   instancing_test.cpp

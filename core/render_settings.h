@@ -47,7 +47,7 @@ inline constexpr EnumNames<LmmDirections, 2> kLmmDirectionsNames{
 // mean weighted by a compact kernel of the distance to P that falls smoothly to 0 at the radius
 // (smooth, the default), so that a lattice point entering or leaving the sphere changes the
 // shade gradually instead of by 1/m: no lit streaks where one lattice point at the sphere's edge
-// sees the light (docs/light-meshes-method.md, section 3).
+// sees the light (docs/method.md, section 3).
 enum class PsiWeight { Mean, Smooth };
 inline constexpr EnumNames<PsiWeight, 2> kPsiWeightNames{
     "Psi weight", {{{PsiWeight::Mean, "mean"}, {PsiWeight::Smooth, "smooth"}}}};

@@ -182,7 +182,8 @@ Vec3 nonzero_vector(const JsonValue& value, std::string_view name) {
   return d;
 }
 
-void read_light_array(const JsonObjectReader& reader, std::vector<PointLight>& lights) {
+void read_light_array(const JsonObjectReader& reader, Falloff default_falloff,
+                      std::vector<PointLight>& lights) {
   LightArray a;
   const JsonValue& shape = reader.require("shape");
   const std::string& shape_name = json_string(shape, "shape");
@@ -224,22 +225,23 @@ void read_light_array(const JsonObjectReader& reader, std::vector<PointLight>& l
     fail(count, "a light_array has at most " + std::to_string(kMaxLightArrayLights) +
                     " lights, found " + count.dump());
   a.total_intensity = read_intensity(reader, a.total_intensity);
-  a.falloff = optional_enum(reader, "falloff", a.falloff, kFalloffNames);
+  a.falloff = optional_enum(reader, "falloff", default_falloff, kFalloffNames);
   a.jitter = optional_number(reader, "jitter", 0.0, in_range(1.0), "must be in [0, 1]");
   a.seed = uint64_t(optional_int(
       reader, "seed", 0, [](int v) { return v >= 0; }, "must be >= 0"));
   for (const PointLight& light : expand_light_array(a)) lights.push_back(light);
 }
 
-// One entry of "lights": a point light, or a light_array expanded to its point lights.
-void read_light(const JsonValue& value, std::vector<PointLight>& lights) {
+// One entry of "lights": a point light, or a light_array expanded to its point lights. A light
+// without its own "falloff" takes the scene's.
+void read_light(const JsonValue& value, Falloff default_falloff, std::vector<PointLight>& lights) {
   const JsonValue* type = value.is_object() ? value.find("type") : nullptr;
   const std::string type_name = type ? json_string(*type, "type") : "point";
   if (type_name == "light_array") {
     read_light_array(JsonObjectReader(value, "light_array",
                                       {"type", "shape", "centre", "edges", "normal", "radius",
                                        "count", "intensity", "falloff", "jitter", "seed"}),
-                     lights);
+                     default_falloff, lights);
     return;
   }
   if (type_name != "point")
@@ -248,7 +250,7 @@ void read_light(const JsonValue& value, std::vector<PointLight>& lights) {
   PointLight light;
   light.position = scene_point(reader.require("position"), "position");
   light.intensity = read_intensity(reader, light.intensity);
-  light.falloff = optional_enum(reader, "falloff", light.falloff, kFalloffNames);
+  light.falloff = optional_enum(reader, "falloff", default_falloff, kFalloffNames);
   lights.push_back(light);
 }
 
@@ -353,16 +355,18 @@ Scene interpret_scene(const JsonValue& root, const std::string& file_name,
   if (!root.is_object()) fail(root, "expected an object for the scene, found " + root.describe());
   read_format(root);
   const JsonObjectReader reader(root, "the scene",
-                                {"format", "name", "camera", "lights", "materials", "shapes",
-                                 "render", "integrator", "light_mesh"});
+                                {"format", "name", "camera", "falloff", "lights", "materials",
+                                 "shapes", "render", "integrator", "light_mesh"});
   Scene scene;
   scene.source_path = file_name;
   scene.name = fs::path(file_name).stem().string();
   if (const JsonValue* name = reader.find("name")) scene.name = json_string(*name, "name");
   scene.camera = read_camera(reader.require("camera"));
+  const Falloff default_falloff =
+      optional_enum(reader, "falloff", Falloff::InverseSquare, kFalloffNames);
   if (const JsonValue* lights = reader.find("lights"))
     for (const JsonValue& light : json_array(*lights, "lights").items())
-      read_light(light, scene.lights);
+      read_light(light, default_falloff, scene.lights);
 
   ShapeContext context;
   context.base_dir = base_dir;

@@ -1,6 +1,6 @@
 #pragma once
 // Exact refracted light paths from a point light through ONE refracting sphere to a receiver
-// point: the "with refraction" paths of formulas 3 and 4 (docs: light-meshes-method.md sections
+// point: the "with refraction" paths of formulas 3 and 4 (docs: method.md sections
 // 4-5, refracted-paths-notes.md "Exact solution for one sphere"). Pure double-precision geometry,
 // no Embree; blocking by other geometry and the kt weights are the caller's business.
 //

@@ -130,5 +130,22 @@ TEST(LightArray, BadArraysAreLocatedErrors) {
   expect_error(t, "unknown light type 'spot'", "\"spot\"");
 }
 
+// The scene's "falloff" is the default of every light and light array without its own; a light's
+// own value wins, and a bad scene-level value is located like any other.
+TEST(LightArray, SceneLevelFalloffIsEveryLightsDefault) {
+  const std::string lights = R"("lights": [
+      {"type": "light_array", "shape": "rectangle", "centre": [0, 10, 0],
+       "edges": [[1, 0, 0], [0, 0, 1]], "count": [2, 1]},
+      {"position": [0, 5, 0]}, {"position": [0, 6, 0], "falloff": "inverse_square"}])";
+  const Scene scene_default = parse(scene_with(R"("falloff": "none",)" + lights));
+  ASSERT_EQ(scene_default.lights.size(), 4u);
+  for (size_t i = 0; i < 3; ++i) EXPECT_EQ(scene_default.lights[i].falloff, Falloff::None) << i;
+  EXPECT_EQ(scene_default.lights[3].falloff, Falloff::InverseSquare);
+  const Scene without = parse(scene_with(lights));
+  for (const PointLight& l : without.lights) EXPECT_EQ(l.falloff, Falloff::InverseSquare);
+  const std::string bad = scene_with(R"("falloff": "linear",)" + lights);
+  expect_error(bad, "unknown falloff 'linear'", "\"linear\"");
+}
+
 }  // namespace
 }  // namespace lmm

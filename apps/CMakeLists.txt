@@ -7,7 +7,8 @@ target_link_libraries(lmm_generate PUBLIC lmm_core)
 # The benchmark sweeps, their report and contact sheets, a library so that tests can run a tiny
 # sweep.
 add_library(lmm_bench STATIC bench/bench_runner.cpp bench/bench_io.cpp bench/bench_report.cpp
-            bench/bench_sheets.cpp bench/contact_sheet.cpp)
+            bench/bench_sheets.cpp bench/contact_sheet.cpp bench/csv.cpp bench/machine_load.cpp
+            bench/bench_plot.cpp)
 target_link_libraries(lmm_bench
   PUBLIC lmm_integrators lmm_generate lmm_raw_throughput fmt::fmt
   PRIVATE OpenImageIO::OpenImageIO)

@@ -59,7 +59,8 @@ void run_bench_command(const BenchArgs& args) {
 
 struct ReportArgs {
   std::string input = "out/bench/bench.csv";
-  std::string out_dir = "docs/results";
+  // Never the committed docs/results/ unless asked (`-o docs/results` after `lmm bench --full`).
+  std::string out_dir = "out/report";
   std::string gnuplot = "gnuplot";
   bool quiet = false;
 };
@@ -78,6 +79,13 @@ void run_report_command(ReportArgs args) {
   o.source = "`" + args.input + "` (" + std::to_string(rows.size()) + " rows)";
   o.gnuplot = args.gnuplot;
   const ReportResult r = write_report(rows, o);
+  // The page names its rows "beside it": so they are, wherever it is written.
+  for (const std::filesystem::path& source : {std::filesystem::path(args.input), limits}) {
+    const std::filesystem::path copy = std::filesystem::path(args.out_dir) / source.filename();
+    if (std::filesystem::exists(source) &&
+        !(std::filesystem::exists(copy) && std::filesystem::equivalent(source, copy)))
+      std::filesystem::copy_file(source, copy, std::filesystem::copy_options::overwrite_existing);
+  }
   // The rows travel with the page they are the source of.
   const std::filesystem::path copy = std::filesystem::path(args.out_dir) / "bench.csv";
   if (!std::filesystem::exists(copy) ||
@@ -129,8 +137,8 @@ CLI::App* add_bench_command(CLI::App& root) {
 CLI::App* add_report_command(CLI::App& root) {
   auto args = std::make_shared<ReportArgs>();
   CLI::App* cmd = root.add_subcommand(
-      "report", "Turn bench.csv into docs/results/README.md with tables, plots (gnuplot) and the "
-                "bench's contact sheets");
+      "report", "Turn bench.csv into a page (README.md, in out/report by default) with tables, "
+                "plots (gnuplot) and the bench's contact sheets");
   cmd->add_option("-i,--input", args->input,
                   "The bench rows, or the bench's output folder holding them")
       ->capture_default_str();

@@ -3,10 +3,14 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
+#include <type_traits>
+#include <variant>
 
 #include "apps/bench/bench_runner.h"
+#include "apps/bench/csv.h"
 #include "core/error.h"
 #include "core/json.h"
 
@@ -17,7 +21,9 @@ void write_limits_csv(const std::string& path, const std::vector<BenchLimit>& li
   if (!out) throw IoError("cannot write " + path);
   out << "scene,kind,method,mrays_per_s\n";
   for (const BenchLimit& l : limits)
-    out << fmt::format("{},{},{},{:.6g}\n", l.scene, l.kind, l.method, l.mrays_per_s);
+    out << fmt::format("{},{},{},{:.6g}\n", csv_field(l.scene), csv_field(l.kind),
+                       csv_field(l.method), l.mrays_per_s);
+  if (!out) throw IoError("cannot write " + path);
 }
 
 std::vector<BenchLimit> read_limits_csv(const std::string& path) {
@@ -29,15 +35,14 @@ std::vector<BenchLimit> read_limits_csv(const std::string& path) {
   int number = 1;
   while (std::getline(in, line)) {
     ++number;
-    // The method may hold commas ("M=256, kt filter"): scene and kind first, rate last.
-    const size_t a = line.find(','), b = line.find(',', a + 1), z = line.rfind(',');
-    if (a == std::string::npos || b == std::string::npos || z <= b)
-      throw Error(fmt::format("{}:{}: expected scene,kind,method,mrays_per_s", path, number));
+    if (line.empty()) continue;
+    const std::string where = fmt::format("{}:{}", path, number);
+    const std::vector<std::string> f = split_csv_line(line, where);
+    if (f.size() != 4) throw Error(where + ": expected scene,kind,method,mrays_per_s");
     try {
-      out.push_back({line.substr(0, a), line.substr(a + 1, b - a - 1),
-                     line.substr(b + 1, z - b - 1), std::stod(line.substr(z + 1))});
+      out.push_back({f[0], f[1], f[2], std::stod(f[3])});
     } catch (const std::exception&) {
-      throw Error(fmt::format("{}:{}: bad rate", path, number));
+      throw Error(where + ": bad rate");
     }
   }
   return out;
@@ -45,58 +50,123 @@ std::vector<BenchLimit> read_limits_csv(const std::string& path) {
 
 namespace {
 
-const char* kColumns =
-    "sweep,scene,method,shadows,triangles,lights,width,height,step,kl,load_s,build_s,"
-    "preprocess_s,render_s,total_s,rays,segments,rmse,rel_mse,psnr_db,max_err,peak_rss_bytes,"
-    "repeats,intersect_rays,shadow_rays,lattice_points";
+// bench.csv's columns, in file order, each bound to its BenchRow member: the CSV writer and
+// reader and the JSON writer all follow this one list.
+using Member = std::variant<std::string BenchRow::*, uint64_t BenchRow::*, int BenchRow::*,
+                            double BenchRow::*>;
+struct Column {
+  const char* name;
+  Member member;
+  bool required;  // in every bench.csv ever written; the others default when absent
+};
+
+const std::vector<Column>& columns() {
+  static const std::vector<Column> list = {
+      {"sweep", &BenchRow::sweep, true},
+      {"scene", &BenchRow::scene, true},
+      {"method", &BenchRow::method, true},
+      {"shadows", &BenchRow::shadows, true},
+      {"triangles", &BenchRow::triangles, true},
+      {"lights", &BenchRow::lights, true},
+      {"width", &BenchRow::width, true},
+      {"height", &BenchRow::height, true},
+      {"step", &BenchRow::step, true},
+      {"kl", &BenchRow::kl, true},
+      {"load_s", &BenchRow::load_s, true},
+      {"build_s", &BenchRow::build_s, true},
+      {"preprocess_s", &BenchRow::preprocess_s, true},
+      {"render_s", &BenchRow::render_s, true},
+      {"total_s", &BenchRow::total_s, true},
+      {"rays", &BenchRow::rays, true},
+      {"segments", &BenchRow::segments, true},
+      {"rmse", &BenchRow::rmse, true},
+      {"rel_mse", &BenchRow::rel_mse, true},
+      {"psnr_db", &BenchRow::psnr_db, true},
+      {"max_err", &BenchRow::max_err, true},
+      {"peak_rss_bytes", &BenchRow::peak_rss_bytes, true},
+      {"repeats", &BenchRow::repeats, true},
+      {"intersect_rays", &BenchRow::intersect_rays, true},
+      {"shadow_rays", &BenchRow::shadow_rays, true},
+      {"lattice_points", &BenchRow::lattice_points, true},
+      {"build_min_s", &BenchRow::build_min_s, false},
+      {"build_max_s", &BenchRow::build_max_s, false},
+      {"preprocess_min_s", &BenchRow::preprocess_min_s, false},
+      {"preprocess_max_s", &BenchRow::preprocess_max_s, false},
+      {"render_min_s", &BenchRow::render_min_s, false},
+      {"render_max_s", &BenchRow::render_max_s, false},
+      {"total_min_s", &BenchRow::total_min_s, false},
+      {"total_max_s", &BenchRow::total_max_s, false},
+      {"others_cpu", &BenchRow::others_cpu, false},
+      {"reruns", &BenchRow::reruns, false},
+  };
+  return list;
+}
+
+std::string cell_text(const BenchRow& row, const Member& member) {
+  return std::visit(
+      [&](auto pointer) -> std::string {
+        const auto& value = row.*pointer;
+        using T = std::decay_t<decltype(value)>;
+        if constexpr (std::is_same_v<T, std::string>)
+          return csv_field(value);
+        else if constexpr (std::is_same_v<T, double>)
+          return fmt::format("{:.6g}", value);
+        else
+          return std::to_string(value);
+      },
+      member);
+}
+
+void parse_cell(BenchRow& row, const Member& member, const std::string& text) {
+  std::visit(
+      [&](auto pointer) {
+        auto& value = row.*pointer;
+        using T = std::decay_t<decltype(value)>;
+        size_t used = 0;
+        if constexpr (std::is_same_v<T, std::string>) {
+          value = text;
+          used = text.size();
+        } else if constexpr (std::is_same_v<T, double>) {
+          value = std::stod(text, &used);
+        } else if constexpr (std::is_same_v<T, int>) {
+          value = std::stoi(text, &used);
+        } else {
+          if (!text.empty() && text[0] == '-') throw std::invalid_argument("negative count");
+          value = std::stoull(text, &used);
+        }
+        if (used != text.size()) throw std::invalid_argument("trailing characters");
+      },
+      member);
+}
+
+JsonValue cell_json(const BenchRow& row, const Member& member) {
+  // A PSNR of +inf (identical images) is not JSON: make_json gives null.
+  return std::visit([&](auto pointer) { return make_json(row.*pointer); }, member);
+}
 
 }  // namespace
 
 void write_bench_csv(const std::string& path, const std::vector<BenchRow>& rows) {
   std::ofstream out(path);
   if (!out) throw IoError("cannot write " + path);
-  out << kColumns << "\n";
-  for (const BenchRow& r : rows)
-    out << fmt::format("{},{},{},{},{},{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},"
-                       "{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{},{}\n",
-                       r.sweep, r.scene, r.method, r.shadows, r.triangles, r.lights, r.width,
-                       r.height, r.step, r.kl, r.load_s, r.build_s, r.preprocess_s, r.render_s,
-                       r.total_s, r.rays, r.segments, r.rmse, r.rel_mse, r.psnr_db, r.max_err,
-                       r.peak_rss_bytes, r.repeats, r.intersect_rays, r.shadow_rays,
-                       r.lattice_points);
+  std::string header;
+  for (const Column& c : columns()) header += (header.empty() ? "" : ",") + std::string(c.name);
+  out << header << "\n";
+  for (const BenchRow& r : rows) {
+    std::string line;
+    for (size_t i = 0; i < columns().size(); ++i)
+      line += (i ? "," : "") + cell_text(r, columns()[i].member);
+    out << line << "\n";
+  }
   if (!out) throw IoError("cannot write " + path);
 }
 
 void write_bench_json(const std::string& path, const std::vector<BenchRow>& rows) {
   JsonValue list = JsonValue::make_array();
   for (const BenchRow& r : rows) {
-    // A PSNR of +inf (identical images) is not JSON: make_json gives null.
-    list.append(make_json_object({{"sweep", make_json(r.sweep)},
-                                  {"scene", make_json(r.scene)},
-                                  {"method", make_json(r.method)},
-                                  {"shadows", make_json(r.shadows)},
-                                  {"triangles", make_json(r.triangles)},
-                                  {"lights", make_json(r.lights)},
-                                  {"width", make_json(r.width)},
-                                  {"height", make_json(r.height)},
-                                  {"step", make_json(r.step)},
-                                  {"kl", make_json(r.kl)},
-                                  {"load_s", make_json(r.load_s)},
-                                  {"build_s", make_json(r.build_s)},
-                                  {"preprocess_s", make_json(r.preprocess_s)},
-                                  {"render_s", make_json(r.render_s)},
-                                  {"total_s", make_json(r.total_s)},
-                                  {"rays", make_json(r.rays)},
-                                  {"segments", make_json(r.segments)},
-                                  {"rmse", make_json(r.rmse)},
-                                  {"rel_mse", make_json(r.rel_mse)},
-                                  {"psnr_db", make_json(r.psnr_db)},
-                                  {"max_err", make_json(r.max_err)},
-                                  {"peak_rss_bytes", make_json(r.peak_rss_bytes)},
-                                  {"repeats", make_json(r.repeats)},
-                                  {"intersect_rays", make_json(r.intersect_rays)},
-                                  {"shadow_rays", make_json(r.shadow_rays)},
-                                  {"lattice_points", make_json(r.lattice_points)}}));
+    JsonValue fields = JsonValue::make_object();
+    for (const Column& c : columns()) fields.set(c.name, cell_json(r, c.member));
+    list.append(std::move(fields));
   }
   std::ofstream out(path);
   if (!out) throw IoError("cannot write " + path);
@@ -107,50 +177,40 @@ std::vector<BenchRow> read_bench_csv(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw IoError("cannot read " + path);
   std::string line;
-  if (!std::getline(in, line) || line != kColumns)
-    throw Error(path + ":1: not a bench CSV (expected the header '" + std::string(kColumns) + "')");
+  if (!std::getline(in, line)) throw Error(path + ":1: not a bench CSV (empty file)");
+  // The header says which column is where: files from before a column existed still read.
+  const std::vector<std::string> header = split_csv_line(line, path + ":1");
+  std::vector<const Column*> by_position;
+  for (const std::string& name : header) {
+    const Column* found = nullptr;
+    for (const Column& c : columns())
+      if (name == c.name) found = &c;
+    if (!found) throw Error(path + ":1: not a bench CSV (unknown column '" + name + "')");
+    by_position.push_back(found);
+  }
+  for (const Column& c : columns())
+    if (c.required && std::find(by_position.begin(), by_position.end(), &c) == by_position.end())
+      throw Error(path + ":1: not a bench CSV (no column '" + std::string(c.name) + "')");
   std::vector<BenchRow> rows;
   int number = 1;
   while (std::getline(in, line)) {
     ++number;
     if (line.empty()) continue;
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
-    if (f.size() != 26)
-      throw Error(fmt::format("{}:{}: expected 26 columns, found {}", path, number, f.size()));
-    try {
-      BenchRow r;
-      r.sweep = f[0];
-      r.scene = f[1];
-      r.method = f[2];
-      r.shadows = f[3];
-      r.triangles = std::stoull(f[4]);
-      r.lights = std::stoull(f[5]);
-      r.width = std::stoi(f[6]);
-      r.height = std::stoi(f[7]);
-      r.step = std::stod(f[8]);
-      r.kl = std::stod(f[9]);
-      r.load_s = std::stod(f[10]);
-      r.build_s = std::stod(f[11]);
-      r.preprocess_s = std::stod(f[12]);
-      r.render_s = std::stod(f[13]);
-      r.total_s = std::stod(f[14]);
-      r.rays = std::stoull(f[15]);
-      r.segments = std::stoull(f[16]);
-      r.rmse = std::stod(f[17]);
-      r.rel_mse = std::stod(f[18]);
-      r.psnr_db = std::stod(f[19]);
-      r.max_err = std::stod(f[20]);
-      r.peak_rss_bytes = std::stoull(f[21]);
-      r.repeats = std::stoi(f[22]);
-      r.intersect_rays = std::stoull(f[23]);
-      r.shadow_rays = std::stoull(f[24]);
-      r.lattice_points = std::stoull(f[25]);
-      rows.push_back(std::move(r));
-    } catch (const std::exception& e) {
-      throw Error(fmt::format("{}:{}: bad number in bench row ({})", path, number, e.what()));
+    const std::string where = fmt::format("{}:{}", path, number);
+    const std::vector<std::string> f = split_csv_line(line, where);
+    if (f.size() != by_position.size())
+      throw Error(fmt::format("{}: expected {} columns, found {}", where, by_position.size(),
+                              f.size()));
+    BenchRow r;
+    for (size_t i = 0; i < f.size(); ++i) {
+      try {
+        parse_cell(r, by_position[i]->member, f[i]);
+      } catch (const std::exception&) {
+        throw Error(fmt::format("{}: bad value '{}' in column {}", where, f[i],
+                                by_position[i]->name));
+      }
     }
+    rows.push_back(std::move(r));
   }
   return rows;
 }

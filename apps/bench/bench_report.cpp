@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -12,14 +11,12 @@
 #include <limits>
 #include <map>
 #include <sstream>
-#include <system_error>
 #include <thread>
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
 
+#include "apps/bench/bench_plot.h"
 #include "apps/bench/bench_sheets.h"
+#include "apps/bench/machine_load.h"
 #include "core/error.h"
 
 extern char** environ;  // the environment gnuplot inherits; POSIX has programs declare it
@@ -29,41 +26,6 @@ namespace lmm {
 namespace fs = std::filesystem;
 
 namespace {
-
-// How running a program went: whether it started at all, and if so how it ended.
-struct ProgramRun {
-  bool started = false;
-  int exit_status = -1;  // -1 when a signal ended it
-  std::string error;     // why it did not start
-};
-
-// Runs `program argument` directly, with no shell in between: no quoting to get wrong in paths
-// and nothing in --gnuplot is interpreted. Its stdin is empty and its stdout and stderr go to
-// log_path.
-ProgramRun run_program(const std::string& program, const std::string& argument,
-                       const std::string& log_path) {
-  posix_spawn_file_actions_t io;
-  posix_spawn_file_actions_init(&io);
-  posix_spawn_file_actions_addopen(&io, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&io, 1, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&io, 1, 2);
-  std::string program_arg = program, argument_arg = argument;  // argv wants non-const strings
-  char* argv[] = {program_arg.data(), argument_arg.data(), nullptr};
-  pid_t pid = 0;
-  const int spawn_error = posix_spawnp(&pid, program.c_str(), &io, nullptr, argv, environ);
-  posix_spawn_file_actions_destroy(&io);
-  ProgramRun run;
-  if (spawn_error != 0) {
-    run.error = std::generic_category().message(spawn_error);
-    return run;
-  }
-  run.started = true;
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) return run;
-  if (WIFEXITED(status)) run.exit_status = WEXITSTATUS(status);
-  return run;
-}
 
 // The RRTA row and the LMM rows of one configuration (same sweep, scene, resolution, shadows).
 struct Pair {
@@ -88,62 +50,6 @@ std::vector<Pair> pairs_of(const std::vector<BenchRow>& rows, const std::string&
 std::string seconds(double s) { return fmt::format("{:.3f}", s); }
 std::string megabytes(uint64_t b) { return fmt::format("{:.0f}", double(b) / (1 << 20)); }
 std::string psnr(double p) { return std::isfinite(p) ? fmt::format("{:.2f}", p) : "inf"; }
-
-// A log-log plot of total time per configuration for both methods, drawn by gnuplot. Its script
-// stays in plots/NAME.gp beside the SVG and PNG, so that a reader can re-plot it.
-struct Series {
-  std::string title;
-  std::vector<std::pair<double, double>> points;
-};
-
-bool plot(const ReportOptions& o, const std::string& name, const std::string& xlabel,
-          const std::string& ylabel, bool log_x, bool log_y, const std::vector<Series>& series,
-          const std::string& extra, ReportResult& result) {
-  const fs::path dir = fs::path(o.out_dir) / "plots";
-  fs::create_directories(dir);
-  const fs::path script = dir / (name + ".gp");
-  std::ofstream gp(script);
-  for (size_t i = 0; i < series.size(); ++i) {
-    gp << "$d" << i << " << EOD\n";
-    for (const auto& [x, y] : series[i].points) gp << fmt::format("{:.9g} {:.9g}\n", x, y);
-    gp << "EOD\n";
-  }
-  gp << "set grid\nset key top left\n";
-  gp << "set xlabel '" << xlabel << "'\nset ylabel '" << ylabel << "'\n";
-  if (log_x) gp << "set logscale x\n";
-  if (log_y) gp << "set logscale y\n";
-  gp << extra;
-  std::string command = "plot ";
-  for (size_t i = 0; i < series.size(); ++i)
-    command += fmt::format("{}$d{} using 1:2 with linespoints lw 2 pt 7 title '{}'",
-                           i ? ", " : "", i, series[i].title);
-  const std::string svg = (dir / (name + ".svg")).string(), png = (dir / (name + ".png")).string();
-  gp << "set terminal svg size 720,450 dynamic font 'sans,12'\nset output '" << svg << "'\n"
-     << command << "\n";
-  gp << "set terminal pngcairo size 720,450 font 'sans,10'\nset output '" << png << "'\n"
-     << command << "\nset output\n";
-  gp.close();
-  const std::string log = (dir / (name + ".log")).string();
-  const ProgramRun run = run_program(o.gnuplot, script.string(), log);
-  const bool ok = run.exit_status == 0 && fs::exists(svg) && fs::file_size(svg) > 0 &&
-                  fs::exists(png) && fs::file_size(png) > 0;
-  if (!ok) {
-    std::string why;
-    if (!run.started) {
-      why = fmt::format("cannot run '{}': {}", o.gnuplot, run.error);
-      fs::remove(log);  // empty: nothing ran to write it
-    } else {
-      why = fmt::format("'{} {}' {}, see {}", o.gnuplot, script.string(),
-                        run.exit_status == 0 ? "wrote no SVG and PNG" : "failed", log);
-    }
-    result.warnings.push_back("plot " + name + " not drawn (" + why + "; install gnuplot-nox)");
-    return false;
-  }
-  fs::remove(log);  // gnuplot's chatter matters only when it fails
-  result.plots.push_back(svg);
-  result.plots.push_back(png);
-  return true;
-}
 
 std::string image_line(const std::string& name, bool drawn) {
   return drawn ? "![" + name + "](plots/" + name + ".svg)\n\n" : "";
@@ -254,6 +160,34 @@ std::string machine_description() {
                      std::thread::hardware_concurrency(), gib);
 }
 
+// What the bench saw of its own timings: the repetitions' spread and the other processes' load
+// (absent from bench.csv files older than those columns).
+std::string timing_quality(const std::vector<BenchRow>& rows) {
+  int reruns = 0;
+  double worst_others = 0.0, worst_spread = 1.0;
+  const BenchRow* widest = nullptr;
+  for (const BenchRow& r : rows) {
+    reruns += r.reruns;
+    worst_others = std::max(worst_others, r.others_cpu);
+    // Timings under 0.05 s are too short for their spread to say much.
+    if (r.total_min_s > 0.05 && r.total_max_s / r.total_min_s > worst_spread) {
+      worst_spread = r.total_max_s / r.total_min_s;
+      widest = &r;
+    }
+  }
+  if (!widest && reruns == 0 && worst_others == 0.0) return {};
+  std::string text = fmt::format(
+      "Timing quality: other processes used at most {:.1f} % of the machine during a kept "
+      "repetition; {} repetition(s) disturbed by more than {:.0f} % were run again. ",
+      100.0 * worst_others, reruns, 100.0 * kDisturbanceLimit);
+  if (widest)
+    text += fmt::format("The widest spread of a timing's repetitions (max / min of total time, "
+                        "columns total_min_s and total_max_s of bench.csv) is {:.2f} ({} {}, "
+                        "{} lights).",
+                        worst_spread, widest->scene, widest->method, widest->lights);
+  return text + "\n\n";
+}
+
 ReportResult write_report(const std::vector<BenchRow>& rows, const ReportOptions& o) {
   if (rows.empty()) throw UsageError("no bench rows to report (run `lmm bench` first)");
   fs::create_directories(o.out_dir);
@@ -268,8 +202,13 @@ ReportResult write_report(const std::vector<BenchRow>& rows, const ReportOptions
      << rows.front().repeats << " runs with RRTA and LMM interleaved. Times are BVH build + "
         "preprocessing + render; LMM's error is against the RRTA render of the same scene, "
         "lights, resolution and shadow mode.\n\n";
+  md << timing_quality(rows);
+  // A link only where the notes are beside the page (docs/results/); out/report has none.
   md << "Hand-written measurements (the paper's figures, the profiling passes, the refracted "
-        "path search, raw Embree throughput): [notes.md](notes.md).\n\n";
+        "path search, raw Embree throughput): "
+     << (fs::exists(fs::path(o.out_dir) / "notes.md") ? "[notes.md](notes.md)"
+                                                     : "`docs/results/notes.md` in the repository")
+     << ".\n\n";
 
   const std::vector<Pair> lights = pairs_of(rows, "lights"), refracted = pairs_of(rows, "refracted");
   const std::vector<Pair> triangles = pairs_of(rows, "triangles"),

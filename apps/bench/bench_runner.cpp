@@ -11,6 +11,7 @@
 
 #include "accel/raw_throughput.h"
 #include "apps/bench/bench_sheets.h"
+#include "apps/bench/machine_load.h"
 #include "core/error.h"
 #include "core/image_compare.h"
 #include "core/json.h"
@@ -149,6 +150,8 @@ double median(std::vector<double> v) {
 struct Timings {
   std::vector<double> build, preprocess, render, total;
   uint64_t peak_rss = 0;
+  double others_cpu = 0.0;
+  int reruns = 0;
   RenderJobResult last;
 };
 
@@ -165,13 +168,29 @@ RenderJobResult run_once(const Config& c, const std::string& method, const LmmSe
   return run_render_job(c.scene, settings);
 }
 
-void record(Timings& t, RenderJobResult r) {
+void record(Timings& t, RenderJobResult r, double others_cpu) {
+  t.others_cpu = std::max(t.others_cpu, others_cpu);
   t.build.push_back(r.build_seconds);
   t.preprocess.push_back(r.prepare_seconds);
   t.render.push_back(r.render_seconds);
   t.total.push_back(r.build_seconds + r.prepare_seconds + r.render_seconds);
   t.peak_rss = std::max(t.peak_rss, peak_rss_bytes());
   t.last = std::move(r);
+}
+
+// One repetition, run again (a bounded number of times) while other processes took more than
+// kDisturbanceLimit of the machine during it.
+void timed_run(Timings& t, const Config& c, const std::string& method, const LmmSetting* s) {
+  for (int attempt = 0;; ++attempt) {
+    const MachineLoadMeter meter;
+    RenderJobResult r = run_once(c, method, s);
+    const double others = meter.others_fraction();
+    if (others <= kDisturbanceLimit || attempt == kMaxDisturbedReruns) {
+      record(t, std::move(r), others);
+      return;
+    }
+    ++t.reruns;
+  }
 }
 
 BenchRow row_of(const Config& c, const std::string& method, const LmmSetting* s, const Timings& t,
@@ -194,6 +213,18 @@ BenchRow row_of(const Config& c, const std::string& method, const LmmSetting* s,
   row.preprocess_s = median(t.preprocess);
   row.render_s = median(t.render);
   row.total_s = median(t.total);
+  const auto spread = [](const std::vector<double>& v, double& lo, double& hi) {
+    if (v.empty()) return;
+    const auto [a, b] = std::minmax_element(v.begin(), v.end());
+    lo = *a;
+    hi = *b;
+  };
+  spread(t.build, row.build_min_s, row.build_max_s);
+  spread(t.preprocess, row.preprocess_min_s, row.preprocess_max_s);
+  spread(t.render, row.render_min_s, row.render_max_s);
+  spread(t.total, row.total_min_s, row.total_max_s);
+  row.others_cpu = t.others_cpu;
+  row.reruns = t.reruns;
   row.rays = t.last.counters.rays_traced();
   row.segments = t.last.counters.segment_tests;
   const RenderCounters& rc = t.last.counters;
@@ -219,9 +250,9 @@ void run_config(const Config& c, int repeats, const BenchOptions& o, BenchResult
   std::vector<Timings> lmm(c.lmm.size());
   for (int r = 0; r < repeats; ++r) {
     // Interleaved, the order alternating, so that a slow phase of the machine hits both.
-    if (r % 2 == 0) record(rrta, run_once(c, "rrta", nullptr));
-    for (size_t i = 0; i < c.lmm.size(); ++i) record(lmm[i], run_once(c, "lmm", &c.lmm[i]));
-    if (r % 2 == 1) record(rrta, run_once(c, "rrta", nullptr));
+    if (r % 2 == 0) timed_run(rrta, c, "rrta", nullptr);
+    for (size_t i = 0; i < c.lmm.size(); ++i) timed_run(lmm[i], c, "lmm", &c.lmm[i]);
+    if (r % 2 == 1) timed_run(rrta, c, "rrta", nullptr);
   }
   rows.push_back(row_of(c, "rrta", nullptr, rrta, &rrta.last.image));
   for (size_t i = 0; i < c.lmm.size(); ++i)

@@ -38,6 +38,13 @@ struct BenchRow {
   uint64_t intersect_rays = 0;  // closest-hit rays of the render: primary, reflected, refracted
   uint64_t shadow_rays = 0;     // point-light shadow rays of the render (RRTA, LMM's fallback)
   uint64_t lattice_points = 0;  // LMM: the light mesh's stored points (0 for RRTA)
+  // The spread of the repetitions behind each median above (build, preprocess, render, total).
+  double build_min_s = 0.0, build_max_s = 0.0, preprocess_min_s = 0.0, preprocess_max_s = 0.0;
+  double render_min_s = 0.0, render_max_s = 0.0, total_min_s = 0.0, total_max_s = 0.0;
+  // The largest fraction of the machine other processes used during a kept repetition
+  // (apps/bench/machine_load.h), and how many disturbed repetitions were run again.
+  double others_cpu = 0.0;
+  int reruns = 0;
 };
 
 // The raw Embree rate of one ray kind on one bench scene (accel/raw_throughput.h).

@@ -5,6 +5,6 @@ add_test(NAME cli_end_to_end
 set_tests_properties(cli_end_to_end PROPERTIES TIMEOUT 300 LABELS fast)
 
 # The bench sweeps and the report on the tiny test preset; the real model and its sweep.
-lmm_test(bench_tests SOURCES bench_test.cpp model_scene_test.cpp LIBS lmm_bench
+lmm_test(bench_tests SOURCES bench_test.cpp bench_files_test.cpp model_scene_test.cpp LIBS lmm_bench
   SLOW TinyBench.* ModelScene.*)
 target_include_directories(bench_tests PRIVATE ${PROJECT_SOURCE_DIR})

@@ -307,6 +307,15 @@ if "$LMM" bench --preset test --sweep lights -o bench -q --scenes "$scenes/paper
 else
   fail "report -i FOLDER copies and embeds the bench's contact sheets"
 fi
+# Without -o the page goes to out/report (never over docs/results), its rows and raw rates beside
+# it, and valid CSV there: the limits' method names hold commas.
+if "$LMM" report -i bench -q --gnuplot false 2>/dev/null && [ -s out/report/README.md ] &&
+   cmp -s bench/bench.csv out/report/bench.csv && [ ! -e docs/results ] &&
+   ! grep -q '](notes.md)' out/report/README.md; then
+  ok "report writes to out/report with its bench.csv beside it"
+else
+  fail "report writes to out/report with its bench.csv beside it"
+fi
 note=$("$LMM" bench --quick --sweep model --model-scene absent.json -o bench_none -q 2>&1 >/dev/null)
 if [ "$(printf '%s\n' "$note" | wc -l)" -eq 1 ] &&
    printf '%s' "$note" | grep -q "note: model sweep skipped: absent.json"; then

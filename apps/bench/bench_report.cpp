@@ -427,7 +427,9 @@ ReportResult write_report(const std::vector<BenchRow>& rows, const ReportOptions
         "`bench.csv` beside it (columns: sweep, scene, method, shadows, triangles, lights, width, "
         "height, step, kl, load_s, build_s, preprocess_s, render_s, total_s, rays, segments, rmse, "
         "rel_mse, psnr_db, max_err, peak_rss_bytes, repeats, intersect_rays, shadow_rays, "
-        "lattice_points).\n";
+        "lattice_points, and in newer files the spread of each timing, build_min_s to "
+        "total_max_s, the other processes' share of the machine, others_cpu, and the reruns of "
+        "disturbed repetitions).\n";
 
   result.markdown = (fs::path(o.out_dir) / "README.md").string();
   std::ofstream out(result.markdown);

@@ -12,7 +12,7 @@
 namespace lmm {
 
 struct ReportOptions {
-  std::string out_dir = "docs/results";  // README.md and plots/ go here
+  std::string out_dir = "out/report";    // README.md and plots/ go here
   std::string source;                    // what produced the rows (quoted in the page)
   std::string gnuplot = "gnuplot";       // the program (name or path, run without a shell, given
                                          // plots/NAME.gp); plots are skipped if it cannot run

@@ -2,6 +2,7 @@
 // those into the Markdown page with plots of apps/bench/bench_report.h.
 
 #include <fmt/format.h>
+#include <tbb/task_arena.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -41,6 +42,11 @@ void run_bench_command(const BenchArgs& args) {
   o.work_dir = args.out_dir;
   if (!args.quiet) o.progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   std::filesystem::create_directories(args.out_dir);
+  const char* preset_name = o.preset == BenchPreset::Full    ? "full"
+                            : o.preset == BenchPreset::Quick ? "quick"
+                                                             : "test";
+  write_bench_info(args.out_dir + "/bench_info.json",
+                   current_bench_info(preset_name, tbb::this_task_arena::max_concurrency()));
   const Timer timer;
   const BenchResult result = run_bench(o);
   const std::vector<BenchRow>& rows = result.rows;
@@ -74,13 +80,16 @@ void run_report_command(ReportArgs args) {
   const std::filesystem::path limits =
       std::filesystem::path(args.input).parent_path() / "limits.csv";
   if (std::filesystem::exists(limits)) o.limits = read_limits_csv(limits.string());
+  const std::filesystem::path info =
+      std::filesystem::path(args.input).parent_path() / "bench_info.json";
+  o.info = read_bench_info(info.string());
   o.out_dir = args.out_dir;
   o.sheets_dir = (std::filesystem::path(args.input).parent_path() / "sheets").string();
   o.source = "`" + args.input + "` (" + std::to_string(rows.size()) + " rows)";
   o.gnuplot = args.gnuplot;
   const ReportResult r = write_report(rows, o);
   // The page names its rows "beside it": so they are, wherever it is written.
-  for (const std::filesystem::path& source : {std::filesystem::path(args.input), limits}) {
+  for (const std::filesystem::path& source : {std::filesystem::path(args.input), limits, info}) {
     const std::filesystem::path copy = std::filesystem::path(args.out_dir) / source.filename();
     if (std::filesystem::exists(source) &&
         !(std::filesystem::exists(copy) && std::filesystem::equivalent(source, copy)))

@@ -4,9 +4,11 @@
 // targets), a table per sweep, plots drawn by gnuplot (Debian's gnuplot-nox) as SVG and PNG,
 // and the bench's contact sheets (bench_sheets.h).
 
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "apps/bench/bench_info.h"
 #include "apps/bench/bench_runner.h"
 
 namespace lmm {
@@ -18,6 +20,7 @@ struct ReportOptions {
                                          // plots/NAME.gp); plots are skipped if it cannot run
   std::vector<BenchLimit> limits;        // raw Embree rates (the "limit" section), if measured
   std::string sheets_dir;                // the bench's sheets/ folder; copied into out_dir/sheets
+  std::optional<BenchInfo> info;         // the bench's machine and build, where it recorded them
 };
 
 struct ReportResult {
@@ -32,8 +35,5 @@ ReportResult write_report(const std::vector<BenchRow>& rows, const ReportOptions
 // Least-squares slope of log(y) against log(x) over points with x, y > 0: the exponent a of
 // y ~ x^a. NaN with fewer than two such points.
 double fitted_exponent(const std::vector<double>& x, const std::vector<double>& y);
-
-// This machine in one line: CPU model, cores, memory (from /proc; "unknown" parts elsewhere).
-std::string machine_description();
 
 }  // namespace lmm

@@ -11,6 +11,8 @@
 #include <fstream>
 #include <thread>
 
+#include "apps/bench/bench_info.h"
+#include "apps/bench/bench_report.h"
 #include "apps/bench/bench_runner.h"
 #include "apps/bench/csv.h"
 #include "apps/bench/machine_load.h"
@@ -110,6 +112,39 @@ TEST(BenchCsv, BadHeadersAndCellsNameTheirPlace) {
     EXPECT_NE(std::string(e.what()).find(":3: bad value 'x' in column"), std::string::npos)
         << e.what();
   }
+}
+
+// The page states the machine and build the bench recorded, not the one the report runs on.
+TEST(BenchInfo, TheReportStatesTheRecordedMachineAndBuild) {
+  BenchInfo info = current_bench_info("quick", 2);
+  EXPECT_FALSE(info.commit.empty());
+  EXPECT_FALSE(info.compiler.empty());
+  EXPECT_NE(info.flags.find("-ffp-contract=off"), std::string::npos) << info.flags;
+  info.cpu = "Imaginary CPU 9000";
+  info.commit = "0123456789ab";
+  const std::string path = scratch("bench_info.json").string();
+  write_bench_info(path, info);
+  const std::optional<BenchInfo> back = read_bench_info(path);
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->cpu, info.cpu);
+  EXPECT_EQ(back->date, info.date);
+  EXPECT_EQ(back->threads, 2);
+  EXPECT_FALSE(read_bench_info(scratch("absent.json").string()));
+
+  BenchRow rrta;
+  rrta.sweep = "lights";
+  rrta.scene = "s";
+  rrta.method = "rrta";
+  rrta.lights = 4;
+  rrta.total_s = rrta.total_min_s = rrta.total_max_s = 1.0;
+  ReportOptions o;
+  o.out_dir = scratch("report").string();
+  o.gnuplot = "false";
+  o.info = back;
+  std::ifstream page(write_report({rrta}, o).markdown);
+  const std::string text((std::istreambuf_iterator<char>(page)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("on Imaginary CPU 9000, "), std::string::npos);
+  EXPECT_NE(text.find("commit 0123456789ab"), std::string::npos);
 }
 
 // A child process spinning for most of the interval is another process's load: the meter sees

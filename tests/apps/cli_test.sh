@@ -310,7 +310,8 @@ fi
 # Without -o the page goes to out/report (never over docs/results), its rows and raw rates beside
 # it, and valid CSV there: the limits' method names hold commas.
 if "$LMM" report -i bench -q --gnuplot false 2>/dev/null && [ -s out/report/README.md ] &&
-   cmp -s bench/bench.csv out/report/bench.csv && [ ! -e docs/results ] &&
+   cmp -s bench/bench.csv out/report/bench.csv && [ -s out/report/bench_info.json ] &&
+   grep -q '"commit": ' bench/bench_info.json && [ ! -e docs/results ] &&
    ! grep -q '](notes.md)' out/report/README.md; then
   ok "report writes to out/report with its bench.csv beside it"
 else

@@ -85,6 +85,7 @@ void run_report_command(ReportArgs args) {
   o.info = read_bench_info(info.string());
   o.out_dir = args.out_dir;
   o.sheets_dir = (std::filesystem::path(args.input).parent_path() / "sheets").string();
+  o.images_dir = (std::filesystem::path(args.input).parent_path() / "images").string();
   o.source = "`" + args.input + "` (" + std::to_string(rows.size()) + " rows)";
   o.gnuplot = args.gnuplot;
   const ReportResult r = write_report(rows, o);
@@ -95,21 +96,10 @@ void run_report_command(ReportArgs args) {
         !(std::filesystem::exists(copy) && std::filesystem::equivalent(source, copy)))
       std::filesystem::copy_file(source, copy, std::filesystem::copy_options::overwrite_existing);
   }
-  // The rows travel with the page they are the source of.
-  const std::filesystem::path copy = std::filesystem::path(args.out_dir) / "bench.csv";
-  if (!std::filesystem::exists(copy) ||
-      !std::filesystem::equivalent(copy, std::filesystem::path(args.input)))
-    std::filesystem::copy_file(args.input, copy,
-                               std::filesystem::copy_options::overwrite_existing);
-  const std::filesystem::path limits_copy = std::filesystem::path(args.out_dir) / "limits.csv";
-  if (std::filesystem::exists(limits) &&
-      !(std::filesystem::exists(limits_copy) && std::filesystem::equivalent(limits, limits_copy)))
-    std::filesystem::copy_file(limits, limits_copy,
-                               std::filesystem::copy_options::overwrite_existing);
   for (const std::string& w : r.warnings) std::fprintf(stderr, "lmm: warning: %s\n", w.c_str());
   if (!args.quiet)
-    std::printf("%s (%zu plot files, %zu contact sheets)\n", r.markdown.c_str(), r.plots.size(),
-                r.sheets.size());
+    std::printf("%s and %s (%zu plot files, %zu contact sheets)\n", r.markdown.c_str(),
+                r.html.c_str(), r.plots.size(), r.sheets.size());
 }
 
 }  // namespace

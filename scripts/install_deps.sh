@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Installs what lmm needs to build, test and render on Debian 12 (bookworm). Run as root.
+# --test also installs Chromium, in which a test opens the HTML report (it is skipped without);
 # --fuzz also installs clang and its runtime libraries (libFuzzer, the sanitizers) for the fuzzing
 # build (README.md, section Fuzzing).
 set -euo pipefail
@@ -10,12 +11,13 @@ packages=(
   libgtest-dev libbenchmark-dev
   assimp-testmodels fonts-dejavu-core gnuplot-nox
 )
-if [ "${1:-}" = "--fuzz" ]; then
-  packages+=(clang libclang-rt-14-dev)
-elif [ $# -gt 0 ]; then
-  echo "usage: $0 [--fuzz]" >&2
-  exit 2
-fi
+for option in "$@"; do
+  case "$option" in
+    --test) packages+=(chromium) ;;
+    --fuzz) packages+=(clang libclang-rt-14-dev) ;;
+    *) echo "usage: $0 [--test] [--fuzz]" >&2; exit 2 ;;
+  esac
+done
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

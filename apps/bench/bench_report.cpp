@@ -15,6 +15,7 @@
 
 #include "apps/bench/bench_plot.h"
 #include "apps/bench/bench_sheets.h"
+#include "apps/bench/report_html.h"
 #include "apps/bench/machine_load.h"
 #include "core/error.h"
 
@@ -417,6 +418,9 @@ ReportResult write_report(const std::vector<BenchRow>& rows, const ReportOptions
   std::ofstream out(result.markdown);
   if (!out) throw IoError("cannot write " + result.markdown);
   out << md.str();
+  out.close();
+  if (!out) throw IoError("cannot write " + result.markdown);
+  result.html = write_html_report(md.str(), viewer_configs(o.images_dir), o.out_dir);
   return result;
 }
 

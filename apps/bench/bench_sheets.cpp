@@ -16,8 +16,21 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Each output pixel the mean of a factor x factor block (the last row and column take what is
-// left), so that thin shadow edges fade rather than alias away.
+std::string stem_of(const BenchRow& rrta) {
+  return fs::path(bench_sheet_name(rrta)).stem().string();
+}
+
+double speedup(const BenchRow& rrta, const BenchRow& lmm) {
+  return lmm.total_s > 0 ? rrta.total_s / lmm.total_s : 0.0;
+}
+
+std::string what(const BenchRow& r) {
+  return fmt::format("{}: {}, {} triangles, {} lights, {}x{}, {} shadows", r.sweep, r.scene,
+                     r.triangles, r.lights, r.width, r.height, r.shadows);
+}
+
+}  // namespace
+
 Image box_downsample(const Image& in, int factor) {
   if (factor <= 1) return in;
   const int w = (in.width() + factor - 1) / factor, h = (in.height() + factor - 1) / factor;
@@ -33,21 +46,6 @@ Image box_downsample(const Image& in, int factor) {
     }
   return out;
 }
-
-std::string stem_of(const BenchRow& rrta) {
-  return fs::path(bench_sheet_name(rrta)).stem().string();
-}
-
-double speedup(const BenchRow& rrta, const BenchRow& lmm) {
-  return lmm.total_s > 0 ? rrta.total_s / lmm.total_s : 0.0;
-}
-
-std::string what(const BenchRow& r) {
-  return fmt::format("{}: {}, {} triangles, {} lights, {}x{}, {} shadows", r.sweep, r.scene,
-                     r.triangles, r.lights, r.width, r.height, r.shadows);
-}
-
-}  // namespace
 
 std::string bench_sheet_name(const BenchRow& rrta) {
   return fmt::format("{}_{}_{}x{}.png", rrta.sweep, rrta.scene, rrta.width, rrta.height);

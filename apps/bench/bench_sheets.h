@@ -20,6 +20,10 @@ inline constexpr double kSheetHeatMapFullScale = 0.1;
 // configuration's sheet (three cells) a page-sized PNG.
 inline constexpr int kSheetMaxCellWidth = 640;
 
+// Each output pixel the mean of a factor x factor block (the last row and column take what is
+// left), so that thin shadow edges fade rather than alias away. factor <= 1 returns a copy.
+Image box_downsample(const Image& in, int factor);
+
 // The sheet's file name for a configuration, from its RRTA row: "<sweep>_<scene>_<W>x<H>.png".
 std::string bench_sheet_name(const BenchRow& rrta);
 

@@ -4,7 +4,15 @@ add_test(NAME cli_end_to_end
           bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh)
 set_tests_properties(cli_end_to_end PROPERTIES TIMEOUT 300 LABELS fast)
 
+# The HTML report in headless Chromium (skipped, exit 77, where Chromium is absent).
+add_test(NAME html_report_in_chromium
+  COMMAND ${CMAKE_COMMAND} -E env LMM=$<TARGET_FILE:lmm> LMM_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+          LMM_ARTIFACTS=${PROJECT_BINARY_DIR}/test_artifacts
+          bash ${CMAKE_CURRENT_SOURCE_DIR}/html_report_test.sh)
+set_tests_properties(html_report_in_chromium PROPERTIES TIMEOUT 300 LABELS fast SKIP_RETURN_CODE 77)
+
 # The bench sweeps and the report on the tiny test preset; the real model and its sweep.
-lmm_test(bench_tests SOURCES bench_test.cpp bench_files_test.cpp model_scene_test.cpp LIBS lmm_bench
+lmm_test(bench_tests SOURCES bench_test.cpp bench_files_test.cpp report_html_test.cpp model_scene_test.cpp
+  LIBS lmm_bench
   SLOW TinyBench.* ModelScene.*)
 target_include_directories(bench_tests PRIVATE ${PROJECT_SOURCE_DIR})

@@ -30,7 +30,8 @@ target_link_libraries(lmm_build_info PUBLIC lmm_flags)
 add_library(lmm_bench STATIC bench/bench_runner.cpp bench/bench_io.cpp bench/bench_report.cpp
             bench/bench_sheets.cpp bench/contact_sheet.cpp bench/csv.cpp bench/machine_load.cpp
             bench/bench_plot.cpp bench/bench_info.cpp bench/report_html.cpp
-            bench/report_viewer_assets.cpp)
+            bench/report_viewer_assets.cpp bench/bench_plan.cpp bench/bench_comparisons.cpp
+            bench/bench_report_compare.cpp)
 target_link_libraries(lmm_bench
   PUBLIC lmm_integrators lmm_generate lmm_raw_throughput lmm_build_info fmt::fmt
   PRIVATE OpenImageIO::OpenImageIO)

@@ -98,6 +98,8 @@ const std::vector<Column>& columns() {
       {"total_max_s", &BenchRow::total_max_s, false},
       {"others_cpu", &BenchRow::others_cpu, false},
       {"reruns", &BenchRow::reruns, false},
+      {"light_samples", &BenchRow::light_samples, false},
+      {"frames", &BenchRow::frames, false},
   };
   return list;
 }

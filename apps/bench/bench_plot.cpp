@@ -53,32 +53,20 @@ ProgramRun run_program(const std::string& program, const std::string& argument,
 
 }  // namespace
 
-bool plot(const ReportOptions& o, const std::string& name, const std::string& xlabel,
-          const std::string& ylabel, bool log_x, bool log_y, const std::vector<Series>& series,
-          const std::string& extra, ReportResult& result) {
+bool draw_gnuplot(const ReportOptions& o, const std::string& name, const std::string& setup,
+                  const std::string& commands, std::pair<int, int> size, ReportResult& result) {
   const fs::path dir = fs::path(o.out_dir) / "plots";
   fs::create_directories(dir);
   const fs::path script = dir / (name + ".gp");
-  std::ofstream gp(script);
-  for (size_t i = 0; i < series.size(); ++i) {
-    gp << "$d" << i << " << EOD\n";
-    for (const auto& [x, y] : series[i].points) gp << fmt::format("{:.9g} {:.9g}\n", x, y);
-    gp << "EOD\n";
-  }
-  gp << "set grid\nset key top left\n";
-  gp << "set xlabel '" << xlabel << "'\nset ylabel '" << ylabel << "'\n";
-  if (log_x) gp << "set logscale x\n";
-  if (log_y) gp << "set logscale y\n";
-  gp << extra;
-  std::string command = "plot ";
-  for (size_t i = 0; i < series.size(); ++i)
-    command += fmt::format("{}$d{} using 1:2 with linespoints lw 2 pt 7 title '{}'",
-                           i ? ", " : "", i, series[i].title);
   const std::string svg = (dir / (name + ".svg")).string(), png = (dir / (name + ".png")).string();
-  gp << "set terminal svg size 720,450 dynamic font 'sans,12'\nset output '" << svg << "'\n"
-     << command << "\n";
-  gp << "set terminal pngcairo size 720,450 font 'sans,10'\nset output '" << png << "'\n"
-     << command << "\nset output\n";
+  std::ofstream gp(script);
+  gp << setup;
+  gp << fmt::format("set terminal svg size {},{} dynamic font 'sans,12'\nset output '{}'\n",
+                    size.first, size.second, svg)
+     << commands << "\n";
+  gp << fmt::format("set terminal pngcairo size {},{} font 'sans,10'\nset output '{}'\n",
+                    size.first, size.second, png)
+     << commands << "\nset output\n";
   gp.close();
   const std::string log = (dir / (name + ".log")).string();
   const ProgramRun run = run_program(o.gnuplot, script.string(), log);
@@ -100,6 +88,58 @@ bool plot(const ReportOptions& o, const std::string& name, const std::string& xl
   result.plots.push_back(svg);
   result.plots.push_back(png);
   return true;
+}
+
+namespace {
+
+// The series as gnuplot data blocks $d<first>.. and the plot command that draws them.
+std::string data_blocks(const std::vector<Series>& series, size_t first) {
+  std::string text;
+  for (size_t i = 0; i < series.size(); ++i) {
+    text += fmt::format("$d{} << EOD\n", first + i);
+    for (const auto& [x, y] : series[i].points) text += fmt::format("{:.9g} {:.9g}\n", x, y);
+    text += "EOD\n";
+  }
+  return text;
+}
+
+std::string plot_command(const std::vector<Series>& series, size_t first) {
+  std::string command = "plot ";
+  for (size_t i = 0; i < series.size(); ++i)
+    command += fmt::format("{}$d{} using 1:2 with {} lw 2 pt 7 title '{}'", i ? ", " : "",
+                           first + i, series[i].points_only ? "points" : "linespoints",
+                           series[i].title);
+  return command;
+}
+
+}  // namespace
+
+bool plot(const ReportOptions& o, const std::string& name, const std::string& xlabel,
+          const std::string& ylabel, bool log_x, bool log_y, const std::vector<Series>& series,
+          const std::string& extra, ReportResult& result) {
+  std::string setup = data_blocks(series, 0);
+  setup += "set grid\nset key top left\n";
+  setup += "set xlabel '" + xlabel + "'\nset ylabel '" + ylabel + "'\n";
+  if (log_x) setup += "set logscale x\n";
+  if (log_y) setup += "set logscale y\n";
+  setup += extra;
+  return draw_gnuplot(o, name, setup, plot_command(series, 0), {720, 450}, result);
+}
+
+bool plot_panels(const ReportOptions& o, const std::string& name, const std::string& xlabel,
+                 const std::vector<Panel>& panels, ReportResult& result) {
+  std::string setup;
+  size_t first = 0;
+  std::string commands = fmt::format("set multiplot layout 1,{}\n", panels.size());
+  for (const Panel& p : panels) {
+    setup += data_blocks(p.series, first);
+    commands += "unset arrow\nunset label\nset grid\nset key below\nset logscale xy\n";
+    commands += "set xlabel '" + xlabel + "'\nset ylabel '" + p.ylabel + "'\n";
+    commands += "set title '" + p.title + "'\n" + p.extra + plot_command(p.series, first) + "\n";
+    first += p.series.size();
+  }
+  commands += "unset multiplot";
+  return draw_gnuplot(o, name, setup, commands, {int(480 * panels.size()), 420}, result);
 }
 
 }  // namespace lmm

@@ -14,6 +14,7 @@
 
 
 #include "apps/bench/bench_plot.h"
+#include "apps/bench/bench_report_compare.h"
 #include "apps/bench/bench_sheets.h"
 #include "apps/bench/report_html.h"
 #include "apps/bench/machine_load.h"
@@ -220,6 +221,8 @@ ReportResult write_report(const std::vector<BenchRow>& rows, const ReportOptions
   };
   crossover(lights, "Straight shadows");
   crossover(refracted, "Refracted shadows");
+  const ComparisonPage comparisons = comparison_sections(rows, o, result);
+  md << comparisons.answers;
   auto growth = [&](const std::vector<Pair>& pairs, const char* what, auto x_of) {
     if (pairs.size() < 2) return;
     std::vector<double> x, rt, lt;
@@ -405,14 +408,17 @@ ReportResult write_report(const std::vector<BenchRow>& rows, const ReportOptions
           "raw Embree s | ratio |\n|---|---|---|---|---|---|---|---|---|\n"
        << limit_md.str() << "\n";
   }
+  md << comparisons.sections;
   md << sheets_section(rows, o.sheets_dir, o.out_dir, result.sheets);
   md << "## Raw rows\n\nThe rows behind this page, one per configuration and method, are in "
         "`bench.csv` beside it (columns: sweep, scene, method, shadows, triangles, lights, width, "
         "height, step, kl, load_s, build_s, preprocess_s, render_s, total_s, rays, segments, rmse, "
         "rel_mse, psnr_db, max_err, peak_rss_bytes, repeats, intersect_rays, shadow_rays, "
         "lattice_points, and in newer files the spread of each timing, build_min_s to "
-        "total_max_s, the other processes' share of the machine, others_cpu, and the reruns of "
-        "disturbed repetitions).\n";
+        "total_max_s, the other processes' share of the machine, others_cpu, the reruns of "
+        "disturbed repetitions, reruns, the sampled lights K of the baseline, light_samples, and "
+        "the frames of an orbit, frames; a frames row's times are sums over its frames and its "
+        "min and max the fastest and slowest frame).\n";
 
   result.markdown = (fs::path(o.out_dir) / "README.md").string();
   std::ofstream out(result.markdown);

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "accel/raw_throughput.h"
+#include "apps/bench/bench_plan.h"
 #include "apps/bench/bench_sheets.h"
 #include "apps/bench/machine_load.h"
 #include "core/error.h"
@@ -23,123 +24,9 @@
 
 namespace lmm {
 
+using namespace bench;
+
 namespace {
-
-struct LmmSetting {
-  double step, kl;
-  PsiWeight weight = PsiWeight::Mean;
-  // The row's method: "lmm" for the paper's mean, "lmm-smooth" for the smooth Psi weight.
-  std::string method() const { return weight == PsiWeight::Mean ? "lmm" : "lmm-smooth"; }
-};
-
-// One scene at one resolution and shadow mode: RRTA once, LMM at each setting.
-Scene at_resolution(Scene scene, std::pair<int, int> r);
-
-struct Config {
-  std::string sweep;
-  std::string label;
-  Scene scene;             // empty until load() for scenes from files
-  std::string scene_file;  // generated scenes: loaded just before their runs, freed after, so
-  std::pair<int, int> resolution{0, 0};  // that one run's peak memory is its own scene's
-  size_t size = 0;         // lights (paper scenes) or triangles (generated): picks the limit runs
-  double load_s = 0.0;
-  ShadowMode shadows = ShadowMode::Straight;
-  std::vector<LmmSetting> lmm;
-  bool sheet = false;      // a representative configuration: keep its images in a contact sheet
-
-  Config loaded() const {
-    Config c = *this;
-    if (!scene_file.empty()) {
-      const Timer timer;
-      c.scene = at_resolution(load_scene(scene_file), resolution);
-      c.load_s = timer.seconds();
-    }
-    return c;
-  }
-};
-
-struct Plan {
-  std::vector<int> light_grid_sides;      // n x n lights
-  std::vector<int> refracted_grid_sides;  // the same with refracted shadows
-  std::vector<size_t> triangles;
-  std::vector<std::pair<int, int>> resolutions;
-  std::vector<double> frontier_steps, frontier_kls;
-  std::pair<int, int> base_resolution;
-  double step = 0.15;
-  int repeats = 3;
-  int triangle_lights = 16;    // lights of the generated scenes
-  double triangle_step = 0.3;  // LMM's step there (the spheres have radius 1)
-  // The target configuration (full preset): 1M triangles, 256 lights, 1080p, as a far
-  // view of a sphere field and as a close-up of 16 finely tessellated spheres.
-  bool target = false;
-  bool model = true;  // the real model (BenchOptions::model_scene) at the base resolution
-};
-
-Plan plan_for(BenchPreset preset) {
-  Plan p;
-  switch (preset) {
-    case BenchPreset::Test:
-      p.light_grid_sides = {1, 2};
-      p.refracted_grid_sides = {1};
-      p.triangles = {1000};
-      p.resolutions = {{32, 18}, {64, 36}};
-      p.frontier_steps = {0.3};
-      p.frontier_kls = {1.5};
-      p.base_resolution = {48, 27};
-      p.step = 0.3;
-      p.repeats = 1;
-      p.triangle_lights = 2;
-      p.model = false;  // tested on its own (tests/apps/model_scene_test.cpp)
-      break;
-    case BenchPreset::Quick:
-      p.light_grid_sides = {1, 2, 4, 8, 16};
-      p.refracted_grid_sides = {1, 2, 4};
-      p.triangles = {1000, 10000, 100000, 1000000};
-      p.resolutions = {{320, 180}, {640, 360}, {1280, 720}, {1920, 1080}};
-      p.frontier_steps = {0.6, 0.3, 0.15, 0.075};
-      p.frontier_kls = {1.0, 1.5, 2.5};
-      p.base_resolution = {640, 360};
-      p.repeats = 3;
-      break;
-    case BenchPreset::Full:
-      p.light_grid_sides = {1, 2, 4, 8, 16};
-      p.refracted_grid_sides = {1, 2, 4};
-      p.triangles = {1000, 10000, 100000, 1000000, 10000000};
-      p.resolutions = {{640, 360}, {1280, 720}, {1920, 1080}, {3840, 2160}};
-      p.frontier_steps = {0.6, 0.3, 0.15, 0.075, 0.05};
-      p.frontier_kls = {1.0, 1.5, 2.5, 4.0};
-      p.base_resolution = {1280, 720};
-      p.repeats = 3;
-      p.target = true;
-      break;
-  }
-  return p;
-}
-
-// The paper scene with its light replaced by an n x n grid over a 4 x 4 patch centred on
-// (0, 10, 4), total intensity 120 (scenes/paper/make_many_light_scenes.py).
-Scene with_light_grid(Scene scene, int n) {
-  const std::vector<PointLight> original = scene.lights;
-  scene.lights.clear();
-  const double total = original.empty() ? 120.0 : original.front().intensity.r;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      PointLight l;
-      l.position = {-2.0 + 4.0 * (i + 0.5) / n, 10.0, 2.0 + 4.0 * (j + 0.5) / n};
-      l.intensity = Rgb(total / double(n * n));
-      scene.lights.push_back(l);
-    }
-  scene.name += fmt::format("_{}_lights", n * n);
-  return scene;
-}
-
-Scene at_resolution(Scene scene, std::pair<int, int> r) {
-  scene.camera.width = r.first;
-  scene.camera.height = r.second;
-  return scene;
-}
-
-std::string fs_stem(const std::string& path) { return std::filesystem::path(path).stem().string(); }
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -155,17 +42,34 @@ struct Timings {
   RenderJobResult last;
 };
 
-RenderJobResult run_once(const Config& c, const std::string& method, const LmmSetting* s) {
-  reset_peak_rss();
+// What one row times: a method, its LMM setting (LMM only) and its sampled lights (RRTA only).
+struct Run {
+  std::string label;  // the row's method: rrta, lmm, lmm-smooth, rrta-sampled
+  RenderMethod method = RenderMethod::Rrta;
+  const LmmSetting* lmm = nullptr;
+  int light_samples = 0;
+};
+
+Run rrta_run() { return {"rrta", RenderMethod::Rrta, nullptr, 0}; }
+Run lmm_run(const LmmSetting& s) { return {s.method(), RenderMethod::Lmm, &s, 0}; }
+Run sampled_run(int k) { return {"rrta-sampled", RenderMethod::Rrta, nullptr, k}; }
+
+IntegratorSettings settings_of(const Config& c, const Run& run) {
   IntegratorSettings settings = c.scene.integrator;
-  settings.method = kRenderMethodNames.parse(method);
+  settings.method = run.method;
   settings.shadows = c.shadows;
-  if (s) {
-    settings.light_mesh.step = s->step;
-    settings.light_mesh.radius_factor = s->kl;
-    settings.light_mesh.weight = s->weight;
+  settings.light_samples = run.light_samples;
+  if (run.lmm) {
+    settings.light_mesh.step = run.lmm->step;
+    settings.light_mesh.radius_factor = run.lmm->kl;
+    settings.light_mesh.weight = run.lmm->weight;
   }
-  return run_render_job(c.scene, settings);
+  return settings;
+}
+
+RenderJobResult run_once(const Config& c, const Run& run) {
+  reset_peak_rss();
+  return run_render_job(c.scene, settings_of(c, run));
 }
 
 void record(Timings& t, RenderJobResult r, double others_cpu) {
@@ -180,10 +84,10 @@ void record(Timings& t, RenderJobResult r, double others_cpu) {
 
 // One repetition, run again (a bounded number of times) while other processes took more than
 // kDisturbanceLimit of the machine during it.
-void timed_run(Timings& t, const Config& c, const std::string& method, const LmmSetting* s) {
+void timed_run(Timings& t, const Config& c, const Run& run) {
   for (int attempt = 0;; ++attempt) {
     const MachineLoadMeter meter;
-    RenderJobResult r = run_once(c, method, s);
+    RenderJobResult r = run_once(c, run);
     const double others = meter.others_fraction();
     if (others <= kDisturbanceLimit || attempt == kMaxDisturbedReruns) {
       record(t, std::move(r), others);
@@ -193,21 +97,21 @@ void timed_run(Timings& t, const Config& c, const std::string& method, const Lmm
   }
 }
 
-BenchRow row_of(const Config& c, const std::string& method, const LmmSetting* s, const Timings& t,
-                const Image* reference) {
+BenchRow row_of(const Config& c, const Run& run, const Timings& t, const Image* reference) {
   BenchRow row;
   row.sweep = c.sweep;
   row.scene = c.label;
-  row.method = method;
+  row.method = run.label;
   row.shadows = std::string(to_string(c.shadows));
   row.triangles = c.scene.triangle_count();
   row.lights = c.scene.lights.size();
   row.width = c.scene.camera.width;
   row.height = c.scene.camera.height;
-  if (s) {
-    row.step = s->step;
-    row.kl = s->kl;
+  if (run.lmm) {
+    row.step = run.lmm->step;
+    row.kl = run.lmm->kl;
   }
+  row.light_samples = run.light_samples;
   row.load_s = c.load_s;
   row.build_s = median(t.build);
   row.preprocess_s = median(t.preprocess);
@@ -244,47 +148,96 @@ BenchRow row_of(const Config& c, const std::string& method, const LmmSetting* s,
   return row;
 }
 
+// The orbit's frame f of n: the camera turned about the vertical through look_at, over a 60
+// degree arc centred on the scene's own view.
+Scene frame_of(const Scene& scene, int f, int n) {
+  Scene s = scene;
+  const double angle = radians(-30.0 + 60.0 * (n > 1 ? double(f) / (n - 1) : 0.5));
+  const Vec3 d = scene.camera.eye - scene.camera.look_at;
+  const double c = std::cos(angle), sn = std::sin(angle);
+  s.camera.eye = scene.camera.look_at + Vec3{c * d.x + sn * d.z, d.y, -sn * d.x + c * d.z};
+  return s;
+}
+
+// An orbit of c.frames frames by RRTA, and by LMM from one light-mesh cache (written by the
+// first frame, read by the others): each row's times are the sums over the frames, its min and
+// max the fastest and slowest frame, its error the mean of the frames' RMSE against RRTA's.
+void run_frames(const Config& c, const BenchOptions& o, BenchResult& result) {
+  const std::string cache = o.work_dir + "/frames_light_mesh.lmmcache";
+  std::filesystem::remove(cache);
+  std::vector<Image> reference;
+  for (const Run& run : {rrta_run(), lmm_run(c.lmm.front())}) {
+    Timings frames;
+    double rmse_sum = 0.0;
+    for (int f = 0; f < c.frames; ++f) {
+      Config frame = c;
+      frame.scene = frame_of(c.scene, f, c.frames);
+      IntegratorSettings settings = settings_of(frame, run);
+      if (run.lmm) settings.light_mesh.cache = cache;
+      reset_peak_rss();
+      const MachineLoadMeter meter;
+      RenderJobResult r = run_render_job(frame.scene, settings);
+      if (run.lmm) rmse_sum += compare_images(r.image, reference[size_t(f)]).rmse;
+      else reference.push_back(r.image);
+      record(frames, std::move(r), meter.others_fraction());
+    }
+    BenchRow row = row_of(c, run, frames, nullptr);
+    const auto sum = [](const std::vector<double>& v) {
+      double total = 0.0;
+      for (double x : v) total += x;
+      return total;
+    };
+    row.build_s = sum(frames.build);
+    row.preprocess_s = sum(frames.preprocess);
+    row.render_s = sum(frames.render);
+    row.total_s = sum(frames.total);
+    row.rmse = run.lmm ? rmse_sum / c.frames : 0.0;
+    row.frames = c.frames;
+    row.repeats = 1;
+    result.rows.push_back(row);
+  }
+  std::filesystem::remove(cache);
+}
+
 void run_config(const Config& c, int repeats, const BenchOptions& o, BenchResult& result) {
+  if (c.frames > 0) return run_frames(c, o, result);
   std::vector<BenchRow>& rows = result.rows;
+  std::vector<Run> others;
+  for (const LmmSetting& s : c.lmm) others.push_back(lmm_run(s));
+  for (int k : c.light_samples) others.push_back(sampled_run(k));
   Timings rrta;
-  std::vector<Timings> lmm(c.lmm.size());
+  std::vector<Timings> timings(others.size());
   for (int r = 0; r < repeats; ++r) {
     // Interleaved, the order alternating, so that a slow phase of the machine hits both.
-    if (r % 2 == 0) timed_run(rrta, c, "rrta", nullptr);
-    for (size_t i = 0; i < c.lmm.size(); ++i) timed_run(lmm[i], c, "lmm", &c.lmm[i]);
-    if (r % 2 == 1) timed_run(rrta, c, "rrta", nullptr);
+    if (r % 2 == 0) timed_run(rrta, c, rrta_run());
+    for (size_t i = 0; i < others.size(); ++i) timed_run(timings[i], c, others[i]);
+    if (r % 2 == 1) timed_run(rrta, c, rrta_run());
   }
-  rows.push_back(row_of(c, "rrta", nullptr, rrta, &rrta.last.image));
-  for (size_t i = 0; i < c.lmm.size(); ++i)
-    rows.push_back(row_of(c, c.lmm[i].method(), &c.lmm[i], lmm[i], &rrta.last.image));
-  if (c.sheet && !c.lmm.empty()) {
+  const size_t first = rows.size();
+  rows.push_back(row_of(c, rrta_run(), rrta, &rrta.last.image));
+  for (size_t i = 0; i < others.size(); ++i)
+    rows.push_back(row_of(c, others[i], timings[i], &rrta.last.image));
+  if (c.lmm.empty()) return;
+  const BenchRow& r = rows[first];
+  const BenchRow& l = rows[first + 1];
+  if (c.sheet) {
     std::string warning;
-    const BenchRow& r = rows[rows.size() - 1 - c.lmm.size()];
-    const BenchRow& l = rows[rows.size() - c.lmm.size()];
     result.sheets.push_back(
-        write_bench_sheet(o.work_dir, r, l, rrta.last.image, lmm[0].last.image, &warning)
+        write_bench_sheet(o.work_dir, r, l, rrta.last.image, timings[0].last.image, &warning)
             .string());
     if (!warning.empty()) result.notes.push_back(result.sheets.back() + ": " + warning);
   }
-}
-
-// The first mesh file a scene names that does not exist (or the scene file itself), else "".
-std::string missing_file(const std::string& scene_path) {
-  std::ifstream in(scene_path);
-  if (!in) return scene_path;
-  std::stringstream text;
-  text << in.rdbuf();
-  const JsonValue root = parse_json(text.str(), scene_path);
-  const JsonValue* shapes = root.find("shapes");
-  if (!shapes || !shapes->is_array()) return {};
-  const std::string dir = std::filesystem::path(scene_path).parent_path().string();
-  for (const JsonValue& shape : shapes->items()) {
-    const JsonValue* file = shape.is_object() ? shape.find("file") : nullptr;
-    if (!file || !file->is_string()) continue;
-    const std::string path = resolve_scene_path(dir.empty() ? "." : dir, file->as_string());
-    if (!std::filesystem::is_regular_file(path)) return path;
+  if (!c.light_samples.empty()) {
+    // The viewer's renders: exact RRTA, default LMM, and the sampling baseline with the most
+    // samples that still fits in LMM's time (else the fewest).
+    size_t pick = c.lmm.size();
+    for (size_t i = c.lmm.size(); i < others.size(); ++i)
+      if (rows[first + 1 + i].total_s <= l.total_s) pick = i;
+    write_bench_images(o.work_dir, r,
+                       {{"rrta", &rrta.last.image},
+                        {"lmm", &timings[0].last.image},
+                        {"sampled", &timings[pick].last.image}});
   }
-  return {};
 }
 
 std::vector<Config> configs(const BenchOptions& o, const Plan& p,
@@ -293,25 +246,12 @@ std::vector<Config> configs(const BenchOptions& o, const Plan& p,
     return o.sweeps.empty() || std::find(o.sweeps.begin(), o.sweeps.end(), sweep) != o.sweeps.end();
   };
   std::vector<Config> out;
-  // Read only when a paper sweep is wanted, so that `--sweep model` needs no scenes folder.
-  std::optional<Scene> paper;
-  double paper_load = 0.0;
+  // The paper scene is read only when a paper sweep is wanted, so that `--sweep model` needs no
+  // scenes folder.
+  ConfigMaker make(o);
   auto paper_config = [&](const std::string& sweep, int side, std::pair<int, int> res,
                           ShadowMode shadows, std::vector<LmmSetting> lmm) {
-    Config c;
-    c.sweep = sweep;
-    if (!paper) {
-      const Timer timer;
-      paper = load_scene((std::filesystem::path(o.scenes_dir) / "spheres.json").string());
-      paper_load = timer.seconds();
-    }
-    c.scene = at_resolution(with_light_grid(*paper, side), res);
-    c.label = c.scene.name;
-    c.size = c.scene.lights.size();
-    c.load_s = paper_load;
-    c.shadows = shadows;
-    c.lmm = std::move(lmm);
-    return c;
+    return make.paper(sweep, side, res, shadows, std::move(lmm));
   };
   const std::vector<LmmSetting> one{{p.step, 1.5}};
   if (wanted("lights"))
@@ -339,25 +279,11 @@ std::vector<Config> configs(const BenchOptions& o, const Plan& p,
         it->sheet = true;
         break;
       }
+  // A step fixed against the unit spheres rather than the scene's own 1/100 of the diagonal,
+  // which grows with the field and would blur the big scenes more than the small ones.
   auto generated = [&](const std::string& sweep, size_t n, int lights, std::pair<int, int> res,
                        GeneratedKind kind = GeneratedKind::SphereField) {
-    // Named by kind, size and lights: the target and the triangles sweep share a size.
-    const std::string prefix = kind == GeneratedKind::SphereField
-                                   ? std::string("spheres")
-                                   : std::string(generated_kind_name(kind));
-    const GeneratedScene g =
-        write_generated_scene(o.work_dir + "/scenes", kind, n, lights,
-                              fmt::format("{}_{}_{}_lights", prefix, n, lights));
-    Config c;
-    c.sweep = sweep;
-    c.scene_file = g.scene_path;
-    c.resolution = res;
-    c.size = g.triangles;
-    c.label = fs_stem(g.scene_path);
-    // A step fixed against the unit spheres rather than the scene's own 1/100 of the diagonal,
-    // which grows with the field and would blur the big scenes more than the small ones.
-    c.lmm = {{p.triangle_step, 1.5}};
-    return c;
+    return make.generated(sweep, n, lights, res, kind, p.triangle_step);
   };
   if (wanted("triangles"))
     for (size_t n : p.triangles)
@@ -394,6 +320,7 @@ std::vector<Config> configs(const BenchOptions& o, const Plan& p,
         generated("target_closeup", 1000000, 256, {1920, 1080}, GeneratedKind::CloseUpSpheres));
     out.back().sheet = true;
   }
+  add_comparison_configs(make, p, wanted, out, notes);
   return out;
 }
 
@@ -407,8 +334,8 @@ BenchPreset parse_bench_preset(const std::string& name) {
 }
 
 std::vector<std::string> bench_sweep_names() {
-  return {"lights", "refracted", "resolution", "frontier", "triangles", "model", "target",
-          "target_closeup"};
+  return {"lights",  "refracted", "resolution", "frontier", "triangles", "model",
+          "target",  "target_closeup", "compare", "crossover", "frames"};
 }
 
 BenchResult run_bench(const BenchOptions& options) {
@@ -430,7 +357,7 @@ BenchResult run_bench(const BenchOptions& options) {
                                    all.size(), c.sweep, c.label, c.scene.camera.width,
                                    c.scene.camera.height, to_string(c.shadows), c.lmm.size(),
                                    repeats));
-    run_config(c, repeats, options, result);
+    run_config(c, c.repeats > 0 ? c.repeats : repeats, options, result);
   }
   if (options.limits && options.preset != BenchPreset::Test) {
     // The ceiling for the renderer's rates: the raw passes on the scenes with the most rays.

@@ -19,7 +19,7 @@ namespace lmm {
 struct BenchRow {
   std::string sweep;   // one of bench_sweep_names()
   std::string scene;
-  std::string method;  // rrta, lmm
+  std::string method;  // rrta, lmm (the paper's mean), lmm-smooth, rrta-sampled
   std::string shadows; // straight, refracted
   uint64_t triangles = 0;
   uint64_t lights = 0;
@@ -45,6 +45,8 @@ struct BenchRow {
   // (apps/bench/machine_load.h), and how many disturbed repetitions were run again.
   double others_cpu = 0.0;
   int reruns = 0;
+  int light_samples = 0;  // rrta-sampled: K shadow rays per shading point (0: every light)
+  int frames = 0;         // sweep frames: the orbit's frames (times summed over them)
 };
 
 // The raw Embree rate of one ray kind on one bench scene (accel/raw_throughput.h).

@@ -51,12 +51,16 @@ std::string bench_sheet_name(const BenchRow& rrta) {
   return fmt::format("{}_{}_{}x{}.png", rrta.sweep, rrta.scene, rrta.width, rrta.height);
 }
 
+void write_bench_images(const fs::path& directory, const BenchRow& rrta,
+                        const std::vector<std::pair<std::string, const Image*>>& images) {
+  fs::create_directories(directory / "images");
+  for (const auto& [name, image] : images)
+    write_exr(directory / "images" / (stem_of(rrta) + "_" + name + ".exr"), *image);
+}
+
 fs::path write_bench_sheet(const fs::path& directory, const BenchRow& rrta, const BenchRow& lmm,
                            const Image& rrta_image, const Image& lmm_image, std::string* warning) {
-  const std::string stem = stem_of(rrta);
-  fs::create_directories(directory / "images");
-  write_exr(directory / "images" / (stem + "_rrta.exr"), rrta_image);
-  write_exr(directory / "images" / (stem + "_lmm.exr"), lmm_image);
+  write_bench_images(directory, rrta, {{"rrta", &rrta_image}, {"lmm", &lmm_image}});
 
   const int factor = (rrta_image.width() + kSheetMaxCellWidth - 1) / kSheetMaxCellWidth;
   const Image a = box_downsample(rrta_image, factor), b = box_downsample(lmm_image, factor);

@@ -34,6 +34,11 @@ std::filesystem::path write_bench_sheet(const std::filesystem::path& directory,
                                         const Image& rrta_image, const Image& lmm_image,
                                         std::string* warning = nullptr);
 
+// Writes DIRECTORY/images/<stem>_<name>.exr for each named render (the HTML report's viewer
+// shows the rrta, lmm and sampled ones of a configuration). Throws IoError.
+void write_bench_images(const std::filesystem::path& directory, const BenchRow& rrta,
+                        const std::vector<std::pair<std::string, const Image*>>& images);
+
 // The report's "Images" section: for every configuration of `rows` whose sheet is in
 // sheets_dir, the sheet copied into OUT_DIR/sheets/ and embedded with its numbers. Empty when
 // there is none. The copies' paths are appended to `copied`.

@@ -12,7 +12,8 @@ add_test(NAME html_report_in_chromium
 set_tests_properties(html_report_in_chromium PROPERTIES TIMEOUT 300 LABELS fast SKIP_RETURN_CODE 77)
 
 # The bench sweeps and the report on the tiny test preset; the real model and its sweep.
-lmm_test(bench_tests SOURCES bench_test.cpp bench_files_test.cpp report_html_test.cpp model_scene_test.cpp
+lmm_test(bench_tests SOURCES bench_test.cpp bench_files_test.cpp report_html_test.cpp bench_compare_test.cpp
+  model_scene_test.cpp
   LIBS lmm_bench
   SLOW TinyBench.* ModelScene.*)
 target_include_directories(bench_tests PRIVATE ${PROJECT_SOURCE_DIR})

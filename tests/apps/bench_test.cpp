@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -71,13 +72,18 @@ TEST_F(TinyBench, EverySweepHasItsRowsWithRrtaFirst) {
   // lights 1 and 4, refracted 1, resolutions 32x18 and 64x36, one frontier setting, 1000
   // triangles: each an RRTA row and an LMM row; the frontier also an LMM row with the smooth
   // Psi weight, right after its mean row.
-  ASSERT_EQ(rows->size(), 15u);
+  // (The comparison sweeps, after these, are checked by the next test.)
+  const std::set<std::string> growth = {"lights", "refracted", "resolution", "frontier",
+                                        "triangles"};
+  size_t growth_rows = 0;
+  while (growth_rows < rows->size() && growth.count((*rows)[growth_rows].sweep)) ++growth_rows;
+  ASSERT_EQ(growth_rows, 15u);
   std::multiset<std::string> sweeps;
   std::vector<const BenchRow*> pairs;
-  for (size_t i = 0; i < rows->size(); ++i)
+  for (size_t i = 0; i < growth_rows; ++i)
     if ((*rows)[i].method != "lmm-smooth") pairs.push_back(&(*rows)[i]);
   ASSERT_EQ(pairs.size(), 14u);
-  for (size_t i = 0; i < rows->size(); ++i) {
+  for (size_t i = 0; i < growth_rows; ++i) {
     if ((*rows)[i].method != "lmm-smooth") continue;
     const BenchRow& mean = (*rows)[i - 1];
     const BenchRow& smooth = (*rows)[i];
@@ -116,6 +122,48 @@ TEST_F(TinyBench, EverySweepHasItsRowsWithRrtaFirst) {
   EXPECT_EQ((*rows)[0].lights, 1u);
   EXPECT_EQ((*rows)[2].lights, 4u);
   EXPECT_EQ((*rows)[4].shadows, "refracted");
+}
+
+// compare: exact RRTA, LMM at the default setting first then the grid, then RRTA with each
+// sampled light count below the lights, all with their error against the exact render;
+// crossover: RRTA and default LMM per (lights, triangles) cell in both shadow modes; frames:
+// the orbit's two rows, times summed over the frames.
+TEST_F(TinyBench, ComparisonSweepsHaveTheirRows) {
+  std::vector<const BenchRow*> compare, crossover, frames;
+  for (const BenchRow& r : *rows)
+    (r.sweep == "compare" ? compare : r.sweep == "crossover" ? crossover : frames).push_back(&r);
+  frames.erase(std::remove_if(frames.begin(), frames.end(),
+                              [](const BenchRow* r) { return r->sweep != "frames"; }),
+               frames.end());
+  // Test preset: 4 lights, LMM at h 0.15 (default) and 0.3, K = 1 and 2.
+  ASSERT_EQ(compare.size(), 5u);
+  EXPECT_EQ(compare[0]->method, "rrta");
+  EXPECT_EQ(compare[1]->method, "lmm-smooth");
+  EXPECT_EQ(compare[1]->step, 0.15);
+  EXPECT_EQ(compare[2]->step, 0.3);
+  for (int i : {3, 4}) {
+    EXPECT_EQ(compare[i]->method, "rrta-sampled");
+    EXPECT_EQ(compare[i]->light_samples, i - 2);
+    EXPECT_GT(compare[i]->rmse, 0.0);  // an estimate, not the exact image
+    EXPECT_LT(compare[i]->shadow_rays, compare[0]->shadow_rays);
+  }
+  EXPECT_GT(compare[3]->rmse, compare[4]->rmse);  // more samples, less noise
+  ASSERT_EQ(crossover.size(), 6u);  // (1, 4 lights) x 1000 triangles straight, 1 light refracted
+  for (size_t i = 0; i < crossover.size(); i += 2) {
+    EXPECT_EQ(crossover[i]->method, "rrta");
+    EXPECT_EQ(crossover[i + 1]->method, "lmm-smooth");
+    EXPECT_EQ(crossover[i]->scene, crossover[i + 1]->scene);
+  }
+  EXPECT_EQ(crossover[4]->shadows, "refracted");
+  ASSERT_EQ(frames.size(), 2u);
+  for (const BenchRow* r : frames) {
+    EXPECT_EQ(r->frames, 2);
+    EXPECT_NEAR(r->total_s, r->build_s + r->preprocess_s + r->render_s, 1e-6 + 1e-3 * r->total_s);
+    EXPECT_LE(r->total_min_s + r->total_max_s, r->total_s * (1 + 1e-9));  // two frames
+  }
+  EXPECT_GT(frames[1]->rmse, 0.0);
+  // The cache is built once: the first frame preprocesses, the second reads it.
+  EXPECT_GT(frames[1]->total_max_s, 2 * frames[1]->total_min_s);
 }
 
 TEST_F(TinyBench, TheErrorReferenceIsTheRrtaRender) {
@@ -263,7 +311,8 @@ TEST_F(TinyBench, ReportWritesThePageAndThePlots) {
   if (!on_path("gnuplot"))
     GTEST_SKIP() << "gnuplot is not installed (scripts/install_deps.sh installs gnuplot-nox)";
   EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
-  ASSERT_EQ(r.plots.size(), 10u);  // lights, lights_refracted, triangles, resolution, frontier
+  // lights, lights_refracted, triangles, resolution, frontier, one comparison, two crossover maps
+  ASSERT_EQ(r.plots.size(), 16u);
   for (const std::string& p : r.plots) {
     EXPECT_TRUE(fs::exists(p)) << p;
     EXPECT_GT(fs::file_size(p), 1000u) << p;
@@ -277,7 +326,7 @@ TEST_F(TinyBench, ReportWithoutGnuplotWarnsAndKeepsThePlotScripts) {
   o.gnuplot = "lmm-test-no-such-gnuplot";
   const ReportResult r = write_report(*rows, o);
   EXPECT_TRUE(r.plots.empty());
-  ASSERT_EQ(r.warnings.size(), 5u);  // one per plot
+  ASSERT_EQ(r.warnings.size(), 8u);  // one per plot
   for (const std::string& w : r.warnings) {
     EXPECT_NE(w.find("cannot run 'lmm-test-no-such-gnuplot'"), std::string::npos) << w;
     EXPECT_NE(w.find("install gnuplot-nox"), std::string::npos) << w;

@@ -114,7 +114,7 @@ CLI::App* add_bench_command(CLI::App& root) {
   cmd->add_option("--preset", args->preset, "test, quick or full");
   cmd->add_option("--sweep", args->sweeps,
                   "Only these sweeps: lights, refracted, resolution, frontier, triangles, model, "
-                  "target, target_closeup (the targets: --full only)")
+                  "target, target_closeup (the targets: --full only), compare, crossover, frames")
       ->delimiter(',');
   cmd->add_option("--repeats", args->repeats, "Runs per timing (the median is reported)")
       ->check(CLI::Range(1, 1000));

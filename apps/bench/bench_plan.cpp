@@ -59,7 +59,8 @@ Plan plan_for(BenchPreset preset) {
       p.crossover_resolution = {320, 180};
       p.crossover_lights = {1, 4, 16, 64, 256};
       p.crossover_triangles = {1000, 10000, 100000};
-      p.crossover_refracted_lights = {1, 4, 16};
+      // 16 lights through the glass mesh take a minute a run here: full only.
+      p.crossover_refracted_lights = {1, 4};
       p.crossover_glass_triangles = {1000, 10000};
       p.frames = 8;
       break;

@@ -352,12 +352,16 @@ BenchResult run_bench(const BenchOptions& options) {
   const std::vector<Config> all = configs(options, plan, result.notes);
   for (size_t i = 0; i < all.size(); ++i) {
     const Config c = all[i].loaded();
+    // A comparison's own repeats, where its sweep sets them, override the run's.
+    const int runs = options.repeats > 0 ? options.repeats : c.repeats > 0 ? c.repeats : repeats;
     if (options.progress)
-      options.progress(fmt::format("[{}/{}] {} {} {}x{} {} ({} LMM settings, {} runs each)", i + 1,
-                                   all.size(), c.sweep, c.label, c.scene.camera.width,
-                                   c.scene.camera.height, to_string(c.shadows), c.lmm.size(),
-                                   repeats));
-    run_config(c, c.repeats > 0 ? c.repeats : repeats, options, result);
+      options.progress(fmt::format(
+          "[{}/{}] {} {} {}x{} {} ({} LMM settings{}, {} {} each)", i + 1, all.size(), c.sweep,
+          c.label, c.scene.camera.width, c.scene.camera.height, to_string(c.shadows), c.lmm.size(),
+          c.light_samples.empty() ? std::string()
+                                  : fmt::format(", {} sampled-light counts", c.light_samples.size()),
+          c.frames > 0 ? c.frames : runs, c.frames > 0 ? "frames" : "runs"));
+    run_config(c, runs, options, result);
   }
   if (options.limits && options.preset != BenchPreset::Test) {
     // The ceiling for the renderer's rates: the raw passes on the scenes with the most rays.

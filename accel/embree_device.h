@@ -165,7 +165,9 @@ struct GeometryRef {
 // the filter stays off the opaque ones), which share the prototype's buffers too.
 class SceneBvh {
  public:
-  SceneBvh(const Scene& scene, const Device& device, FilterPolicy policy);
+  // `progress`: where the top-level build reports ("bvh"); empty: nowhere.
+  SceneBvh(const Scene& scene, const Device& device, FilterPolicy policy,
+           const ProgressSink& progress = {});
   ~SceneBvh();
   SceneBvh(const SceneBvh&) = delete;
   SceneBvh& operator=(const SceneBvh&) = delete;

@@ -2,7 +2,9 @@
 // buffers; instances are a two-level BVH (an RTCScene per prototype, placed by instance
 // geometries in the top-level scene), so a repeated mesh is stored and built once.
 
+#include <algorithm>
 #include <array>
+#include <atomic>
 #include <cfloat>
 #include <cmath>
 #include <limits>
@@ -10,6 +12,7 @@
 
 #include "accel/embree_device.h"
 #include "core/error.h"
+#include "core/progress.h"
 #include "core/stats.h"
 
 namespace lmm::embree {
@@ -92,7 +95,8 @@ FilterChoice filter_choice(FilterPolicy policy, double material_kt) {
 
 }  // namespace
 
-SceneBvh::SceneBvh(const Scene& scene, const Device& device, FilterPolicy policy) {
+SceneBvh::SceneBvh(const Scene& scene, const Device& device, FilterPolicy policy,
+                   const ProgressSink& progress) {
   validate(scene);
   const Timer timer;
   const RTCDevice dev = device.handle();
@@ -202,8 +206,30 @@ SceneBvh::SceneBvh(const Scene& scene, const Device& device, FilterPolicy policy
     attach(geometry.handle, {ShapeKind::Instance, i}, choice.kt);
   }
 
+  // Embree reports the top-level build's completed fraction, from its build threads, in any
+  // order: the reporter is fed the increase of the highest fraction seen.
+  constexpr double kBuildUnits = 1000.0;
+  struct BuildMonitor {
+    ProgressReporter reporter;
+    std::atomic<std::uint64_t> reported{0};
+  } monitor{ProgressReporter("bvh", std::uint64_t(kBuildUnits), progress), {}};
+  if (progress)
+    rtcSetSceneProgressMonitorFunction(
+        rtc_scene,
+        [](void* user, double fraction) {
+          auto& m = *static_cast<BuildMonitor*>(user);
+          const auto units = std::uint64_t(std::clamp(fraction, 0.0, 1.0) * kBuildUnits);
+          std::uint64_t seen = m.reported.load(std::memory_order_relaxed);
+          while (units > seen && !m.reported.compare_exchange_weak(seen, units)) {
+          }
+          if (units > seen) m.reporter.update(units - seen);
+          return true;  // never cancel
+        },
+        &monitor);
   rtcCommitScene(rtc_scene);
   device.check("building the BVH (rtcCommitScene)");
+  if (progress) rtcSetSceneProgressMonitorFunction(rtc_scene, nullptr, nullptr);
+  monitor.reporter.done();
   scene_ = owned_scene.handle;
   owned_scene.handle = nullptr;
   build_seconds_ = timer.seconds();

@@ -180,7 +180,7 @@ class EmbreeTracer final : public RayTracer {
  public:
   EmbreeTracer(const Scene& scene, const AccelOptions& options)
       : device_(options.threads, options.memory_limit_bytes, options.embree_config),
-        bvh_(scene, device_, FilterPolicy::Semitransparent),
+        bvh_(scene, device_, FilterPolicy::Semitransparent, options.progress),
         batch_(options.batch) {}
 
   SurfaceHit intersect(const Ray& ray) const override {

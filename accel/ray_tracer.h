@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/math.h"
+#include "core/progress.h"
 #include "core/scene.h"
 
 namespace lmm {
@@ -92,6 +93,8 @@ struct AccelOptions {
   size_t memory_limit_bytes = 0;
   // Extra rtcNewDevice configuration ("key=value,..."), appended after lmm's own settings.
   std::string embree_config;
+  // The BVH build's progress ("bvh"); empty: none.
+  ProgressSink progress;
 };
 
 // One BVH (build quality MEDIUM) over all meshes, instances and spheres of the scene; instances

@@ -28,10 +28,20 @@ std::string resolution_override(const std::string& resolution) {
 }
 
 ProgressSink stderr_progress_sink() {
-  return [](std::string_view text) {
-    std::fwrite(text.data(), 1, text.size(), stderr);
-    std::fflush(stderr);
-  };
+  return ProgressSink(
+      [](std::string_view text) {
+        std::fwrite(text.data(), 1, text.size(), stderr);
+        std::fflush(stderr);
+      },
+      stderr_is_terminal() ? ProgressStyle::Redraw : ProgressStyle::Plain);
+}
+
+const char* lmm_commit() {
+#ifdef LMM_GIT_COMMIT
+  return LMM_GIT_COMMIT;
+#else
+  return "unknown";
+#endif
 }
 
 bool stderr_is_terminal() { return ::isatty(::fileno(stderr)) != 0; }

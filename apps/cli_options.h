@@ -16,14 +16,18 @@ CLI::Validator non_negative_number();
 // Throws UsageError for anything but two positive integers.
 std::string resolution_override(const std::string& resolution);
 
-// True when stderr is an interactive terminal (isatty): the only place a progress line belongs.
+// True when stderr is an interactive terminal (isatty): the only place a redrawn progress line
+// belongs.
 bool stderr_is_terminal();
 
-// Progress text to stderr, flushed at once.
+// Progress text to stderr, flushed at once: a redrawn line on a terminal, else plain lines (one
+// per 10 % of a phase).
 ProgressSink stderr_progress_sink();
 
 // lmm's version, as --version prints it and outputs record it.
 inline constexpr const char* kLmmVersion = "lmm 0.1.0";
+// The git commit the build was configured at ("unknown" outside git), as outputs record it.
+const char* lmm_commit();
 
 // The process's command line, kept by main() so that outputs can record how they were made:
 // the arguments joined by spaces, each quoted for a POSIX shell where it needs it.

@@ -4,8 +4,11 @@
 #include <cstdio>
 #include <exception>
 #include <new>
+#include <string>
+#include <vector>
 
 #include "apps/cli_options.h"
+#include "apps/cli_suggestions.h"
 #include "apps/commands.h"
 #include "core/error.h"
 
@@ -28,7 +31,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     // --help and --version print through CLI11; a usage error is one line, like every other.
     if (e.get_exit_code() == 0) return app.exit(e);
-    std::fprintf(stderr, "lmm: error: %s (see --help)\n", e.what());
+    const std::string hint = lmm::did_you_mean(app, std::vector<std::string>(argv + 1, argv + argc));
+    std::fprintf(stderr, "lmm: error: %s%s (see --help)\n", e.what(), hint.c_str());
     return 2;
   } catch (const lmm::NegativeVerdict& e) {
     std::fprintf(stderr, "lmm: %s\n", e.what());

@@ -12,12 +12,15 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 #include <type_traits>
 #include <vector>
 
 #include "accel/ray_tracer.h"
 #include "apps/cli_options.h"
 #include "apps/commands.h"
+#include "apps/pixel_trace.h"
+#include "apps/render_window.h"
 #include "core/camera.h"
 #include "core/error.h"
 #include "core/image_compare.h"
@@ -68,6 +71,8 @@ struct RenderArgs {
   bool quiet = false;
   bool force = false;
   std::string reference;
+  std::optional<std::string> crop;
+  std::optional<std::string> pixel;
 };
 
 // Flags after -D, so that a flag wins over a -D of the same value as it wins over the file.
@@ -122,15 +127,16 @@ void check_writable(const std::string& file) {
 }
 
 // Finite inputs whose products overflow (intensities near the double range) end as inf or NaN
-// pixels: an error naming the first, never a silently wrong image.
-void refuse_non_finite(const Image& image) {
+// pixels: an error naming the first (in the whole image's coordinates), never a silently wrong
+// image.
+void refuse_non_finite(const Image& image, const PixelRect& window) {
   long long count = 0;
   int first_x = -1, first_y = -1;
   for (int y = 0; y < image.height(); ++y)
     for (int x = 0; x < image.width(); ++x) {
       const Rgb c = image.rgb(x, y);
       if (std::isfinite(c.r) && std::isfinite(c.g) && std::isfinite(c.b)) continue;
-      if (count++ == 0) first_x = x, first_y = y;
+      if (count++ == 0) first_x = window.x0 + x, first_y = window.y0 + y;
     }
   if (count > 0)
     throw Error(
@@ -145,20 +151,56 @@ std::string default_output(const Scene& scene) {
       .string();
 }
 
+// The reference's pixels for a render of `window` of a width x height image: the reference
+// itself when it is the window's size, else its window when it is the whole image's.
+Image reference_for(const std::string& path, const Image& reference, const PixelRect& window,
+                    int width, int height) {
+  if (reference.width() == window.width() && reference.height() == window.height())
+    return reference;
+  if (reference.width() == width && reference.height() == height &&
+      window.width() != width) {
+    Image part(window.width(), window.height());
+    for (int y = 0; y < window.height(); ++y)
+      for (int x = 0; x < window.width(); ++x)
+        part.set_rgb(x, y, reference.rgb(window.x0 + x, window.y0 + y));
+    return part;
+  }
+  const bool cropped = window.width() != width || window.height() != height;
+  throw UsageError(fmt::format("--reference '{}' is {}x{}, the render {}x{}{}", path,
+                               reference.width(), reference.height(), width, height,
+                               cropped ? fmt::format(" (its crop {}x{})", window.width(),
+                                                     window.height())
+                                       : std::string()));
+}
+
 void run_render(const RenderArgs& args) {
   const Timer total_timer;
+  const auto warn = [&](const std::string& message) {
+    if (!args.quiet) std::fprintf(stderr, "lmm: warning: %s\n", message.c_str());
+  };
   std::unique_ptr<tbb::global_control> thread_limit;
-  if (args.threads > 0)
+  if (args.threads > 0) {
     thread_limit = std::make_unique<tbb::global_control>(
         tbb::global_control::max_allowed_parallelism, size_t(args.threads));
-  const bool progress = !args.no_progress && !args.quiet && stderr_is_terminal();
+    const unsigned cores = std::thread::hardware_concurrency();
+    if (cores > 0 && unsigned(args.threads) > cores)
+      warn(fmt::format("--threads {} is more than the {} cores of this machine: the extra "
+                       "threads share them and only add overhead",
+                       args.threads, cores));
+  }
+  // --pixel prints the pixel's tree on stdout, and nothing else of its own.
+  const bool quiet = args.quiet || args.pixel.has_value();
+  const ProgressSink progress =
+      args.no_progress || quiet ? ProgressSink{} : stderr_progress_sink();
+  // A malformed window or an unreadable reference fails now, not after the scene's load.
+  const std::optional<CropWindow> crop =
+      args.crop ? std::optional(parse_crop_window(*args.crop)) : std::nullopt;
+  if (!args.reference.empty()) read_exr_window(args.reference);
 
   RenderJobOptions job;
   job.force = args.force;
-  if (progress) job.tiles.progress = stderr_progress_sink();
-  job.warn = [&](const std::string& message) {
-    if (!args.quiet) std::fprintf(stderr, "lmm: warning: %s\n", message.c_str());
-  };
+  job.progress = progress;
+  job.warn = warn;
   job.accel.threads = args.threads;
   for (const std::string& name : args.aovs) switch (kAovNames.parse(name)) {
       case Aov::Depth:
@@ -179,8 +221,18 @@ void run_render(const RenderArgs& args) {
     if (!args.quiet)
       std::fprintf(stderr, "%s: warning: %s\n", where.to_string().c_str(), message.c_str());
   };
+  load_options.progress = progress;
   const Scene scene = load_scene(args.scene_path, load_options);
   const double parse_s = timer.seconds();
+  const int width = scene.camera.width, height = scene.camera.height;
+  const PixelRect whole{0, width, 0, height};
+  PixelRect window = crop ? crop_pixels(*crop, width, height) : whole;
+  if (args.pixel) window = parse_pixel(*args.pixel, width, height);
+  job.tiles.window = window;
+  if (args.pixel) {
+    print_pixel_trace(scene, job, window.x0, window.y0);
+    return;
+  }
 
   // Everything that can fail after the render is checked before it: a long render must not end
   // in "cannot write".
@@ -198,16 +250,16 @@ void run_render(const RenderArgs& args) {
   for (const std::string& file : {output, preview, args.stats_json})
     if (!file.empty()) check_writable(file);
   std::optional<Image> reference;
-  if (!args.reference.empty()) {
-    reference = read_exr(args.reference);
-    if (reference->width() != scene.camera.width || reference->height() != scene.camera.height)
-      throw UsageError(fmt::format("--reference '{}' is {}x{}, the render {}x{}", args.reference,
-                                   reference->width(), reference->height(), scene.camera.width,
-                                   scene.camera.height));
-  }
+  if (!args.reference.empty())
+    reference = reference_for(args.reference, read_exr(args.reference), window, width, height);
+  // The hash a merge of crops checks (issue 15): what decides the pixels, not which of them.
+  std::vector<std::string> image_flags;
+  for (const std::string& aov : args.aovs) image_flags.push_back("--aov=" + aov);
+  const std::string hash = scene_hash(args.scene_path, load_options.overrides, image_flags);
+  job.tiles.alpha = format == ImageFormat::Exr;
 
   RenderJobResult result = run_render_job(scene, scene.integrator, job);
-  refuse_non_finite(result.image);
+  refuse_non_finite(result.image, window);
   Stats& stats = result.stats;
   Stats& phases = stats.section("phases");
   phases.set("parse_s", parse_s);
@@ -230,6 +282,8 @@ void run_render(const RenderArgs& args) {
   // How the image was made: the program, its command line and the overrides it applied (the
   // flags as the -D assignments they stand for), one per line.
   result.metadata.set("version", kLmmVersion);
+  result.metadata.set("commit", lmm_commit());
+  result.metadata.set("scene_hash", hash);
   const PinholeCamera camera(scene.camera);
   const auto as_float = [](const std::array<double, 16>& m) {
     ImageMetadata::Matrix f;
@@ -243,10 +297,20 @@ void run_render(const RenderArgs& args) {
   for (const std::string& o : load_options.overrides)
     overrides += (overrides.empty() ? "" : "\n") + o;
   result.metadata.set("overrides", overrides);
-  if (format == ImageFormat::Exr) write_exr(output, result.image, result.metadata);
+  const bool cropped = !(window == whole);
+  if (cropped) {
+    stats.set("crop", fmt::format("[{}, {}) x [{}, {})", window.x0, window.x1, window.y0, window.y1));
+    result.metadata.set("crop", fmt::format("{},{},{},{}", window.x0, window.x1, window.y0, window.y1));
+  }
+  ProgressReporter writing("write", preview.empty() || output_is_preview ? 1 : 2, progress);
+  if (format == ImageFormat::Exr)
+    write_exr(output, result.image, result.metadata,
+              cropped ? std::optional(ImageWindow{window, width, height}) : std::nullopt);
   if (format == ImageFormat::Hdr || format == ImageFormat::Tiff)
     write_float_image(output, result.image, format);
+  if (!output_is_preview) writing.update(1);
   if (!preview.empty()) write_preview(preview, result.image, preview_options);
+  writing.done();
   phases.set("write_s", timer.seconds());
   phases.set("total_s", total_timer.seconds());
   stats.set("output", output);
@@ -337,6 +401,17 @@ CLI::App* add_render_command(CLI::App& root) {
          "--reference", args->reference,
          "Reference EXR (e.g. the RRTA render): report RMSE, PSNR and max error against it")
       ->check(CLI::ExistingFile);
+  CLI::Option* crop =
+      cmd->add_option("--crop", args->crop,
+                      "Render only this window of the image, as fractions of its width and "
+                      "height (pbrt's crop window; 0,0 the top-left): pixels ceil(x0*W) to "
+                      "ceil(x1*W). An EXR keeps the whole image's display window")
+          ->type_name("x0,x1,y0,y1");
+  cmd->add_option("--pixel", args->pixel,
+                  "Render one pixel and print its Whitted tree (hits, lights, Q, visibility, LMM's "
+                  "interpolated values) to stdout; writes no image")
+      ->type_name("x,y")
+      ->excludes(crop);
   cmd->add_flag("--force", args->force,
                 "Preprocess even when the light mesh or the path wavefronts are estimated above "
                 "half the physical memory (or the light mesh above 1e11 segments)");

@@ -15,6 +15,17 @@
 
 namespace lmm {
 
+// The pixels [x0, x1) x [y0, y1) of a larger image: a crop window.
+struct PixelRect {
+  int x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+
+  int width() const { return x1 - x0; }
+  int height() const { return y1 - y0; }
+  bool empty() const { return x1 <= x0 || y1 <= y0; }
+  bool contains(int x, int y) const { return x >= x0 && x < x1 && y >= y0 && y < y1; }
+  bool operator==(const PixelRect&) const = default;
+};
+
 // One named block of channels covering every pixel of an Image.
 class ImagePlane {
  public:

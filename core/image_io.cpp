@@ -161,14 +161,31 @@ void add_metadata_attributes(OIIO::ImageSpec& spec, const ImageMetadata& metadat
 
 }  // namespace
 
-void write_exr(const fs::path& path, const Image& image, const ImageMetadata& metadata) {
+void write_exr(const fs::path& path, const Image& image, const ImageMetadata& metadata,
+               const std::optional<ImageWindow>& window) {
   check_writable_image(path, image);
+  if (window) {
+    const PixelRect& d = window->data;
+    if (d.width() != image.width() || d.height() != image.height() || d.x0 < 0 || d.y0 < 0 ||
+        d.x1 > window->full_width || d.y1 > window->full_height)
+      throw IoError(fmt::format(
+          "cannot write '{}': a {}x{} image cannot be the data window [{}, {}) x [{}, {}) of a "
+          "{}x{} image",
+          path.string(), image.width(), image.height(), d.x0, d.x1, d.y0, d.y1,
+          window->full_width, window->full_height));
+  }
 
   std::vector<const ImagePlane*> planes{&image.beauty()};
   for (const ImagePlane& p : image.planes()) planes.push_back(&p);
 
   std::vector<std::string> channel_names;
+  int alpha_channel = -1;
   for (const ImagePlane* p : planes) {
+    if (p->name() == kAlphaPlane && p->channels() == 1) {
+      alpha_channel = static_cast<int>(channel_names.size());
+      channel_names.push_back("A");
+      continue;
+    }
     for (const std::string& c : p->channel_names()) {
       channel_names.push_back(p->name().empty() ? c : p->name() + "." + c);
     }
@@ -190,8 +207,17 @@ void write_exr(const fs::path& path, const Image& image, const ImageMetadata& me
 
   OIIO::ImageSpec spec(image.width(), image.height(), channels, OIIO::TypeDesc::FLOAT);
   spec.channelnames = std::move(channel_names);
-  spec.alpha_channel = -1;  // The constructor guesses channel 3 is alpha; here it never is.
+  // The constructor guesses channel 3 is alpha; here it is where the alpha plane went.
+  spec.alpha_channel = alpha_channel;
   spec.z_channel = -1;
+  if (window) {
+    spec.x = window->data.x0;
+    spec.y = window->data.y0;
+    spec.full_x = 0;
+    spec.full_y = 0;
+    spec.full_width = window->full_width;
+    spec.full_height = window->full_height;
+  }
   spec.attribute("compression", "zip");
   spec.attribute("Software", "lmm");
   add_metadata_attributes(spec, metadata);
@@ -381,11 +407,13 @@ Image read_exr(const fs::path& path, ImageMetadata* metadata) {
 
   const std::vector<FileLayer> layers = group_channels(spec.channelnames);
   std::array<int, 3> rgb_index = {-1, -1, -1};
+  int alpha_index = -1;
   for (const FileLayer& l : layers) {
     if (!l.name.empty()) continue;
     for (const auto& [suffix, index] : l.channels) {
       const int rank = channel_rank(suffix);
       if (rank < 3) rgb_index[rank] = index;
+      if (rank == 3) alpha_index = index;
     }
   }
   if (std::find(rgb_index.begin(), rgb_index.end(), -1) != rgb_index.end()) {
@@ -409,6 +437,8 @@ Image read_exr(const fs::path& path, ImageMetadata* metadata) {
     }
   };
   copy_channels(image.beauty(), {rgb_index.begin(), rgb_index.end()});
+  if (alpha_index >= 0)
+    copy_channels(image.add_plane(std::string(kAlphaPlane), 1, {"A"}), {alpha_index});
 
   for (const FileLayer& l : layers) {
     if (l.name.empty()) continue;
@@ -432,6 +462,19 @@ Image read_exr(const fs::path& path, ImageMetadata* metadata) {
 
   if (metadata != nullptr) *metadata = metadata_from_spec(spec);
   return image;
+}
+
+ImageWindow read_exr_window(const fs::path& path) {
+  OIIO::ImageSpec spec;
+  auto in = open_exr(path, spec);
+  in->close();
+  // The display window's origin is (0, 0) in lmm's files; another one shifts both.
+  ImageWindow window;
+  window.data = {spec.x - spec.full_x, spec.x - spec.full_x + spec.width, spec.y - spec.full_y,
+                 spec.y - spec.full_y + spec.height};
+  window.full_width = spec.full_width;
+  window.full_height = spec.full_height;
+  return window;
 }
 
 ImageMetadata read_exr_metadata(const fs::path& path) {

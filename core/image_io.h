@@ -4,7 +4,8 @@
 //
 // EXR channel layout follows OpenEXR's layer convention: the beauty is the unprefixed R, G, B
 // channels and each AOV plane P with channel suffixes S is stored as "P.S" (depth.Z, normal.X,
-// normal.Y, normal.Z, shadow_rays.Y). Metadata keys K are stored as header attributes "lmm:K".
+// normal.Y, normal.Z, shadow_rays.Y), except the kAlphaPlane, stored as the unprefixed alpha
+// channel A. Metadata keys K are stored as header attributes "lmm:K".
 // All failures throw lmm::IoError with the path in the message.
 
 #include <array>
@@ -74,12 +75,29 @@ class ImageMetadata {
 // The header attribute prefix that marks lmm's own metadata.
 inline constexpr std::string_view kMetadataPrefix = "lmm:";
 
+// The plane (one channel, "A") an EXR stores as its unprefixed alpha channel: the coverage of
+// each pixel by geometry (the share of its samples whose camera ray hit something).
+inline constexpr std::string_view kAlphaPlane = "alpha";
+
+// Where an image's pixels lie in the image they were cut from: OpenEXR's data window (`data`)
+// inside its display window (0, 0) .. (full_width, full_height). A crop of a render.
+struct ImageWindow {
+  PixelRect data;
+  int full_width = 0, full_height = 0;
+  bool operator==(const ImageWindow&) const = default;
+};
+
 // Writes every plane as 32-bit float channels, ZIP-compressed (lossless). The file appears
 // atomically: it is written under a temporary name and renamed, so a crash never leaves a
 // truncated EXR behind. Integer metadata outside the 32-bit range is stored as a double
-// (EXR has no 64-bit integer attribute).
+// (EXR has no 64-bit integer attribute). With a window, the image is that window's data of a
+// larger display window (IoError unless its size is the window's and it lies inside).
 void write_exr(const std::filesystem::path& path, const Image& image,
-               const ImageMetadata& metadata = {});
+               const ImageMetadata& metadata = {},
+               const std::optional<ImageWindow>& window = std::nullopt);
+
+// The data and display windows of an EXR (a whole image: data 0..width x 0..height).
+ImageWindow read_exr_window(const std::filesystem::path& path);
 
 // How a preview maps linear radiance to the display: scaled by 2^exposure_ev, then clamped to
 // [0, 1] (clamp) or through a filmic curve (Narkowicz's fit of ACES's, which rolls off towards
@@ -120,9 +138,10 @@ void write_float_image(const std::filesystem::path& path, const Image& image, Im
 // The 8-bit sRGB code for a linear value, as write_png_preview stores it.
 std::uint8_t linear_to_srgb8(float linear);
 
-// Reads an EXR written by write_exr (or any scanline/tiled flat EXR with R, G, B channels).
-// Planes come back in the file's channel order (OpenEXR sorts channel names), with each plane's
-// channels in R,G,B,A / X,Y,Z,W order. Unprefixed channels other than R, G, B are ignored.
+// Reads an EXR written by write_exr (or any scanline/tiled flat EXR with R, G, B channels): its
+// data window's pixels. Planes come back in the file's channel order (OpenEXR sorts channel
+// names), with each plane's channels in R,G,B,A / X,Y,Z,W order; an unprefixed A as the
+// kAlphaPlane. Other unprefixed channels than R, G, B, A are ignored.
 // When metadata is not null it receives the "lmm:" attributes, as read_exr_metadata returns them.
 Image read_exr(const std::filesystem::path& path, ImageMetadata* metadata = nullptr);
 

@@ -382,9 +382,15 @@ Scene interpret_scene(const JsonValue& root, const std::string& file_name,
       context.material_names.push_back(member.key);
     }
   }
-  if (const JsonValue* shapes = reader.find("shapes"))
-    for (const JsonValue& shape : json_array(*shapes, "shapes").items())
+  if (const JsonValue* shapes = reader.find("shapes")) {
+    const auto& items = json_array(*shapes, "shapes").items();
+    ProgressReporter progress("load", items.size(), options.progress);
+    for (const JsonValue& shape : items) {
       read_shape(shape, context, scene);
+      progress.update(1);
+    }
+    progress.done();
+  }
   if (const JsonValue* render = reader.find("render")) scene.render = read_render(*render);
   if (const JsonValue* light_mesh = reader.find("light_mesh"))
     fail(*light_mesh,

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/json.h"
+#include "core/progress.h"
 #include "core/scene.h"
 
 namespace lmm {
@@ -33,6 +34,8 @@ struct SceneLoadOptions {
   // Called for input that was read but deserves a look (zero-area triangles dropped, OBJ
   // warnings). Nothing is reported when empty.
   std::function<void(const SourceLocation& where, const std::string& message)> on_warning;
+  // The shapes read so far ("load", one unit per shape: mesh files are most of a load).
+  ProgressSink progress;
 };
 
 // Reads a .json scene, or an .obj model rendered directly (see obj_scene.h).

@@ -13,11 +13,13 @@
 #include "core/colour.h"
 #include "core/diagnostics.h"
 #include "core/image_io.h"
+#include "core/progress.h"
 #include "core/render_settings.h"
 #include "core/scene.h"
 #include "core/stats.h"
 #include "integrators/light_paths/light_paths.h"
 #include "integrators/shading.h"
+#include "integrators/trace_observer.h"
 
 namespace lmm {
 
@@ -47,12 +49,19 @@ class DirectLighting {
   // Light arriving directly from the point lights, reflected towards the viewer:
   // sum over lights of visibility * Q(i,P). Ambient is added by the walker.
   virtual Rgb shade(const ShadingPoint& point, RenderCounters& counters) const = 0;
+  // What shade() does at `point`, light by light, for a debugging printout (TraceObserver):
+  // traces its own rays, never called by a render. The default knows nothing.
+  virtual void explain(const ShadingPoint& point, ShadeExplanation& out) const {
+    (void)point;
+    (void)out;
+  }
 };
 
 // What a method needs from the app beyond its settings.
 struct IntegratorContext {
   WarningSink warn;  // what deserves a look but is no error (the app prints it)
   bool force = false;  // preprocess even above the memory and work limits (resource_limits.h)
+  ProgressSink progress;  // where the preprocessing phases report; empty: nowhere
 };
 
 // A render's settings go both into the summary and into the EXR header.

@@ -23,7 +23,8 @@ std::unique_ptr<LightPathFinder> prepare_light_paths(const Scene& scene, const R
                            context.force);
   const WarningSink& warn = context.warn;
   auto finder =
-      std::make_unique<LightPathFinder>(scene, tracer, light_path_options(settings.paths));
+      std::make_unique<LightPathFinder>(scene, tracer, light_path_options(settings.paths),
+                                        context.progress);
   Stats& section = stats.section("light_paths");
   section.set("caustic_weight", std::string(to_string(settings.caustic_weight)));
   section.set("refractors", finder->refractor_count());

@@ -84,7 +84,8 @@ class LmmIntegrator final : public Integrator {
     bool view_points = false;
     if (!cache.empty()) check_whole_mesh_estimate(source);
     LightMeshLoad load = cache.empty() ? build_without_cache(source, stats, view_points)
-                                       : load_or_build_light_mesh(scene_, lattice_, source, cache);
+                                       : load_or_build_light_mesh(scene_, lattice_, source, cache,
+                                                                  context_.progress);
     const bool computed = !load.from_cache;
     std::string cache_state = "off";
     if (!cache.empty())
@@ -156,8 +157,8 @@ class LmmIntegrator final : public Integrator {
     }
     if (!view_points) {
       check_whole_mesh_estimate(source);
-      LightMeshData d = LightMesh::find_points(scene_, lattice_);
-      compute_light_mesh_values(d, source);
+      LightMeshData d = LightMesh::find_points(scene_, lattice_, nullptr, context_.progress);
+      compute_light_mesh_values(d, source, nullptr, context_.progress);
       return {LightMesh(std::move(d)), false, "", ""};
     }
     // Which lights a point's shaded points weigh is known only for formula (5) as written: the
@@ -168,18 +169,20 @@ class LmmIntegrator final : public Integrator {
     const LatticeUseRecorder recorder(use);
     TileRenderOptions pass_options;
     pass_options.keep_image = false;
+    pass_options.progress = context_.progress;
+    pass_options.progress_title = "view pass";
     const TileRenderResult pass = render_tiles(scene_, tracer_, recorder, pass_options);
     const LatticeUse::Points used = use.take();
     check_light_mesh_estimate(estimate_light_mesh(double(used.points.point_count()),
                                                   scene_.lights.size(), columns(source)),
                               context_.force);
-    LightMeshData d = LightMesh::find_points(scene_, lattice_, &used.points);
+    LightMeshData d = LightMesh::find_points(scene_, lattice_, &used.points, context_.progress);
     const LightMask mask = used.mask_for(d.points);
     Stats& section = stats.section("light_mesh_view_pass");
     section.set("seconds", pass.seconds);
     section.set("rays", pass.counters.rays_traced());
     section.set("shading_points", used.recorded);
-    compute_light_mesh_values(d, source, &mask);
+    compute_light_mesh_values(d, source, &mask, context_.progress);
     return {LightMesh(std::move(d)), false, "", ""};
   }
 
@@ -226,6 +229,26 @@ Rgb LightMeshLighting::shade(const ShadingPoint& sp, RenderCounters& counters) c
   counters.interpolation_points += r.m;
   if (mesh_.channels() == kRefractedChannels) return shade_with_arrival_directions(sp, means);
   return weighted_local_illumination(sp, lights_, means);
+}
+
+void LightMeshLighting::explain(const ShadingPoint& sp, ShadeExplanation& out) const {
+  fallback_.explain(sp, out);
+  if (reflects_no_direct_light(*sp.material)) return;
+  std::vector<double> means(mesh_.columns());
+  const InterpolationResult r =
+      mesh_.interpolate(sp.surface, sp.geometric_normal, tracer_, means, psi_options_);
+  out.interpolation_set = r.m;
+  if (r.m == 0) return;  // the fallback's terms are what the render used
+  const size_t channels = mesh_.channels();
+  for (LightTerm& term : out.lights) {
+    const double* c = &means[term.light * channels];
+    term.interpolated = c[0];
+    term.contribution = term.q * c[0];
+    if (channels == kRefractedChannels) term.interpolated_refracted = c[1];
+  }
+  if (channels == kRefractedChannels)
+    out.note = "contributions: the straight channel's (formula 5); the refracted one is seen "
+               "along its mean arrival direction";
 }
 
 Rgb LightMeshLighting::shade_with_arrival_directions(const ShadingPoint& sp,

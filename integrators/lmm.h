@@ -23,6 +23,8 @@ class LightMeshLighting final : public DirectLighting {
                     CausticWeight weight = CausticWeight::Paper,
                     PsiWeight psi_weight = PsiWeight::Smooth);
   Rgb shade(const ShadingPoint& point, RenderCounters& counters) const override;
+  // Each light's exact visibility (the shadow rays') beside the light mesh's interpolated value.
+  void explain(const ShadingPoint& point, ShadeExplanation& out) const override;
 
  private:
   Rgb shade_with_arrival_directions(const ShadingPoint& point, std::span<const double> means) const;

@@ -14,12 +14,18 @@ RenderJobResult run_render_job(const Scene& scene, const IntegratorSettings& set
   Stats& stats = out.stats;
   SettingsRecord record(stats, out.metadata);
 
+  AccelOptions accel = options.accel;
+  if (!accel.progress) accel.progress = options.progress;
+  TileRenderOptions tiles = options.tiles;
+  if (!tiles.progress) tiles.progress = options.progress;
+
   Timer timer;
-  const std::unique_ptr<RayTracer> tracer = make_embree_tracer(scene, options.accel);
+  const std::unique_ptr<RayTracer> tracer = make_embree_tracer(scene, accel);
   out.build_seconds = timer.seconds();
   IntegratorContext context;
   context.warn = options.warn;
   context.force = options.force;
+  context.progress = options.progress;
   const std::unique_ptr<Integrator> integrator = make_integrator(scene, *tracer, settings, context);
 
   record.set("scene", scene.name);
@@ -49,7 +55,7 @@ RenderJobResult run_render_job(const Scene& scene, const IntegratorSettings& set
   out.prepare_seconds = timer.seconds();
 
   TileRenderResult result =
-      render_tiles(scene, *tracer, integrator->direct_lighting(), options.tiles);
+      render_tiles(scene, *tracer, integrator->direct_lighting(), tiles);
   out.image = std::move(result.image);
   out.counters = result.counters;
   out.render_seconds = result.seconds;

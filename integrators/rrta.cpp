@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "core/error.h"
@@ -145,6 +146,45 @@ Rgb ShadowRayLighting::shade(const ShadingPoint& sp, RenderCounters& counters) c
   if (!drawn.empty())
     for (size_t i = 0; i < n_lights; ++i) visibility[i] *= drawn[i];
   return weighted_local_illumination(sp, lights_, visibility);
+}
+
+void ShadowRayLighting::explain(const ShadingPoint& sp, ShadeExplanation& out) const {
+  if (light_samples_ > 0)
+    out.note = "every light is shown; the render traces " + std::to_string(light_samples_) +
+               " drawn by their unshadowed contribution";
+  if (paths_ && weight_ == CausticWeight::Physical && !sp.footprint.empty())
+    out.note = "the render weighs each path by its mean over the pixel's footprint; shown: at "
+               "the point";
+  const bool dark = reflects_no_direct_light(*sp.material);
+  const Vec3 receiver = sp.surface.spawn_point(sp.geometric_normal);
+  std::vector<LightPath> found;
+  LightPathCounters counters;
+  for (size_t i = 0; i < scene_.lights.size(); ++i) {
+    const PointLight& light = scene_.lights[i];
+    LightTerm term;
+    term.light = i;
+    const Vec3 to_light = light.position - sp.surface.position;
+    const double distance = length(to_light);
+    term.q = local_illumination(sp, light, to_light / distance, distance);
+    if (paths_) {
+      found.clear();
+      paths_->find(receiver, i, found, counters);
+      term.paths = int(found.size());
+      for (const LightPath& path : found) {
+        const double w = path.weight(weight_);
+        term.visibility += w;
+        if (w > 0.0)
+          term.contribution +=
+              local_illumination(sp, light, -path.arrival_direction, path.length) * w;
+      }
+    } else if (dot(to_light, sp.normal) > 0.0) {
+      const Vec3 from = sp.surface.spawn_point(to_light);
+      term.visibility = tracer_.transmittance({from, shadow_segment_end(from, light.position)});
+      term.contribution = term.q * term.visibility;
+    }
+    if (dark) term.contribution = {};
+    out.lights.push_back(term);
+  }
 }
 
 std::unique_ptr<Integrator> make_rrta_integrator(const Scene& scene, const RayTracer& tracer,

@@ -22,6 +22,7 @@ class ShadowRayLighting final : public DirectLighting {
                     const LightPathFinder* paths = nullptr,
                     CausticWeight weight = CausticWeight::Paper, int light_samples = 0);
   Rgb shade(const ShadingPoint& point, RenderCounters& counters) const override;
+  void explain(const ShadingPoint& point, ShadeExplanation& out) const override;
 
  private:
   Rgb shade_refracted(const ShadingPoint& point, RenderCounters& counters) const;

@@ -7,8 +7,10 @@
 #include <algorithm>
 #include <cmath>
 #include <span>
+#include <string>
 
 #include "core/camera.h"
+#include "core/error.h"
 #include "core/progress.h"
 #include "integrators/whitted_walker.h"
 
@@ -33,6 +35,7 @@ struct PixelBlock {
   Rgb sum[kBlockPixels];               // of each pixel's samples, added in sample order
   PrimaryHitInfo first[kBlockPixels];  // of each pixel's first sample
   uint64_t traced[kBlockPixels] = {};  // traced_rays() of each pixel's samples
+  int covered[kBlockPixels] = {};      // samples of each pixel whose camera ray hit geometry
 
   int size() const { return width * height; }
   int pixel_x(int i) const { return x + i % width; }
@@ -46,6 +49,7 @@ struct Film {
   ImagePlane* depth = nullptr;
   ImagePlane* normal = nullptr;
   ImagePlane* traced = nullptr;
+  ImagePlane* alpha = nullptr;
 };
 
 Film film_for(Image& image, const TileRenderOptions& options) {
@@ -55,31 +59,40 @@ Film film_for(Image& image, const TileRenderOptions& options) {
   if (options.aov_depth) film.depth = &image.add_plane("depth", 1);
   if (options.aov_normal) film.normal = &image.add_plane("normal", 3);
   if (options.aov_shadow_rays) film.traced = &image.add_plane("shadow_rays", 1);
+  if (options.alpha) film.alpha = &image.add_plane(std::string(kAlphaPlane), 1, {"A"});
   return film;
 }
 
 // Renders one tile at a time, from any thread: tiles write disjoint pixels of the film.
+// Tiles and blocks lie on the whole image's grid, clipped to the window, so a crop traces each of
+// its pixels as the whole render does.
 class TileRenderer {
  public:
   TileRenderer(const Scene& scene, const RayTracer& tracer, const DirectLighting& lighting,
-               Film film)
+               Film film, PixelRect window, TraceObserver* observer)
       : camera_(scene.camera),
         samples_(scene.render.samples_per_pixel),
         tracer_(tracer),
-        walker_(scene, tracer, lighting),
-        film_(film) {}
+        walker_(scene, tracer, lighting, observer),
+        film_(film),
+        window_(window) {}
 
-  int tiles_x() const { return (camera_.width() + kTileSize - 1) / kTileSize; }
-  int tiles_y() const { return (camera_.height() + kTileSize - 1) / kTileSize; }
+  int first_tile_x() const { return window_.x0 / kTileSize; }
+  int first_tile_y() const { return window_.y0 / kTileSize; }
+  int end_tile_x() const { return (window_.x1 + kTileSize - 1) / kTileSize; }
+  int end_tile_y() const { return (window_.y1 + kTileSize - 1) / kTileSize; }
 
   // Camera rays in 4 x 4 pixel blocks, one sample at a time: neighbouring rays make coherent
   // packets. Each pixel still sums its samples in sample order.
   void render_tile(int tx, int ty, RenderCounters& counters) const {
-    const int y_end = std::min(camera_.height(), (ty + 1) * kTileSize);
-    const int x_end = std::min(camera_.width(), (tx + 1) * kTileSize);
+    const int y_end = std::min(window_.y1, (ty + 1) * kTileSize);
+    const int x_end = std::min(window_.x1, (tx + 1) * kTileSize);
     for (int by = ty * kTileSize; by < y_end; by += kBlock)
       for (int bx = tx * kTileSize; bx < x_end; bx += kBlock) {
-        PixelBlock block(bx, by, std::min(kBlock, x_end - bx), std::min(kBlock, y_end - by));
+        const int x0 = std::max(bx, window_.x0), y0 = std::max(by, window_.y0);
+        const int x1 = std::min(bx + kBlock, x_end), y1 = std::min(by + kBlock, y_end);
+        if (x1 <= x0 || y1 <= y0) continue;
+        PixelBlock block(x0, y0, x1 - x0, y1 - y0);
         render_block(block, counters);
         write_block(block);
       }
@@ -118,14 +131,16 @@ class TileRenderer {
           walker_.trace_camera_ray(rays[i], hits[i], counters, k == 0 ? &block.first[i] : nullptr,
                                    &differentials[i], camera_sample_key(pixel, k));
       block.traced[i] += traced_rays(counters) - before;
+      block.covered[i] += hits[i].hit ? 1 : 0;
     }
   }
 
   void write_block(const PixelBlock& block) const {
     for (int i = 0; i < block.size(); ++i) {
-      const int x = block.pixel_x(i), y = block.pixel_y(i);
+      const int x = block.pixel_x(i) - window_.x0, y = block.pixel_y(i) - window_.y0;
       if (film_.image) film_.image->set_rgb(x, y, block.sum[i] / double(samples_));
       write_aovs(x, y, block.first[i], block.traced[i]);
+      if (film_.alpha) film_.alpha->set(x, y, float(block.covered[i]) / float(samples_));
     }
   }
 
@@ -141,6 +156,7 @@ class TileRenderer {
   const RayTracer& tracer_;
   const WhittedWalker walker_;
   const Film film_;
+  const PixelRect window_;  // within the camera's image
 };
 
 }  // namespace
@@ -161,15 +177,25 @@ void RenderCounters::add(const RenderCounters& o) {
 TileRenderResult render_tiles(const Scene& scene, const RayTracer& tracer,
                               const DirectLighting& lighting, const TileRenderOptions& options) {
   const PinholeCamera camera(scene.camera);
+  const PixelRect whole{0, camera.width(), 0, camera.height()};
+  const PixelRect window = options.window.empty() ? whole : options.window;
+  if (window.x0 < 0 || window.y0 < 0 || window.x1 > whole.x1 || window.y1 > whole.y1)
+    throw UsageError("the crop window [" + std::to_string(window.x0) + ", " +
+                     std::to_string(window.x1) + ") x [" + std::to_string(window.y0) + ", " +
+                     std::to_string(window.y1) + ") lies outside the " + std::to_string(whole.x1) +
+                     "x" + std::to_string(whole.y1) + " image");
   TileRenderResult result{
-      options.keep_image ? Image(camera.width(), camera.height()) : Image(), {}, 0.0};
-  const TileRenderer renderer(scene, tracer, lighting, film_for(result.image, options));
+      options.keep_image ? Image(window.width(), window.height()) : Image(), {}, 0.0};
+  const TileRenderer renderer(scene, tracer, lighting, film_for(result.image, options), window,
+                              options.observer);
 
-  const int tiles_x = renderer.tiles_x(), tiles_y = renderer.tiles_y();
-  ProgressReporter progress("render", uint64_t(tiles_x) * tiles_y, options.progress);
+  const int tx0 = renderer.first_tile_x(), tx1 = renderer.end_tile_x();
+  const int ty0 = renderer.first_tile_y(), ty1 = renderer.end_tile_y();
+  ProgressReporter progress(options.progress_title, uint64_t(tx1 - tx0) * uint64_t(ty1 - ty0),
+                            options.progress);
   tbb::enumerable_thread_specific<RenderCounters> thread_counters;
   const Timer timer;
-  tbb::parallel_for(tbb::blocked_range2d<int>(0, tiles_y, 1, 0, tiles_x, 1),
+  tbb::parallel_for(tbb::blocked_range2d<int>(ty0, ty1, 1, tx0, tx1, 1),
                     [&](const tbb::blocked_range2d<int>& tiles) {
                       RenderCounters& counters = thread_counters.local();
                       for (int ty = tiles.rows().begin(); ty != tiles.rows().end(); ++ty)

@@ -1,7 +1,9 @@
 #pragma once
 // Renders an image in 16x16 tiles over TBB. Each pixel depends only on its own samples, so the
-// image is bit-identical for any thread count and any tile schedule.
+// image is bit-identical for any thread count, any tile schedule and any crop window.
 
+
+#include <string>
 
 #include "core/image.h"
 #include "core/progress.h"
@@ -11,12 +13,21 @@ namespace lmm {
 
 struct TileRenderOptions {
   ProgressSink progress;  // where the app wants the progress line; empty: none
+  std::string progress_title = "render";
+  // Only these pixels of the camera's image (a crop window; within it); empty: every pixel. The
+  // image (and AOVs) is then the window's size, its pixel (0, 0) the window's corner (x0, y0).
+  PixelRect window;
   // False for a pass run only for what its direct lighting records: no image is allocated (the
   // result's is empty) and no AOV either.
   bool keep_image = true;
   bool aov_depth = false;        // distance to the primary hit (0 on a miss), first sample
   bool aov_normal = false;       // shading normal at the primary hit, first sample
   bool aov_shadow_rays = false;  // shadow rays + light-mesh segment tests traced for the pixel
+  // The kAlphaPlane: the share of the pixel's samples whose camera ray hit geometry.
+  bool alpha = false;
+  // Told about every hit and miss of the window's Whitted trees (lmm render --pixel), from the
+  // threads rendering them; null: nothing is.
+  TraceObserver* observer = nullptr;
 };
 
 struct TileRenderResult {

@@ -33,31 +33,54 @@ uint64_t camera_sample_key(uint64_t pixel, uint32_t sample) {
 }
 
 WhittedWalker::WhittedWalker(const Scene& scene, const RayTracer& tracer,
-                             const DirectLighting& lighting)
-    : scene_(scene), tracer_(tracer), lighting_(lighting) {}
+                             const DirectLighting& lighting, TraceObserver* observer)
+    : scene_(scene), tracer_(tracer), lighting_(lighting), observer_(observer) {}
 
 Rgb WhittedWalker::trace_camera_ray(const Ray& ray, RenderCounters& counters,
                                     PrimaryHitInfo* info) const {
   ++counters.primary_rays;
-  return trace(ray, 1, 1.0, counters, info);
+  return trace(ray, RayKind::Camera, 1, 1.0, counters, info);
 }
 
 Rgb WhittedWalker::trace_camera_ray(const Ray& ray, const SurfaceHit& hit, RenderCounters& counters,
                                     PrimaryHitInfo* info, const RayDifferentials* differentials,
                                     uint64_t sample_key) const {
   ++counters.primary_rays;
-  return shade_hit(ray, hit, 1, 1.0, counters, info, differentials, sample_key);
+  return shade_hit(ray, hit, RayKind::Camera, 1, 1.0, counters, info, differentials, sample_key);
 }
 
-Rgb WhittedWalker::trace(const Ray& ray, int depth, double weight, RenderCounters& counters,
-                         PrimaryHitInfo* info, uint64_t sample_key) const {
-  return shade_hit(ray, tracer_.intersect(ray), depth, weight, counters, info, nullptr, sample_key);
+Rgb WhittedWalker::trace(const Ray& ray, RayKind kind, int depth, double weight,
+                         RenderCounters& counters, PrimaryHitInfo* info,
+                         uint64_t sample_key) const {
+  return shade_hit(ray, tracer_.intersect(ray), kind, depth, weight, counters, info, nullptr,
+                   sample_key);
 }
 
-Rgb WhittedWalker::shade_hit(const Ray& ray, const SurfaceHit& hit, int depth, double weight,
-                             RenderCounters& counters, PrimaryHitInfo* info,
+void WhittedWalker::report_hit(const Ray& ray, const ShadingPoint& sp, RayKind kind, int depth,
+                               double weight, const Rgb& ambient, const Rgb& direct) const {
+  TraceHit event;
+  event.depth = depth;
+  event.kind = kind;
+  event.weight = weight;
+  event.origin = ray.origin;
+  event.direction = normalize(ray.direction);
+  event.point = &sp;
+  event.material = sp.material->name;
+  event.ambient = ambient;
+  event.direct = direct;
+  lighting_.explain(sp, event.explanation);
+  observer_->on_hit(event);
+}
+
+Rgb WhittedWalker::shade_hit(const Ray& ray, const SurfaceHit& hit, RayKind kind, int depth,
+                             double weight, RenderCounters& counters, PrimaryHitInfo* info,
                              const RayDifferentials* differentials, uint64_t sample_key) const {
-  if (!hit.hit) return scene_.render.background;
+  if (!hit.hit) {
+    if (observer_)
+      observer_->on_miss(
+          {depth, kind, weight, ray.origin, normalize(ray.direction), scene_.render.background});
+    return scene_.render.background;
+  }
 
   ShadingPoint sp = make_shading_point(scene_, ray, hit);
   if (differentials)
@@ -70,7 +93,10 @@ Rgb WhittedWalker::shade_hit(const Ray& ray, const SurfaceHit& hit, int depth, d
     info->normal = sp.normal;
   }
   ++counters.shading_points;
-  Rgb radiance = scene_.render.ambient * m.colour * m.kd + lighting_.shade(sp, counters);
+  const Rgb ambient = scene_.render.ambient * m.colour * m.kd;
+  const Rgb direct = lighting_.shade(sp, counters);
+  if (observer_) report_hit(ray, sp, kind, depth, weight, ambient, direct);
+  Rgb radiance = ambient + direct;
   if (depth >= scene_.render.max_depth) return radiance;
 
   const Vec3 d = normalize(ray.direction);
@@ -84,8 +110,8 @@ Rgb WhittedWalker::shade_hit(const Ray& ray, const SurfaceHit& hit, int depth, d
       if (weight * m.kt >= scene_.render.min_weight) {
         ++counters.refraction_rays;
         Ray next{sp.surface.spawn_point(refracted), refracted};
-        radiance += m.kt * trace(next, depth + 1, weight * m.kt, counters, nullptr,
-                                 sample_key ? branch_key(sample_key, 1) : 0);
+        radiance += m.kt * trace(next, RayKind::Refraction, depth + 1, weight * m.kt, counters,
+                                 nullptr, sample_key ? branch_key(sample_key, 1) : 0);
       }
     } else {
       reflect_weight += m.kt;  // total internal reflection: the transmitted share is reflected
@@ -95,7 +121,8 @@ Rgb WhittedWalker::shade_hit(const Ray& ray, const SurfaceHit& hit, int depth, d
     const Vec3 reflected = reflect(d, sp.normal);
     ++counters.reflection_rays;
     Ray next{sp.surface.spawn_point(reflected), reflected};
-    radiance += reflect_weight * trace(next, depth + 1, weight * reflect_weight, counters, nullptr,
+    radiance += reflect_weight * trace(next, RayKind::Reflection, depth + 1,
+                                       weight * reflect_weight, counters, nullptr,
                                        sample_key ? branch_key(sample_key, 0) : 0);
   }
   return radiance;

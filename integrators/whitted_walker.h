@@ -27,7 +27,9 @@ uint64_t camera_sample_key(uint64_t pixel, uint32_t sample);
 
 class WhittedWalker {
  public:
-  WhittedWalker(const Scene& scene, const RayTracer& tracer, const DirectLighting& lighting);
+  // With an observer, every hit and miss is reported to it (and explained by the lighting).
+  WhittedWalker(const Scene& scene, const RayTracer& tracer, const DirectLighting& lighting,
+                TraceObserver* observer = nullptr);
 
   // Radiance along a camera ray (unit direction).
   Rgb trace_camera_ray(const Ray& ray, RenderCounters& counters, PrimaryHitInfo* info) const;
@@ -38,15 +40,18 @@ class WhittedWalker {
                        uint64_t sample_key = 0) const;
 
  private:
-  Rgb trace(const Ray& ray, int depth, double weight, RenderCounters& counters,
+  Rgb trace(const Ray& ray, RayKind kind, int depth, double weight, RenderCounters& counters,
             PrimaryHitInfo* info, uint64_t sample_key = 0) const;
-  Rgb shade_hit(const Ray& ray, const SurfaceHit& hit, int depth, double weight,
+  Rgb shade_hit(const Ray& ray, const SurfaceHit& hit, RayKind kind, int depth, double weight,
                 RenderCounters& counters, PrimaryHitInfo* info,
                 const RayDifferentials* differentials = nullptr, uint64_t sample_key = 0) const;
+  void report_hit(const Ray& ray, const ShadingPoint& sp, RayKind kind, int depth, double weight,
+                  const Rgb& ambient, const Rgb& direct) const;
 
   const Scene& scene_;
   const RayTracer& tracer_;
   const DirectLighting& lighting_;
+  TraceObserver* const observer_;
 };
 
 }  // namespace lmm

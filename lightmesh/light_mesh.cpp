@@ -36,7 +36,7 @@ void check_value(float v, double bound) {
 }  // namespace
 
 void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& source,
-                               const LightMask* mask) {
+                               const LightMask* mask, const ProgressSink& progress) {
   const Timer timer;
   const size_t lights = mesh.light_count;
   const size_t channels = source.channels();
@@ -63,6 +63,7 @@ void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& so
   const size_t per_brick = bricks.empty() ? 1 : std::max<size_t>(1, n / bricks.size());
   const size_t grain = std::max<size_t>(1, 2 * kBatchPoints / per_brick);
   std::atomic<uint64_t> segments{0}, masked{0};
+  ProgressReporter reporter("light mesh", bricks.size(), progress);
 
   tbb::parallel_for(
       tbb::blocked_range<size_t>(0, bricks.size(), grain),
@@ -109,7 +110,9 @@ void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& so
         }
         masked += skipped;
         segments += traced;
+        reporter.update(range.size());
       });
+  reporter.done();
 
   // Lossless palette coding when the mesh has few distinct values (always in straight mode).
   // Most values repeat their neighbour (runs of 0 and 1), so the scan is cheap; it stops as soon
@@ -205,8 +208,8 @@ LightMesh::LightMesh(LightMeshData data) : d_(std::move(data)) {
 }
 
 LightMeshData LightMesh::find_points(const Scene& scene, const Lattice& lattice,
-                                     const SparseLattice* only) {
-  NeededPoints needed = find_needed_points(scene, lattice, only);
+                                     const SparseLattice* only, const ProgressSink& progress) {
+  NeededPoints needed = find_needed_points(scene, lattice, only, progress);
   LightMeshData d{lattice};
   d.points = SparseLattice(needed.keys);
   std::vector<PointKey>().swap(needed.keys);  // the bricks hold the same information
@@ -221,9 +224,9 @@ LightMeshData LightMesh::find_points(const Scene& scene, const Lattice& lattice,
 }
 
 LightMesh LightMesh::build(const Scene& scene, const Lattice& lattice,
-                           const LatticeValueSource& source) {
-  LightMeshData d = find_points(scene, lattice);
-  compute_light_mesh_values(d, source);
+                           const LatticeValueSource& source, const ProgressSink& progress) {
+  LightMeshData d = find_points(scene, lattice, nullptr, progress);
+  compute_light_mesh_values(d, source, nullptr, progress);
   return LightMesh(std::move(d));
 }
 

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "accel/ray_tracer.h"
+#include "core/progress.h"
 #include "core/render_settings.h"
 #include "core/scene.h"
 #include "lightmesh/lattice.h"
@@ -100,12 +101,14 @@ class LightMesh {
   explicit LightMesh(LightMeshData data);
 
   // The needed points of `scene`, their values from `source` (in parallel), and statistics.
+  // Reports both phases' progress to `progress`.
   static LightMesh build(const Scene& scene, const Lattice& lattice,
-                         const LatticeValueSource& source);
+                         const LatticeValueSource& source, const ProgressSink& progress = {});
   // The first half of build(): the needed points (among `only`, if given), their sole surfaces,
   // no values yet.
   static LightMeshData find_points(const Scene& scene, const Lattice& lattice,
-                                   const SparseLattice* only = nullptr);
+                                   const SparseLattice* only = nullptr,
+                                   const ProgressSink& progress = {});
 
   const Lattice& lattice() const { return d_.lattice; }
   size_t light_count() const { return d_.light_count; }
@@ -174,9 +177,10 @@ class LightMesh {
 // bricks; fills scale, values and the preprocessing statistics. The result does not depend on
 // the thread count. Throws Error if the source returns a negative or non-finite value, or one
 // above its own max_value(). With a mask (LatticeUse::Points::mask_for), a (point, light) whose bit is clear
-// is not evaluated and stores 0.
+// is not evaluated and stores 0. Reports its progress ("light mesh", in bricks) to `progress`.
 struct LightMask;
 void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& source,
-                               const LightMask* mask = nullptr);
+                               const LightMask* mask = nullptr,
+                               const ProgressSink& progress = {});
 
 }  // namespace lmm

@@ -458,14 +458,15 @@ std::optional<LightMesh> parse_light_mesh_cache(std::span<const unsigned char> f
 }
 
 LightMeshLoad load_or_build_light_mesh(const Scene& scene, const Lattice& lattice,
-                                       const LatticeValueSource& source, const std::string& path) {
-  if (path.empty()) return {LightMesh::build(scene, lattice, source), false, "", ""};
+                                       const LatticeValueSource& source, const std::string& path,
+                                       const ProgressSink& progress) {
+  if (path.empty()) return {LightMesh::build(scene, lattice, source, progress), false, "", ""};
   const uint64_t key = light_mesh_key(scene, lattice, source.mode());
   std::string why;
   const LightMeshCacheExpectation expect = light_mesh_cache_expectation(scene, lattice, source);
   if (std::optional<LightMesh> cached = read_light_mesh_cache(path, key, &why, &expect))
     return {std::move(*cached), true, "", ""};
-  LightMeshLoad load{LightMesh::build(scene, lattice, source), false, why, ""};
+  LightMeshLoad load{LightMesh::build(scene, lattice, source, progress), false, why, ""};
   try {
     write_light_mesh_cache(path, load.mesh, key);
   } catch (const IoError& e) {

@@ -76,7 +76,9 @@ struct LightMeshLoad {
   std::string note;         // why the cache was not used; empty when it was, or was absent
   std::string write_error;  // why the recomputed mesh could not be written; empty when it was
 };
+// A build reports its progress to `progress`.
 LightMeshLoad load_or_build_light_mesh(const Scene& scene, const Lattice& lattice,
-                                       const LatticeValueSource& source, const std::string& path);
+                                       const LatticeValueSource& source, const std::string& path,
+                                       const ProgressSink& progress = {});
 
 }  // namespace lmm

@@ -90,7 +90,7 @@ double estimated_needed_points(const Scene& scene, const Lattice& lattice) {
 }
 
 NeededPoints find_needed_points(const Scene& scene, const Lattice& lattice,
-                                const SparseLattice* only) {
+                                const SparseLattice* only, const ProgressSink& progress) {
   const Timer timer;
   Searcher searcher(scene, lattice, only);
   const std::vector<WorkItem> items = plan_work(searcher);
@@ -99,11 +99,14 @@ NeededPoints find_needed_points(const Scene& scene, const Lattice& lattice,
   // thread ran which item.
   std::vector<std::vector<Emit>> partial(items.size());
   tbb::enumerable_thread_specific<ItemPoints> maps;  // reused across items: no reallocation
+  ProgressReporter reporter("needed points", items.size(), progress);
   tbb::parallel_for(size_t(0), items.size(), [&](size_t i) {
     ItemPoints& map = maps.local();
     searcher.search(items[i], map);
     map.take(partial[i]);
+    reporter.update(1);
   });
+  reporter.done();
 
   size_t total = 0;
   for (const auto& p : partial) total += p.size();

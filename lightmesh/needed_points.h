@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/progress.h"
 #include "core/scene.h"
 #include "lightmesh/lattice.h"
 
@@ -69,9 +70,10 @@ double estimated_needed_points(const Scene& scene, const Lattice& lattice);
 // count. With `only`, just the needed points among those (a view's, lattice_use.h), each with the
 // same sole surface as in the whole search: every primitive near it still reports, and points
 // outside cost no distance. Throws UsageError if the lattice coordinates of the scene overflow
-// the packed key.
+// the packed key. Reports its progress ("needed points") to `progress`.
 class SparseLattice;
 NeededPoints find_needed_points(const Scene& scene, const Lattice& lattice,
-                                const SparseLattice* only = nullptr);
+                                const SparseLattice* only = nullptr,
+                                const ProgressSink& progress = {});
 
 }  // namespace lmm

@@ -245,7 +245,7 @@ void LightPathFinder::Impl::wavefront_paths(size_t light, uint32_t index, const 
 }
 
 LightPathFinder::LightPathFinder(const Scene& scene, const RayTracer& tracer,
-                                 const LightPathOptions& options)
+                                 const LightPathOptions& options, const ProgressSink& progress)
     : impl_(std::make_unique<Impl>(scene, tracer, options)) {
   if (options.max_crossings < 1 || options.max_crossings > 64)
     throw UsageError("max crossings must be between 1 and 64, got " +
@@ -271,6 +271,7 @@ LightPathFinder::LightPathFinder(const Scene& scene, const RayTracer& tracer,
     m.exact[l].resize(count);
     m.wavefronts[l].resize(count);
   }
+  ProgressReporter reporter("wavefronts", lights * count, progress);
   tbb::parallel_for(size_t(0), lights * count, [&](size_t job) {
     const size_t l = job / count;
     const uint32_t r = uint32_t(job % count);
@@ -285,7 +286,9 @@ LightPathFinder::LightPathFinder(const Scene& scene, const RayTracer& tracer,
                                            options.wavefront_resolution, sphere);
       if (!w->empty()) m.wavefronts[l][r] = std::move(w);
     }
+    reporter.update(1);
   });
+  reporter.done();
   m.build_seconds = timer.seconds();
 }
 

@@ -31,6 +31,7 @@
 
 #include "accel/ray_tracer.h"
 #include "core/math.h"
+#include "core/progress.h"
 #include "core/enum_names.h"
 #include "core/scene.h"
 
@@ -123,8 +124,10 @@ struct LightPathCounters {
 
 class LightPathFinder {
  public:
-  // scene and tracer must outlive the finder. Builds the per-light wavefronts in parallel.
-  LightPathFinder(const Scene& scene, const RayTracer& tracer, const LightPathOptions& options = {});
+  // scene and tracer must outlive the finder. Builds the per-light wavefronts in parallel,
+  // reporting to `progress` ("wavefronts", per light and refractor).
+  LightPathFinder(const Scene& scene, const RayTracer& tracer, const LightPathOptions& options = {},
+                  const ProgressSink& progress = {});
   ~LightPathFinder();
   LightPathFinder(const LightPathFinder&) = delete;
   LightPathFinder& operator=(const LightPathFinder&) = delete;

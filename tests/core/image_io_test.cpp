@@ -165,6 +165,68 @@ TEST_F(ImageIoTest, ExrRoundTripOfRgbAndAovsIsBitExact) {
                                              "normal.Z", "shadow_rays.Y"}));
 }
 
+TEST_F(ImageIoTest, AlphaPlaneIsTheUnprefixedAlphaChannel) {
+  Image image(3, 2);
+  ImagePlane& alpha = image.add_plane(std::string(kAlphaPlane), 1, {"A"});
+  for (int x = 0; x < 3; ++x) alpha.set(x, 1, 1.0f);
+  alpha.set(1, 0, 0.25f);
+  const fs::path file = path("alpha.exr");
+  write_exr(file, image);
+
+  auto in = OIIO::ImageInput::open(file.string());
+  ASSERT_TRUE(in);
+  std::vector<std::string> names = in->spec().channelnames;
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"A", "B", "G", "R"}));
+  ASSERT_GE(in->spec().alpha_channel, 0);
+  EXPECT_EQ(in->spec().channelnames[size_t(in->spec().alpha_channel)], "A");
+  in->close();
+
+  const Image back = read_exr(file);
+  const ImagePlane* read = back.find_plane(kAlphaPlane);
+  ASSERT_NE(read, nullptr);
+  for (int y = 0; y < 2; ++y)
+    for (int x = 0; x < 3; ++x) EXPECT_EQ(read->at(x, y), alpha.at(x, y)) << x << "," << y;
+}
+
+TEST_F(ImageIoTest, ACropIsWrittenAsADataWindowInsideTheDisplayWindow) {
+  Image crop(4, 3);
+  for (int y = 0; y < 3; ++y)
+    for (int x = 0; x < 4; ++x) crop.set_rgb(x, y, Rgb(tricky_value(x, y, 0)));
+  const ImageWindow window{{5, 9, 2, 5}, 16, 12};
+  const fs::path file = path("crop.exr");
+  write_exr(file, crop, {}, window);
+
+  EXPECT_EQ(read_exr_window(file), window);
+  auto in = OIIO::ImageInput::open(file.string());
+  ASSERT_TRUE(in);
+  const OIIO::ImageSpec& spec = in->spec();
+  EXPECT_EQ(spec.x, 5);
+  EXPECT_EQ(spec.y, 2);
+  EXPECT_EQ(spec.width, 4);
+  EXPECT_EQ(spec.height, 3);
+  EXPECT_EQ(spec.full_width, 16);
+  EXPECT_EQ(spec.full_height, 12);
+  in->close();
+  const Image back = read_exr(file);
+  ASSERT_EQ(back.width(), 4);
+  ASSERT_EQ(back.height(), 3);
+  for (int y = 0; y < 3; ++y)
+    for (int x = 0; x < 4; ++x)
+      EXPECT_TRUE(same_bits(back.rgb(x, y).r, crop.rgb(x, y).r)) << x << "," << y;
+
+  // A whole image's window is the image.
+  write_exr(path("whole.exr"), crop);
+  EXPECT_EQ(read_exr_window(path("whole.exr")), (ImageWindow{{0, 4, 0, 3}, 4, 3}));
+
+  const std::string message = error_message(
+      [&] { write_exr(path("bad.exr"), crop, {}, ImageWindow{{14, 18, 2, 5}, 16, 12}); });
+  EXPECT_NE(message.find("cannot be the data window [14, 18) x [2, 5) of a 16x12 image"),
+            std::string::npos)
+      << message;
+  EXPECT_FALSE(fs::exists(path("bad.exr")));
+}
+
 TEST_F(ImageIoTest, MetadataRoundTripsThroughTheHeader) {
   Image image(2, 2);
   ImageMetadata metadata;

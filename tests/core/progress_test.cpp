@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <string>
 #include <thread>
@@ -120,6 +121,106 @@ TEST(ProgressTest, DurationFormat) {
   EXPECT_EQ(format_duration(7500.0), "2h05m");
   EXPECT_EQ(format_duration(-1.0), "?");
 }
+
+// The plain style (logs, CI): whole lines, one per tenth of the work, then the final one.
+namespace plain {
+
+// A clock the test moves by hand.
+struct FakeClock {
+  std::atomic<double> now{0.0};
+  ProgressSink::Clock clock() {
+    return [this] { return now.load(); };
+  }
+};
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::size_t start = 0;
+  for (std::size_t end; (end = text.find('\n', start)) != std::string::npos; start = end + 1)
+    lines.push_back(text.substr(start, end - start));
+  EXPECT_EQ(start, text.size()) << "unterminated line: " << text;
+  return lines;
+}
+
+TEST(PlainProgressTest, OneLinePerTenthAndNoCarriageReturns) {
+  std::string text;
+  FakeClock clock;
+  {
+    ProgressReporter progress(
+        "render", 1000, ProgressSink([&](std::string_view t) { text += t; }, ProgressStyle::Plain,
+                                     clock.clock()));
+    for (int i = 0; i < 1000; ++i) {
+      clock.now = (i + 1) * 0.01;  // 10 s in all, at a steady rate
+      progress.update();
+    }
+    progress.done();
+  }
+  EXPECT_EQ(text.find('\r'), std::string::npos) << text;
+  const std::vector<std::string> lines = lines_of(text);
+  ASSERT_EQ(lines.size(), 10u) << text;  // 10 % .. 90 %, then 100 %
+  for (int k = 1; k <= 9; ++k) {
+    // At a steady rate the time left is the time still to go: k/10 done after k s.
+    const std::string expected = "render " + std::string(k == 10 ? "" : " ") +
+                                 std::to_string(10 * k) + "% (" + std::to_string(100 * k) +
+                                 "/1000) " + std::to_string(k) + ".0s elapsed, " +
+                                 std::to_string(10 - k) + ".0s left";
+    EXPECT_EQ(lines[k - 1], expected) << text;
+  }
+  EXPECT_EQ(lines.back(), "render 100% (1000/1000) 10.0s");
+}
+
+TEST(PlainProgressTest, AQuickPhasePrintsOnlyItsFinalLine) {
+  std::string text;
+  FakeClock clock;
+  ProgressReporter progress(
+      "bvh", 10, ProgressSink([&](std::string_view t) { text += t; }, ProgressStyle::Plain,
+                              clock.clock()));
+  for (int i = 0; i < 10; ++i) {
+    clock.now = (i + 1) * 0.05;
+    progress.update();
+  }
+  progress.done();
+  EXPECT_EQ(text, "bvh 100% (10/10) 0.5s\n");
+}
+
+TEST(PlainProgressTest, ConcurrentUpdatesPrintEachTenthOnceInOrder) {
+  std::string text;
+  std::atomic<int> ticks{0};  // a second per reading: every tenth is past the quiet first second
+  constexpr int kThreads = 8;
+  constexpr int kPerThread = 20000;
+  {
+    ProgressReporter progress("needed points", kThreads * kPerThread,
+                              ProgressSink([&](std::string_view t) { text += t; },
+                                           ProgressStyle::Plain, [&] { return double(ticks++); }));
+    std::vector<std::thread> threads;
+    for (int t = 0; t < kThreads; ++t)
+      threads.emplace_back([&] {
+        for (int i = 0; i < kPerThread; ++i) progress.update();
+      });
+    for (auto& t : threads) t.join();
+    progress.done();
+  }
+  const std::vector<std::string> lines = lines_of(text);
+  EXPECT_LE(lines.size(), 10u) << text;
+  ASSERT_GE(lines.size(), 1u);
+  int previous = -1;
+  for (const std::string& line : lines) {
+    const int percent = std::stoi(line.substr(std::string("needed points").size()));
+    EXPECT_GT(percent, previous) << text;
+    previous = percent;
+  }
+  EXPECT_EQ(previous, 100);
+}
+
+TEST(PlainProgressTest, TimeLeftExtrapolatesTheRateSoFar) {
+  EXPECT_DOUBLE_EQ(estimated_seconds_left(25, 100, 10.0), 30.0);
+  EXPECT_DOUBLE_EQ(estimated_seconds_left(100, 100, 10.0), 0.0);
+  EXPECT_LT(estimated_seconds_left(0, 100, 10.0), 0.0);  // unknown before any work
+  EXPECT_EQ(format_plain_progress_line("load", 0, 4, 0.2, false),
+            "load   0% (0/4) 0.2s elapsed, ? left");
+}
+
+}  // namespace plain
 
 }  // namespace
 }  // namespace lmm

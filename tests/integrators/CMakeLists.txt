@@ -12,6 +12,7 @@ lmm_test(integrators_tests SOURCES
   instancing_test.cpp
   resource_limits_test.cpp
   light_sampling_test.cpp
+  crop_and_trace_test.cpp
   LIBS lmm_integrators
   SLOW RefractedShadows.IdenticalForAnyThreadCount
        RefractedShadows.SmoothGlassMeshCastsARefractedShadowInBothMethods
@@ -23,4 +24,5 @@ lmm_test(integrators_tests SOURCES
        LightMeshProperties.P1* LightMeshProperties.P2* LightMeshProperties.P3*
        Shading.PhongPowerInPlaceMatchesPow Shading.WeightedSumOverManyLightsEqualsTheSumOfOneLightTerms
        CausticFlux.* Scenes/StiffCases.* PsiWeights/* LightMeshKeys.*
-       LightMeshProperties.ALightLyingOnASurface* LightMeshProperties.SmoothWeight*)
+       LightMeshProperties.ALightLyingOnASurface* LightMeshProperties.SmoothWeight*
+       Methods/CropWindow.*)

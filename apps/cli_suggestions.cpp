@@ -2,35 +2,11 @@
 
 #include <algorithm>
 #include <cstdlib>
-#include <numeric>
+#include <span>
+
+#include "core/json.h"
 
 namespace lmm {
-
-size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<size_t> row(b.size() + 1);
-  std::iota(row.begin(), row.end(), size_t(0));
-  for (size_t i = 1; i <= a.size(); ++i) {
-    size_t diagonal = row[0];
-    row[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j) {
-      const size_t above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
-}
-
-std::string closest_name(std::string_view word, const std::vector<std::string>& names) {
-  std::string best;
-  size_t best_distance = SIZE_MAX;
-  for (const std::string& name : names) {
-    const size_t d = edit_distance(word, name);
-    if (d < best_distance) best_distance = d, best = name;
-  }
-  const size_t allowed = std::min<size_t>(3, std::max<size_t>(1, word.size() / 3));
-  return best_distance <= allowed ? best : std::string();
-}
 
 namespace {
 
@@ -50,11 +26,18 @@ std::vector<std::string> flag_names(const CLI::App& app) {
 }
 
 std::string suggestion(const std::string& word, const std::vector<std::string>& names) {
-  const std::string best = closest_name(word, names);
+  const std::string best = closest_match(word, std::span<const std::string>(names));
   return best.empty() ? std::string() : " (did you mean '" + best + "'?)";
 }
 
 }  // namespace
+
+std::string unknown_command(const CLI::App& root, const std::vector<std::string>& args) {
+  if (args.empty() || args.front().empty() || args.front()[0] == '-') return {};
+  for (const CLI::App* sub : root.get_subcommands([](const CLI::App*) { return true; }))
+    if (sub->get_name() == args.front()) return {};
+  return "unknown command '" + args.front() + "'";
+}
 
 std::string did_you_mean(const CLI::App& root, const std::vector<std::string>& args) {
   if (args.empty()) return {};

@@ -31,8 +31,12 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     // --help and --version print through CLI11; a usage error is one line, like every other.
     if (e.get_exit_code() == 0) return app.exit(e);
-    const std::string hint = lmm::did_you_mean(app, std::vector<std::string>(argv + 1, argv + argc));
-    std::fprintf(stderr, "lmm: error: %s%s (see --help)\n", e.what(), hint.c_str());
+    // CLI11 suggests nothing: the closest subcommand or flag to a misspelt one is ours to find.
+    const std::vector<std::string> args(argv + 1, argv + argc);
+    const std::string unknown = lmm::unknown_command(app, args);
+    std::fprintf(stderr, "lmm: error: %s%s (see --help)\n",
+                 unknown.empty() ? e.what() : unknown.c_str(),
+                 lmm::did_you_mean(app, args).c_str());
     return 2;
   } catch (const lmm::NegativeVerdict& e) {
     std::fprintf(stderr, "lmm: %s\n", e.what());

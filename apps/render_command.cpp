@@ -157,8 +157,7 @@ Image reference_for(const std::string& path, const Image& reference, const Pixel
                     int width, int height) {
   if (reference.width() == window.width() && reference.height() == window.height())
     return reference;
-  if (reference.width() == width && reference.height() == height &&
-      window.width() != width) {
+  if (reference.width() == width && reference.height() == height && window.width() != width) {
     Image part(window.width(), window.height());
     for (int y = 0; y < window.height(); ++y)
       for (int x = 0; x < window.width(); ++x)
@@ -166,11 +165,10 @@ Image reference_for(const std::string& path, const Image& reference, const Pixel
     return part;
   }
   const bool cropped = window.width() != width || window.height() != height;
-  throw UsageError(fmt::format("--reference '{}' is {}x{}, the render {}x{}{}", path,
-                               reference.width(), reference.height(), width, height,
-                               cropped ? fmt::format(" (its crop {}x{})", window.width(),
-                                                     window.height())
-                                       : std::string()));
+  throw UsageError(fmt::format(
+      "--reference '{}' is {}x{}, the render {}x{}{}", path, reference.width(), reference.height(),
+      width, height,
+      cropped ? fmt::format(" (its crop {}x{})", window.width(), window.height()) : std::string()));
 }
 
 void run_render(const RenderArgs& args) {
@@ -184,14 +182,14 @@ void run_render(const RenderArgs& args) {
         tbb::global_control::max_allowed_parallelism, size_t(args.threads));
     const unsigned cores = std::thread::hardware_concurrency();
     if (cores > 0 && unsigned(args.threads) > cores)
-      warn(fmt::format("--threads {} is more than the {} cores of this machine: the extra "
-                       "threads share them and only add overhead",
-                       args.threads, cores));
+      warn(
+          fmt::format("--threads {} is more than the {} cores of this machine: the extra "
+                      "threads share them and only add overhead",
+                      args.threads, cores));
   }
   // --pixel prints the pixel's tree on stdout, and nothing else of its own.
   const bool quiet = args.quiet || args.pixel.has_value();
-  const ProgressSink progress =
-      args.no_progress || quiet ? ProgressSink{} : stderr_progress_sink();
+  const ProgressSink progress = args.no_progress || quiet ? ProgressSink{} : stderr_progress_sink();
   // A malformed window or an unreadable reference fails now, not after the scene's load.
   const std::optional<CropWindow> crop =
       args.crop ? std::optional(parse_crop_window(*args.crop)) : std::nullopt;
@@ -299,8 +297,10 @@ void run_render(const RenderArgs& args) {
   result.metadata.set("overrides", overrides);
   const bool cropped = !(window == whole);
   if (cropped) {
-    stats.set("crop", fmt::format("[{}, {}) x [{}, {})", window.x0, window.x1, window.y0, window.y1));
-    result.metadata.set("crop", fmt::format("{},{},{},{}", window.x0, window.x1, window.y0, window.y1));
+    stats.set("crop",
+              fmt::format("[{}, {}) x [{}, {})", window.x0, window.x1, window.y0, window.y1));
+    result.metadata.set("crop",
+                        fmt::format("{},{},{},{}", window.x0, window.x1, window.y0, window.y1));
   }
   ProgressReporter writing("write", preview.empty() || output_is_preview ? 1 : 2, progress);
   if (format == ImageFormat::Exr)

@@ -48,8 +48,9 @@ CropWindow parse_crop_window(const std::string& text) {
   CropWindow c;
   if (parts.empty() || !parse_double(parts[0], c.x0) || !parse_double(parts[1], c.x1) ||
       !parse_double(parts[2], c.y0) || !parse_double(parts[3], c.y1))
-    throw UsageError("--crop expects x0,x1,y0,y1 (fractions of the image, e.g. 0,0.5,0,0.5); got '" +
-                     text + "'");
+    throw UsageError(
+        "--crop expects x0,x1,y0,y1 (fractions of the image, e.g. 0,0.5,0,0.5); got '" + text +
+        "'");
   for (double v : {c.x0, c.x1, c.y0, c.y1})
     if (v < 0.0 || v > 1.0)
       throw UsageError(fmt::format("--crop {}: every bound must be in [0, 1], found {}", text, v));

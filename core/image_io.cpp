@@ -171,8 +171,8 @@ void write_exr(const fs::path& path, const Image& image, const ImageMetadata& me
       throw IoError(fmt::format(
           "cannot write '{}': a {}x{} image cannot be the data window [{}, {}) x [{}, {}) of a "
           "{}x{} image",
-          path.string(), image.width(), image.height(), d.x0, d.x1, d.y0, d.y1,
-          window->full_width, window->full_height));
+          path.string(), image.width(), image.height(), d.x0, d.x1, d.y0, d.y1, window->full_width,
+          window->full_height));
   }
 
   std::vector<const ImagePlane*> planes{&image.beauty()};

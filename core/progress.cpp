@@ -24,8 +24,7 @@ struct Fraction {
 
 Fraction fraction_of(std::uint64_t done, std::uint64_t total) {
   const std::uint64_t clamped = std::min(done, total);
-  const double value =
-      total == 0 ? 1.0 : static_cast<double>(clamped) / static_cast<double>(total);
+  const double value = total == 0 ? 1.0 : static_cast<double>(clamped) / static_cast<double>(total);
   const bool exact = total != 0 && total < (std::uint64_t{1} << 56);
   const int percent =
       exact ? static_cast<int>(clamped * 100 / total) : static_cast<int>(value * 100.0);
@@ -47,8 +46,7 @@ ProgressReporter::ProgressReporter(std::string title, std::uint64_t total_work, 
 
 ProgressReporter::~ProgressReporter() {
   std::lock_guard lock(draw_mutex_);
-  if (out_ && !finished_ && last_line_size_ > 0 && out_.style == ProgressStyle::Redraw)
-    out_("\n");
+  if (out_ && !finished_ && last_line_size_ > 0 && out_.style == ProgressStyle::Redraw) out_("\n");
 }
 
 int ProgressReporter::tenths(std::uint64_t done) const {
@@ -142,8 +140,8 @@ std::string format_progress_line(const std::string& title, std::uint64_t done, s
   // Integer arithmetic where it cannot overflow, so 3/10 fills exactly 9 of 30 cells.
   const std::uint64_t clamped = std::min(done, total);
   const bool exact = total != 0 && total < (std::uint64_t{1} << 56);
-  const int filled = exact ? static_cast<int>(clamped * kBarWidth / total)
-                           : static_cast<int>(f.value * kBarWidth);
+  const int filled =
+      exact ? static_cast<int>(clamped * kBarWidth / total) : static_cast<int>(f.value * kBarWidth);
   std::string bar(static_cast<std::size_t>(filled), '=');
   if (filled < kBarWidth) {
     bar += '>';

@@ -36,8 +36,8 @@ struct ProgressSink {
   template <typename F>
   requires(std::invocable<F&, std::string_view> &&
            !std::same_as<std::remove_cvref_t<F>, ProgressSink>)
-  ProgressSink(F&& write_text, ProgressStyle text_style = ProgressStyle::Redraw,
-               Clock time = {})
+      ProgressSink(F&& write_text, ProgressStyle text_style = ProgressStyle::Redraw,
+                   Clock time = {})
       : write(std::forward<F>(write_text)), style(text_style), clock(std::move(time)) {}
 
   explicit operator bool() const { return bool(write); }

@@ -22,9 +22,8 @@ std::unique_ptr<LightPathFinder> prepare_light_paths(const Scene& scene, const R
   check_wavefront_estimate(estimate_wavefront_bytes(scene, settings.paths), settings.paths.path_grid,
                            context.force);
   const WarningSink& warn = context.warn;
-  auto finder =
-      std::make_unique<LightPathFinder>(scene, tracer, light_path_options(settings.paths),
-                                        context.progress);
+  auto finder = std::make_unique<LightPathFinder>(scene, tracer, light_path_options(settings.paths),
+                                                  context.progress);
   Stats& section = stats.section("light_paths");
   section.set("caustic_weight", std::string(to_string(settings.caustic_weight)));
   section.set("refractors", finder->refractor_count());

@@ -247,8 +247,9 @@ void LightMeshLighting::explain(const ShadingPoint& sp, ShadeExplanation& out) c
     if (channels == kRefractedChannels) term.interpolated_refracted = c[1];
   }
   if (channels == kRefractedChannels)
-    out.note = "contributions: the straight channel's (formula 5); the refracted one is seen "
-               "along its mean arrival direction";
+    out.note =
+        "contributions: the straight channel's (formula 5); the refracted one is seen "
+        "along its mean arrival direction";
 }
 
 Rgb LightMeshLighting::shade_with_arrival_directions(const ShadingPoint& sp,

@@ -54,8 +54,7 @@ RenderJobResult run_render_job(const Scene& scene, const IntegratorSettings& set
   integrator->prepare(stats);
   out.prepare_seconds = timer.seconds();
 
-  TileRenderResult result =
-      render_tiles(scene, *tracer, integrator->direct_lighting(), tiles);
+  TileRenderResult result = render_tiles(scene, *tracer, integrator->direct_lighting(), tiles);
   out.image = std::move(result.image);
   out.counters = result.counters;
   out.render_seconds = result.seconds;

@@ -153,8 +153,9 @@ void ShadowRayLighting::explain(const ShadingPoint& sp, ShadeExplanation& out) c
     out.note = "every light is shown; the render traces " + std::to_string(light_samples_) +
                " drawn by their unshadowed contribution";
   if (paths_ && weight_ == CausticWeight::Physical && !sp.footprint.empty())
-    out.note = "the render weighs each path by its mean over the pixel's footprint; shown: at "
-               "the point";
+    out.note =
+        "the render weighs each path by its mean over the pixel's footprint; shown: at "
+        "the point";
   const bool dark = reflects_no_direct_light(*sp.material);
   const Vec3 receiver = sp.surface.spawn_point(sp.geometric_normal);
   std::vector<LightPath> found;

@@ -2,7 +2,6 @@
 // Renders an image in 16x16 tiles over TBB. Each pixel depends only on its own samples, so the
 // image is bit-identical for any thread count, any tile schedule and any crop window.
 
-
 #include <string>
 
 #include "core/image.h"

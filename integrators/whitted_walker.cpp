@@ -121,9 +121,9 @@ Rgb WhittedWalker::shade_hit(const Ray& ray, const SurfaceHit& hit, RayKind kind
     const Vec3 reflected = reflect(d, sp.normal);
     ++counters.reflection_rays;
     Ray next{sp.surface.spawn_point(reflected), reflected};
-    radiance += reflect_weight * trace(next, RayKind::Reflection, depth + 1,
-                                       weight * reflect_weight, counters, nullptr,
-                                       sample_key ? branch_key(sample_key, 0) : 0);
+    radiance +=
+        reflect_weight * trace(next, RayKind::Reflection, depth + 1, weight * reflect_weight,
+                               counters, nullptr, sample_key ? branch_key(sample_key, 0) : 0);
   }
   return radiance;
 }

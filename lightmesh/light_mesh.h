@@ -176,11 +176,11 @@ class LightMesh {
 // The values of `mesh` (points and light_count set) from `source`, in parallel over blocks of
 // bricks; fills scale, values and the preprocessing statistics. The result does not depend on
 // the thread count. Throws Error if the source returns a negative or non-finite value, or one
-// above its own max_value(). With a mask (LatticeUse::Points::mask_for), a (point, light) whose bit is clear
-// is not evaluated and stores 0. Reports its progress ("light mesh", in bricks) to `progress`.
+// above its own max_value(). With a mask (LatticeUse::Points::mask_for), a (point, light) whose bit
+// is clear is not evaluated and stores 0. Reports its progress ("light mesh", in bricks) to
+// `progress`.
 struct LightMask;
 void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& source,
-                               const LightMask* mask = nullptr,
-                               const ProgressSink& progress = {});
+                               const LightMask* mask = nullptr, const ProgressSink& progress = {});
 
 }  // namespace lmm

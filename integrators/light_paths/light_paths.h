@@ -30,9 +30,9 @@
 #include <vector>
 
 #include "accel/ray_tracer.h"
+#include "core/enum_names.h"
 #include "core/math.h"
 #include "core/progress.h"
-#include "core/enum_names.h"
 #include "core/scene.h"
 
 namespace lmm {

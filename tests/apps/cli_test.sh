@@ -345,6 +345,91 @@ expect_error "unknown key in the integrator block" "bad_block\.json:[0-9]+:[0-9]
 scene_with_integrator '{"method": "photon"}' bad_method.json
 expect_error "unknown method in the block" "bad_method\.json:[0-9]+:[0-9]+: .*unknown method 'photon' \(expected 'rrta' or 'lmm'\)" -- "$LMM" render bad_method.json -q
 
+# 12. Progress: plain lines when stderr is no terminal, at most ~12 per phase; -q and
+# --no-progress print none.
+"$LMM" render "$scenes/paper/spheres.json" --method lmm --lattice-points view --step 0.1 \
+  --res 480x360 --spp 4 -o out/prog.exr 2>prog.txt >/dev/null
+most=$(grep -Eo '^[a-z ]+ +[0-9]+% \(' prog.txt | sed -E 's/ +[0-9]+% \($//' | sort | uniq -c | sort -rn | head -1 | awk '{print $1}')
+if ! grep -q $'\r' prog.txt && grep -q '^render 100% (690/690) ' prog.txt &&
+   grep -q '^bvh 100% ' prog.txt && grep -q '^view pass 100% ' prog.txt &&
+   grep -q '^light mesh 100% ' prog.txt && grep -q '^write 100% ' prog.txt &&
+   [ -n "$most" ] && [ "$most" -le 12 ]; then
+  ok "a non-terminal render prints plain progress lines, at most 12 per phase ($most)"
+else
+  fail "plain progress ($most lines in a phase): $(cat prog.txt)"
+fi
+quiet=$("$LMM" render "$scenes/paper/spheres.json" --res 32x24 -o out/np.exr --no-progress 2>&1 >/dev/null)
+if [ -z "$quiet" ] && [ -z "$("$LMM" render "$scenes/paper/spheres.json" --res 32x24 -o out/q.exr -q 2>&1)" ]; then
+  ok "--no-progress and -q print no progress"
+else
+  fail "--no-progress / -q: $quiet"
+fi
+
+# 13. --crop: the window's pixels of the whole render, in an EXR whose data window sits in the
+# whole display window; the same scene hash; a PNG preview of just the crop.
+"$LMM" render "$scenes/paper/spheres.json" --res 96x72 --spp 2 -o out/full.exr -q
+"$LMM" render "$scenes/paper/spheres.json" --res 96x72 --spp 2 --crop 0.25,0.75,0.1,0.6 \
+  -o out/crop.exr -q
+oiiotool out/full.exr --cut 48x36+24+8 -o out/cut.exr
+info=$(oiiotool --info -v out/crop.exr)
+hash_of() { oiiotool --info -v "$1" | grep 'lmm:scene_hash' | sed -E 's/.*"(.*)"/\1/'; }
+if printf '%s' "$info" | grep -q '48 x   36' && printf '%s' "$info" | grep -q 'pixel data origin: x=24, y=8' &&
+   printf '%s' "$info" | grep -q 'full/display size: 96 x 72' &&
+   "$LMM" compare out/cut.exr out/crop.exr --json | grep -Eq '"rmse": *0(\.0)?[,}]' &&
+   oiiotool --info out/crop.png | grep -q '48 x   36' &&
+   [ -n "$(hash_of out/crop.exr)" ] && [ "$(hash_of out/crop.exr)" = "$(hash_of out/full.exr)" ]; then
+  ok "--crop writes the whole render's window with its data window and the same scene hash"
+else
+  fail "--crop: $info $("$LMM" compare out/cut.exr out/crop.exr)"
+fi
+"$LMM" render "$scenes/paper/spheres.json" --res 96x72 --spp 2 -D lights.0.intensity=100 \
+  --crop 0.25,0.75,0.1,0.6 -o out/crop2.exr -q
+if [ "$(hash_of out/crop2.exr)" != "$(hash_of out/crop.exr)" ] &&
+   oiiotool --info -v out/crop.exr | grep -Eq 'lmm:commit: "([0-9a-f]{40}|unknown)"' &&
+   oiiotool --info -v out/full.exr | grep -q 'channel list: R, G, B, A'; then
+  ok "an override changes the scene hash; EXRs carry lmm:commit and an alpha channel"
+else
+  fail "scene hash / commit / alpha: $(oiiotool --info -v out/crop2.exr | grep -E 'lmm:|channel')"
+fi
+expect_error "--crop out of order" "--crop 0.5,0.2,0,1: needs x0 < x1 and y0 < y1" -- "$LMM" render "$scenes/paper/spheres.json" --crop 0.5,0.2,0,1 -q
+expect_error "--crop out of [0, 1]" "every bound must be in \[0, 1\], found 1.5" -- "$LMM" render "$scenes/paper/spheres.json" --crop 0,1.5,0,1 -q
+expect_error "--crop of no pixel" "holds no pixel of the 100x100 image \(pixels \[51, 51\)" -- "$LMM" render "$scenes/paper/spheres.json" --res 100x100 --crop 0.501,0.505,0,1 -q
+expect_error "--crop malformed" "--crop expects x0,x1,y0,y1" -- "$LMM" render "$scenes/paper/spheres.json" --crop 0,1,0 -q
+
+# 14. --pixel: the pixel's Whitted tree on stdout, no image. (19, 36) of 80x60 is floor in the
+# opaque sphere's shadow.
+tree=$("$LMM" render "$scenes/paper/spheres.json" --res 80x60 --pixel 19,36 -o out/px.exr 2>/dev/null)
+if printf '%s\n' "$tree" | grep -q '^pixel (19, 36) of 80x60, rrta' &&
+   printf '%s\n' "$tree" | sed -n 3p | grep -q 'material "floor"' &&
+   printf '%s\n' "$tree" | sed -n 5p | grep -Eq '^  light 0 at \(0, 10, 4\): Q \(0\.[0-9]+, .* visibility 0 -> \(0, 0, 0\)' &&
+   [ ! -e out/px.exr ]; then
+  ok "--pixel prints the pixel's tree: a floor hit in shadow, visibility 0"
+else
+  fail "--pixel: $tree"
+fi
+tree=$("$LMM" render "$scenes/paper/spheres.json" --res 80x60 --pixel 19,36 --method lmm --step 0.3 2>/dev/null)
+if printf '%s\n' "$tree" | grep -Eq 'light mesh: m = [1-9]' &&
+   printf '%s\n' "$tree" | sed -n 5p | grep -q 'visibility 0 interpolated 0\.'; then
+  ok "--pixel with LMM shows the interpolated value beside the exact visibility"
+else
+  fail "--pixel lmm: $tree"
+fi
+expect_error "--pixel outside the image" "--pixel 900,1: outside the 80x60 image" -- "$LMM" render "$scenes/paper/spheres.json" --res 80x60 --pixel 900,1
+expect_error "--pixel malformed" "--pixel expects x,y" -- "$LMM" render "$scenes/paper/spheres.json" --pixel 5
+
+# 15. Habits: did you mean, --threads above the cores, --reference checked before the load.
+expect_error "misspelt subcommand" "unknown command 'rendr' \(did you mean 'render'\?\)" -- "$LMM" rendr "$scenes/paper/spheres.json"
+expect_error "misspelt flag" "--resx.* \(did you mean '--res'\?\)" -- "$LMM" render "$scenes/paper/spheres.json" --resx 10x10
+expect_error "misspelt flag of compare" "\(did you mean '--fail-above'\?\)" -- "$LMM" compare out/a.exr out/b.exr --fail-abov 1
+threads=$("$LMM" render "$scenes/paper/spheres.json" --res 16x12 -o out/th.exr --threads 4096 --no-progress 2>&1 >/dev/null)
+if printf '%s' "$threads" | grep -q "warning: --threads 4096 is more than the [0-9]* cores of this machine"; then
+  ok "--threads above the core count warns"
+else
+  fail "--threads warning: $threads"
+fi
+echo "not an exr" > not.exr
+expect_error "unreadable --reference, before the scene is read" "cannot read 'not\.exr'" -- "$LMM" render nowhere.json --reference not.exr -q
+
 # 11. Every command has a --help.
 for cmd in render compare generate embree-limit figures bench report; do
   "$LMM" "$cmd" --help | grep -q "Usage" && ok "$cmd --help" || fail "$cmd --help"

@@ -219,8 +219,9 @@ TEST_F(ImageIoTest, ACropIsWrittenAsADataWindowInsideTheDisplayWindow) {
   write_exr(path("whole.exr"), crop);
   EXPECT_EQ(read_exr_window(path("whole.exr")), (ImageWindow{{0, 4, 0, 3}, 4, 3}));
 
-  const std::string message = error_message(
-      [&] { write_exr(path("bad.exr"), crop, {}, ImageWindow{{14, 18, 2, 5}, 16, 12}); });
+  const std::string message = error_message([&] {
+    write_exr(path("bad.exr"), crop, {}, ImageWindow{{14, 18, 2, 5}, 16, 12});
+  });
   EXPECT_NE(message.find("cannot be the data window [14, 18) x [2, 5) of a 16x12 image"),
             std::string::npos)
       << message;
@@ -402,7 +403,7 @@ TEST(PreviewPathTest, ReplacesTheExtension) {
 }
 
 TEST_F(ImageIoTest, ReadsForeignChannelOrderIntoPlanes) {
-  // As another tool might write it: layer channels in any order, plus an alpha we ignore.
+  // As another tool might write it: layer channels in any order, and an alpha.
   const fs::path file = path("foreign.exr");
   const int w = 3, h = 2;
   OIIO::ImageSpec spec(w, h, 7, OIIO::TypeDesc::FLOAT);
@@ -418,8 +419,9 @@ TEST_F(ImageIoTest, ReadsForeignChannelOrderIntoPlanes) {
   ASSERT_TRUE(out->close());
 
   const Image image = read_exr(file);
-  ASSERT_EQ(image.planes().size(), 1u);
+  ASSERT_EQ(image.planes().size(), 2u);
   const ImagePlane& albedo = image.plane("albedo");
+  const ImagePlane& alpha = image.plane(kAlphaPlane);
   EXPECT_EQ(albedo.channel_names(), (std::vector<std::string>{"R", "G", "B"}));
   for (int i = 0; i < w * h; ++i) {
     const int x = i % w, y = i / w;
@@ -428,6 +430,7 @@ TEST_F(ImageIoTest, ReadsForeignChannelOrderIntoPlanes) {
     EXPECT_EQ(albedo.at(x, y, 0), base + 5);
     EXPECT_EQ(albedo.at(x, y, 1), base + 2);
     EXPECT_EQ(albedo.at(x, y, 2), base + 0);
+    EXPECT_EQ(alpha.at(x, y), base + 1);
   }
 }
 

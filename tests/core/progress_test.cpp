@@ -147,8 +147,8 @@ TEST(PlainProgressTest, OneLinePerTenthAndNoCarriageReturns) {
   FakeClock clock;
   {
     ProgressReporter progress(
-        "render", 1000, ProgressSink([&](std::string_view t) { text += t; }, ProgressStyle::Plain,
-                                     clock.clock()));
+        "render", 1000,
+        ProgressSink([&](std::string_view t) { text += t; }, ProgressStyle::Plain, clock.clock()));
     for (int i = 0; i < 1000; ++i) {
       clock.now = (i + 1) * 0.01;  // 10 s in all, at a steady rate
       progress.update();
@@ -173,8 +173,8 @@ TEST(PlainProgressTest, AQuickPhasePrintsOnlyItsFinalLine) {
   std::string text;
   FakeClock clock;
   ProgressReporter progress(
-      "bvh", 10, ProgressSink([&](std::string_view t) { text += t; }, ProgressStyle::Plain,
-                              clock.clock()));
+      "bvh", 10,
+      ProgressSink([&](std::string_view t) { text += t; }, ProgressStyle::Plain, clock.clock()));
   for (int i = 0; i < 10; ++i) {
     clock.now = (i + 1) * 0.05;
     progress.update();

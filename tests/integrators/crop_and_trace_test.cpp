@@ -62,8 +62,8 @@ TEST_P(CropWindow, IsTheWholeRendersRectangleBitForBit) {
   const IntegratorSettings settings = settings_for(GetParam().method, GetParam().shadows);
   const Image whole = run_render_job(scene, settings, options).image;
   // Edges off the 16-pixel tiles and the 4-pixel packets, one pixel wide, and a corner.
-  for (const PixelRect w : {PixelRect{13, 50, 7, 41}, PixelRect{17, 18, 0, 52},
-                            PixelRect{60, 70, 45, 52}}) {
+  for (const PixelRect w :
+       {PixelRect{13, 50, 7, 41}, PixelRect{17, 18, 0, 52}, PixelRect{60, 70, 45, 52}}) {
     options.tiles.window = w;
     expect_crop_of(whole, run_render_job(scene, settings, options).image, w);
   }
@@ -109,9 +109,9 @@ TEST(RenderProgress, PlainLinesStayFewAndChangeNoPixel) {
   std::atomic<int> ticks{0};
   std::string text;
   RenderJobOptions options;
-  options.tiles.progress = ProgressSink([&](std::string_view t) { text += t; },
-                                        ProgressStyle::Plain,
-                                        [&] { return 0.25 * double(ticks++); });
+  options.tiles.progress =
+      ProgressSink([&](std::string_view t) { text += t; }, ProgressStyle::Plain,
+                   [&] { return 0.25 * double(ticks++); });
   const Image with = run_render_job(scene, scene.integrator, options).image;
   const Image without = run_render_job(scene, scene.integrator, {}).image;
   EXPECT_TRUE(test::bit_identical(with, without));
@@ -199,8 +199,11 @@ TEST(PixelTrace, AFloorPointInTheOpaqueSpheresShadowSeesNoLight) {
         ASSERT_GT(*first.explanation.interpolation_set, 0u);
         ASSERT_TRUE(light.interpolated.has_value());
         // An average over lattice points up to 1.5 h away: near the exact value, not at it.
-        if (in_shadow) EXPECT_LT(*light.interpolated, 0.25);
-        else EXPECT_GT(*light.interpolated, 0.75);
+        if (in_shadow) {
+          EXPECT_LT(*light.interpolated, 0.25);
+        } else {
+          EXPECT_GT(*light.interpolated, 0.75);
+        }
       } else {
         EXPECT_FALSE(light.interpolated.has_value());
       }

@@ -391,6 +391,14 @@ if [ "$(hash_of out/crop2.exr)" != "$(hash_of out/crop.exr)" ] &&
 else
   fail "scene hash / commit / alpha: $(oiiotool --info -v out/crop2.exr | grep -E 'lmm:|channel')"
 fi
+"$LMM" render "$scenes/paper/spheres.json" --res 96x72 --spp 2 --crop 0.25,0.75,0.1,0.6 \
+  -o out/crop3.exr --reference out/full.exr --stats-json crop_ref.json -q
+if grep -Eq '"rmse": *0(\.0)?[,}]?$' crop_ref.json && grep -q '"crop": "\[24, 72) x \[8, 44)"' crop_ref.json; then
+  ok "a crop is compared with the window of a whole-image --reference"
+else
+  fail "crop against a whole reference: $(head -c 400 crop_ref.json)"
+fi
+expect_error "--reference of neither size" "--reference 'out/c\.exr' is 80x60, the render 96x72 \(its crop 48x36\)" -- "$LMM" render "$scenes/paper/spheres.json" --res 96x72 --crop 0.25,0.75,0.1,0.6 --reference out/c.exr -o out/crop4.exr -q
 expect_error "--crop out of order" "--crop 0.5,0.2,0,1: needs x0 < x1 and y0 < y1" -- "$LMM" render "$scenes/paper/spheres.json" --crop 0.5,0.2,0,1 -q
 expect_error "--crop out of [0, 1]" "every bound must be in \[0, 1\], found 1.5" -- "$LMM" render "$scenes/paper/spheres.json" --crop 0,1.5,0,1 -q
 expect_error "--crop of no pixel" "holds no pixel of the 100x100 image \(pixels \[51, 51\)" -- "$LMM" render "$scenes/paper/spheres.json" --res 100x100 --crop 0.501,0.505,0,1 -q

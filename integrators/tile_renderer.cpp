@@ -1,11 +1,12 @@
 #include "integrators/tile_renderer.h"
 
-#include <tbb/blocked_range2d.h>
+#include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <span>
 #include <string>
 
@@ -159,6 +160,14 @@ class TileRenderer {
   const PixelRect window_;  // within the camera's image
 };
 
+// A stride near count / golden ratio that is coprime to count: i -> i * stride mod count visits
+// every row once, consecutive i far apart.
+uint64_t spreading_stride(uint64_t count) {
+  uint64_t stride = std::max<uint64_t>(1, uint64_t(double(count) * 0.6180339887498949));
+  while (std::gcd(stride, count) != 1) ++stride;
+  return stride;
+}
+
 }  // namespace
 
 void RenderCounters::add(const RenderCounters& o) {
@@ -195,14 +204,21 @@ TileRenderResult render_tiles(const Scene& scene, const RayTracer& tracer,
                             options.progress);
   tbb::enumerable_thread_specific<RenderCounters> thread_counters;
   const Timer timer;
-  tbb::parallel_for(tbb::blocked_range2d<int>(ty0, ty1, 1, tx0, tx1, 1),
-                    [&](const tbb::blocked_range2d<int>& tiles) {
+  // Rows of tiles in a golden-ratio stride order, not top to bottom: the tiles done so far then
+  // sample the whole image, so they cost what the average tile costs and the progress line's
+  // extrapolated time left holds where the sky is cheap and the floor is not (docs/results/
+  // notes.md). Within a row tiles stay neighbours: scattering single tiles cost LMM's render a
+  // third of its time in cache misses on the light mesh.
+  const uint64_t columns = uint64_t(tx1 - tx0), rows = uint64_t(ty1 - ty0);
+  const uint64_t stride = spreading_stride(rows);
+  tbb::parallel_for(tbb::blocked_range<uint64_t>(0, columns * rows, 1),
+                    [&](const tbb::blocked_range<uint64_t>& order) {
                       RenderCounters& counters = thread_counters.local();
-                      for (int ty = tiles.rows().begin(); ty != tiles.rows().end(); ++ty)
-                        for (int tx = tiles.cols().begin(); tx != tiles.cols().end(); ++tx) {
-                          renderer.render_tile(tx, ty, counters);
-                          progress.update(1);
-                        }
+                      for (uint64_t i = order.begin(); i != order.end(); ++i) {
+                        const uint64_t row = i / columns * stride % rows;
+                        renderer.render_tile(tx0 + int(i % columns), ty0 + int(row), counters);
+                        progress.update(1);
+                      }
                     });
   progress.done();
   result.seconds = timer.seconds();

@@ -157,7 +157,7 @@ Image reference_for(const std::string& path, const Image& reference, const Pixel
                     int width, int height) {
   if (reference.width() == window.width() && reference.height() == window.height())
     return reference;
-  if (reference.width() == width && reference.height() == height && window.width() != width) {
+  if (reference.width() == width && reference.height() == height) {
     Image part(window.width(), window.height());
     for (int y = 0; y < window.height(); ++y)
       for (int x = 0; x < window.width(); ++x)

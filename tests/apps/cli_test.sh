@@ -393,7 +393,11 @@ else
 fi
 "$LMM" render "$scenes/paper/spheres.json" --res 96x72 --spp 2 --crop 0.25,0.75,0.1,0.6 \
   -o out/crop3.exr --reference out/full.exr --stats-json crop_ref.json -q
-if grep -Eq '"rmse": *0(\.0)?[,}]?$' crop_ref.json && grep -q '"crop": "\[24, 72) x \[8, 44)"' crop_ref.json; then
+# A crop as wide as the image, too.
+"$LMM" render "$scenes/paper/spheres.json" --res 96x72 --spp 2 --crop 0,1,0.5,1 \
+  -o out/crop5.exr --reference out/full.exr --stats-json crop_wide.json -q
+if grep -Eq '"rmse": *0(\.0)?[,}]?$' crop_ref.json && grep -q '"crop": "\[24, 72) x \[8, 44)"' crop_ref.json &&
+   grep -Eq '"rmse": *0(\.0)?[,}]?$' crop_wide.json; then
   ok "a crop is compared with the window of a whole-image --reference"
 else
   fail "crop against a whole reference: $(head -c 400 crop_ref.json)"

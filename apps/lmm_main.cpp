@@ -4,8 +4,11 @@
 #include <cstdio>
 #include <exception>
 #include <new>
+#include <string>
+#include <vector>
 
 #include "apps/cli_options.h"
+#include "apps/cli_suggestions.h"
 #include "apps/commands.h"
 #include "core/error.h"
 
@@ -28,7 +31,12 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     // --help and --version print through CLI11; a usage error is one line, like every other.
     if (e.get_exit_code() == 0) return app.exit(e);
-    std::fprintf(stderr, "lmm: error: %s (see --help)\n", e.what());
+    // CLI11 suggests nothing: the closest subcommand or flag to a misspelt one is ours to find.
+    const std::vector<std::string> args(argv + 1, argv + argc);
+    const std::string unknown = lmm::unknown_command(app, args);
+    std::fprintf(stderr, "lmm: error: %s%s (see --help)\n",
+                 unknown.empty() ? e.what() : unknown.c_str(),
+                 lmm::did_you_mean(app, args).c_str());
     return 2;
   } catch (const lmm::NegativeVerdict& e) {
     std::fprintf(stderr, "lmm: %s\n", e.what());

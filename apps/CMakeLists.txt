@@ -48,18 +48,7 @@ add_executable(lmm
   embree_limit_command.cpp
   figures_command.cpp
   bench_command.cpp)
-target_link_libraries(lmm PRIVATE lmm_bench lmm_integrators CLI11::CLI11 fmt::fmt)
-# The commit lmm was configured at, recorded in outputs beside the version (lmm:commit);
-# "unknown" outside a git checkout. Only cli_options.cpp sees it, so a new commit rebuilds one file
-# once CMake reruns.
-execute_process(COMMAND git rev-parse HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                OUTPUT_VARIABLE LMM_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
-                RESULT_VARIABLE lmm_git_result ERROR_QUIET)
-if(NOT lmm_git_result EQUAL 0 OR LMM_GIT_COMMIT STREQUAL "")
-  set(LMM_GIT_COMMIT unknown)
-endif()
-set_source_files_properties(cli_options.cpp PROPERTIES
-  COMPILE_DEFINITIONS "LMM_GIT_COMMIT=\"${LMM_GIT_COMMIT}\"")
+target_link_libraries(lmm PRIVATE lmm_bench lmm_build_info lmm_integrators CLI11::CLI11 fmt::fmt)
 # The binary is build/lmm, as README.md promises.
 set_target_properties(lmm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 

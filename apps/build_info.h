@@ -9,7 +9,7 @@ namespace lmm {
 
 struct BuildInfo {
   std::string version;     // "lmm 0.1.0"
-  std::string commit;      // short git hash, "-dirty" with uncommitted changes; "unknown" outside git
+  std::string commit;      // git hash, "-dirty" with uncommitted changes; "unknown" outside git
   std::string build_type;  // Release, Debug, ...
   std::string compiler;    // "GNU 12.2.0"
   std::string flags;       // lmm's own compile options for this build type

@@ -36,14 +36,6 @@ ProgressSink stderr_progress_sink() {
       stderr_is_terminal() ? ProgressStyle::Redraw : ProgressStyle::Plain);
 }
 
-const char* lmm_commit() {
-#ifdef LMM_GIT_COMMIT
-  return LMM_GIT_COMMIT;
-#else
-  return "unknown";
-#endif
-}
-
 bool stderr_is_terminal() { return ::isatty(::fileno(stderr)) != 0; }
 
 namespace {

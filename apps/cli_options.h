@@ -24,10 +24,8 @@ bool stderr_is_terminal();
 // per 10 % of a phase).
 ProgressSink stderr_progress_sink();
 
-// lmm's version, as --version prints it and outputs record it.
-inline constexpr const char* kLmmVersion = "lmm 0.1.0";
-// The git commit the build was configured at ("unknown" outside git), as outputs record it.
-const char* lmm_commit();
+// lmm's version and commit, as --version prints them and outputs record them, are in
+// apps/build_info.h.
 
 // The process's command line, kept by main() so that outputs can record how they were made:
 // the arguments joined by spaces, each quoted for a POSIX shell where it needs it.

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/build_info.h"
 #include "apps/cli_options.h"
 #include "apps/cli_suggestions.h"
 #include "apps/commands.h"
@@ -17,7 +18,8 @@ int main(int argc, char** argv) {
       "lmm: Whitted ray tracing (RRTA) and the light meshes method (LMM) for scenes with "
       "semitransparent surfaces"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", lmm::kLmmVersion);
+  app.set_version_flag("--version", lmm::build_info().version + " (commit " +
+                                        lmm::build_info().commit + ")");
   lmm::remember_command_line(argc, argv);
   lmm::add_render_command(app);
   lmm::add_compare_command(app);

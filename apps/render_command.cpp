@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "accel/ray_tracer.h"
+#include "apps/build_info.h"
 #include "apps/cli_options.h"
 #include "apps/commands.h"
 #include "apps/pixel_trace.h"
@@ -279,8 +280,8 @@ void run_render(const RenderArgs& args) {
   result.metadata.set("parse_s", parse_s);
   // How the image was made: the program, its command line and the overrides it applied (the
   // flags as the -D assignments they stand for), one per line.
-  result.metadata.set("version", kLmmVersion);
-  result.metadata.set("commit", lmm_commit());
+  result.metadata.set("version", build_info().version);
+  result.metadata.set("commit", build_info().commit);
   result.metadata.set("scene_hash", hash);
   const PinholeCamera camera(scene.camera);
   const auto as_float = [](const std::array<double, 16>& m) {

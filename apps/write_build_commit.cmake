@@ -4,7 +4,7 @@
 set(commit "unknown")
 find_program(GIT git)
 if(GIT AND EXISTS "${SOURCE_DIR}/.git")
-  execute_process(COMMAND ${GIT} -C "${SOURCE_DIR}" rev-parse --short=12 HEAD
+  execute_process(COMMAND ${GIT} -C "${SOURCE_DIR}" rev-parse HEAD
                   OUTPUT_VARIABLE head RESULT_VARIABLE head_status ERROR_QUIET
                   OUTPUT_STRIP_TRAILING_WHITESPACE)
   if(head_status EQUAL 0 AND head)

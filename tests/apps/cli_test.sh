@@ -395,7 +395,7 @@ fi
 "$LMM" render "$scenes/paper/spheres.json" --res 96x72 --spp 2 -D lights.0.intensity=100 \
   --crop 0.25,0.75,0.1,0.6 -o out/crop2.exr -q
 if [ "$(hash_of out/crop2.exr)" != "$(hash_of out/crop.exr)" ] &&
-   oiiotool --info -v out/crop.exr | grep -Eq 'lmm:commit: "([0-9a-f]{40}|unknown)"' &&
+   oiiotool --info -v out/crop.exr | grep -Eq 'lmm:commit: "([0-9a-f]{40}(-dirty)?|unknown)"' &&
    oiiotool --info -v out/full.exr | grep -q 'channel list: R, G, B, A'; then
   ok "an override changes the scene hash; EXRs carry lmm:commit and an alpha channel"
 else

@@ -41,8 +41,9 @@ attribute() { printf '%s' "$body" | sed -n -E "s/.* data-lmm-$1=\"([^\"]*)\".*/\
 [ "$(attribute probe)" = ok ] || fail "the RGBE probe decoded wrong"
 [ -z "$(attribute broken)" ] || fail "images that did not load: $(attribute broken)"
 [ -z "$(attribute errors)" ] || fail "script errors: $(attribute errors)"
-# The test preset keeps RRTA and LMM renders of two configurations: four layers.
-[ "$(attribute layers)" = 4 ] || fail "decoded $(attribute layers) renders, expected 4"
+# The test preset keeps RRTA and LMM renders of two configurations (the contact sheets' ones)
+# and RRTA, LMM and the sampling baseline of its one compared configuration: seven layers.
+[ "$(attribute layers)" = 7 ] || fail "decoded $(attribute layers) renders, expected 7"
 [ "$(attribute images)" -ge 2 ] 2>/dev/null || fail "only '$(attribute images)' <img> on the page"
 if grep -E 'Uncaught|CONSOLE.*(Error|error)' browser.log; then fail "the console logged errors"; fi
 

@@ -24,5 +24,4 @@ lmm_test(integrators_tests SOURCES
        LightMeshProperties.P1* LightMeshProperties.P2* LightMeshProperties.P3*
        Shading.PhongPowerInPlaceMatchesPow Shading.WeightedSumOverManyLightsEqualsTheSumOfOneLightTerms
        CausticFlux.* Scenes/StiffCases.* PsiWeights/* LightMeshKeys.*
-       LightMeshProperties.ALightLyingOnASurface* LightMeshProperties.SmoothWeight*
-       Methods/CropWindow.*)
+       LightMeshProperties.ALightLyingOnASurface* LightMeshProperties.SmoothWeight*)

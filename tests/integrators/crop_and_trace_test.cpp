@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <cstring>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,10 @@ struct Case {
   RenderMethod method;
   ShadowMode shadows;
 };
+
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << to_string(c.method) << " " << to_string(c.shadows);
+}
 
 class CropWindow : public ::testing::TestWithParam<Case> {};
 

@@ -65,6 +65,7 @@ endif()
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(tinyobjloader REQUIRED)
+find_package(TinyGLTF REQUIRED)
 find_package(embree 3.13 REQUIRED)
 
 # One-way dependencies: core <- accel <- lightmesh <- integrators <- apps.

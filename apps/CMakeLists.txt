@@ -16,6 +16,7 @@ add_executable(lmm
   lmm_main.cpp
   cli_options.cpp
   render_command.cpp
+  scene_command.cpp
   compare_command.cpp
   generate_command.cpp
   embree_limit_command.cpp

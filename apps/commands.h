@@ -24,5 +24,6 @@ CLI::App* add_embree_limit_command(CLI::App& root);
 CLI::App* add_figures_command(CLI::App& root);
 CLI::App* add_bench_command(CLI::App& root);
 CLI::App* add_report_command(CLI::App& root);
+CLI::App* add_scene_command(CLI::App& root);
 
 }  // namespace lmm

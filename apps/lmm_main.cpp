@@ -1,4 +1,4 @@
-// The lmm command line: render, compare, generate, embree-limit, figures, bench, report.
+// The lmm command line: render, scene, compare, generate, embree-limit, figures, bench, report.
 // Libraries throw; this file alone prints errors and chooses the exit code.
 
 #include <cstdio>
@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   lmm::add_figures_command(app);
   lmm::add_bench_command(app);
   lmm::add_report_command(app);
+  lmm::add_scene_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

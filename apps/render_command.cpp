@@ -25,6 +25,7 @@
 #include "core/json.h"
 #include "core/scene_loader.h"
 #include "core/stats.h"
+#include "core/view_checks.h"
 #include "integrators/render_job.h"
 
 namespace lmm {
@@ -68,6 +69,7 @@ struct RenderArgs {
   bool quiet = false;
   bool force = false;
   std::string reference;
+  bool floor = true;
 };
 
 // Flags after -D, so that a flag wins over a -D of the same value as it wins over the file.
@@ -139,6 +141,20 @@ void refuse_non_finite(const Image& image) {
                     count, first_x, first_y));
 }
 
+// One warning for all the shapes seen edge-on: a flat model whose plane holds the eye renders
+// as nothing.
+void warn_about_edge_on_shapes(const Scene& scene, const WarningSink& warn) {
+  const std::vector<std::string> names = edge_on_shapes(scene);
+  if (names.empty()) return;
+  std::string list;
+  for (size_t i = 0; i < names.size() && i < 3; ++i) list += (i ? ", '" : "'") + names[i] + "'";
+  if (names.size() > 3) list += fmt::format(" and {} more", names.size() - 3);
+  warn(fmt::format("{} {} seen edge-on from the camera (projected area under {:g}% of the "
+                   "face-on area): flat, {} will not show; move the camera (-D camera.eye=...)",
+                   list, names.size() == 1 ? "is" : "are", 100.0 * kEdgeOnAreaFraction,
+                   names.size() == 1 ? "it" : "they"));
+}
+
 std::string default_output(const Scene& scene) {
   return (std::filesystem::path("out") /
           (scene.name + "_" + std::string(to_string(scene.integrator.method)) + ".exr"))
@@ -179,8 +195,10 @@ void run_render(const RenderArgs& args) {
     if (!args.quiet)
       std::fprintf(stderr, "%s: warning: %s\n", where.to_string().c_str(), message.c_str());
   };
+  load_options.floor = args.floor;
   const Scene scene = load_scene(args.scene_path, load_options);
   const double parse_s = timer.seconds();
+  warn_about_edge_on_shapes(scene, job.warn);
 
   // Everything that can fail after the render is checked before it: a long render must not end
   // in "cannot write".
@@ -208,6 +226,9 @@ void run_render(const RenderArgs& args) {
 
   RenderJobResult result = run_render_job(scene, scene.integrator, job);
   refuse_non_finite(result.image);
+  if (is_black(result.image))
+    job.warn("the image is black (every pixel is 0): no light reaches what the camera sees "
+             "(check the lights' positions and intensities, and the camera)");
   Stats& stats = result.stats;
   Stats& phases = stats.section("phases");
   phases.set("parse_s", parse_s);
@@ -262,9 +283,12 @@ CLI::App* add_render_command(CLI::App& root) {
   auto args = std::make_shared<RenderArgs>();
   CLI::App* cmd = root.add_subcommand(
       "render",
-      "Render a scene (.json scene file or an .obj model) to an EXR (or HDR, TIFF, PNG, JPEG) "
-      "and a PNG preview");
-  cmd->add_option("scene", args->scene_path, "Scene file (.json) or OBJ model (.obj)")->required();
+      "Render a scene (.json scene file, or a model: .obj, .ply, .stl, .gltf, .glb) to an EXR (or "
+      "HDR, TIFF, PNG, JPEG) and a PNG preview");
+  cmd->add_option("scene", args->scene_path,
+                  "Scene file (.json) or model (.obj, .ply, .stl, .gltf, .glb) on a stage of floor, "
+                  "key light and camera")
+      ->required();
   cmd->add_option("-o,--output", args->output,
                   "Output image; the format by extension: .exr (float, AOVs, metadata), .hdr or "
                   ".tif (float RGB), .png or .jpg (the tone-mapped preview alone). Beside an "
@@ -319,7 +343,9 @@ CLI::App* add_render_command(CLI::App& root) {
       "Override a scene value by its dotted path, e.g. -D lights.0.intensity=[50,50,50]");
   cmd->add_option("--aov", args->aovs, "Extra EXR channels: depth, normal, shadow_rays")
       ->delimiter(',');
-  cmd->add_option("--step", args->step, "Light-mesh lattice step h (LMM; default 0.15)");
+  cmd->add_option("--step", args->step,
+                  "Light-mesh lattice step h (LMM; default 0.15, models rendered directly: the "
+                  "scene's diagonal / 200)");
   cmd->add_option("--radius-factor", args->radius_factor,
                   "Interpolation radius factor kl, r = kl*h (LMM; in [sqrt(3)/2, 8], default 1.5)");
   cmd->add_option("--psi-weight", args->psi_weight,
@@ -340,6 +366,9 @@ CLI::App* add_render_command(CLI::App& root) {
   cmd->add_flag("--force", args->force,
                 "Preprocess even when the light mesh or the path wavefronts are estimated above "
                 "half the physical memory (or the light mesh above 1e11 segments)");
+  cmd->add_flag("--floor,!--no-floor", args->floor,
+                "A model rendered directly stands on a floor that shows its shadow (--floor, the "
+                "default) or on nothing (--no-floor)");
   cmd->add_flag("--no-progress", args->no_progress, "No progress line on stderr");
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");
   cmd->callback([args] { run_render(*args); });

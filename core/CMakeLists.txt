@@ -17,7 +17,10 @@ set(CORE_SCENE_SOURCES
   obj_loader.cpp
   ply_loader.cpp
   ply_writer.cpp
-  obj_scene.cpp)
+  stl_loader.cpp
+  gltf_loader.cpp
+  gltf_materials.cpp
+  model_stage.cpp)
 
 # Images, their files, comparison, progress and statistics.
 set(CORE_IMAGE_SOURCES
@@ -25,10 +28,11 @@ set(CORE_IMAGE_SOURCES
   image_io.cpp
   image_compare.cpp
   progress.cpp
-  stats.cpp)
+  stats.cpp
+  view_checks.cpp)
 
 add_library(lmm_core STATIC ${CORE_BASE_SOURCES} ${CORE_SCENE_SOURCES} ${CORE_IMAGE_SOURCES})
 target_link_libraries(lmm_core
   PUBLIC lmm_flags
-  PRIVATE OpenImageIO::OpenImageIO tinyobjloader::tinyobjloader
+  PRIVATE OpenImageIO::OpenImageIO tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF
           fmt::fmt)

@@ -9,6 +9,7 @@
 #include <map>
 #include <optional>
 
+#include "core/gltf_loader.h"
 #include "core/shape_reading.h"
 
 namespace lmm::shape_reading {
@@ -17,12 +18,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string lowercase_extension(const std::string& path) {
-  std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return std::tolower(c); });
-  return ext;
-}
 
 // The file a "mesh" or "instances" shape names, and how it asks for it to be read.
 struct MeshFile {
@@ -40,22 +35,22 @@ MeshFile mesh_file_of(const JsonObjectReader& reader, const ShapeContext& contex
   f.file = json_string(*f.file_value, "file");
   f.path = resolve_scene_path(context.base_dir, f.file);
   f.ext = lowercase_extension(f.file);
-  if (f.ext != ".ply" && f.ext != ".obj")
+  if (!is_mesh_file_extension(f.ext))
     fail(*f.file_value, "unsupported mesh file type '" + f.ext + "' in " + json_quote(f.file) +
-                            " (expected .obj or .ply)");
+                            " (expected .obj, .ply, .stl, .gltf or .glb)");
   f.material_value = reader.find("material");
-  if (f.ext == ".ply" && !f.material_value)
+  if ((f.ext == ".ply" || f.ext == ".stl") && !f.material_value)
     fail(reader.object(), "missing key 'material' in " + reader.context() +
-                              " (only OBJ files carry their own materials)");
+                              " (only OBJ and glTF files carry their own materials)");
   if (const JsonValue* smooth = reader.find("smooth")) f.smooth = json_bool(*smooth, "smooth");
   return f;
 }
 
 // The file's parts, untransformed, each with material = its index into the model's materials,
 // and without vertex normals unless the shape is smooth.
-ObjModel load_model(const MeshFile& f, ShapeContext& context) {
+MeshModel load_model(const MeshFile& f, ShapeContext& context) {
   // A preloaded model is taken, not copied: a second shape naming the file reads it again.
-  std::optional<ObjModel> preloaded;
+  std::optional<MeshModel> preloaded;
   if (context.preloaded) {
     const auto it = context.preloaded->find(f.path);
     if (it != context.preloaded->end()) {
@@ -68,12 +63,16 @@ ObjModel load_model(const MeshFile& f, ShapeContext& context) {
     fail(*f.file_value,
          "mesh file " + json_quote(f.file) + " not found (looked for " + f.path + ")");
 
-  ObjModel model;
+  MeshModel model;
   try {
-    if (f.ext == ".ply") {
-      model.meshes.push_back(load_ply(f.path));
-    } else if (preloaded) {
+    if (preloaded) {
       model = std::move(*preloaded);
+    } else if (f.ext == ".ply") {
+      model.meshes.push_back(load_ply(f.path));
+    } else if (f.ext == ".stl") {
+      model.meshes.push_back(load_stl(f.path));
+    } else if (f.ext == ".gltf" || f.ext == ".glb") {
+      model = load_gltf(f.path).model;
     } else {
       model = load_obj(f.path);
     }
@@ -138,7 +137,7 @@ const LoadedPrototypes& prototypes_of(const MeshFile& f, ShapeContext& context, 
   const std::string key = f.path + (f.smooth ? "\n1" : "\n0");
   if (const auto it = context.prototypes.find(key); it != context.prototypes.end())
     return it->second;
-  ObjModel model = load_model(f, context);
+  MeshModel model = load_model(f, context);
   // Before the degenerate triangles go: a triangle with a NaN or infinite corner has no finite
   // area, so it was dropped as degenerate (and the file accepted) instead of reported. In object
   // space: a NaN here would also vanish from the bounds the placements are checked by.
@@ -151,21 +150,24 @@ const LoadedPrototypes& prototypes_of(const MeshFile& f, ShapeContext& context, 
   loaded.first = static_cast<uint32_t>(scene.prototypes.size());
   loaded.materials = std::move(model.materials);
   loaded.missing_material_libraries = std::move(model.missing_material_libraries);
-  for (TriangleMesh& mesh : model.meshes) {
+  std::vector<int64_t> kept(model.meshes.size(), -1);  // part -> offset from `first`
+  for (size_t i = 0; i < model.meshes.size(); ++i) {
+    TriangleMesh& mesh = model.meshes[i];
     if (mesh.triangle_count() == 0) continue;
+    kept[i] = int64_t(loaded.file_material.size());
     loaded.file_material.push_back(mesh.material);
     mesh.material = 0;  // unused: each instance has its own
     scene.prototypes.push_back(std::move(mesh));
   }
+  for (const MeshModel::Placement& p : model.placements)
+    if (kept[p.part] >= 0) loaded.placements.push_back({uint32_t(kept[p.part]), p.object_to_world});
   return context.prototypes.emplace(key, std::move(loaded)).first->second;
 }
 
-// The placement of one "transforms" entry after the shape's "transform". Embree applies it in
-// single precision, so it must be finite and invertible there, and must keep the prototype's
-// bounds finite.
-Transform read_placement(const JsonValue& steps, const Transform& outer,
-                         const Bounds3& object_bounds) {
-  const Transform t = outer * parse_transform(steps);
+// An instance's transform, errors at `steps`. Embree applies it in single precision, so it must
+// be finite and invertible there, and must keep the prototype's bounds finite.
+const Transform& check_placement(const Transform& t, const JsonValue& steps,
+                                 const Bounds3& object_bounds) {
   auto in_float_range = [](double x) { return std::abs(x) <= FLT_MAX; };  // false for NaN
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 4; ++c)
@@ -187,6 +189,69 @@ Transform read_placement(const JsonValue& steps, const Transform& outer,
   return t;
 }
 
+// The placement of one "transforms" entry after the shape's "transform".
+Transform read_placement(const JsonValue& steps, const Transform& outer,
+                         const Bounds3& object_bounds) {
+  return check_placement(outer * parse_transform(steps), steps, object_bounds);
+}
+
+Bounds3 mesh_bounds(const TriangleMesh& mesh) {
+  Bounds3 b;
+  for (uint32_t v = 0; v < mesh.vertex_count(); ++v) b.extend(mesh.vertex(v));
+  return b;
+}
+
+// A glTF's placed parts for a "mesh" shape: a part placed once is transformed into the scene's
+// meshes, a part placed by several nodes is stored once and instanced.
+void read_placed_mesh(const JsonObjectReader& reader, const MeshFile& f, MeshModel& model,
+                      const std::vector<uint32_t>& materials, const Transform& transform,
+                      ShapeContext& context, Scene& scene) {
+  std::vector<size_t> uses(model.meshes.size(), 0);
+  for (const MeshModel::Placement& p : model.placements) ++uses[p.part];
+  // Singles first (world space), then the shared parts (object space), so that the degenerate
+  // triangles of both are counted in one report.
+  std::vector<TriangleMesh> parts;
+  std::vector<size_t> shared_part;  // part index of each shared mesh
+  for (const MeshModel::Placement& p : model.placements) {
+    if (uses[p.part] != 1) continue;
+    TriangleMesh mesh = std::move(model.meshes[p.part]);
+    mesh.material = materials[p.part];
+    transform_mesh(mesh, transform * p.object_to_world);
+    check_finite(mesh, *f.file_value, "mesh " + json_quote(f.file));
+    mesh.where = reader.object().where();
+    parts.push_back(std::move(mesh));
+  }
+  const size_t singles = parts.size();
+  for (size_t part = 0; part < model.meshes.size(); ++part) {
+    if (uses[part] < 2) continue;
+    check_finite(model.meshes[part], *f.file_value, "mesh " + json_quote(f.file));
+    parts.push_back(std::move(model.meshes[part]));
+    shared_part.push_back(part);
+  }
+  drop_degenerate(parts, f, context);
+  for (size_t i = 0; i < singles; ++i)
+    if (parts[i].triangle_count() > 0) scene.meshes.push_back(std::move(parts[i]));
+  std::vector<int64_t> prototype_of(model.meshes.size(), -1);
+  for (size_t i = singles; i < parts.size(); ++i) {
+    if (parts[i].triangle_count() == 0) continue;
+    prototype_of[shared_part[i - singles]] = int64_t(scene.prototypes.size());
+    parts[i].material = 0;  // unused: each instance has its own
+    scene.prototypes.push_back(std::move(parts[i]));
+  }
+  for (const MeshModel::Placement& p : model.placements) {
+    if (prototype_of[p.part] < 0) continue;
+    MeshInstance instance;
+    instance.prototype = uint32_t(prototype_of[p.part]);
+    instance.name = scene.prototypes[instance.prototype].name;
+    instance.material = materials[p.part];
+    instance.object_to_world =
+        check_placement(transform * p.object_to_world, reader.object(),
+                        mesh_bounds(scene.prototypes[instance.prototype]));
+    instance.where = reader.object().where();
+    scene.instances.push_back(std::move(instance));
+  }
+}
+
 }  // namespace
 
 void read_mesh(const JsonObjectReader& reader, ShapeContext& context, Scene& scene) {
@@ -194,11 +259,15 @@ void read_mesh(const JsonObjectReader& reader, ShapeContext& context, Scene& sce
   const Transform transform = optional_transform(reader);
   // The material is checked before the file is read: a misspelt name fails fast.
   if (f.material_value) material_index(*f.material_value, context);
-  ObjModel model = load_model(f, context);
+  MeshModel model = load_model(f, context);
   std::vector<uint32_t> file_material;
   for (const TriangleMesh& mesh : model.meshes) file_material.push_back(mesh.material);
   const std::vector<uint32_t> materials = part_materials(
       f, context, file_material, model.materials, model.missing_material_libraries, scene);
+  if (!model.placements.empty()) {
+    read_placed_mesh(reader, f, model, materials, transform, context, scene);
+    return;
+  }
   for (size_t i = 0; i < model.meshes.size(); ++i) {
     TriangleMesh& mesh = model.meshes[i];
     mesh.material = materials[i];
@@ -224,20 +293,28 @@ void read_instances(const JsonObjectReader& reader, ShapeContext& context, Scene
   const std::vector<uint32_t> materials =
       part_materials(f, context, loaded.file_material, loaded.materials,
                      loaded.missing_material_libraries, scene);
-  const size_t parts = loaded.file_material.size();
+  // Each part once, untransformed, unless the file places its parts itself (glTF nodes).
+  std::vector<MeshModel::Placement> file_placements = loaded.placements;
+  if (file_placements.empty())
+    for (uint32_t p = 0; p < loaded.file_material.size(); ++p) file_placements.push_back({p, {}});
   Bounds3 object_bounds;
-  for (size_t p = 0; p < parts; ++p) {
-    const TriangleMesh& mesh = scene.prototypes[loaded.first + p];
-    for (uint32_t v = 0; v < mesh.vertex_count(); ++v) object_bounds.extend(mesh.vertex(v));
+  for (const MeshModel::Placement& p : file_placements) {
+    const TriangleMesh& mesh = scene.prototypes[loaded.first + p.part];
+    for (uint32_t v = 0; v < mesh.vertex_count(); ++v)
+      object_bounds.extend(p.object_to_world.point(mesh.vertex(v)));
   }
   for (const JsonValue& steps : transforms.items()) {
     const Transform placement = read_placement(steps, outer, object_bounds);
-    for (size_t p = 0; p < parts; ++p) {
+    for (const MeshModel::Placement& p : file_placements) {
       MeshInstance instance;
-      instance.prototype = static_cast<uint32_t>(loaded.first + p);
+      instance.prototype = loaded.first + p.part;
       instance.name = scene.prototypes[instance.prototype].name;
-      instance.material = materials[p];
-      instance.object_to_world = placement;
+      instance.material = materials[p.part];
+      instance.object_to_world =
+          p.object_to_world.is_identity()
+              ? placement
+              : check_placement(placement * p.object_to_world, steps,
+                                mesh_bounds(scene.prototypes[instance.prototype]));
       instance.where = steps.where();
       scene.instances.push_back(std::move(instance));
     }

@@ -176,10 +176,18 @@ class MeshBuilder {
 
 }  // namespace
 
-Bounds3 ObjModel::bounds() const {
+Bounds3 MeshModel::bounds() const {
   Bounds3 b;
-  for (const TriangleMesh& mesh : meshes)
-    for (uint32_t i = 0; i < mesh.vertex_count(); ++i) b.extend(mesh.vertex(i));
+  if (placements.empty()) {
+    for (const TriangleMesh& mesh : meshes)
+      for (uint32_t i = 0; i < mesh.vertex_count(); ++i) b.extend(mesh.vertex(i));
+    return b;
+  }
+  for (const Placement& p : placements) {
+    const TriangleMesh& mesh = meshes[p.part];
+    for (uint32_t i = 0; i < mesh.vertex_count(); ++i)
+      b.extend(p.object_to_world.point(mesh.vertex(i)));
+  }
   return b;
 }
 
@@ -215,14 +223,14 @@ void check_finite_coordinates(const std::string& text, const std::string& path) 
 
 }  // namespace
 
-ObjModel load_obj(const std::string& path) {
+MeshModel load_obj(const std::string& path) {
   std::ifstream file(path, std::ios::binary);
   if (!file) throw SceneError({path, 0, 0}, "cannot open OBJ file");
   return parse_obj(
       std::string(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()), path);
 }
 
-ObjModel parse_obj(std::string text, const std::string& path) {
+MeshModel parse_obj(std::string text, const std::string& path) {
   check_finite_coordinates(text, path);
   // Copied, not moved: `text` is read again to locate a bad face index, which tinyobjloader
   // does not.
@@ -241,7 +249,7 @@ ObjModel parse_obj(std::string text, const std::string& path) {
                      "cannot parse OBJ: " + message);
   }
 
-  ObjModel model;
+  MeshModel model;
   model.missing_material_libraries = mtl.missing;
   for (const tinyobj::material_t& m : materials) model.materials.push_back(to_material(m, path));
   const uint32_t default_material = static_cast<uint32_t>(model.materials.size());
@@ -286,6 +294,7 @@ ObjModel parse_obj(std::string text, const std::string& path) {
     Material fallback;
     fallback.name = "default";
     model.materials.push_back(fallback);
+    model.uses_fallback_material = true;
   }
   for (size_t m = 0; m < by_material.size(); ++m) {
     if (by_material[m].empty()) continue;

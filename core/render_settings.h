@@ -70,8 +70,16 @@ inline constexpr double kMaxRadiusFactor = 8.0;
 // LMM's own settings (section 3 of the method document): the lattice and its interpolation
 // sphere, where its values are kept between runs, which of its points are computed, and how
 // refracted values are seen.
+// light_mesh.step "auto": h = the scene bounds' diagonal / kAutoStepDivisor, resolved when LMM
+// prepares (lightmesh/lattice.h, resolved_step). 200 steps across the diagonal put about 100
+// lattice steps across a model standing on its stage's floor (whose shadow region roughly
+// doubles the diagonal): a shadow edge then spans a few pixels' worth of lattice at 800 x 600,
+// and the lattice near the surfaces stays in the low millions of points for one light.
+inline constexpr double kAutoStepDivisor = 200.0;
+
 struct LightMeshSettings {
-  double step = 0.15;          // lattice step h
+  double step = 0.15;          // lattice step h (unused when auto_step)
+  bool auto_step = false;      // h from the scene's size (kAutoStepDivisor)
   double radius_factor = 1.5;  // kl: interpolation sphere radius r = kl * h
   std::string cache;           // file of the preprocessed light mesh; empty: none
   LatticePoints lattice_points = LatticePoints::Auto;

@@ -8,7 +8,7 @@
 
 #include "core/light_array.h"
 #include "core/mesh_io.h"
-#include "core/obj_scene.h"
+#include "core/model_stage.h"
 #include "core/shapes.h"
 
 namespace lmm {
@@ -292,7 +292,13 @@ LightMeshSettings read_light_mesh(const JsonValue& value, const std::string& bas
       value, "light_mesh",
       {"step", "radius_factor", "cache", "lattice_points", "directions", "weight"});
   LightMeshSettings s;
-  s.step = optional_number(reader, "step", s.step, kPositive, "must be > 0");
+  if (const JsonValue* step = reader.find("step"); step && step->is_string()) {
+    if (step->as_string() != "auto")
+      fail(*step, "expected a number > 0 or \"auto\" for 'step', found " + step->describe());
+    s.auto_step = true;
+  } else {
+    s.step = optional_number(reader, "step", s.step, kPositive, "must be > 0");
+  }
   s.radius_factor = optional_number(
       reader, "radius_factor", s.radius_factor, [](double v) { return v >= kMinRadiusFactor; },
       "must be >= sqrt(3)/2 = 0.866 (a sphere of radius kl*h can then contain no lattice point)");
@@ -349,7 +355,7 @@ IntegratorSettings read_integrator(const JsonValue& value, const std::string& ba
 
 Scene interpret_scene(const JsonValue& root, const std::string& file_name,
                       const std::string& base_dir, const SceneLoadOptions& options,
-                      std::map<std::string, ObjModel>* preloaded) {
+                      std::map<std::string, MeshModel>* preloaded) {
   if (!root.is_object()) fail(root, "expected an object for the scene, found " + root.describe());
   read_format(root);
   const JsonObjectReader reader(root, "the scene",
@@ -412,7 +418,7 @@ Scene load_scene(const std::string& path, const SceneLoadOptions& options) {
   if (fs::exists(status) && !fs::is_regular_file(status))
     throw IoError("scene file '" + path + "' is not a regular file" +
                   (fs::is_directory(status) ? " (a directory)" : ""));
-  if (ext == ".obj") return load_obj_scene(path, options);
+  if (is_mesh_file_extension(ext)) return load_model_scene(path, options);
   std::ifstream in(path, std::ios::binary);
   if (!in)
     throw IoError("cannot open scene file '" + path + "'" +

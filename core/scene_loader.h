@@ -13,7 +13,7 @@
 
 namespace lmm {
 
-struct ObjModel;
+struct MeshModel;
 
 // Bounds on every scalar that multiplies into radiance, so that no product of them overflows
 // float (3.4e38) on its way through the Whitted tree: a light's term at a shaded point is at most
@@ -33,9 +33,12 @@ struct SceneLoadOptions {
   // Called for input that was read but deserves a look (zero-area triangles dropped, OBJ
   // warnings). Nothing is reported when empty.
   std::function<void(const SourceLocation& where, const std::string& message)> on_warning;
+  // A model rendered directly (not a .json scene) stands on a floor (core/model_stage.h).
+  bool floor = true;
 };
 
-// Reads a .json scene, or an .obj model rendered directly (see obj_scene.h).
+// Reads a .json scene, or a model file (.obj, .ply, .stl, .gltf, .glb) rendered directly on the
+// stage of core/model_stage.h.
 Scene load_scene(const std::string& path, const SceneLoadOptions& options = {});
 
 // Reads scene JSON text. file_name is used in locations and for the default scene name (its
@@ -47,6 +50,6 @@ Scene parse_scene(const std::string& json_text, const std::string& file_name,
 // models already read, by resolved path; an entry is taken by the first mesh shape naming it.
 Scene interpret_scene(const JsonValue& root, const std::string& file_name,
                       const std::string& base_dir, const SceneLoadOptions& options = {},
-                      std::map<std::string, ObjModel>* preloaded = nullptr);
+                      std::map<std::string, MeshModel>* preloaded = nullptr);
 
 }  // namespace lmm

@@ -53,13 +53,16 @@ struct LoadedPrototypes {
   std::vector<uint32_t> file_material;  // per part: index into `materials`
   std::vector<Material> materials;      // the file's own (MTL) materials
   std::vector<std::string> missing_material_libraries;
+  // A glTF's node placements of its parts (part = offset from `first`); empty: each part once,
+  // untransformed.
+  std::vector<MeshModel::Placement> placements;
 };
 
 // What reading shapes needs from the rest of the scene.
 struct ShapeContext {
   std::string base_dir;
   std::vector<std::string> material_names;  // the scene's materials; index = Scene::materials index
-  std::map<std::string, ObjModel>* preloaded =
+  std::map<std::string, MeshModel>* preloaded =
       nullptr;  // OBJ models read already, by resolved path
   WarningHandler warn;
   // By resolved path and "smooth": a file placed by several "instances" shapes (in other

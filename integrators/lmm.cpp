@@ -53,7 +53,8 @@ class LmmIntegrator final : public Integrator {
   std::string name() const override { return "lmm"; }
 
   void record_settings(SettingsRecord& record) const override {
-    record.set("step", settings_.light_mesh.step);
+    record.set("step", lattice_.step());
+    if (settings_.light_mesh.auto_step) record.set("step_rule", std::string("auto"));
     record.set("radius_factor", settings_.light_mesh.radius_factor);
     record.set("psi_weight", std::string(to_string(settings_.light_mesh.weight)));
   }
@@ -104,6 +105,8 @@ class LmmIntegrator final : public Integrator {
     const LightMeshStats& s = mesh_->stats();
     Stats& section = stats.section("light_mesh");
     section.set("step", lattice_.step());
+    // "auto" or "given": an auto step is the scene's diagonal / kAutoStepDivisor.
+    section.set("step_source", std::string(settings_.light_mesh.auto_step ? "auto" : "given"));
     section.set("radius_factor", lattice_.radius_factor());
     section.set("radius", lattice_.radius());
     section.set("cache", cache_state);

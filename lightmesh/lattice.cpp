@@ -49,7 +49,17 @@ Lattice::Lattice(double step, double radius_factor, const Vec3& origin, const La
       throw UsageError("light mesh lattice anchor out of range");
 }
 
-Lattice Lattice::for_scene(const LightMeshSettings& settings, const Bounds3& scene_bounds) {
+double resolved_step(const LightMeshSettings& settings, const Bounds3& scene_bounds) {
+  if (!settings.auto_step || scene_bounds.empty() || !is_finite(scene_bounds.lo) ||
+      !is_finite(scene_bounds.hi))
+    return settings.step;
+  const double diagonal = length(scene_bounds.hi - scene_bounds.lo);
+  return diagonal > 0.0 ? diagonal / kAutoStepDivisor : settings.step;
+}
+
+Lattice Lattice::for_scene(const LightMeshSettings& given, const Bounds3& scene_bounds) {
+  LightMeshSettings settings = given;
+  settings.step = resolved_step(given, scene_bounds);
   const Lattice unanchored(settings.step, settings.radius_factor);
   if (scene_bounds.empty() || !is_finite(scene_bounds.lo) || !is_finite(scene_bounds.hi))
     return unanchored;

@@ -62,6 +62,7 @@ class Lattice {
   // the key bits works, however far from world 0), and the step checked against the scene's
   // extent (throws UsageError for a step larger than the scene, whose one or two lattice points
   // cannot describe its shadows, or one so small that the extent overflows the keys).
+  // An auto step (LightMeshSettings::auto_step) is resolved here (resolved_step).
   static Lattice for_scene(const LightMeshSettings& settings, const Bounds3& scene_bounds);
 
   double step() const { return step_; }
@@ -167,5 +168,9 @@ inline LatticeCoord coord_of(BrickKey brick, unsigned local) {
 inline LatticeCoord coord_of(PointKey key) {
   return coord_of(key >> (3 * kBrickShift), unsigned(key & 63u));
 }
+
+// The lattice step LMM uses for a scene: settings.step, or with auto_step the bounds' diagonal
+// divided by kAutoStepDivisor (the fixed step for empty or non-finite bounds).
+double resolved_step(const LightMeshSettings& settings, const Bounds3& scene_bounds);
 
 }  // namespace lmm

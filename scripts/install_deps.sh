@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   cmake g++ make pkg-config
   libembree-dev libtbb-dev libopenimageio-dev libopenexr-dev openimageio-tools
-  libcli11-dev libfmt-dev libtinyobjloader-dev
+  libcli11-dev libfmt-dev libtinyobjloader-dev libtinygltf-dev
   libgtest-dev libbenchmark-dev
   assimp-testmodels fonts-dejavu-core gnuplot-nox
 )

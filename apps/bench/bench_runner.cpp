@@ -19,6 +19,7 @@
 #include "core/shapes.h"
 #include "core/stats.h"
 #include "integrators/render_job.h"
+#include "lightmesh/lattice.h"
 
 namespace lmm {
 
@@ -346,7 +347,7 @@ std::vector<Config> configs(const BenchOptions& o, const Plan& p,
       c.size = c.scene.triangle_count();
       // The scene's own step: chosen for the model's features, not for the unit spheres.
       const LightMeshSettings& own = c.scene.integrator.light_mesh;
-      c.lmm = {{own.step, own.radius_factor}};
+      c.lmm = {{resolved_step(own, c.scene.bounds()), own.radius_factor}};
       c.sheet = true;
       out.push_back(std::move(c));
     }

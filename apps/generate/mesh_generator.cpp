@@ -7,7 +7,7 @@
 #include <fstream>
 
 #include "core/hash.h"
-#include "core/obj_scene.h"
+#include "core/model_stage.h"
 #include "core/shapes.h"
 
 namespace lmm {

@@ -210,7 +210,7 @@ TEST(ObjLoader, MtlMaterialsMapToWhittedMaterials) {
                                     "usemtl mirror\nf 3 4 5\n"
                                     "usemtl filter\nf 2 3 4\n"
                                     "usemtl opaque_tf\nf 1 3 4\n");
-  const ObjModel model = load_obj(obj);
+  const MeshModel model = load_obj(obj);
   ASSERT_EQ(model.materials.size(), 6u);
   const Material& red = model.materials[0];
   EXPECT_EQ(red.name, "red");
@@ -271,7 +271,7 @@ TEST(ObjLoader, MtlCoefficientsBeyondTheReflectanceBoundAreErrors) {
     }
   }
   tmp.write("m.mtl", "newmtl hot\nKs 5 5 5\nillum 3\n");
-  const ObjModel model = load_obj(tmp.write("m.obj", faces));
+  const MeshModel model = load_obj(tmp.write("m.obj", faces));
   EXPECT_EQ(model.materials.at(0).ks, 5.0);
   EXPECT_EQ(model.materials.at(0).kr, 1.0);
 }
@@ -298,7 +298,7 @@ TEST(ObjLoader, ErrorsNameTheObjFile) {
     EXPECT_NE(e.message().find("cannot parse OBJ"), std::string::npos);
   }
   EXPECT_THROW(load_obj(tmp.path("absent.obj")), SceneError);
-  const ObjModel lost =
+  const MeshModel lost =
       load_obj(tmp.write("lost.obj", "mtllib nowhere.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"));
   EXPECT_EQ(lost.missing_material_libraries, std::vector<std::string>{"nowhere.mtl"});
 }
@@ -341,7 +341,7 @@ TEST(RealModels, WusonPlyLoads) {
 TEST(RealModels, WusonObjLoadsAndRendersDirectly) {
   if (!fs::exists(kWusonObj))
     GTEST_SKIP() << kWusonObj << " is not installed (Debian assimp-testmodels)";
-  const ObjModel model = load_obj(kWusonObj);
+  const MeshModel model = load_obj(kWusonObj);
   size_t triangles = 0;
   for (const TriangleMesh& m : model.meshes) triangles += m.triangle_count();
   EXPECT_EQ(triangles, 3732u);

@@ -52,8 +52,8 @@ TEST(ReadersFromMemory, PlyErrorsNameTheGivenPathAndLine) {
 TEST(ReadersFromMemory, ObjTextReadsAsTheFileWithItsMaterialLibrary) {
   const std::string path =
       std::string(LMM_SOURCE_DIR) + "/tests/fuzz/corpus/obj/box_with_materials.obj";
-  const ObjModel from_file = load_obj(path);
-  const ObjModel from_text = parse_obj(file_text(path), path);
+  const MeshModel from_file = load_obj(path);
+  const MeshModel from_text = parse_obj(file_text(path), path);
   ASSERT_EQ(from_text.meshes.size(), from_file.meshes.size());
   for (size_t i = 0; i < from_file.meshes.size(); ++i)
     expect_same_mesh(from_text.meshes[i], from_file.meshes[i]);

@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "core/obj_scene.h"
+#include "core/model_stage.h"
 #include "core/transform.h"
 #include "tests/core/scene_test_support.h"
 

@@ -14,6 +14,7 @@
 #include <map>
 
 #include "core/gltf_reading.h"
+#include "core/json.h"
 
 namespace lmm {
 
@@ -377,6 +378,58 @@ class GltfReader {
   bool orthographic_cameras_ = false;
 };
 
+// tinygltf refuses a primitive whose "indices" names no accessor, or an accessor without a
+// buffer view, itself and without saying where: those are looked for first, in lmm's JSON
+// reader, to be reported at their pointers as the reader would. JSON this reader refuses is
+// left to tinygltf's message.
+void check_index_accessors(const std::string& json, const std::string& path) {
+  JsonValue root;
+  try {
+    root = parse_json(json, path);
+  } catch (const SceneError&) {
+    return;
+  }
+  auto count = [&](const char* key) {
+    const JsonValue* v = root.find(key);
+    return v && v->is_array() ? v->size() : size_t(0);
+  };
+  const size_t accessors = count("accessors"), views = count("bufferViews");
+  const JsonValue* meshes = root.find("meshes");
+  if (!meshes || !meshes->is_array()) return;
+  for (size_t m = 0; m < meshes->size(); ++m) {
+    const JsonValue* prims = meshes->items()[m].find("primitives");
+    if (!prims || !prims->is_array()) continue;
+    for (size_t p = 0; p < prims->size(); ++p) {
+      const JsonValue* indices = prims->items()[p].find("indices");
+      if (!indices || !indices->is_number()) continue;
+      const std::string pointer = at(at("/meshes", m) + "/primitives", p) + "/indices";
+      const double k = indices->as_number();
+      if (!(k >= 0.0 && k < double(accessors)))
+        gltf_reading::fail(path, pointer,
+                           "accessor " + indices->number_text() + " out of range (the file has " +
+                               std::to_string(accessors) + " accessors)");
+      const JsonValue& accessor = root.find("accessors")->items()[size_t(k)];
+      const JsonValue* view = accessor.find("bufferView");
+      const std::string accessor_at = at("/accessors", size_t(k)) + "/bufferView";
+      if (!view)
+        gltf_reading::fail(path, accessor_at,
+                           "an accessor without a buffer view (all zeros) is not supported");
+      if (view->is_number() && !(view->as_number() >= 0.0 && view->as_number() < double(views)))
+        gltf_reading::fail(path, accessor_at,
+                           "buffer view " + view->number_text() + " out of range (the file has " +
+                               std::to_string(views) + " buffer views)");
+    }
+  }
+}
+
+// The JSON chunk of a GLB (empty when the header does not hold one).
+std::string glb_json(const std::string& data) {
+  if (data.size() < 20 || data.compare(16, 4, "JSON") != 0) return {};
+  uint32_t length = 0;
+  std::memcpy(&length, data.data() + 12, 4);
+  return length <= data.size() - 20 ? data.substr(20, length) : std::string();
+}
+
 }  // namespace
 
 Transform gltf_to_lmm() { return Transform::scale({1.0, 1.0, -1.0}); }
@@ -391,6 +444,7 @@ GltfModel parse_gltf(const std::string& data, const std::string& path) {
   const std::string dir = std::filesystem::path(path).parent_path().string();
   const std::string base_dir = dir.empty() ? "." : dir;
   const bool binary = data.compare(0, 4, "glTF") == 0;
+  check_index_accessors(binary ? glb_json(data) : data, path);
   const bool ok =
       binary ? loader.LoadBinaryFromMemory(&gltf, &err, &warn,
                                            reinterpret_cast<const unsigned char*>(data.data()),

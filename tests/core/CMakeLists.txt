@@ -5,6 +5,7 @@ lmm_test(core_scene_tests SOURCES
   shapes_test.cpp
   instances_test.cpp
   mesh_loader_test.cpp
+  gltf_loader_test.cpp
   readers_from_memory_test.cpp
   mesh_generator_test.cpp
   LIBS lmm_core lmm_generate

@@ -345,11 +345,15 @@ TEST(RealModels, WusonObjLoadsAndRendersDirectly) {
   size_t triangles = 0;
   for (const TriangleMesh& m : model.meshes) triangles += m.triangle_count();
   EXPECT_EQ(triangles, 3732u);
-  const Scene scene = load_scene(kWusonObj);
+  SceneLoadOptions no_floor;
+  no_floor.floor = false;
+  const Scene scene = load_scene(kWusonObj, no_floor);
   EXPECT_EQ(scene.triangle_count(), 3732u);
   EXPECT_EQ(scene.name, "WusonOBJ");
   EXPECT_EQ(scene.lights.size(), 1u);
-  EXPECT_EQ(scene.camera.look_at, scene.bounds().centre());
+  for (int axis = 0; axis < 3; ++axis)  // 7 significant digits in the generated JSON
+    EXPECT_NEAR(scene.camera.look_at[axis], scene.bounds().centre()[axis], 1e-6);
+  EXPECT_EQ(load_scene(kWusonObj).triangle_count(), 3734u);  // and the floor's two
 }
 
 TEST(PlyLoader, MillionTriangleBinaryLoadsFast) {

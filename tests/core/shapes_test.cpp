@@ -256,21 +256,26 @@ TEST(SceneLoader, MeshFileErrors) {
             "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n2 0 "
             "0\n3 0 1 2\n");
   tmp.write("bad.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty flot x\nend_header\n");
-  tmp.write("model.stl", "solid");
+  tmp.write("model.3ds", "MM");
+  tmp.write("model.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 zero\n");
   const auto mesh = [](const std::string& rest) {
     return one_shape(R"({"type": "mesh", "file": )" + rest + "}");
   };
   expect_error(mesh(R"("missing.ply", "material": "white")"),
                "mesh file \"missing.ply\" not found (looked for ", "\"missing.ply\"", tmp.dir());
-  expect_error(mesh(R"("model.stl", "material": "white")"),
-               "unsupported mesh file type '.stl' in \"model.stl\" (expected .obj or .ply)",
-               "\"model.stl\"", tmp.dir());
+  expect_error(mesh(R"("model.3ds", "material": "white")"),
+               "unsupported mesh file type '.3ds' in \"model.3ds\" (expected .obj, .ply, .stl, "
+               ".gltf or .glb)",
+               "\"model.3ds\"", tmp.dir());
+  expect_error(mesh(R"("model.stl")"),
+               "missing key 'material' in mesh (only OBJ and glTF files carry their own materials)",
+               "{\"type\": \"mesh\"", tmp.dir());
   expect_error(
       mesh(R"("flat.ply", "material": "white")"),
       "mesh \"flat.ply\" has no triangles of non-zero area (1 degenerate triangles dropped)",
       "\"flat.ply\"", tmp.dir());
   expect_error(mesh(R"("flat.ply")"),
-               "missing key 'material' in mesh (only OBJ files carry their own materials)",
+               "missing key 'material' in mesh (only OBJ and glTF files carry their own materials)",
                "{\"type\": \"mesh\"", tmp.dir());
   expect_error(mesh(R"("flat.ply", "material": "white", "smooth": 1)"),
                "expected true or false for 'smooth', found number 1", "1}", tmp.dir());
@@ -287,14 +292,26 @@ TEST(SceneLoader, MeshFileErrors) {
               std::string::npos)
         << e.what();
   }
+  try {
+    parse(mesh(R"("model.stl", "material": "white")"), tmp.dir());
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_EQ(e.where().file, (fs::path(tmp.dir()) / "model.stl").string());
+    EXPECT_EQ(e.where().line, 4);
+    EXPECT_EQ(e.where().column, 12);
+    EXPECT_NE(e.message().find("ascii STL: expected a number, found 'zero'"), std::string::npos)
+        << e.message();
+  }
 }
 
-TEST(ObjScene, DirectObjFramesTheModelAndUsesItsMaterials) {
+TEST(ObjScene, DirectObjStandsOnAFloorInTheKeyLightAndUsesItsMaterials) {
   TempDir tmp;
   tmp.write("m.mtl", "newmtl red\nKd 0.8 0.2 0.2\n");
   const std::string obj = tmp.write(
       "model.obj", "mtllib m.mtl\nv 0 0 0\nv 2 0 0\nv 2 2 0\nv 0 2 0\nusemtl red\nf 1 2 3 4\n");
-  const Scene s = load_scene(obj);
+  SceneLoadOptions bare;
+  bare.floor = false;
+  const Scene s = load_scene(obj, bare);
   EXPECT_EQ(s.name, "model");
   ASSERT_EQ(s.meshes.size(), 1u);
   EXPECT_EQ(s.meshes[0].triangle_count(), 2u);
@@ -310,15 +327,41 @@ TEST(ObjScene, DirectObjFramesTheModelAndUsesItsMaterials) {
   EXPECT_GT(s.camera.eye.y, centre.y);  // from above
   // The bounding sphere (radius sqrt(2)) fits the vertical field of view.
   const double distance = length(s.camera.eye - centre);
-  EXPECT_GT(std::sqrt(2.0) / distance, 0.0);
   EXPECT_LT(std::sqrt(2.0) / distance, std::sin(radians(20.0)));
   ASSERT_EQ(s.lights.size(), 1u);
   const PointLight& light = s.lights[0];
-  EXPECT_GT(light.position.y, s.camera.eye.y);  // above the camera
-  EXPECT_LT(light.position.z, s.camera.eye.z);  // behind it
-  // Well lit: irradiance 1 at the model's centre.
-  EXPECT_NEAR(light.intensity.r / length_squared(light.position - centre), 1.0, 1e-9);
-  EXPECT_TRUE(s.spheres.empty());  // no floor or anything else is added
+  // From the camera's left, above the model, on the camera's side: not straight behind it.
+  EXPECT_LT(light.position.x, centre.x - 1.0);
+  EXPECT_GT(light.position.y, centre.y + 2.0);
+  EXPECT_LT(light.position.z, centre.z);
+  // Well lit: irradiance 1 at the model's centre (7 significant digits in the generated JSON).
+  EXPECT_NEAR(light.intensity.r / length_squared(light.position - centre), 1.0, 1e-6);
+  EXPECT_TRUE(s.integrator.light_mesh.auto_step);
+
+  // With the floor (the default): a quad just under the lowest point, wide enough for the
+  // shadow the light throws from the top corners, and framed with it.
+  const Scene f = load_scene(obj);
+  ASSERT_EQ(f.meshes.size(), 2u);
+  const TriangleMesh& floor = f.meshes[1];
+  EXPECT_EQ(floor.name, "floor");
+  ASSERT_EQ(f.materials.size(), 2u);
+  EXPECT_EQ(f.materials[floor.material].name, "floor");
+  Bounds3 fb;
+  for (uint32_t v = 0; v < floor.vertex_count(); ++v) fb.extend(floor.vertex(v));
+  EXPECT_LT(fb.hi.y, 0.0);
+  EXPECT_GT(fb.hi.y, -0.01);
+  EXPECT_EQ(fb.lo.y, fb.hi.y);
+  for (const Vec3& top : {Vec3{0, 2, 0}, Vec3{2, 2, 0}}) {
+    const PointLight& l = f.lights[0];
+    const Vec3 shadow = l.position + (top - l.position) * ((l.position.y - fb.hi.y) /
+                                                           (l.position.y - top.y));
+    EXPECT_GT(shadow.x, fb.lo.x);
+    EXPECT_LT(shadow.x, fb.hi.x);
+    EXPECT_GT(shadow.z, fb.lo.z);
+    EXPECT_LT(shadow.z, fb.hi.z);
+    EXPECT_GT(shadow.x, top.x);  // falls to the right, away from the light
+  }
+  EXPECT_GT(length(f.camera.eye - f.camera.look_at), distance);  // backed off to hold it
 
   SceneLoadOptions options;
   options.overrides = {"camera.fov=25", "lights.0.intensity=3"};

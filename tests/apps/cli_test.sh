@@ -345,8 +345,55 @@ expect_error "unknown key in the integrator block" "bad_block\.json:[0-9]+:[0-9]
 scene_with_integrator '{"method": "photon"}' bad_method.json
 expect_error "unknown method in the block" "bad_method\.json:[0-9]+:[0-9]+: .*unknown method 'photon' \(expected 'rrta' or 'lmm'\)" -- "$LMM" render bad_method.json -q
 
+# 12. Models render directly on their stage: PLY to a real PNG, STL, glTF; `lmm scene` writes
+# the JSON of that stage, which renders the same image; --no-floor; the LMM step "auto".
+png_magic() { [ "$(head -c 8 "$1" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ]; }
+ply="$scenes/instancing/sphere.ply"
+"$LMM" render "$ply" -o out/s.png --res 64x48 --stats-json s.json 2>ply_warn.txt >/dev/null
+if png_magic out/s.png && grep -q "the model has no materials" ply_warn.txt; then
+  ok "a PLY renders directly to a PNG, warning it has no materials"
+else
+  fail "a PLY renders directly to a PNG: $(cat ply_warn.txt)"
+fi
+"$LMM" render "$ply" -o out/s_bare.exr --res 64x48 -q --no-floor --stats-json bare.json
+if grep -Eq '"triangles": *1260' s.json && grep -Eq '"triangles": *1258' bare.json; then
+  ok "--no-floor leaves the floor's two triangles out"
+else
+  fail "--no-floor: $(grep triangles s.json bare.json)"
+fi
+"$LMM" scene "$ply" > staged.json 2>/dev/null
+"$LMM" render staged.json -o out/staged.exr --res 64x48 -q
+"$LMM" render "$ply" -o out/direct.exr --res 64x48 -q
+if "$LMM" compare out/staged.exr out/direct.exr --json | grep -Eq '"rmse": *0(\.0)?[,}]'; then
+  ok "lmm scene writes the scene that direct rendering renders (rmse 0)"
+else
+  fail "lmm scene round trip: $("$LMM" compare out/staged.exr out/direct.exr)"
+fi
+"$LMM" render "$ply" -o out/s_lmm.exr --res 64x48 -q --method lmm --stats-json lmm.json
+if grep -Eq '"step_source": *"auto"' lmm.json; then
+  ok "direct models use the auto LMM step, recorded in the stats"
+else
+  fail "auto step in the stats: $(grep -o '"step[^,]*' lmm.json)"
+fi
+printf 'solid tri\nfacet normal 0 0 -1\nouter loop\nvertex 0 0 0\nvertex 0 1 0\nvertex 1 0 0\nendloop\nendfacet\nendsolid tri\n' > tri.stl
+"$LMM" render tri.stl -o out/tri.png --res 64x48 -q && png_magic out/tri.png && ok "an ascii STL renders directly" || fail "an ascii STL renders directly"
+printf 'solid tri\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 0 1 x\n' > bad.stl
+expect_error "a bad STL names its line" 'bad\.stl:5:12: error: ascii STL: expected a number' -- "$LMM" render bad.stl -q
+engine=/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb
+if [ -f "$engine" ]; then
+  "$LMM" render "$engine" -o out/e.exr --res 64x64 -q && [ -s out/e.png ] && ok "a GLB renders directly" || fail "a GLB renders directly"
+fi
+# A flat model whose plane holds the eye, and a scene without light, each get one warning.
+printf 'v 0 0 0\nv 0 1 0\nv 0 1 1\nv 0 0 1\nf 1 2 3 4\n' > flat.obj
+"$LMM" render flat.obj -o out/flat.exr --res 32x24 --no-floor 2>flat_warn.txt >/dev/null
+[ "$(grep -c "seen edge-on" flat_warn.txt)" -eq 1 ] && ok "a flat model seen edge-on is warned about" || fail "edge-on warning: $(cat flat_warn.txt)"
+"$LMM" render "$ply" -o out/dark.exr --res 32x24 -D lights.0.intensity=0 -D 'render.ambient=[0,0,0]' 2>dark_warn.txt >/dev/null
+[ "$(grep -c "the image is black" dark_warn.txt)" -eq 1 ] && ok "a black image is warned about" || fail "black image warning: $(cat dark_warn.txt)"
+"$LMM" render "$ply" -o out/lit.exr --res 32x24 2>lit_warn.txt >/dev/null
+! grep -q "black\|edge-on" lit_warn.txt && ok "a lit model gets neither warning" || fail "spurious warning: $(cat lit_warn.txt)"
+
 # 11. Every command has a --help.
-for cmd in render compare generate embree-limit figures bench report; do
+for cmd in render scene compare generate embree-limit figures bench report; do
   "$LMM" "$cmd" --help | grep -q "Usage" && ok "$cmd --help" || fail "$cmd --help"
 done
 

@@ -280,7 +280,14 @@ JsonValue model_scene_json(const std::string& path, bool floor, const WarningHan
       warn(file, "the model has no materials: rendered in the stage's default material (write "
                  "the scene with `lmm scene` to choose one)");
   }
-  if (staged.needs_material) model.missing_material_libraries.clear();  // the shape names one
+  if (staged.needs_material) {
+    // The shape names the stage's material, and the warning above said why: tinyobjloader's
+    // own note on the missing library would say it twice.
+    model.missing_material_libraries.clear();
+    std::erase_if(model.warnings, [](const std::string& w) {
+      return w.find("Failed to load material file") != std::string::npos;
+    });
+  }
   const std::string file_name = mesh_file.empty() ? path : mesh_file;
   JsonValue root = model_stage_json(file_name, staged, floor, {"<scene generated for " + path + ">", 0, 0});
   if (loaded) *loaded = std::move(model);

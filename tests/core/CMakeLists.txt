@@ -6,6 +6,7 @@ lmm_test(core_scene_tests SOURCES
   instances_test.cpp
   mesh_loader_test.cpp
   gltf_loader_test.cpp
+  model_stage_test.cpp
   readers_from_memory_test.cpp
   mesh_generator_test.cpp
   LIBS lmm_core lmm_generate

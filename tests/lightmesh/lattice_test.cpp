@@ -335,3 +335,27 @@ TEST(InlineBuffer, KeepsEveryElementThroughRepeatedGrowth) {
 }
 
 }  // namespace lmm
+
+namespace lmm {
+namespace {
+
+TEST(Lattice, AnAutoStepIsTheScenesDiagonalOver200AndScalesWithIt) {
+  LightMeshSettings s;
+  s.auto_step = true;
+  Bounds3 b;
+  b.extend({0, 0, 0});
+  b.extend({300, 400, 0});  // diagonal 500
+  EXPECT_DOUBLE_EQ(resolved_step(s, b), 500.0 / kAutoStepDivisor);
+  EXPECT_DOUBLE_EQ(Lattice::for_scene(s, b).step(), 2.5);
+  Bounds3 big;
+  big.extend({0, 0, 0});
+  big.extend({3000, 4000, 0});
+  EXPECT_DOUBLE_EQ(Lattice::for_scene(s, big).step(), 10.0 * Lattice::for_scene(s, b).step());
+  s.auto_step = false;
+  EXPECT_EQ(Lattice::for_scene(s, big).step(), s.step);  // a given step is kept
+  s.auto_step = true;
+  EXPECT_EQ(resolved_step(s, Bounds3()), s.step);  // nothing to measure: the fixed default
+}
+
+}  // namespace
+}  // namespace lmm

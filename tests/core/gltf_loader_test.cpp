@@ -352,3 +352,44 @@ TEST(GltfLoader, TheTwoCylinderEngineLoadsInstancedWithItsCamera) {
 
 }  // namespace
 }  // namespace lmm
+
+namespace lmm {
+namespace {
+
+// Never a crash: bytes of a small GLB and glTF changed at random (a fixed seed) load or fail
+// with a SceneError, nothing else.
+TEST(GltfLoader, CorruptedFilesLoadOrFailWithASceneError) {
+  test::GltfFile f;
+  f.nodes = R"([{"mesh": 0, "translation": [1, 2, 3]}, {"mesh": 0, "scale": [2, 2, 2]}])";
+  f.scenes = R"([{"nodes": [0, 1]}])";
+  uint64_t state = 0x9E3779B97F4A7C15ull;
+  auto next = [&] {
+    state ^= state << 13, state ^= state >> 7, state ^= state << 17;
+    return state;
+  };
+  size_t loaded = 0, refused = 0;
+  for (const std::string& original : {f.glb(), f.json()}) {
+    for (int trial = 0; trial < 400; ++trial) {
+      std::string data = original;
+      const int changes = 1 + int(next() % 4);
+      for (int c = 0; c < changes; ++c) {
+        const size_t at = next() % data.size();
+        // Digits and structural characters as often as random bytes: they reach deeper.
+        static const char kChars[] = "0123456789-.e[]{},:\"9";
+        data[at] = next() % 2 ? kChars[next() % (sizeof kChars - 1)] : char(next());
+      }
+      try {
+        parse_gltf(data, "fuzz.gltf");
+        ++loaded;
+      } catch (const SceneError&) {
+        ++refused;
+      }
+    }
+  }
+  EXPECT_EQ(loaded + refused, 800u);
+  EXPECT_GT(refused, 0u);
+  EXPECT_GT(loaded, 0u);  // changes that keep the file readable are read
+}
+
+}  // namespace
+}  // namespace lmm

@@ -382,6 +382,12 @@ expect_error "a bad STL names its line" 'bad\.stl:5:12: error: ascii STL: expect
 engine=/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb
 if [ -f "$engine" ]; then
   "$LMM" render "$engine" -o out/e.exr --res 64x64 -q && [ -s out/e.png ] && ok "a GLB renders directly" || fail "a GLB renders directly"
+  "$LMM" scene "$engine" -q > engine.json && "$LMM" render engine.json -o out/e_scene.exr --res 64x64 -q
+  if "$LMM" compare out/e_scene.exr out/e.exr --json | grep -Eq '"rmse": *0(\.0)?[,}]'; then
+    ok "lmm scene of a GLB (its camera, instances) renders the direct image"
+  else
+    fail "lmm scene of a GLB: $("$LMM" compare out/e_scene.exr out/e.exr)"
+  fi
 fi
 # A flat model whose plane holds the eye, and a scene without light, each get one warning.
 printf 'v 0 0 0\nv 0 1 0\nv 0 1 1\nv 0 0 1\nf 1 2 3 4\n' > flat.obj

@@ -28,8 +28,7 @@ void run_scene(const SceneArgs& args) {
       std::fprintf(stderr, "%s: warning: %s\n", where.to_string().c_str(), message.c_str());
   };
   // The model by its absolute path: the JSON may be saved anywhere.
-  const std::string absolute =
-      std::filesystem::absolute(args.model).lexically_normal().string();
+  const std::string absolute = std::filesystem::absolute(args.model).lexically_normal().string();
   const std::string text = model_scene_json(args.model, args.floor, warn, absolute).dump(2) + "\n";
   if (args.output.empty()) {
     std::fwrite(text.data(), 1, text.size(), stdout);

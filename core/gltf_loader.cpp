@@ -68,14 +68,15 @@ class GltfReader {
     const std::string self = at("/accessors", size_t(index));
     if (a.sparse.isSparse) fail(self + "/sparse", "sparse accessors are not supported");
     if (a.type != type)
-      fail(self + "/type", std::string("expected ") + (type == TINYGLTF_TYPE_VEC3 ? "VEC3" : "SCALAR") +
-                               " for " + referrer.substr(referrer.rfind('/') + 1));
+      fail(self + "/type", std::string("expected ") +
+                               (type == TINYGLTF_TYPE_VEC3 ? "VEC3" : "SCALAR") + " for " +
+                               referrer.substr(referrer.rfind('/') + 1));
     if (a.bufferView < 0 || size_t(a.bufferView) >= gltf_.bufferViews.size())
       fail(self + "/bufferView",
-           a.bufferView < 0 ? "an accessor without a buffer view (all zeros) is not supported"
-                            : "buffer view " + std::to_string(a.bufferView) +
-                                  " out of range (the file has " +
-                                  std::to_string(gltf_.bufferViews.size()) + " buffer views)");
+           a.bufferView < 0
+               ? "an accessor without a buffer view (all zeros) is not supported"
+               : "buffer view " + std::to_string(a.bufferView) + " out of range (the file has " +
+                     std::to_string(gltf_.bufferViews.size()) + " buffer views)");
     const tinygltf::BufferView& view = gltf_.bufferViews[size_t(a.bufferView)];
     const std::string view_at = at("/bufferViews", size_t(a.bufferView));
     if (view.buffer < 0 || size_t(view.buffer) >= gltf_.buffers.size())
@@ -201,8 +202,8 @@ class GltfReader {
       const uint32_t k = index(indices, i);
       if (k >= positions.count)
         fail(indices_at, "index " + std::to_string(k) + " (element " + std::to_string(i) +
-                             " of accessor " + std::to_string(prim.indices) + ") out of range: " +
-                             std::to_string(positions.count) + " vertices");
+                             " of accessor " + std::to_string(prim.indices) +
+                             ") out of range: " + std::to_string(positions.count) + " vertices");
       mesh.indices.push_back(k);
     }
     return true;
@@ -244,8 +245,7 @@ class GltfReader {
 
   Transform local_transform(const tinygltf::Node& node, const std::string& self) const {
     auto finite = [&](const std::vector<double>& v, const char* key, size_t size) {
-      if (v.size() != size)
-        fail(self + "/" + key, "expected " + std::to_string(size) + " numbers");
+      if (v.size() != size) fail(self + "/" + key, "expected " + std::to_string(size) + " numbers");
       for (size_t i = 0; i < v.size(); ++i)
         if (!std::isfinite(v[i])) fail(at(self + "/" + key, i), "not a finite number");
     };
@@ -254,8 +254,8 @@ class GltfReader {
       const std::vector<double>& c = node.matrix;  // column-major
       if (c[3] != 0.0 || c[7] != 0.0 || c[11] != 0.0 || c[15] != 1.0)
         fail(self + "/matrix", "the last row must be [0, 0, 0, 1] (an affine transform)");
-      const double rows[12] = {c[0], c[4], c[8],  c[12], c[1], c[5],
-                               c[9], c[13], c[2], c[6], c[10], c[14]};
+      const double rows[12] = {c[0], c[4],  c[8], c[12], c[1],  c[5],
+                               c[9], c[13], c[2], c[6],  c[10], c[14]};
       return Transform::from_rows(rows);
     }
     Transform t;
@@ -265,14 +265,14 @@ class GltfReader {
     }
     if (!node.rotation.empty()) {
       finite(node.rotation, "rotation", 4);
-      double x = node.rotation[0], y = node.rotation[1], z = node.rotation[2],
-             w = node.rotation[3];
+      double x = node.rotation[0], y = node.rotation[1], z = node.rotation[2], w = node.rotation[3];
       const double n = std::sqrt(x * x + y * y + z * z + w * w);
       if (!(n > 0.0)) fail(self + "/rotation", "a zero quaternion is no rotation");
       x /= n, y /= n, z /= n, w /= n;
-      const double rows[12] = {1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w), 0,
-                               2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w), 0,
-                               2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y), 0};
+      const double rows[12] = {
+          1 - 2 * (y * y + z * z), 2 * (x * y - z * w),     2 * (x * z + y * w),     0,
+          2 * (x * y + z * w),     1 - 2 * (x * x + z * z), 2 * (y * z - x * w),     0,
+          2 * (x * z - y * w),     2 * (y * z + x * w),     1 - 2 * (x * x + y * y), 0};
       t = t * Transform::from_rows(rows);
     }
     if (!node.scale.empty()) {
@@ -327,7 +327,8 @@ class GltfReader {
         fail("/scene", "scene " + std::to_string(s) + " out of range (the file has " +
                            std::to_string(gltf_.scenes.size()) + " scenes)");
       for (size_t i = 0; i < gltf_.scenes[size_t(s)].nodes.size(); ++i)
-        walk(gltf_.scenes[size_t(s)].nodes[i], Transform(), at(at("/scenes", size_t(s)) + "/nodes", i));
+        walk(gltf_.scenes[size_t(s)].nodes[i], Transform(),
+             at(at("/scenes", size_t(s)) + "/nodes", i));
     } else {
       // No scene: every node that is no other node's child is a root.
       std::vector<bool> child(gltf_.nodes.size(), false);
@@ -452,8 +453,8 @@ GltfModel parse_gltf(const std::string& data, const std::string& path) {
              : loader.LoadASCIIFromString(&gltf, &err, &warn, data.data(),
                                           static_cast<unsigned int>(data.size()), base_dir);
   if (!ok || !err.empty())
-    throw SceneError({path, 0, 0}, std::string("cannot read ") + (binary ? "GLB" : "glTF") +
-                                       ": " + trimmed(err.empty() ? "tinygltf failed" : err));
+    throw SceneError({path, 0, 0}, std::string("cannot read ") + (binary ? "GLB" : "glTF") + ": " +
+                                       trimmed(err.empty() ? "tinygltf failed" : err));
   GltfModel out;
   if (!warn.empty()) out.model.warnings.push_back(trimmed(warn));
   GltfReader(gltf, path, out).read();

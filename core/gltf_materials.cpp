@@ -13,8 +13,7 @@ namespace {
 
 // A factor glTF defines on [0, 1]; anything else is an error at its pointer.
 double unit_factor(double v, const std::string& path, const std::string& pointer) {
-  if (!(v >= 0.0 && v <= 1.0))
-    fail(path, pointer, "must be in [0, 1], found " + std::to_string(v));
+  if (!(v >= 0.0 && v <= 1.0)) fail(path, pointer, "must be in [0, 1], found " + std::to_string(v));
   return v;
 }
 
@@ -76,10 +75,10 @@ Material gltf_material(const tinygltf::Material& source, size_t index, const std
   Material m = from_factors(base, metallic, roughness);
   m.name = source.name.empty() ? "material " + std::to_string(index) : source.name;
 
-  const double transmission = unit_factor(
-      extension_number(source.extensions, "KHR_materials_transmission", "transmissionFactor", 0.0,
-                       path, self),
-      path, self + "/extensions/KHR_materials_transmission/transmissionFactor");
+  const double transmission =
+      unit_factor(extension_number(source.extensions, "KHR_materials_transmission",
+                                   "transmissionFactor", 0.0, path, self),
+                  path, self + "/extensions/KHR_materials_transmission/transmissionFactor");
   const double ior =
       extension_number(source.extensions, "KHR_materials_ior", "ior", 1.5, path, self);
   if (!(ior >= std::max(1.0, kMinEta) && ior <= kMaxEta))
@@ -113,8 +112,7 @@ void gltf_light(const tinygltf::Model& gltf, const tinygltf::Node& node, size_t 
   const auto ext = node.extensions.find("KHR_lights_punctual");
   if (ext == node.extensions.end()) return;
   const std::string where = at("/nodes", node_index) + "/extensions/KHR_lights_punctual/light";
-  if (!ext->second.IsObject() || !ext->second.Has("light") ||
-      !ext->second.Get("light").IsNumber())
+  if (!ext->second.IsObject() || !ext->second.Has("light") || !ext->second.Get("light").IsNumber())
     fail(path, where, "expected the index of a light");
   const double index = ext->second.Get("light").GetNumberAsDouble();
   if (!(index >= 0.0 && index < double(gltf.lights.size())) || index != std::floor(index))

@@ -18,7 +18,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-
 // The file a "mesh" or "instances" shape names, and how it asks for it to be read.
 struct MeshFile {
   const JsonValue* file_value = nullptr;
@@ -127,9 +126,8 @@ void drop_degenerate(std::vector<TriangleMesh>& parts, const MeshFile& f,
                       : std::string(" (the file has no faces)")));
   if (dropped && context.warn)
     context.warn(f.file_value->where(), "dropped " + std::to_string(dropped) +
-                                            " zero-area triangles of " +
-                                            std::to_string(triangles) + " in mesh " +
-                                            json_quote(f.file));
+                                            " zero-area triangles of " + std::to_string(triangles) +
+                                            " in mesh " + json_quote(f.file));
 }
 
 // The prototypes of the file, read (and stored in the scene) by the first shape naming it.
@@ -244,9 +242,8 @@ void read_placed_mesh(const JsonObjectReader& reader, const MeshFile& f, MeshMod
     instance.prototype = uint32_t(prototype_of[p.part]);
     instance.name = scene.prototypes[instance.prototype].name;
     instance.material = materials[p.part];
-    instance.object_to_world =
-        check_placement(transform * p.object_to_world, reader.object(),
-                        mesh_bounds(scene.prototypes[instance.prototype]));
+    instance.object_to_world = check_placement(transform * p.object_to_world, reader.object(),
+                                               mesh_bounds(scene.prototypes[instance.prototype]));
     instance.where = reader.object().where();
     scene.instances.push_back(std::move(instance));
   }
@@ -262,8 +259,8 @@ void read_mesh(const JsonObjectReader& reader, ShapeContext& context, Scene& sce
   MeshModel model = load_model(f, context);
   std::vector<uint32_t> file_material;
   for (const TriangleMesh& mesh : model.meshes) file_material.push_back(mesh.material);
-  const std::vector<uint32_t> materials = part_materials(
-      f, context, file_material, model.materials, model.missing_material_libraries, scene);
+  const std::vector<uint32_t> materials = part_materials(f, context, file_material, model.materials,
+                                                         model.missing_material_libraries, scene);
   if (!model.placements.empty()) {
     read_placed_mesh(reader, f, model, materials, transform, context, scene);
     return;
@@ -286,13 +283,13 @@ void read_instances(const JsonObjectReader& reader, ShapeContext& context, Scene
   const JsonValue& transforms = reader.require("transforms");
   json_array(transforms, "transforms");
   if (transforms.items().empty())
-    fail(transforms, "'transforms' must list at least one placement (a list of transform "
-                     "steps each), found []");
+    fail(transforms,
+         "'transforms' must list at least one placement (a list of transform "
+         "steps each), found []");
   if (f.material_value) material_index(*f.material_value, context);
   const LoadedPrototypes& loaded = prototypes_of(f, context, scene);
-  const std::vector<uint32_t> materials =
-      part_materials(f, context, loaded.file_material, loaded.materials,
-                     loaded.missing_material_libraries, scene);
+  const std::vector<uint32_t> materials = part_materials(
+      f, context, loaded.file_material, loaded.materials, loaded.missing_material_libraries, scene);
   // Each part once, untransformed, unless the file places its parts itself (glTF nodes).
   std::vector<MeshModel::Placement> file_placements = loaded.placements;
   if (file_placements.empty())

@@ -268,17 +268,18 @@ JsonValue model_scene_json(const std::string& path, bool floor, const WarningHan
   staged.bounds = model.bounds();
   if (staged.bounds.empty()) throw SceneError(file, "the model has no faces to render");
   // A model without materials of its own (PLY, STL, an OBJ without usable MTL) gets the stage's.
-  const bool obj_without = ext == ".obj" && (!model.missing_material_libraries.empty() ||
-                                             model.materials.size() == 1 &&
-                                                 model.uses_fallback_material);
+  const bool obj_without =
+      ext == ".obj" && (!model.missing_material_libraries.empty() ||
+                        model.materials.size() == 1 && model.uses_fallback_material);
   staged.needs_material = ext == ".ply" || ext == ".stl" || obj_without;
   if (staged.needs_material && warn) {
     if (!model.missing_material_libraries.empty())
       warn(file, "material library '" + model.missing_material_libraries.front() +
                      "' not found: the model is rendered in the stage's default material");
     else
-      warn(file, "the model has no materials: rendered in the stage's default material (write "
-                 "the scene with `lmm scene` to choose one)");
+      warn(file,
+           "the model has no materials: rendered in the stage's default material (write "
+           "the scene with `lmm scene` to choose one)");
   }
   if (staged.needs_material) {
     // The shape names the stage's material, and the warning above said why: tinyobjloader's
@@ -289,7 +290,8 @@ JsonValue model_scene_json(const std::string& path, bool floor, const WarningHan
     });
   }
   const std::string file_name = mesh_file.empty() ? path : mesh_file;
-  JsonValue root = model_stage_json(file_name, staged, floor, {"<scene generated for " + path + ">", 0, 0});
+  JsonValue root =
+      model_stage_json(file_name, staged, floor, {"<scene generated for " + path + ">", 0, 0});
   if (loaded) *loaded = std::move(model);
   return root;
 }

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "core/json.h"
-#include "core/scene.h"
 #include "core/mesh_io.h"
+#include "core/scene.h"
 #include "core/scene_loader.h"
 #include "core/shapes.h"
 
@@ -35,8 +35,8 @@ JsonValue camera_json(const Camera& camera, const SourceLocation& where,
 
 // What the stage needs to know of a model.
 struct StagedModel {
-  Bounds3 bounds;               // of the model as placed (y is up)
-  bool needs_material = false;  // no materials of its own: the stage gives it one, and says so
+  Bounds3 bounds;                  // of the model as placed (y is up)
+  bool needs_material = false;     // no materials of its own: the stage gives it one, and says so
   std::vector<PointLight> lights;  // the model's own (glTF); none: the stage's key light
   std::optional<Camera> camera;    // the model's own (glTF); none: the stage's framing camera
 };

@@ -28,7 +28,8 @@ class AreaMeter {
       py[i] = dot(d, up_) / z;
       depth += z / 3.0;
     }
-    projected_ += 0.5 * std::abs((px[1] - px[0]) * (py[2] - py[0]) - (px[2] - px[0]) * (py[1] - py[0]));
+    projected_ +=
+        0.5 * std::abs((px[1] - px[0]) * (py[2] - py[0]) - (px[2] - px[0]) * (py[1] - py[0]));
     facing_ += 0.5 * length(cross(v[1] - v[0], v[2] - v[0])) / (depth * depth);
   }
   bool edge_on() const { return facing_ > 0.0 && projected_ < kEdgeOnAreaFraction * facing_; }

@@ -3,13 +3,14 @@
 // with its located message. The files are written by the tests (gltf_test_support.h), plus
 // Debian's 2CylinderEngine.glb when assimp-testmodels is installed.
 
+#include "core/gltf_loader.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
 #include <vector>
 
-#include "core/gltf_loader.h"
 #include "core/scene_loader.h"
 #include "tests/core/gltf_test_support.h"
 #include "tests/core/scene_test_support.h"
@@ -62,14 +63,15 @@ TEST(GltfLoader, NodeHierarchyOfTrsAndMatrixPlacesTheMeshMirroredIntoLmmsFrame) 
   // (1,0,0): child (1,5,0), scaled (2,10,0), rotated about +y (0,10,-2), moved (10,10,-2),
   // mirrored (10,10,2).
   EXPECT_TRUE(has_vertex(g.model.meshes[0], {10, 10, 2}, t));
-  EXPECT_TRUE(has_vertex(g.model.meshes[0], {10, 10, 0}, t));   // (0,0,0)
-  EXPECT_TRUE(has_vertex(g.model.meshes[0], {10, 12, 2}, t));   // (1,1,0)
-  EXPECT_TRUE(t.flips_orientation());  // the mirror
+  EXPECT_TRUE(has_vertex(g.model.meshes[0], {10, 10, 0}, t));  // (0,0,0)
+  EXPECT_TRUE(has_vertex(g.model.meshes[0], {10, 12, 2}, t));  // (1,1,0)
+  EXPECT_TRUE(t.flips_orientation());                          // the mirror
 
   // As a scene's mesh: the one placement is transformed into Scene::meshes, facing as before.
   const std::string plain = tmp.write("plain.gltf", GltfFile().json());
-  const Scene s = test::parse(test::scene_with(
-      R"("shapes": [{"type": "mesh", "file": "tree.gltf"}, {"type": "mesh", "file": "plain.gltf"}])"),
+  const Scene s = test::parse(
+      test::scene_with(
+          R"("shapes": [{"type": "mesh", "file": "tree.gltf"}, {"type": "mesh", "file": "plain.gltf"}])"),
       tmp.dir());
   ASSERT_EQ(s.meshes.size(), 2u);
   EXPECT_TRUE(s.instances.empty());
@@ -90,8 +92,8 @@ TEST(GltfLoader, AMeshUsedBySeveralNodesBecomesInstances) {
   f.nodes = R"([{"children": [1, 2, 3]}, {"mesh": 0}, {"mesh": 0, "translation": [3, 0, 0]},
                {"mesh": 1, "translation": [0, 4, 0]}])";
   tmp.write("m.gltf", f.json());
-  const Scene s = test::parse(test::scene_with(R"("shapes": [{"type": "mesh", "file": "m.gltf"}])"),
-                              tmp.dir());
+  const Scene s =
+      test::parse(test::scene_with(R"("shapes": [{"type": "mesh", "file": "m.gltf"}])"), tmp.dir());
   ASSERT_EQ(s.prototypes.size(), 1u);  // stored once
   ASSERT_EQ(s.instances.size(), 2u);
   EXPECT_EQ(s.instances[0].name, "shared");
@@ -103,10 +105,10 @@ TEST(GltfLoader, AMeshUsedBySeveralNodesBecomesInstances) {
   EXPECT_EQ(s.triangle_count(), 6u);
 
   // An "instances" shape places the file's node placements at each of its transforms.
-  const Scene i = test::parse(
-      test::scene_with(R"("materials": {"white": {}}, "shapes": [{"type": "instances",
+  const Scene i =
+      test::parse(test::scene_with(R"("materials": {"white": {}}, "shapes": [{"type": "instances",
         "file": "m.gltf", "material": "white", "transforms": [[], [{"translate": [0, 0, 10]}]]}])"),
-      tmp.dir());
+                  tmp.dir());
   ASSERT_EQ(i.instances.size(), 6u);
   EXPECT_EQ(i.prototypes.size(), 2u);
   EXPECT_TRUE(has_vertex(i.prototypes[i.instances[4].prototype], {4, 0, 10},
@@ -156,8 +158,8 @@ TEST(GltfLoader, MaterialsMapOntoTheWhittedMaterial) {
 
   // In a scene, the parts take their materials, which join the scene's list.
   tmp.write("m.gltf", f.json());
-  const Scene s = test::parse(test::scene_with(R"("shapes": [{"type": "mesh", "file": "m.gltf"}])"),
-                              tmp.dir());
+  const Scene s =
+      test::parse(test::scene_with(R"("shapes": [{"type": "mesh", "file": "m.gltf"}])"), tmp.dir());
   ASSERT_EQ(s.materials.size(), 6u);
   EXPECT_EQ(s.materials[s.meshes[3].material].name, "glass");
 }
@@ -261,10 +263,12 @@ TEST(GltfLoader, BadFilesAreLocatedByFileAndJsonPointer) {
   f = GltfFile();
   f.accessors = R"([{"bufferView": 0, "componentType": 5126, "count": 100, "type": "VEC3"},
                     {"bufferView": 1, "componentType": 5123, "count": 6, "type": "SCALAR"}])";
-  expect(f, "/accessors/0: 100 elements of 12 bytes at offset 0 (stride 12) overrun buffer view "
-            "0's 48 bytes");
+  expect(f,
+         "/accessors/0: 100 elements of 12 bytes at offset 0 (stride 12) overrun buffer view "
+         "0's 48 bytes");
   f = GltfFile();
-  f.buffer_views = R"([{"buffer": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 1200}])";
+  f.buffer_views =
+      R"([{"buffer": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 1200}])";
   expect(f, "/bufferViews/1: bytes [48, 1248) lie beyond buffer 0's 60 bytes");
   f = GltfFile();
   f.accessors = R"([{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3"},
@@ -272,8 +276,9 @@ TEST(GltfLoader, BadFilesAreLocatedByFileAndJsonPointer) {
   expect(f, "/accessors/1/bufferView: buffer view 3 out of range (the file has 2 buffer views)");
   f = GltfFile();
   f.indices = {0, 1, 9, 0, 2, 3};
-  expect(f, "/meshes/0/primitives/0/indices: index 9 (element 2 of accessor 1) out of range: 4 "
-            "vertices");
+  expect(f,
+         "/meshes/0/primitives/0/indices: index 9 (element 2 of accessor 1) out of range: 4 "
+         "vertices");
   f = GltfFile();
   f.positions[7] = std::nanf("");
   expect(f, "/meshes/0/primitives/0/attributes/POSITION: vertex 2 of accessor 0 is not finite");
@@ -329,7 +334,8 @@ TEST(GltfLoader, DegenerateTrianglesAreDroppedAndReportedByTheMeshCode) {
                      tmp.dir());
 }
 
-const char* kEngine = "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
+const char* kEngine =
+    "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
 
 TEST(GltfLoader, TheTwoCylinderEngineLoadsInstancedWithItsCamera) {
   if (!std::filesystem::exists(kEngine))

@@ -31,10 +31,11 @@ struct GltfFile {
   std::vector<uint16_t> indices = {0, 1, 2, 0, 2, 3};
   // Empty: the two accessors (0: POSITION, 1: indices) and buffer views that fit the data.
   std::string accessors, buffer_views;
-  std::string meshes = R"([{"name": "quad", "primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}])";
+  std::string meshes =
+      R"([{"name": "quad", "primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}])";
   std::string nodes = R"([{"mesh": 0}])";
   std::string scenes = R"([{"nodes": [0]}])";
-  std::string more;  // further top-level members, each followed by a comma
+  std::string more;     // further top-level members, each followed by a comma
   std::string bin_uri;  // non-empty: the buffer is this file, not a data URI
 
   std::string bin() const {
@@ -63,23 +64,25 @@ struct GltfFile {
         bin_uri.empty() ? "data:application/octet-stream;base64," + base64(bin()) : bin_uri;
     return "{\"asset\": {\"version\": \"2.0\"}, " + more + "\"scene\": 0, \"scenes\": " + scenes +
            ", \"nodes\": " + nodes + ", \"meshes\": " + meshes + ", \"accessors\": " + acc +
-           ", \"bufferViews\": " + views + ", \"buffers\": [{\"byteLength\": " +
-           std::to_string(bin().size()) + (bin_uri.empty() && uri.empty() ? "" : ", \"uri\": \"" + uri + "\"") +
-           "}]}";
+           ", \"bufferViews\": " + views +
+           ", \"buffers\": [{\"byteLength\": " + std::to_string(bin().size()) +
+           (bin_uri.empty() && uri.empty() ? "" : ", \"uri\": \"" + uri + "\"") + "}]}";
   }
   // The same as a GLB: the JSON (its buffer without a uri) and the buffer as chunks.
   std::string glb() const {
     GltfFile copy = *this;
     copy.bin_uri = "";
     std::string j = copy.json();
-    const std::string marker = ", \"uri\": \"data:application/octet-stream;base64," + base64(bin()) + "\"";
+    const std::string marker =
+        ", \"uri\": \"data:application/octet-stream;base64," + base64(bin()) + "\"";
     j.erase(j.find(marker), marker.size());
     while (j.size() % 4) j += ' ';
     std::string b = bin();
     while (b.size() % 4) b += '\0';
     auto u32 = [](uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
-    return "glTF" + u32(2) + u32(uint32_t(12 + 8 + j.size() + 8 + b.size())) + u32(uint32_t(j.size())) +
-           "JSON" + j + u32(uint32_t(b.size())) + "BIN" + std::string(1, '\0') + b;
+    return "glTF" + u32(2) + u32(uint32_t(12 + 8 + j.size() + 8 + b.size())) +
+           u32(uint32_t(j.size())) + "JSON" + j + u32(uint32_t(b.size())) + "BIN" +
+           std::string(1, '\0') + b;
   }
 };
 

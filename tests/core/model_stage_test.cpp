@@ -2,6 +2,8 @@
 // one warning for models without materials (PLY, STL, an OBJ whose MTL is missing), the
 // generated JSON reading back to the same scene, and light_mesh.step "auto".
 
+#include "core/model_stage.h"
+
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -9,7 +11,6 @@
 #include <vector>
 
 #include "core/mesh_io.h"
-#include "core/model_stage.h"
 #include "core/scene_loader.h"
 #include "tests/core/scene_test_support.h"
 
@@ -54,8 +55,8 @@ TEST(StlLoader, BinaryAndAsciiReadTheSameTriangles) {
     ASSERT_EQ(m->triangle_count(), 2u);
     EXPECT_EQ(m->vertex_count(), 6u);  // STL shares no corners
     for (uint32_t v = 0; v < 6; ++v)
-      EXPECT_EQ(m->vertex(v), Vec3(kTwoTriangles[3 * v], kTwoTriangles[3 * v + 1],
-                                   kTwoTriangles[3 * v + 2]));
+      EXPECT_EQ(m->vertex(v),
+                Vec3(kTwoTriangles[3 * v], kTwoTriangles[3 * v + 1], kTwoTriangles[3 * v + 2]));
     EXPECT_FALSE(m->has_normals());
   }
   EXPECT_EQ(binary.name, "b");
@@ -86,7 +87,8 @@ TEST(StlLoader, BadFilesAreErrorsAtTheirPlace) {
     EXPECT_NE(e.message().find("expected a number, found the end of the file"), std::string::npos)
         << e.message();
   }
-  const std::string nf = tmp.write("nf.stl", "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 nan\n");
+  const std::string nf =
+      tmp.write("nf.stl", "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 nan\n");
   try {
     load_stl(nf);
     FAIL();
@@ -132,7 +134,8 @@ TEST(ModelStage, TheGeneratedJsonReadsBackToTheSameScene) {
   EXPECT_EQ(written.lights[0].intensity, direct.lights[0].intensity);
   ASSERT_EQ(written.meshes.size(), direct.meshes.size());
   for (size_t m = 0; m < written.meshes.size(); ++m)
-    EXPECT_TRUE(std::equal(written.meshes[m].positions().begin(), written.meshes[m].positions().end(),
+    EXPECT_TRUE(std::equal(written.meshes[m].positions().begin(),
+                           written.meshes[m].positions().end(),
                            direct.meshes[m].positions().begin()));
   EXPECT_TRUE(written.integrator.light_mesh.auto_step);
   EXPECT_EQ(written.render.ambient, direct.render.ambient);

@@ -282,14 +282,45 @@ class GltfReader {
     return t;
   }
 
-  void walk(int index, const Transform& parent, const std::string& referrer) {
-    if (index < 0 || size_t(index) >= gltf_.nodes.size())
-      fail(referrer, "node " + std::to_string(index) + " out of range (the file has " +
-                         std::to_string(gltf_.nodes.size()) + " nodes)");
-    const size_t n = size_t(index);
+  // Depth first from `root`, children in order (the first camera is the first met), with an
+  // explicit stack: a hostile chain of nodes must not overflow the call stack.
+  void walk(int root, const std::string& root_referrer) {
+    struct Visit {
+      int index;
+      Transform parent;
+      std::string referrer;
+      bool leave;  // the node's subtree is done: it is no longer an ancestor
+    };
+    std::vector<Visit> stack;
+    stack.push_back({root, Transform(), root_referrer, false});
+    while (!stack.empty()) {
+      Visit v = std::move(stack.back());
+      stack.pop_back();
+      if (v.leave) {
+        on_path_[size_t(v.index)] = false;
+        continue;
+      }
+      if (v.index < 0 || size_t(v.index) >= gltf_.nodes.size())
+        fail(v.referrer, "node " + std::to_string(v.index) + " out of range (the file has " +
+                             std::to_string(gltf_.nodes.size()) + " nodes)");
+      const size_t n = size_t(v.index);
+      if (on_path_[n]) fail(v.referrer, "node " + std::to_string(n) + " is its own ancestor");
+      // glTF's nodes form trees; a node under two parents could double the work per level.
+      if (visited_[n])
+        fail(v.referrer, "node " + std::to_string(n) + " has two parents (glTF nodes form trees)");
+      on_path_[n] = visited_[n] = true;
+      const Transform world = visit(n, v.parent);
+      stack.push_back({v.index, {}, {}, true});
+      const tinygltf::Node& node = gltf_.nodes[n];
+      const std::string self = at("/nodes", n);
+      for (size_t c = node.children.size(); c-- > 0;)
+        stack.push_back({node.children[c], world, at(self + "/children", c), false});
+    }
+  }
+
+  // One node's mesh, camera and light; returns its world transform (in glTF's frame).
+  Transform visit(size_t n, const Transform& parent) {
     const std::string self = at("/nodes", n);
-    if (on_path_[n]) fail(referrer, "node " + std::to_string(n) + " is its own ancestor");
-    on_path_[n] = true;
     const tinygltf::Node& node = gltf_.nodes[n];
     const Transform world = parent * local_transform(node, self);
     const Transform placed = gltf_to_lmm() * world;
@@ -313,13 +344,12 @@ class GltfReader {
         orthographic_cameras_ = true;
     }
     gltf_light(gltf_, node, n, placed, path_, out_.lights, skipped_light_kinds_);
-    for (size_t c = 0; c < node.children.size(); ++c)
-      walk(node.children[c], world, at(self + "/children", c));
-    on_path_[n] = false;
+    return world;
   }
 
   void walk_scene() {
     on_path_.assign(gltf_.nodes.size(), false);
+    visited_.assign(gltf_.nodes.size(), false);
     std::vector<int> roots;
     if (!gltf_.scenes.empty()) {
       const int s = gltf_.defaultScene >= 0 ? gltf_.defaultScene : 0;
@@ -327,8 +357,7 @@ class GltfReader {
         fail("/scene", "scene " + std::to_string(s) + " out of range (the file has " +
                            std::to_string(gltf_.scenes.size()) + " scenes)");
       for (size_t i = 0; i < gltf_.scenes[size_t(s)].nodes.size(); ++i)
-        walk(gltf_.scenes[size_t(s)].nodes[i], Transform(),
-             at(at("/scenes", size_t(s)) + "/nodes", i));
+        walk(gltf_.scenes[size_t(s)].nodes[i], at(at("/scenes", size_t(s)) + "/nodes", i));
     } else {
       // No scene: every node that is no other node's child is a root.
       std::vector<bool> child(gltf_.nodes.size(), false);
@@ -336,7 +365,7 @@ class GltfReader {
         for (int c : node.children)
           if (c >= 0 && size_t(c) < child.size()) child[size_t(c)] = true;
       for (size_t n = 0; n < gltf_.nodes.size(); ++n)
-        if (!child[n]) walk(int(n), Transform(), "/nodes");
+        if (!child[n]) walk(int(n), "/nodes");
     }
     if (out_.model.placements.empty())
       fail(gltf_.scenes.empty() ? "/nodes" : "/scenes",
@@ -372,7 +401,7 @@ class GltfReader {
   GltfModel& out_;
   MaterialNotes notes_;
   std::map<int, std::vector<uint32_t>> parts_;
-  std::vector<bool> on_path_;
+  std::vector<bool> on_path_, visited_;
   std::vector<std::string> skipped_light_kinds_;
   size_t skipped_primitives_ = 0, materialless_primitives_ = 0, singular_nodes_ = 0;
   bool vertex_colours_ = false, morph_targets_ = false, skins_ = false;

@@ -2,14 +2,14 @@
 # Runs the libFuzzer targets of a fuzzing build (cmake --preset fuzz; README.md, section Fuzzing)
 # for SECONDS each, one after the other, and fails if any of them finds a crash, a sanitizer
 # report, a leak, an input slower than 10 s or one needing more than 2 GB.
-#   scripts/run_fuzzers.sh BUILD_DIR SECONDS [FUZZER...]    (default: all four)
+#   scripts/run_fuzzers.sh BUILD_DIR SECONDS [FUZZER...]    (default: all five)
 # Extra libFuzzer flags come from FUZZ_FLAGS (e.g. FUZZ_FLAGS="-jobs=8 -workers=8").
 # Inputs that found new coverage accumulate in BUILD_DIR/fuzz-corpus/FUZZER across runs, beside
 # the seeds (BUILD_DIR/fuzz-seeds/FUZZER, refreshed every run); a failing input is written to
 # BUILD_DIR/fuzz-artifacts/ and can be replayed with `BUILD_DIR/tests/fuzz/FUZZER FILE`.
 set -euo pipefail
 if [ $# -lt 2 ]; then
-  echo "usage: $0 BUILD_DIR SECONDS [scene_fuzzer|ply_fuzzer|obj_fuzzer|light_mesh_cache_fuzzer ...]" >&2
+  echo "usage: $0 BUILD_DIR SECONDS [scene_fuzzer|ply_fuzzer|obj_fuzzer|gltf_fuzzer|light_mesh_cache_fuzzer ...]" >&2
   exit 2
 fi
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -17,7 +17,7 @@ build=$(cd "$1" && pwd)
 seconds=$2
 shift 2
 fuzzers=("$@")
-[ ${#fuzzers[@]} -gt 0 ] || fuzzers=(scene_fuzzer ply_fuzzer obj_fuzzer light_mesh_cache_fuzzer)
+[ ${#fuzzers[@]} -gt 0 ] || fuzzers=(scene_fuzzer ply_fuzzer obj_fuzzer gltf_fuzzer light_mesh_cache_fuzzer)
 corpus="$root/tests/fuzz/corpus"
 
 seeds_for() {
@@ -29,6 +29,7 @@ seeds_for() {
                     -exec cp {} "$dir/" \; ;;
     ply_fuzzer) cp "$corpus"/ply/*.ply "$dir/" ;;
     obj_fuzzer) cp "$corpus"/obj/* "$dir/" ;;
+    gltf_fuzzer) cp "$corpus"/gltf/* "$dir/" ;;
     light_mesh_cache_fuzzer) "$build/tests/fuzz/make_cache_seeds" "$dir" ;;
     *) echo "unknown fuzzer $1" >&2; exit 2 ;;
   esac

@@ -289,6 +289,9 @@ TEST(GltfLoader, BadFilesAreLocatedByFileAndJsonPointer) {
   f.nodes = R"([{"children": [1]}, {"mesh": 0, "children": [0]}])";
   expect(f, "/nodes/1/children/0: node 0 is its own ancestor");
   f = GltfFile();
+  f.nodes = R"([{"children": [1, 1]}, {"mesh": 0}])";
+  expect(f, "/nodes/0/children/1: node 1 has two parents (glTF nodes form trees)");
+  f = GltfFile();
   f.nodes = R"([{"mesh": 5}])";
   expect(f, "/nodes/0/mesh: mesh 5 out of range (the file has 1 meshes)");
   f = GltfFile();
@@ -312,6 +315,20 @@ TEST(GltfLoader, BadFilesAreLocatedByFileAndJsonPointer) {
   } catch (const SceneError& e) {
     EXPECT_EQ(std::string(e.what()).rfind(text + ": error: cannot read glTF: ", 0), 0u) << e.what();
   }
+}
+
+// A chain of 20,000 nodes is walked without recursion: no stack to overflow (recursion overflowed
+// at a thousand under AddressSanitizer).
+TEST(GltfLoader, ADeepNodeChainLoads) {
+  TempDir tmp;
+  GltfFile f;
+  f.nodes = "[";
+  for (int n = 0; n < 20000; ++n)
+    f.nodes += "{\"translation\": [0, 1, 0], \"children\": [" + std::to_string(n + 1) + "]}, ";
+  f.nodes += "{\"mesh\": 0}]";
+  const GltfModel g = load_gltf(tmp.write("deep.gltf", f.json()));
+  ASSERT_EQ(g.model.placements.size(), 1u);
+  EXPECT_EQ(g.model.placements[0].object_to_world.point({0, 0, 0}), Vec3(0, 20000, 0));
 }
 
 TEST(GltfLoader, DegenerateTrianglesAreDroppedAndReportedByTheMeshCode) {

@@ -12,6 +12,7 @@ endfunction()
 lmm_fuzzer(scene_fuzzer SOURCES scene_fuzzer.cpp LIBS lmm_core)
 lmm_fuzzer(ply_fuzzer SOURCES ply_fuzzer.cpp LIBS lmm_core)
 lmm_fuzzer(obj_fuzzer SOURCES obj_fuzzer.cpp LIBS lmm_core)
+lmm_fuzzer(gltf_fuzzer SOURCES gltf_fuzzer.cpp LIBS lmm_core)
 lmm_fuzzer(light_mesh_cache_fuzzer SOURCES light_mesh_cache_fuzzer.cpp LIBS lmm_lightmesh)
 
 # Writes the light-mesh cache seeds (the cache format changes with its version, so they are made

@@ -43,6 +43,7 @@ add_executable(lmm
   render_command.cpp
   render_window.cpp
   pixel_trace.cpp
+  scene_command.cpp
   compare_command.cpp
   generate_command.cpp
   embree_limit_command.cpp

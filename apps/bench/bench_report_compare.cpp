@@ -164,7 +164,7 @@ std::string compare_section(const std::vector<Group>& groups, const ReportOption
         sampled_faster ? "sampled" : (r.total_s < lt ? "exact RRTA" : "LMM"));
   }
   answers += fmt::format(
-      "- At exact RRTA's time, the sampling baseline has the lower error than LMM on {} of {} "
+      "- At exact RRTA's time, the sampling baseline has a lower error than LMM on {} of {} "
       "compared configurations{}.\n",
       sampling_wins.size(), groups.size(),
       sampling_wins.empty() ? std::string()

@@ -3,6 +3,10 @@ add_test(NAME cli_end_to_end
   COMMAND ${CMAKE_COMMAND} -E env LMM=$<TARGET_FILE:lmm> LMM_SOURCE_DIR=${PROJECT_SOURCE_DIR}
           bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh)
 set_tests_properties(cli_end_to_end PROPERTIES TIMEOUT 300 LABELS fast)
+add_test(NAME cli_outputs_end_to_end
+  COMMAND ${CMAKE_COMMAND} -E env LMM=$<TARGET_FILE:lmm> LMM_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+          bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_outputs_test.sh)
+set_tests_properties(cli_outputs_end_to_end PROPERTIES TIMEOUT 300 LABELS fast)
 
 # The HTML report in headless Chromium (skipped, exit 77, where Chromium is absent).
 add_test(NAME html_report_in_chromium

@@ -65,7 +65,7 @@ TEST(BenchCompare, EqualTimeAndEqualErrorTablesPickTheRightSettings) {
            "| a (straight shadows) | 0.0100 | 1.000 | 0.200 | 0.800 (4) | LMM |",
            "| b (straight shadows) | 0.0060 | 2.000 | 1.200 | 0.900 (8) | sampled |",
            "| c (straight shadows) | 0.0010 | 3.000 | 1.000 | not reached | LMM |",
-           "the sampling baseline has the lower error than LMM on 1 of 3 compared "
+           "the sampling baseline has a lower error than LMM on 1 of 3 compared "
            "configurations: b (straight shadows)."})
     EXPECT_NE(page.find(line), std::string::npos) << line << "\n" << page;
 }

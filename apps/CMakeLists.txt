@@ -44,6 +44,7 @@ add_executable(lmm
   render_window.cpp
   pixel_trace.cpp
   scene_command.cpp
+  merge_command.cpp
   compare_command.cpp
   generate_command.cpp
   embree_limit_command.cpp

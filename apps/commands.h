@@ -25,5 +25,6 @@ CLI::App* add_figures_command(CLI::App& root);
 CLI::App* add_bench_command(CLI::App& root);
 CLI::App* add_report_command(CLI::App& root);
 CLI::App* add_scene_command(CLI::App& root);
+CLI::App* add_merge_command(CLI::App& root);
 
 }  // namespace lmm

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   lmm::add_bench_command(app);
   lmm::add_report_command(app);
   lmm::add_scene_command(app);
+  lmm::add_merge_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -27,6 +27,7 @@ set(CORE_IMAGE_SOURCES
   image.cpp
   image_io.cpp
   image_compare.cpp
+  image_merge.cpp
   progress.cpp
   stats.cpp
   view_checks.cpp)

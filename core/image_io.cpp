@@ -48,6 +48,11 @@ ImageMetadata& ImageMetadata::set(std::string key, std::int64_t value) {
   return set_entry(entries_, *this, std::move(key), value);
 }
 
+ImageMetadata& ImageMetadata::erase(std::string_view key) {
+  std::erase_if(entries_, [&](const Entry& e) { return e.first == key; });
+  return *this;
+}
+
 const ImageMetadata::Value* ImageMetadata::find(std::string_view key) const {
   for (const auto& [k, v] : entries_) {
     if (k == key) return &v;

@@ -56,6 +56,9 @@ class ImageMetadata {
   ImageMetadata& set_matrix(std::string name, const Matrix& m);
   const std::vector<std::pair<std::string, Matrix>>& matrices() const { return matrices_; }
 
+  // Removes the key's entry, if any.
+  ImageMetadata& erase(std::string_view key);
+
   const std::vector<Entry>& entries() const { return entries_; }
   bool empty() const { return entries_.empty() && matrices_.empty(); }
   std::size_t size() const { return entries_.size(); }

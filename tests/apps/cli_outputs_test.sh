@@ -156,4 +156,41 @@ printf 'v 0 0 0\nv 0 1 0\nv 0 1 1\nv 0 0 1\nf 1 2 3 4\n' > flat.obj
 "$LMM" render "$ply" -o out/lit.exr --res 32x24 2>lit_warn.txt >/dev/null
 ! grep -q "black\|edge-on" lit_warn.txt && ok "a lit model gets neither warning" || fail "spurious warning: $(cat lit_warn.txt)"
 
+# 16. lmm merge: four crops of an LMM render make the whole render (RMSE 0); overlapping or
+# missing parts and parts of another scene are refused, naming them.
+for crop in 0,0.5,0,0.5 0.5,1,0,0.5 0,0.5,0.5,1 0.5,1,0.5,1; do
+  "$LMM" render "$scenes/paper/spheres.json" --res 97x61 --spp 2 --method lmm --crop "$crop" \
+    -o "out/part_$crop.exr" -q
+done
+"$LMM" render "$scenes/paper/spheres.json" --res 97x61 --spp 2 --method lmm -o out/whole.exr -q
+if "$LMM" merge out/part_*.exr -o out/merged.exr -q &&
+   "$LMM" compare out/merged.exr out/whole.exr --json | grep -Eq '"rmse": *0(\.0)?[,}]' &&
+   oiiotool --info -v out/merged.exr | grep -q 'lmm:merged_parts: 4'; then
+  ok "lmm merge of four crops equals the whole render"
+else
+  fail "lmm merge: $("$LMM" compare out/merged.exr out/whole.exr 2>&1)"
+fi
+expect_error "merge of overlapping parts" "part_0,0\.5,0,0\.5\.exr \[0, 49\) x \[0, 31\) and .*part_0,0\.5,0,0\.5\.exr .* overlap" -- \
+  "$LMM" merge out/part_*.exr "out/part_0,0.5,0,0.5.exr" -o out/m2.exr
+expect_error "merge with a part missing" "the parts leave pixel 0, 31 of the 97x61 image uncovered" -- \
+  "$LMM" merge "out/part_0,0.5,0,0.5.exr" "out/part_0.5,1,0,0.5.exr" -o out/m3.exr
+"$LMM" render "$scenes/paper/spheres.json" --res 97x61 --spp 2 --method lmm --crop 0,0.5,0,0.5 \
+  -D lights.0.intensity=50 -o out/other.exr -q
+expect_error "merge of parts of other scenes" "has scene hash [0-9a-f]+, .* has [0-9a-f]+: parts of different scenes" -- \
+  "$LMM" merge out/other.exr "out/part_0.5,1,0,0.5.exr" "out/part_0,0.5,0.5,1.exr" "out/part_0.5,1,0.5,1.exr" -o out/m4.exr
+[ ! -e out/m2.exr ] && [ ! -e out/m3.exr ] && [ ! -e out/m4.exr ] && ok "a refused merge writes nothing" || fail "a refused merge left a file"
+
+# 17. scripts/slurm/crops_array.sbatch's tasks, run here as Slurm runs them (SLURM_ARRAY_TASK_ID
+# set), cut the image into crops that merge into the whole render.
+for task in 0 1 2 3 4 5 6 7 8; do
+  SLURM_ARRAY_TASK_ID=$task SCENE="$scenes/paper/spheres.json" TILES=3 OUT=farm LMM="$LMM" \
+    ARGS="--res 97x61 --spp 2 --method lmm" bash "$LMM_SOURCE_DIR/scripts/slurm/crops_array.sbatch"
+done
+if "$LMM" merge farm/part_*.exr -o farm/whole.exr -q &&
+   "$LMM" compare farm/whole.exr out/whole.exr --json | grep -Eq '"rmse": *0(\.0)?[,}]'; then
+  ok "the Slurm array's nine crops merge into the whole render"
+else
+  fail "Slurm array crops: $(ls farm)"
+fi
+
 finish

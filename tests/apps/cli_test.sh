@@ -331,7 +331,7 @@ scene_with_integrator '{"method": "photon"}' bad_method.json
 expect_error "unknown method in the block" "bad_method\.json:[0-9]+:[0-9]+: .*unknown method 'photon' \(expected 'rrta' or 'lmm'\)" -- "$LMM" render bad_method.json -q
 
 # 11. Every command has a --help.
-for cmd in render scene compare generate embree-limit figures bench report; do
+for cmd in render scene merge compare generate embree-limit figures bench report; do
   "$LMM" "$cmd" --help | grep -q "Usage" && ok "$cmd --help" || fail "$cmd --help"
 done
 

@@ -52,4 +52,9 @@ timeout 120 "$browser" "${flags[@]}" --user-data-dir="$work/profile" --window-si
   fail "chromium --screenshot exited with $?"
 [ -s "$artifacts/report_index.png" ] || fail "no screenshot"
 echo "screenshot: $artifacts/report_index.png"
-[ "$failures" -eq 0 ] && echo "PASS" || exit 1
+if [ "$failures" -ne 0 ]; then
+  echo "--- the browser's log (last 30 lines) ---"
+  tail -30 browser.log
+  exit 1
+fi
+echo "PASS"

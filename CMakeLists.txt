@@ -8,6 +8,7 @@ endif()
 option(LMM_NATIVE "Compile with -march=native (binaries then only run on this CPU family)" OFF)
 option(LMM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(LMM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (-O1 -g; UB aborts)" OFF)
+option(LMM_MPI "Render across the processes of an MPI job (mpirun) where MPI is found" ON)
 option(LMM_FUZZ "Build only the libFuzzer targets of tests/fuzz (clang) and the libraries they read with" OFF)
 
 set(CMAKE_CXX_STANDARD 20)

@@ -36,6 +36,24 @@ target_link_libraries(lmm_bench
   PUBLIC lmm_integrators lmm_generate lmm_raw_throughput lmm_build_info fmt::fmt
   PRIVATE OpenImageIO::OpenImageIO)
 
+# Rendering across the processes of an MPI job (docs/distributed.md); without MPI, every render
+# is one process's.
+if(LMM_MPI)
+  find_package(MPI COMPONENTS CXX)
+endif()
+if(LMM_MPI AND MPI_CXX_FOUND)
+  add_library(lmm_distributed STATIC distributed/mpi_render.cpp distributed/test_fault.cpp)
+  target_link_libraries(lmm_distributed PUBLIC lmm_integrators PRIVATE MPI::MPI_CXX)
+  set(LMM_HAVE_MPI ON PARENT_SCOPE)
+  set(LMM_HAVE_MPI ON)
+  message(STATUS "lmm: MPI rendering on (${MPI_CXX_LIBRARIES})")
+else()
+  add_library(lmm_distributed STATIC distributed/no_mpi.cpp distributed/test_fault.cpp)
+  target_link_libraries(lmm_distributed PUBLIC lmm_integrators)
+  set(LMM_HAVE_MPI OFF PARENT_SCOPE)
+  set(LMM_HAVE_MPI OFF)
+endif()
+
 add_executable(lmm
   lmm_main.cpp
   cli_options.cpp
@@ -48,7 +66,8 @@ add_executable(lmm
   embree_limit_command.cpp
   figures_command.cpp
   bench_command.cpp)
-target_link_libraries(lmm PRIVATE lmm_bench lmm_build_info lmm_integrators CLI11::CLI11 fmt::fmt)
+target_link_libraries(lmm PRIVATE lmm_bench lmm_build_info lmm_integrators lmm_distributed CLI11::CLI11
+  fmt::fmt)
 # The binary is build/lmm, as README.md promises.
 set_target_properties(lmm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 

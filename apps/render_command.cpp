@@ -19,6 +19,7 @@
 #include "accel/ray_tracer.h"
 #include "apps/build_info.h"
 #include "apps/cli_options.h"
+#include "apps/distributed/distributed_render.h"
 #include "apps/commands.h"
 #include "apps/pixel_trace.h"
 #include "apps/render_window.h"
@@ -172,10 +173,13 @@ Image reference_for(const std::string& path, const Image& reference, const Pixel
       cropped ? fmt::format(" (its crop {}x{})", window.width(), window.height()) : std::string()));
 }
 
-void run_render(const RenderArgs& args) {
+// `distributed`: the MPI job this process renders a share of, or null. Only the job's writer
+// (process 0) prints, writes files and reports; the others render their share and return.
+void run_render(const RenderArgs& args, DistributedRender* distributed) {
   const Timer total_timer;
+  const bool writer = !distributed || distributed->writes_outputs();
   const auto warn = [&](const std::string& message) {
-    if (!args.quiet) std::fprintf(stderr, "lmm: warning: %s\n", message.c_str());
+    if (!args.quiet && writer) std::fprintf(stderr, "lmm: warning: %s\n", message.c_str());
   };
   std::unique_ptr<tbb::global_control> thread_limit;
   if (args.threads > 0) {
@@ -189,7 +193,7 @@ void run_render(const RenderArgs& args) {
                       args.threads, cores));
   }
   // --pixel prints the pixel's tree on stdout, and nothing else of its own.
-  const bool quiet = args.quiet || args.pixel.has_value();
+  const bool quiet = args.quiet || args.pixel.has_value() || !writer;
   const ProgressSink progress = args.no_progress || quiet ? ProgressSink{} : stderr_progress_sink();
   // A malformed window or an unreadable reference fails now, not after the scene's load.
   const std::optional<CropWindow> crop =
@@ -217,11 +221,12 @@ void run_render(const RenderArgs& args) {
   SceneLoadOptions load_options;
   load_options.overrides = overrides_from(args);
   load_options.on_warning = [&](const SourceLocation& where, const std::string& message) {
-    if (!args.quiet)
+    if (!args.quiet && writer)
       std::fprintf(stderr, "%s: warning: %s\n", where.to_string().c_str(), message.c_str());
   };
   load_options.progress = progress;
   const Scene scene = load_scene(args.scene_path, load_options);
+  if (distributed) distributed->fail_if_test_fault();
   const double parse_s = timer.seconds();
   const int width = scene.camera.width, height = scene.camera.height;
   const PixelRect whole{0, width, 0, height};
@@ -229,6 +234,7 @@ void run_render(const RenderArgs& args) {
   if (args.pixel) window = parse_pixel(*args.pixel, width, height);
   job.tiles.window = window;
   if (args.pixel) {
+    if (!writer) return;
     print_pixel_trace(scene, job, window.x0, window.y0);
     return;
   }
@@ -247,7 +253,7 @@ void run_render(const RenderArgs& args) {
   preview_options.exposure_ev = args.exposure;
   preview_options.tonemap = *kTonemapNames.find(args.tonemap);
   for (const std::string& file : {output, preview, args.stats_json})
-    if (!file.empty()) check_writable(file);
+    if (!file.empty() && writer) check_writable(file);
   std::optional<Image> reference;
   if (!args.reference.empty())
     reference = reference_for(args.reference, read_exr(args.reference), window, width, height);
@@ -257,7 +263,9 @@ void run_render(const RenderArgs& args) {
   const std::string hash = scene_hash(args.scene_path, load_options.overrides, image_flags);
   job.tiles.alpha = format == ImageFormat::Exr;
 
+  job.distribution = distributed;
   RenderJobResult result = run_render_job(scene, scene.integrator, job);
+  if (!writer) return;
   refuse_non_finite(result.image, window);
   Stats& stats = result.stats;
   Stats& phases = stats.section("phases");
@@ -418,7 +426,19 @@ CLI::App* add_render_command(CLI::App& root) {
                 "half the physical memory (or the light mesh above 1e11 segments)");
   cmd->add_flag("--no-progress", args->no_progress, "No progress line on stderr");
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");
-  cmd->callback([args] { run_render(*args); });
+  cmd->callback([args] {
+    // Under an MPI launcher, a process that fails ends the whole job (the others would wait for
+    // it forever), naming itself.
+    const std::unique_ptr<DistributedRender> distributed = join_distributed_render();
+    if (!distributed) return run_render(*args, nullptr);
+    try {
+      run_render(*args, distributed.get());
+    } catch (const std::bad_alloc&) {
+      distributed->abort("out of memory");
+    } catch (const std::exception& e) {
+      distributed->abort(e.what());
+    }
+  });
   return cmd;
 }
 

@@ -23,6 +23,8 @@
 
 namespace lmm {
 
+class LightMeshValueShare;  // lightmesh/light_mesh.h
+
 // Work counted per thread and summed at the end (integers, so the sums are deterministic).
 struct RenderCounters {
   uint64_t primary_rays = 0;
@@ -62,6 +64,8 @@ struct IntegratorContext {
   WarningSink warn;  // what deserves a look but is no error (the app prints it)
   bool force = false;  // preprocess even above the memory and work limits (resource_limits.h)
   ProgressSink progress;  // where the preprocessing phases report; empty: nowhere
+  // Processes that build the light mesh together (a distributed render); null: this one alone.
+  LightMeshValueShare* light_mesh_share = nullptr;
 };
 
 // A render's settings go both into the summary and into the EXR header.

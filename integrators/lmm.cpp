@@ -1,7 +1,10 @@
 #include "integrators/lmm.h"
 
 #include <algorithm>
+#include <array>
+#include <cstring>
 #include <filesystem>
+#include <type_traits>
 #include <vector>
 
 #include "core/error.h"
@@ -85,7 +88,8 @@ class LmmIntegrator final : public Integrator {
     if (!cache.empty()) check_whole_mesh_estimate(source);
     LightMeshLoad load = cache.empty() ? build_without_cache(source, stats, view_points)
                                        : load_or_build_light_mesh(scene_, lattice_, source, cache,
-                                                                  context_.progress);
+                                                                  context_.progress,
+                                                                  context_.light_mesh_share);
     const bool computed = !load.from_cache;
     std::string cache_state = "off";
     if (!cache.empty())
@@ -123,7 +127,7 @@ class LmmIntegrator final : public Integrator {
     if (refracted && computed) {
       Stats& lattice = stats.section("light_paths").section("lattice");
       lattice.set("search_s", s.preprocessing_seconds);  // all of the values' time is the search
-      record_light_path_counters(refracted->counters(), lattice);
+      record_light_path_counters(shared(refracted->counters()), lattice);
     }
   }
 
@@ -158,7 +162,7 @@ class LmmIntegrator final : public Integrator {
     if (!view_points) {
       check_whole_mesh_estimate(source);
       LightMeshData d = LightMesh::find_points(scene_, lattice_, nullptr, context_.progress);
-      compute_light_mesh_values(d, source, nullptr, context_.progress);
+      compute_light_mesh_values(d, source, nullptr, context_.progress, context_.light_mesh_share);
       return {LightMesh(std::move(d)), false, "", ""};
     }
     // Which lights a point's shaded points weigh is known only for formula (5) as written: the
@@ -182,8 +186,24 @@ class LmmIntegrator final : public Integrator {
     section.set("seconds", pass.seconds);
     section.set("rays", pass.counters.rays_traced());
     section.set("shading_points", used.recorded);
-    compute_light_mesh_values(d, source, &mask, context_.progress);
+    compute_light_mesh_values(d, source, &mask, context_.progress, context_.light_mesh_share);
     return {LightMesh(std::move(d)), false, "", ""};
+  }
+
+  // The counters of every process that built the light mesh together (of this one alone without
+  // a share): all sums but one maximum.
+  LightPathCounters shared(LightPathCounters counters) const {
+    LightMeshValueShare* share = context_.light_mesh_share;
+    if (!share) return counters;
+    static_assert(std::is_trivially_copyable_v<LightPathCounters> &&
+                  sizeof(LightPathCounters) % sizeof(uint64_t) == 0);
+    const uint64_t most_seeds = counters.most_seeds_per_query;
+    std::array<uint64_t, sizeof(LightPathCounters) / sizeof(uint64_t)> words;
+    std::memcpy(words.data(), &counters, sizeof counters);
+    share->sum(words);
+    std::memcpy(static_cast<void*>(&counters), words.data(), sizeof counters);
+    counters.most_seeds_per_query = share->max(most_seeds);
+    return counters;
   }
 
   size_t columns(const LatticeValueSource& source) const {

@@ -26,6 +26,11 @@ RenderJobResult run_render_job(const Scene& scene, const IntegratorSettings& set
   context.warn = options.warn;
   context.force = options.force;
   context.progress = options.progress;
+  RenderDistribution* const distribution = options.distribution;
+  if (distribution) {
+    context.light_mesh_share = distribution->light_mesh_share();
+    tiles.renders_tile = [distribution](size_t tile) { return distribution->renders_tile(tile); };
+  }
   const std::unique_ptr<Integrator> integrator = make_integrator(scene, *tracer, settings, context);
 
   record.set("scene", scene.name);
@@ -55,6 +60,8 @@ RenderJobResult run_render_job(const Scene& scene, const IntegratorSettings& set
   out.prepare_seconds = timer.seconds();
 
   TileRenderResult result = render_tiles(scene, *tracer, integrator->direct_lighting(), tiles);
+  if (distribution)
+    distribution->gather(result, image_tiles(tiles.window, scene.camera.width, scene.camera.height));
   out.image = std::move(result.image);
   out.counters = result.counters;
   out.render_seconds = result.seconds;
@@ -89,6 +96,7 @@ RenderJobResult run_render_job(const Scene& scene, const IntegratorSettings& set
   Stats& shading = stats.section("shading");
   shading.set("points", c.shading_points);
   integrator->record_shading(c, shading);
+  if (distribution) distribution->record(out, stats);
   warn_truncated_path_queries(truncated_path_queries(stats),
                               seed_budget_of(light_path_options(settings.paths)),
                               options.warn);

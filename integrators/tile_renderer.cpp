@@ -183,6 +183,16 @@ void RenderCounters::add(const RenderCounters& o) {
   path_search_ns += o.path_search_ns;
 }
 
+std::vector<PixelRect> image_tiles(const PixelRect& window, int image_width, int image_height) {
+  const PixelRect w = window.empty() ? PixelRect{0, image_width, 0, image_height} : window;
+  std::vector<PixelRect> tiles;
+  for (int ty = w.y0 / kTileSize; ty * kTileSize < w.y1; ++ty)
+    for (int tx = w.x0 / kTileSize; tx * kTileSize < w.x1; ++tx)
+      tiles.push_back({std::max(w.x0, tx * kTileSize), std::min(w.x1, (tx + 1) * kTileSize),
+                       std::max(w.y0, ty * kTileSize), std::min(w.y1, (ty + 1) * kTileSize)});
+  return tiles;
+}
+
 TileRenderResult render_tiles(const Scene& scene, const RayTracer& tracer,
                               const DirectLighting& lighting, const TileRenderOptions& options) {
   const PinholeCamera camera(scene.camera);
@@ -200,10 +210,6 @@ TileRenderResult render_tiles(const Scene& scene, const RayTracer& tracer,
 
   const int tx0 = renderer.first_tile_x(), tx1 = renderer.end_tile_x();
   const int ty0 = renderer.first_tile_y(), ty1 = renderer.end_tile_y();
-  ProgressReporter progress(options.progress_title, uint64_t(tx1 - tx0) * uint64_t(ty1 - ty0),
-                            options.progress);
-  tbb::enumerable_thread_specific<RenderCounters> thread_counters;
-  const Timer timer;
   // Rows of tiles in a golden-ratio stride order, not top to bottom: the tiles done so far then
   // sample the whole image, so they cost what the average tile costs and the progress line's
   // extrapolated time left holds where the sky is cheap and the floor is not (docs/results/
@@ -211,12 +217,22 @@ TileRenderResult render_tiles(const Scene& scene, const RayTracer& tracer,
   // third of its time in cache misses on the light mesh.
   const uint64_t columns = uint64_t(tx1 - tx0), rows = uint64_t(ty1 - ty0);
   const uint64_t stride = spreading_stride(rows);
-  tbb::parallel_for(tbb::blocked_range<uint64_t>(0, columns * rows, 1),
-                    [&](const tbb::blocked_range<uint64_t>& order) {
+  std::vector<uint64_t> order;  // raster indices of the tiles to render, in rendering order
+  order.reserve(columns * rows);
+  for (uint64_t i = 0; i < columns * rows; ++i) {
+    const uint64_t tile = i / columns * stride % rows * columns + i % columns;
+    if (!options.renders_tile || options.renders_tile(size_t(tile))) order.push_back(tile);
+  }
+  ProgressReporter progress(options.progress_title, order.size(), options.progress);
+  tbb::enumerable_thread_specific<RenderCounters> thread_counters;
+  const Timer timer;
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, order.size(), 1),
+                    [&](const tbb::blocked_range<size_t>& range) {
                       RenderCounters& counters = thread_counters.local();
-                      for (uint64_t i = order.begin(); i != order.end(); ++i) {
-                        const uint64_t row = i / columns * stride % rows;
-                        renderer.render_tile(tx0 + int(i % columns), ty0 + int(row), counters);
+                      for (size_t i = range.begin(); i != range.end(); ++i) {
+                        const uint64_t tile = order[i];
+                        renderer.render_tile(tx0 + int(tile % columns), ty0 + int(tile / columns),
+                                             counters);
                         progress.update(1);
                       }
                     });

@@ -2,7 +2,10 @@
 // Renders an image in 16x16 tiles over TBB. Each pixel depends only on its own samples, so the
 // image is bit-identical for any thread count, any tile schedule and any crop window.
 
+#include <cstddef>
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "core/image.h"
 #include "core/progress.h"
@@ -27,7 +30,14 @@ struct TileRenderOptions {
   // Told about every hit and miss of the window's Whitted trees (lmm render --pixel), from the
   // threads rendering them; null: nothing is.
   TraceObserver* observer = nullptr;
+  // Renders only the tiles it accepts, by their index into image_tiles(window) (the others' pixels
+  // stay 0, their counters uncounted): a process's share of a distributed render. Empty: all.
+  std::function<bool(size_t tile)> renders_tile;
 };
+
+// The tiles of `window` (within the camera's image; the whole image when empty) in raster order,
+// in the image's coordinates, each clipped to the window.
+std::vector<PixelRect> image_tiles(const PixelRect& window, int image_width, int image_height);
 
 struct TileRenderResult {
   Image image;

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cmath>
 #include <sstream>
+#include <tuple>
 #include <unordered_set>
 
 #include "core/error.h"
@@ -36,7 +37,8 @@ void check_value(float v, double bound) {
 }  // namespace
 
 void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& source,
-                               const LightMask* mask, const ProgressSink& progress) {
+                               const LightMask* mask, const ProgressSink& progress,
+                               LightMeshValueShare* share) {
   const Timer timer;
   const size_t lights = mesh.light_count;
   const size_t channels = source.channels();
@@ -63,10 +65,28 @@ void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& so
   const size_t per_brick = bricks.empty() ? 1 : std::max<size_t>(1, n / bricks.size());
   const size_t grain = std::max<size_t>(1, 2 * kBatchPoints / per_brick);
   std::atomic<uint64_t> segments{0}, masked{0};
-  ProgressReporter reporter("light mesh", bricks.size(), progress);
+  const bool selective = mask && !mask->empty();
+  // A share splits the bricks by their estimated cost: points x the lights evaluated at them.
+  size_t brick_begin = 0, brick_end = bricks.size();
+  if (share) {
+    std::vector<double> costs(bricks.size());
+    tbb::parallel_for(size_t(0), bricks.size(), [&](size_t b) {
+      uint64_t evaluations = 0;
+      SparseLattice::for_each_point_in(bricks[b], [&](uint32_t point, const LatticeCoord&) {
+        if (!selective) {
+          evaluations += lights;
+          return;
+        }
+        for (size_t light = 0; light < lights; ++light) evaluations += mask->test(point, light);
+      });
+      costs[b] = double(evaluations);
+    });
+    std::tie(brick_begin, brick_end) = share->own_bricks(costs);
+  }
+  ProgressReporter reporter("light mesh", brick_end - brick_begin, progress);
 
   tbb::parallel_for(
-      tbb::blocked_range<size_t>(0, bricks.size(), grain),
+      tbb::blocked_range<size_t>(brick_begin, brick_end, grain),
       [&](const tbb::blocked_range<size_t>& range) {
         std::vector<Vec3> positions;
         std::vector<uint32_t> indices;  // of the block's points, into the mesh
@@ -77,7 +97,6 @@ void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& so
           });
         // With light bits, each light runs on the block's points that need it; without, on all
         // of them, with no per-light copy.
-        const bool selective = mask && !mask->empty();
         std::vector<Vec3> chosen;  // the positions of the points this light is evaluated at
         std::vector<float> out(kBatchPoints * channels);
         uint64_t traced = 0, skipped = 0;
@@ -113,6 +132,15 @@ void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& so
         reporter.update(range.size());
       });
   reporter.done();
+  uint64_t traced_segments = segments.load(), masked_values = masked.load();
+  if (share) {
+    const auto first_row = [&](size_t b) { return b < bricks.size() ? bricks[b].first : n; };
+    share->combine(raw, columns, first_row(brick_begin), first_row(brick_end));
+    uint64_t counts[2] = {traced_segments, masked_values};
+    share->sum(counts);
+    traced_segments = counts[0];
+    masked_values = counts[1];
+  }
 
   // Lossless palette coding when the mesh has few distinct values (always in straight mode).
   // Most values repeat their neighbour (runs of 0 and 1), so the scan is cheap; it stops as soon
@@ -150,8 +178,8 @@ void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& so
     tbb::parallel_for(size_t(0), raw.size(),
                       [&](size_t i) { mesh.values[i] = logarithmic_code(raw[i], mesh.palette); });
   }
-  mesh.stats.preprocessing_segments = segments.load();
-  mesh.stats.masked_values = masked.load();
+  mesh.stats.preprocessing_segments = traced_segments;
+  mesh.stats.masked_values = masked_values;
   mesh.stats.preprocessing_seconds = timer.seconds();
 }
 

@@ -13,6 +13,7 @@
 
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "accel/ray_tracer.h"
@@ -179,8 +180,34 @@ class LightMesh {
 // above its own max_value(). With a mask (LatticeUse::Points::mask_for), a (point, light) whose bit
 // is clear is not evaluated and stores 0. Reports its progress ("light mesh", in bricks) to
 // `progress`.
+//
+// With a share, this process computes only the bricks the share assigns it and the share fills in
+// the rest: the values, and so the mesh, are those of one process computing all of them.
 struct LightMask;
+class LightMeshValueShare;
 void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& source,
-                               const LightMask* mask = nullptr, const ProgressSink& progress = {});
+                               const LightMask* mask = nullptr, const ProgressSink& progress = {},
+                               LightMeshValueShare* share = nullptr);
+
+// Splits compute_light_mesh_values() over cooperating processes that each hold the same mesh
+// (apps/distributed/ does it over MPI; the light mesh knows nothing of how). Every process calls
+// each function in the same order with the same arguments, except the values it computed.
+class LightMeshValueShare {
+ public:
+  virtual ~LightMeshValueShare() = default;
+  // The bricks [first, second) this process computes, given every brick's estimated cost.
+  virtual std::pair<size_t, size_t> own_bricks(std::span<const double> brick_costs) = 0;
+  // `raw` holds rows of `columns` values per point, this process's own rows [first_row, end_row)
+  // computed; fills every other row from the process that computed it.
+  virtual void combine(std::span<float> raw, size_t columns, size_t first_row, size_t end_row) = 0;
+  // Each entry summed over the processes (in place).
+  virtual void sum(std::span<uint64_t> counts) = 0;
+  // The largest of the processes' `local`.
+  virtual uint64_t max(uint64_t local) = 0;
+  // Whether `local` holds on every process.
+  virtual bool all(bool local) = 0;
+  // Whether this process writes what the processes share (the cache file): one of them does.
+  virtual bool writes_shared_files() const = 0;
+};
 
 }  // namespace lmm

@@ -459,14 +459,24 @@ std::optional<LightMesh> parse_light_mesh_cache(std::span<const unsigned char> f
 
 LightMeshLoad load_or_build_light_mesh(const Scene& scene, const Lattice& lattice,
                                        const LatticeValueSource& source, const std::string& path,
-                                       const ProgressSink& progress) {
-  if (path.empty()) return {LightMesh::build(scene, lattice, source, progress), false, "", ""};
+                                       const ProgressSink& progress, LightMeshValueShare* share) {
+  const auto build = [&] {
+    LightMeshData d = LightMesh::find_points(scene, lattice, nullptr, progress);
+    compute_light_mesh_values(d, source, nullptr, progress, share);
+    return LightMesh(std::move(d));
+  };
+  if (path.empty()) return {build(), false, "", ""};
   const uint64_t key = light_mesh_key(scene, lattice, source.mode());
   std::string why;
   const LightMeshCacheExpectation expect = light_mesh_cache_expectation(scene, lattice, source);
-  if (std::optional<LightMesh> cached = read_light_mesh_cache(path, key, &why, &expect))
-    return {std::move(*cached), true, "", ""};
-  LightMeshLoad load{LightMesh::build(scene, lattice, source, progress), false, why, ""};
+  std::optional<LightMesh> cached = read_light_mesh_cache(path, key, &why, &expect);
+  // Sharing processes all read the cache or all compute: the computation needs every one.
+  const bool everyone_read = share ? share->all(cached.has_value()) : cached.has_value();
+  if (everyone_read) return {std::move(*cached), true, "", ""};
+  if (cached) why = "another process could not read it";
+  cached.reset();
+  LightMeshLoad load{build(), false, why, ""};
+  if (share && !share->writes_shared_files()) return load;
   try {
     write_light_mesh_cache(path, load.mesh, key);
   } catch (const IoError& e) {

@@ -76,9 +76,12 @@ struct LightMeshLoad {
   std::string note;         // why the cache was not used; empty when it was, or was absent
   std::string write_error;  // why the recomputed mesh could not be written; empty when it was
 };
-// A build reports its progress to `progress`.
+// A build reports its progress to `progress`. With a share, the processes sharing it build the
+// mesh together unless every one of them read the cache, and only the one that
+// writes_shared_files() writes it.
 LightMeshLoad load_or_build_light_mesh(const Scene& scene, const Lattice& lattice,
                                        const LatticeValueSource& source, const std::string& path,
-                                       const ProgressSink& progress = {});
+                                       const ProgressSink& progress = {},
+                                       LightMeshValueShare* share = nullptr);
 
 }  // namespace lmm

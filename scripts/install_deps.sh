@@ -9,6 +9,7 @@ packages=(
   libembree-dev libtbb-dev libopenimageio-dev libopenexr-dev openimageio-tools
   libcli11-dev libfmt-dev libtinyobjloader-dev
   libgtest-dev libbenchmark-dev
+  libopenmpi-dev openmpi-bin
   assimp-testmodels fonts-dejavu-core gnuplot-nox
 )
 for option in "$@"; do

@@ -17,3 +17,10 @@ lmm_test(bench_tests SOURCES bench_test.cpp bench_files_test.cpp report_html_tes
   LIBS lmm_bench
   SLOW TinyBench.* ModelScene.*)
 target_include_directories(bench_tests PRIVATE ${PROJECT_SOURCE_DIR})
+
+# Renders under mpirun -np 1, 2 and 3 against one process's (skipped, exit 77, without MPI).
+add_test(NAME mpi_render
+  COMMAND ${CMAKE_COMMAND} -E env LMM=$<TARGET_FILE:lmm> LMM_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+          LMM_HAVE_MPI=${LMM_HAVE_MPI}
+          bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.sh)
+set_tests_properties(mpi_render PROPERTIES TIMEOUT 600 LABELS slow SKIP_RETURN_CODE 77)

@@ -126,5 +126,37 @@ TEST(RenderInvariants, PaperSceneShadowRatios) {
   EXPECT_GT(opaque_shadow, 100);
 }
 
+// A distributed render's pieces: the processes' tile subsets, each rendered alone, hold every
+// pixel of the whole render once and add up to its counters.
+TEST(RenderInvariants, TileSubsetsMakeUpTheWholeImage) {
+  const Scene scene = test::paper_scene(1.0, 70, 45);  // tiles clipped at the right and bottom
+  const auto tracer = make_embree_tracer(scene);
+  const auto integrator = make_integrator(scene, *tracer, IntegratorSettings{});
+  const TileRenderResult whole = render_tiles(scene, *tracer, integrator->direct_lighting(), {});
+  const std::vector<PixelRect> tiles = image_tiles({}, 70, 45);
+  ASSERT_EQ(tiles.size(), 5u * 3u);
+  constexpr int kParts = 3;
+  Image assembled(70, 45);
+  assembled.beauty().fill(-1.0f);
+  uint64_t primary = 0, shadow = 0;
+  for (int part = 0; part < kParts; ++part) {
+    TileRenderOptions options;
+    options.renders_tile = [&](size_t t) { return t % kParts == size_t(part); };
+    const TileRenderResult r = render_tiles(scene, *tracer, integrator->direct_lighting(), options);
+    primary += r.counters.primary_rays;
+    shadow += r.counters.shadow_rays;
+    for (size_t t = size_t(part); t < tiles.size(); t += kParts)
+      for (int y = tiles[t].y0; y < tiles[t].y1; ++y)
+        for (int x = tiles[t].x0; x < tiles[t].x1; ++x) {
+          EXPECT_EQ(assembled.rgb(x, y).r, -1.0f) << "pixel in two tiles: " << x << ", " << y;
+          assembled.set_rgb(x, y, r.image.rgb(x, y));
+        }
+  }
+  EXPECT_TRUE(bit_identical(assembled, whole.image));
+  EXPECT_EQ(primary, whole.counters.primary_rays);
+  EXPECT_EQ(shadow, whole.counters.shadow_rays);
+  EXPECT_GT(shadow, 0u);
+}
+
 }  // namespace
 }  // namespace lmm

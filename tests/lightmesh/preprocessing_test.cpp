@@ -291,5 +291,73 @@ TEST(PluggableSource, InvalidValuesAreErrors) {
   EXPECT_THROW(LightMesh::build(scene, lattice, Liar()), Error);
 }
 
+// Processes simulated one after another: a first round records each one's rows and counts, a
+// second lets each fill the others' rows from the first round, as MPI_Allgatherv would.
+class SimulatedShare : public LightMeshValueShare {
+ public:
+  SimulatedShare(int rank, int size, std::vector<float>& rows, std::vector<uint64_t>& sums,
+                 bool filling)
+      : rank_(rank), size_(size), rows_(rows), sums_(sums), filling_(filling) {}
+  std::pair<size_t, size_t> own_bricks(std::span<const double> costs) override {
+    costs_ = costs.size();
+    return {costs.size() * size_t(rank_) / size_t(size_),
+            costs.size() * size_t(rank_ + 1) / size_t(size_)};
+  }
+  void combine(std::span<float> raw, size_t columns, size_t first_row, size_t end_row) override {
+    if (rows_.empty()) rows_.assign(raw.size(), -1.0f);
+    own_rows = {first_row, end_row};
+    for (size_t i = first_row * columns; i < end_row * columns; ++i) {
+      if (!filling_) EXPECT_EQ(rows_[i], -1.0f) << "a row computed by two processes";
+      rows_[i] = raw[i];
+    }
+    if (filling_) std::copy(rows_.begin(), rows_.end(), raw.begin());
+  }
+  void sum(std::span<uint64_t> counts) override {
+    if (sums_.size() < counts.size()) sums_.resize(counts.size(), 0);
+    for (size_t i = 0; i < counts.size(); ++i)
+      if (filling_) counts[i] = sums_[i];
+      else sums_[i] += counts[i];
+  }
+  uint64_t max(uint64_t local) override { return local; }
+  bool all(bool local) override { return local; }
+  bool writes_shared_files() const override { return rank_ == 0; }
+
+  size_t costs_ = 0;
+  std::pair<size_t, size_t> own_rows;
+
+ private:
+  int rank_, size_;
+  std::vector<float>& rows_;
+  std::vector<uint64_t>& sums_;
+  bool filling_;
+};
+
+TEST_F(Preprocessing, SharedBetweenProcessesTheMeshIsOneProcesss) {
+  const StraightTransmittanceSource source(scene, *tracer);
+  LightMeshData whole = LightMesh::find_points(scene, lattice);
+  compute_light_mesh_values(whole, source);
+  ASSERT_GT(whole.points.brick_count(), 3u);
+  for (int processes : {2, 3}) {
+    std::vector<float> rows;
+    std::vector<uint64_t> sums;
+    size_t covered = 0;
+    for (bool filling : {false, true})
+      for (int rank = 0; rank < processes; ++rank) {
+        SimulatedShare share(rank, processes, rows, sums, filling);
+        LightMeshData part = LightMesh::find_points(scene, lattice);
+        compute_light_mesh_values(part, source, nullptr, {}, &share);
+        EXPECT_EQ(share.costs_, whole.points.brick_count());
+        if (!filling) {
+          covered += share.own_rows.second - share.own_rows.first;
+          continue;
+        }
+        EXPECT_EQ(part.values, whole.values) << processes << " processes, rank " << rank;
+        EXPECT_EQ(part.palette, whole.palette);
+        EXPECT_EQ(part.stats.preprocessing_segments, whole.stats.preprocessing_segments);
+      }
+    EXPECT_EQ(covered, whole.points.point_count()) << "the processes' rows tile the mesh";
+  }
+}
+
 }  // namespace
 }  // namespace lmm

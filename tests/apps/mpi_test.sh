@@ -69,6 +69,16 @@ for method in rrta lmm; do
   done
 done
 
+# A crop window (tiles clipped at its edges) with every AOV: all channels gathered in place.
+flags=(render "$scene" --res 96x54 --crop 0.13,0.71,0.2,0.9 --aov depth,normal,shadow_rays
+       --method lmm --no-progress -q --no-preview)
+"$LMM" "${flags[@]}" -o crop.exr --stats-json crop.json || fail "crop single"
+if run_mpi 3 "${flags[@]}" --threads 1 -o crop_np3.exr --stats-json crop_np3.json; then
+  same_render "a crop with AOVs: mpirun -np 3 equals one process" crop crop_np3
+else
+  fail "a crop with AOVs: mpirun -np 3 failed"
+fi
+
 # A light-mesh cache: written once by 2 processes, read by 3 and by one, the same image each time.
 for shadows in straight refracted; do
   flags=(render "$scene" --res 96x54 --method lmm --shadows "$shadows" --no-progress -q --no-preview)

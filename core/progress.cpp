@@ -113,8 +113,12 @@ void ProgressReporter::draw(bool final) {
 }
 
 void ProgressReporter::draw_plain(bool final) {
-  // The count as of now, which may be past the tenth that elected this thread.
+  // The count as of now, which may be past the tenth that elected this thread: a thread elected
+  // earlier but drawing later would repeat or reverse the percentage, so it draws nothing.
   const std::uint64_t done = final ? std::max(work_done(), total_work_) : work_done();
+  const int percent = fraction_of(done, total_work_).percent;
+  if (!final && percent <= last_plain_percent_) return;
+  last_plain_percent_ = percent;
   out_(format_plain_progress_line(title_, done, total_work_, elapsed_seconds(), final) + "\n");
   last_line_size_ = 0;
 }

@@ -92,6 +92,7 @@ class ProgressReporter {
   std::mutex draw_mutex_;
   bool finished_ = false;           // Guarded by draw_mutex_.
   std::size_t last_line_size_ = 0;  // Guarded by draw_mutex_; for blanking a longer old line.
+  int last_plain_percent_ = -1;     // Guarded by draw_mutex_: plain lines' percentages rise.
 };
 
 // The text of one progress line (without '\r' or newline). final drops the time-left estimate.

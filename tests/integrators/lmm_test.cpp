@@ -290,7 +290,9 @@ TEST(LightMeshProperties, DefaultWeightLeavesNoStreakInTheOpaqueUmbra) {
       const ShadingPoint sp = make_shading_point(scene, ray, tracer->intersect(ray));
       const Vec3 p = sp.surface.position;
       ASSERT_NEAR(p.y, 0.0, 1e-9);  // the floor
-      if (i == 1) ASSERT_LT(length(p - streak.middle), 2e-3) << streak.step;
+      if (i == 1) {
+        ASSERT_LT(length(p - streak.middle), 2e-3) << streak.step;
+      }
       const Vec3 to_light = scene.lights[0].position - p;
       ASSERT_EQ(tracer->transmittance({sp.surface.spawn_point(to_light), scene.lights[0].position}),
                 0.0);  // RRTA's umbra

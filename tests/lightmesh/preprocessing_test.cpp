@@ -307,7 +307,9 @@ class SimulatedShare : public LightMeshValueShare {
     if (rows_.empty()) rows_.assign(raw.size(), -1.0f);
     own_rows = {first_row, end_row};
     for (size_t i = first_row * columns; i < end_row * columns; ++i) {
-      if (!filling_) EXPECT_EQ(rows_[i], -1.0f) << "a row computed by two processes";
+      if (!filling_) {
+        EXPECT_EQ(rows_[i], -1.0f) << "a row computed by two processes";
+      }
       rows_[i] = raw[i];
     }
     if (filling_) std::copy(rows_.begin(), rows_.end(), raw.begin());

@@ -1,4 +1,4 @@
-# Shared by the end-to-end scripts (cli_test.sh, cli_outputs_test.sh): a scratch folder to run
+# Shared by the end-to-end scripts (cli_test.sh, cli_outputs_test.sh, mpi_test.sh): a scratch folder to run
 # in, ok/fail counters, and expect_error. Sourced; LMM and LMM_SOURCE_DIR come from ctest.
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT

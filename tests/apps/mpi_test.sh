@@ -13,13 +13,7 @@ if ! command -v mpirun > /dev/null; then
   echo "skipped: no mpirun (Debian: apt-get install openmpi-bin)"
   exit 77
 fi
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-cd "$work"
-passed=0
-failed=0
-ok() { passed=$((passed + 1)); echo "ok - $1"; }
-fail() { failed=$((failed + 1)); echo "FAIL - $1"; }
+source "$(dirname "${BASH_SOURCE[0]}")/cli_test_lib.sh"
 
 scene="$LMM_SOURCE_DIR/scenes/paper/spheres.json"
 run_mpi() {  # run_mpi N ARGS...: lmm with N processes of one thread each
@@ -113,5 +107,4 @@ else
   fail "a failing process ends the job (rc=$rc, $ours lines of ours, files: $(ls fault 2>&1)): $err"
 fi
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish

@@ -31,14 +31,10 @@ Scene sixteen_lights() {
 }
 
 Image render(const Scene& scene, int light_samples, ShadowMode shadows = ShadowMode::Straight) {
-  const auto tracer = make_embree_tracer(scene);
   IntegratorSettings settings;
   settings.shadows = shadows;
   settings.light_samples = light_samples;
-  const auto integrator = make_integrator(scene, *tracer, settings);
-  Stats stats;
-  integrator->prepare(stats);
-  return render_tiles(scene, *tracer, integrator->direct_lighting(), {}).image;
+  return test::render_direct(scene, settings);
 }
 
 TEST(LightSampling, AsManySamplesAsLightsIsExactRrta) {

@@ -396,14 +396,10 @@ TEST(LightMeshProperties, ALightLyingOnASurfaceLightsAsJustAboveIt) {
   above.lights[0].position.y = 1e-6;
   for (ShadowMode shadows : {ShadowMode::Straight, ShadowMode::Refracted}) {
     auto image = [&](const Scene& scene, RenderMethod method) {
-      const auto tracer = make_embree_tracer(scene);
       IntegratorSettings settings;
       settings.method = method;
       settings.shadows = shadows;
-      const auto integrator = make_integrator(scene, *tracer, settings);
-      Stats stats;
-      integrator->prepare(stats);
-      return render_tiles(scene, *tracer, integrator->direct_lighting(), {}).image;
+      return test::render_direct(scene, settings);
     };
     const Image rrta_on = image(on, RenderMethod::Rrta), lmm_on = image(on, RenderMethod::Lmm);
     const Image rrta_above = image(above, RenderMethod::Rrta);

@@ -5,9 +5,13 @@
 #include <cstring>
 #include <string>
 
+#include "accel/ray_tracer.h"
 #include "core/image.h"
 #include "core/scene.h"
 #include "core/shapes.h"
+#include "core/stats.h"
+#include "integrators/integrator.h"
+#include "integrators/tile_renderer.h"
 
 namespace lmm::test {
 
@@ -75,6 +79,16 @@ inline double rmse(const Image& a, const Image& b) {
 inline bool bit_identical(const Image& a, const Image& b) {
   const auto da = a.beauty().data(), db = b.beauty().data();
   return da.size() == db.size() && std::memcmp(da.data(), db.data(), da.size_bytes()) == 0;
+}
+
+// The direct-lighting image of `scene` by `settings`: its own tracer, the integrator prepared,
+// every tile rendered with the default tile options.
+inline Image render_direct(const Scene& scene, const IntegratorSettings& settings) {
+  const auto tracer = make_embree_tracer(scene);
+  const auto integrator = make_integrator(scene, *tracer, settings);
+  Stats stats;
+  integrator->prepare(stats);
+  return render_tiles(scene, *tracer, integrator->direct_lighting(), {}).image;
 }
 
 }  // namespace lmm::test

@@ -23,7 +23,7 @@
 
 namespace lmm {
 
-class LightMeshValueShare;  // lightmesh/light_mesh.h
+class LightMeshShare;  // lightmesh/light_mesh.h
 
 // Work counted per thread and summed at the end (integers, so the sums are deterministic).
 struct RenderCounters {
@@ -65,7 +65,10 @@ struct IntegratorContext {
   bool force = false;  // preprocess even above the memory and work limits (resource_limits.h)
   ProgressSink progress;  // where the preprocessing phases report; empty: nowhere
   // Processes that build the light mesh together (a distributed render); null: this one alone.
-  LightMeshValueShare* light_mesh_share = nullptr;
+  LightMeshShare* light_mesh_share = nullptr;
+  // With a share: the tiles of a frame-wide pass before the image (LMM's view pass) this process
+  // renders, as TileRenderOptions::renders_tile; exactly one process renders each.
+  std::function<bool(size_t tile)> renders_tile;
 };
 
 // A render's settings go both into the summary and into the EXR header.

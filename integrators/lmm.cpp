@@ -164,7 +164,8 @@ class LmmIntegrator final : public Integrator {
     }
     if (!view_points) {
       check_whole_mesh_estimate(source);
-      LightMeshData d = LightMesh::find_points(scene_, lattice_, nullptr, context_.progress);
+      LightMeshData d = LightMesh::find_points(scene_, lattice_, nullptr, context_.progress,
+                                               context_.light_mesh_share);
       compute_light_mesh_values(d, source, nullptr, context_.progress, context_.light_mesh_share);
       return {LightMesh(std::move(d)), false, "", ""};
     }
@@ -178,25 +179,31 @@ class LmmIntegrator final : public Integrator {
     pass_options.keep_image = false;
     pass_options.progress = context_.progress;
     pass_options.progress_title = "view pass";
+    // Sharing processes each render a part of the pass and search a part of the points.
+    LightMeshShare* share = context_.light_mesh_share;
+    if (share) pass_options.renders_tile = context_.renders_tile;
     const TileRenderResult pass = render_tiles(scene_, tracer_, recorder, pass_options);
-    const LatticeUse::Points used = use.take();
+    const LatticeUse::Points used = use.take(share);
+    uint64_t pass_rays = pass.counters.rays_traced();
+    if (share) share->sum(std::span<uint64_t>(&pass_rays, 1));
     check_light_mesh_estimate(estimate_light_mesh(double(used.points.point_count()),
                                                   scene_.lights.size(), columns(source)),
                               context_.force);
-    LightMeshData d = LightMesh::find_points(scene_, lattice_, &used.points, context_.progress);
+    LightMeshData d =
+        LightMesh::find_points(scene_, lattice_, &used.points, context_.progress, share);
     const LightMask mask = used.mask_for(d.points);
     Stats& section = stats.section("light_mesh_view_pass");
     section.set("seconds", pass.seconds);
-    section.set("rays", pass.counters.rays_traced());
+    section.set("rays", pass_rays);
     section.set("shading_points", used.recorded);
-    compute_light_mesh_values(d, source, &mask, context_.progress, context_.light_mesh_share);
+    compute_light_mesh_values(d, source, &mask, context_.progress, share);
     return {LightMesh(std::move(d)), false, "", ""};
   }
 
   // The counters of every process that built the light mesh together (of this one alone without
   // a share): all sums but one maximum.
   LightPathCounters shared(LightPathCounters counters) const {
-    LightMeshValueShare* share = context_.light_mesh_share;
+    LightMeshShare* share = context_.light_mesh_share;
     if (!share) return counters;
     static_assert(std::is_trivially_copyable_v<LightPathCounters> &&
                   sizeof(LightPathCounters) % sizeof(uint64_t) == 0);

@@ -30,6 +30,7 @@ RenderJobResult run_render_job(const Scene& scene, const IntegratorSettings& set
   if (distribution) {
     context.light_mesh_share = distribution->light_mesh_share();
     tiles.renders_tile = [distribution](size_t tile) { return distribution->renders_tile(tile); };
+    context.renders_tile = tiles.renders_tile;
   }
   const std::unique_ptr<Integrator> integrator = make_integrator(scene, *tracer, settings, context);
 

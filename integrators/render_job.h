@@ -46,7 +46,7 @@ class RenderDistribution {
  public:
   virtual ~RenderDistribution() = default;
   // Shares the light mesh's preprocessing; null: every process computes all of it.
-  virtual LightMeshValueShare* light_mesh_share() = 0;
+  virtual LightMeshShare* light_mesh_share() = 0;
   // Whether this process renders tile `tile` of image_tiles(window): exactly one process does.
   virtual bool renders_tile(size_t tile) const = 0;
   // Brings every process's tiles and counters to the process that writes the outputs: its result

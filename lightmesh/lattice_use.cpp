@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "lightmesh/candidates.h"
+#include "lightmesh/light_mesh.h"
 #include "lightmesh/point_key_table.h"
 
 namespace lmm {
@@ -135,32 +136,71 @@ void LatticeUse::record(const Vec3& position, const Vec3& side_normal, const Vec
       [&](const LatticeCoord& k, const Vec3&) { local.mark(point_key_of(k), bins); });
 }
 
-LatticeUse::Points LatticeUse::take() {
-  struct Entry {
-    PointKey key;
-    uint64_t bins;
-  };
-  std::vector<Entry> entries;
+namespace {
+
+struct UseEntry {
+  PointKey key;
+  uint64_t bins;
+};
+
+// Sorted by key, one entry per key with the OR of its bins. OR is commutative and idempotent:
+// the result does not depend on the (unstable) order of equal keys, nor on reducing parts first.
+void sort_and_merge(std::vector<UseEntry>& entries) {
+  tbb::parallel_sort(entries.begin(), entries.end(),
+                     [](const UseEntry& a, const UseEntry& b) { return a.key < b.key; });
+  size_t out = 0;
+  for (size_t i = 0; i < entries.size();) {
+    UseEntry merged = entries[i];
+    size_t j = i + 1;
+    for (; j < entries.size() && entries[j].key == merged.key; ++j) merged.bins |= entries[j].bins;
+    entries[out++] = merged;
+    i = j;
+  }
+  entries.resize(out);
+}
+
+// Every process's entries and shaded-point count: theirs as blocks of [recorded, entries,
+// (key, bins) x entries], in process order.
+void exchange_entries(std::vector<UseEntry>& entries, uint64_t& recorded, LightMeshShare& share) {
+  std::vector<uint64_t> words{recorded, entries.size()};
+  words.reserve(2 + 2 * entries.size());
+  for (const UseEntry& e : entries) {
+    words.push_back(e.key);
+    words.push_back(e.bins);
+  }
+  const std::vector<uint64_t> every = share.gather_all(words);
+  entries.clear();
+  recorded = 0;
+  for (size_t at = 0; at + 2 <= every.size();) {
+    recorded += every[at];
+    const size_t n = size_t(every[at + 1]);
+    at += 2;
+    if (every.size() - at < 2 * n) throw Error("internal: a view pass's points arrived cut short");
+    for (size_t i = 0; i < n; ++i, at += 2) entries.push_back({every[at], every[at + 1]});
+  }
+  sort_and_merge(entries);
+}
+
+}  // namespace
+
+LatticeUse::Points LatticeUse::take(LightMeshShare* share) {
+  std::vector<UseEntry> entries;
   uint64_t recorded = 0;
   for (Local& local : threads_->locals) {
     recorded += local.recorded;
     for (const auto& e : local.bins_of.entries()) entries.push_back({e.key, e.value});
   }
-  // OR is commutative: the merged bins do not depend on the (unstable) order of equal keys.
-  tbb::parallel_sort(entries.begin(), entries.end(),
-                     [](const Entry& a, const Entry& b) { return a.key < b.key; });
+  sort_and_merge(entries);
+  if (share) exchange_entries(entries, recorded, *share);
   Points out;
   out.recorded = recorded;
   out.light_positions = light_positions_;
   out.lattice = &lattice_;
   std::vector<PointKey> keys;
-  for (size_t i = 0; i < entries.size();) {
-    keys.push_back(entries[i].key);
-    uint64_t bins = entries[i].bins;
-    size_t j = i + 1;
-    for (; j < entries.size() && entries[j].key == entries[i].key; ++j) bins |= entries[j].bins;
-    if (!light_positions_.empty()) out.directions.push_back(bins);
-    i = j;
+  keys.reserve(entries.size());
+  for (const UseEntry& e : entries) {
+    keys.push_back(e.key);
+    if (!light_positions_.empty()) out.directions.push_back(e.bins);
   }
   out.points = SparseLattice(keys);
   threads_ = std::make_unique<Threads>();

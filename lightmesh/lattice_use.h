@@ -24,6 +24,8 @@
 
 namespace lmm {
 
+class LightMeshShare;  // light_mesh.h
+
 // Per point, one bit per light: the lights whose value some shaded point reads with a non-zero
 // weight. Empty (no words) means every light of every point.
 struct LightMask {
@@ -63,8 +65,9 @@ class LatticeUse {
     const Lattice* lattice = nullptr;   // the recorder's
   };
   // Everything recorded so far, merged over threads (the same whatever thread recorded what);
-  // leaves this empty.
-  Points take();
+  // leaves this empty. With a share, the processes sharing it each recorded a part of the view
+  // (their tiles), and every one gets the points of them all: one process's recording them all.
+  Points take(LightMeshShare* share = nullptr);
 
  private:
   class Local;

@@ -38,7 +38,7 @@ void check_value(float v, double bound) {
 
 void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& source,
                                const LightMask* mask, const ProgressSink& progress,
-                               LightMeshValueShare* share) {
+                               LightMeshShare* share) {
   const Timer timer;
   const size_t lights = mesh.light_count;
   const size_t channels = source.channels();
@@ -81,7 +81,7 @@ void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& so
       });
       costs[b] = double(evaluations);
     });
-    std::tie(brick_begin, brick_end) = share->own_bricks(costs);
+    std::tie(brick_begin, brick_end) = share->own_run(costs);
   }
   ProgressReporter reporter("light mesh", brick_end - brick_begin, progress);
 
@@ -236,8 +236,9 @@ LightMesh::LightMesh(LightMeshData data) : d_(std::move(data)) {
 }
 
 LightMeshData LightMesh::find_points(const Scene& scene, const Lattice& lattice,
-                                     const SparseLattice* only, const ProgressSink& progress) {
-  NeededPoints needed = find_needed_points(scene, lattice, only, progress);
+                                     const SparseLattice* only, const ProgressSink& progress,
+                                     LightMeshShare* share) {
+  NeededPoints needed = find_needed_points(scene, lattice, only, progress, share);
   LightMeshData d{lattice};
   d.points = SparseLattice(needed.keys);
   std::vector<PointKey>().swap(needed.keys);  // the bricks hold the same information

@@ -96,6 +96,8 @@ inline double smooth_psi_weight(double d2, double r2) {
   return t > 0.0 ? t * t : 0.0;
 }
 
+class LightMeshShare;  // below
+
 class LightMesh {
  public:
   // Validates sizes and throws Error if they disagree.
@@ -106,10 +108,12 @@ class LightMesh {
   static LightMesh build(const Scene& scene, const Lattice& lattice,
                          const LatticeValueSource& source, const ProgressSink& progress = {});
   // The first half of build(): the needed points (among `only`, if given), their sole surfaces,
-  // no values yet.
+  // no values yet. With a share, the processes sharing it search a part each and all get the
+  // whole result.
   static LightMeshData find_points(const Scene& scene, const Lattice& lattice,
                                    const SparseLattice* only = nullptr,
-                                   const ProgressSink& progress = {});
+                                   const ProgressSink& progress = {},
+                                   LightMeshShare* share = nullptr);
 
   const Lattice& lattice() const { return d_.lattice; }
   size_t light_count() const { return d_.light_count; }
@@ -184,19 +188,22 @@ class LightMesh {
 // With a share, this process computes only the bricks the share assigns it and the share fills in
 // the rest: the values, and so the mesh, are those of one process computing all of them.
 struct LightMask;
-class LightMeshValueShare;
 void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& source,
                                const LightMask* mask = nullptr, const ProgressSink& progress = {},
-                               LightMeshValueShare* share = nullptr);
+                               LightMeshShare* share = nullptr);
 
-// Splits compute_light_mesh_values() over cooperating processes that each hold the same mesh
-// (apps/distributed/ does it over MPI; the light mesh knows nothing of how). Every process calls
-// each function in the same order with the same arguments, except the values it computed.
-class LightMeshValueShare {
+// Splits the light mesh's preprocessing (a view pass's points, the needed-point search, the
+// values) over cooperating processes that each hold the same scene (apps/distributed/ does it
+// over MPI; the light mesh knows nothing of how). Every process calls each function in the same
+// order with the same arguments, except what it computed itself.
+class LightMeshShare {
  public:
-  virtual ~LightMeshValueShare() = default;
-  // The bricks [first, second) this process computes, given every brick's estimated cost.
-  virtual std::pair<size_t, size_t> own_bricks(std::span<const double> brick_costs) = 0;
+  virtual ~LightMeshShare() = default;
+  // The run [first, second) of `costs.size()` ordered work items (bricks, search items) this
+  // process does, given each item's estimated cost: the processes' runs tile the items in order.
+  virtual std::pair<size_t, size_t> own_run(std::span<const double> costs) = 0;
+  // Every process's `words`, concatenated in process order.
+  virtual std::vector<uint64_t> gather_all(std::span<const uint64_t> words) = 0;
   // `raw` holds rows of `columns` values per point, this process's own rows [first_row, end_row)
   // computed; fills every other row from the process that computed it.
   virtual void combine(std::span<float> raw, size_t columns, size_t first_row, size_t end_row) = 0;

@@ -459,9 +459,9 @@ std::optional<LightMesh> parse_light_mesh_cache(std::span<const unsigned char> f
 
 LightMeshLoad load_or_build_light_mesh(const Scene& scene, const Lattice& lattice,
                                        const LatticeValueSource& source, const std::string& path,
-                                       const ProgressSink& progress, LightMeshValueShare* share) {
+                                       const ProgressSink& progress, LightMeshShare* share) {
   const auto build = [&] {
-    LightMeshData d = LightMesh::find_points(scene, lattice, nullptr, progress);
+    LightMeshData d = LightMesh::find_points(scene, lattice, nullptr, progress, share);
     compute_light_mesh_values(d, source, nullptr, progress, share);
     return LightMesh(std::move(d));
   };

@@ -82,6 +82,6 @@ struct LightMeshLoad {
 LightMeshLoad load_or_build_light_mesh(const Scene& scene, const Lattice& lattice,
                                        const LatticeValueSource& source, const std::string& path,
                                        const ProgressSink& progress = {},
-                                       LightMeshValueShare* share = nullptr);
+                                       LightMeshShare* share = nullptr);
 
 }  // namespace lmm

@@ -5,8 +5,10 @@
 #include <tbb/parallel_sort.h>
 
 #include <algorithm>
+#include <tuple>
 
 #include "core/stats.h"
+#include "lightmesh/light_mesh.h"
 #include "lightmesh/needed_points_search.h"
 
 namespace lmm {
@@ -34,10 +36,12 @@ void reduce_sorted(std::vector<Emit>& items) {
   items.resize(out);
 }
 
-// Splits the primitives into work items of roughly kColumnsPerItem lattice columns each.
-std::vector<WorkItem> plan_work(const Searcher& searcher) {
+// Splits the primitives into work items of roughly kColumnsPerItem lattice columns each; the
+// columns each item walks go to `costs` (a share balances processes by them).
+std::vector<WorkItem> plan_work(const Searcher& searcher, std::vector<double>& costs) {
   constexpr int64_t kColumnsPerItem = 1 << 14;
   std::vector<WorkItem> items;
+  costs.clear();
   int64_t pending = 0;  // columns of the open item of small primitives
   for (uint32_t prim = 0; prim < searcher.primitive_count(); ++prim) {
     int64_t lo[3], hi[3];
@@ -48,21 +52,27 @@ std::vector<WorkItem> plan_work(const Searcher& searcher) {
     const int64_t columns = width * std::max<int64_t>(hi[t] - lo[t] + 1, 1);
     if (searcher.searched_over_given_points(prim)) {
       items.push_back({prim, prim + 1, INT64_MIN, INT64_MAX});
+      costs.push_back(double(kColumnsPerItem));  // a walk over the given bricks: the view's size
       pending = 0;
       continue;
     }
     if (columns > kColumnsPerItem) {
       const int64_t per_slab = std::max<int64_t>(1, kColumnsPerItem / (columns / width));
-      for (int64_t a = lo[s]; a <= hi[s]; a += per_slab)
-        items.push_back({prim, prim + 1, a, std::min(hi[s], a + per_slab - 1)});
+      for (int64_t a = lo[s]; a <= hi[s]; a += per_slab) {
+        const int64_t b = std::min(hi[s], a + per_slab - 1);
+        items.push_back({prim, prim + 1, a, b});
+        costs.push_back(double(b - a + 1) * double(columns / width));
+      }
       pending = 0;
       continue;
     }
     if (pending > 0 && pending + columns <= kColumnsPerItem && items.back().last == prim) {
       items.back().last = prim + 1;
+      costs.back() += double(columns);
       pending += columns;
     } else {
       items.push_back({prim, prim + 1, INT64_MIN, INT64_MAX});
+      costs.push_back(double(columns));
       pending = columns;
     }
   }
@@ -89,21 +99,57 @@ double estimated_needed_points(const Scene& scene, const Lattice& lattice) {
   return area * 2.0 * lattice.radius() / (h * h * h);
 }
 
+namespace {
+
+// Sorts by key and reduces. The merge is commutative, associative and idempotent (OR of needed,
+// union of groups), so the unstable parallel sort, and reducing parts first, still yield one
+// deterministic result.
+void sort_and_reduce(std::vector<Emit>& all) {
+  tbb::parallel_sort(all.begin(), all.end(),
+                     [](const Emit& x, const Emit& y) { return x.key < y.key; });
+  reduce_sorted(all);
+}
+
+// Every process's reduced emits, as one process's: three words per emit.
+std::vector<Emit> exchange_emits(const std::vector<Emit>& mine, LightMeshShare& share) {
+  std::vector<uint64_t> words;
+  words.reserve(3 * mine.size());
+  for (const Emit& e : mine) {
+    words.push_back(e.key);
+    words.push_back(uint64_t(e.groups.first) << 32 | e.groups.second);
+    words.push_back(e.needed);
+  }
+  const std::vector<uint64_t> every = share.gather_all(words);
+  std::vector<Emit> all(every.size() / 3);
+  for (size_t i = 0; i < all.size(); ++i) {
+    const uint64_t groups = every[3 * i + 1];
+    all[i] = {every[3 * i], {uint32_t(groups >> 32), uint32_t(groups)}, uint8_t(every[3 * i + 2])};
+  }
+  sort_and_reduce(all);
+  return all;
+}
+
+}  // namespace
+
 NeededPoints find_needed_points(const Scene& scene, const Lattice& lattice,
-                                const SparseLattice* only, const ProgressSink& progress) {
+                                const SparseLattice* only, const ProgressSink& progress,
+                                LightMeshShare* share) {
   const Timer timer;
   Searcher searcher(scene, lattice, only);
-  const std::vector<WorkItem> items = plan_work(searcher);
+  std::vector<double> costs;
+  const std::vector<WorkItem> items = plan_work(searcher, costs);
+  size_t first_item = 0, end_item = items.size();
+  if (share) std::tie(first_item, end_item) = share->own_run(costs);
 
   // One output per work item, reduced within the item, so the result is the same whatever
   // thread ran which item.
-  std::vector<std::vector<Emit>> partial(items.size());
+  std::vector<std::vector<Emit>> partial(end_item - first_item);
   tbb::enumerable_thread_specific<ItemPoints> maps;  // reused across items: no reallocation
-  ProgressReporter reporter("needed points", items.size(), progress);
-  tbb::parallel_for(size_t(0), items.size(), [&](size_t i) {
+  ProgressReporter reporter("needed points", partial.size(), progress);
+  tbb::parallel_for(first_item, end_item, [&](size_t i) {
     ItemPoints& map = maps.local();
     searcher.search(items[i], map);
-    map.take(partial[i]);
+    map.take(partial[i - first_item]);
     reporter.update(1);
   });
   reporter.done();
@@ -116,11 +162,8 @@ NeededPoints find_needed_points(const Scene& scene, const Lattice& lattice,
     all.insert(all.end(), p.begin(), p.end());
     std::vector<Emit>().swap(p);
   }
-  // The merge is commutative (OR of needed, intersection of planes), so the unstable parallel
-  // sort still yields one deterministic result.
-  tbb::parallel_sort(all.begin(), all.end(),
-                     [](const Emit& x, const Emit& y) { return x.key < y.key; });
-  reduce_sorted(all);
+  sort_and_reduce(all);
+  if (share) all = exchange_emits(all, *share);
 
   NeededPoints result;
   size_t needed = 0;

@@ -42,6 +42,8 @@ struct SoleSurface {
   // Pair.
   uint16_t members[2] = {0, 0};
   double first_max = 0.0, second_min = 0.0;
+
+  bool operator==(const SoleSurface&) const = default;
 };
 
 struct NeededPoints {
@@ -70,10 +72,14 @@ double estimated_needed_points(const Scene& scene, const Lattice& lattice);
 // count. With `only`, just the needed points among those (a view's, lattice_use.h), each with the
 // same sole surface as in the whole search: every primitive near it still reports, and points
 // outside cost no distance. Throws UsageError if the lattice coordinates of the scene overflow
-// the packed key. Reports its progress ("needed points") to `progress`.
+// the packed key. Reports its progress ("needed points") to `progress`. With a share
+// (light_mesh.h), each process searches a run of the work items and the processes exchange
+// what they found: every one gets the result of one process searching all of them.
 class SparseLattice;
+class LightMeshShare;
 NeededPoints find_needed_points(const Scene& scene, const Lattice& lattice,
                                 const SparseLattice* only = nullptr,
-                                const ProgressSink& progress = {});
+                                const ProgressSink& progress = {},
+                                LightMeshShare* share = nullptr);
 
 }  // namespace lmm

@@ -22,6 +22,9 @@ class DistributedRender : public RenderDistribution {
   [[noreturn]] virtual void abort(const std::string& cause) = 0;
   // The test-only fault hook: throws when LMM_TEST_FAIL_RANK names this process.
   void fail_if_test_fault() const;
+  // The other test-only hook: SIGKILL to this process, once its tiles are rendered and before
+  // they are gathered, when LMM_TEST_KILL_RANK names it (a node lost mid-render).
+  void die_if_test_kill() const;
 
  protected:
   DistributedRender(int rank, int size) : rank_(rank), size_(size) {}

@@ -49,7 +49,7 @@ struct ProcessRecord {
   uint64_t bytes_received = 0;
 };
 
-class MpiRender final : public DistributedRender, public LightMeshValueShare {
+class MpiRender final : public DistributedRender, public LightMeshShare {
  public:
   MpiRender(int rank, int size) : DistributedRender(rank, size) {}
   ~MpiRender() override { MPI_Finalize(); }
@@ -62,13 +62,14 @@ class MpiRender final : public DistributedRender, public LightMeshValueShare {
   }
 
   // RenderDistribution
-  LightMeshValueShare* light_mesh_share() override { return this; }
+  LightMeshShare* light_mesh_share() override { return this; }
 
   // Neighbouring tiles cost about the same, so dealing them out in turn balances the processes
   // without a cost estimate, and the assignment is fixed by the tile count alone.
   bool renders_tile(size_t tile) const override { return tile % size_t(size()) == size_t(rank()); }
 
   void gather(TileRenderResult& result, std::span<const PixelRect> tiles) override {
+    die_if_test_kill();
     const Timer timer;
     record_.render_s = result.seconds;
     for (size_t t = 0; t < tiles.size(); ++t) record_.tiles += renders_tile(t);
@@ -112,14 +113,14 @@ class MpiRender final : public DistributedRender, public LightMeshValueShare {
     section.set("bytes_moved", bytes);
   }
 
-  // LightMeshValueShare: contiguous runs of bricks of about equal cost, in brick order.
-  std::pair<size_t, size_t> own_bricks(std::span<const double> brick_costs) override {
-    std::vector<double> prefix(brick_costs.size() + 1, 0.0);
-    std::partial_sum(brick_costs.begin(), brick_costs.end(), prefix.begin() + 1);
+  // LightMeshShare: contiguous runs of items (bricks, search items) of about equal cost, in order.
+  std::pair<size_t, size_t> own_run(std::span<const double> costs) override {
+    std::vector<double> prefix(costs.size() + 1, 0.0);
+    std::partial_sum(costs.begin(), costs.end(), prefix.begin() + 1);
     const double total = prefix.back();
     const auto boundary = [&](int r) -> size_t {
       if (r == 0) return 0;
-      if (r == size()) return brick_costs.size();
+      if (r == size()) return costs.size();
       const double target = total * double(r) / double(size());
       return size_t(std::lower_bound(prefix.begin(), prefix.end() - 1, target) - prefix.begin());
     };
@@ -151,6 +152,28 @@ class MpiRender final : public DistributedRender, public LightMeshValueShare {
     record_.messages += 2;
     record_.bytes_sent += (end_row - first_row) * row_bytes;
     record_.bytes_received += (raw.size() / columns - (end_row - first_row)) * row_bytes;
+  }
+
+  std::vector<uint64_t> gather_all(std::span<const uint64_t> words) override {
+    const int ranks = size();
+    const int mine = as_count(words.size(), "a process's share");
+    std::vector<int> counts(static_cast<size_t>(ranks));
+    std::vector<int> offsets(static_cast<size_t>(ranks));
+    check(MPI_Allgather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD),
+          "exchanging the sizes of the processes' shares");
+    size_t total = 0;
+    for (size_t r = 0; r < counts.size(); ++r) {
+      offsets[r] = as_count(total, "the processes' shares");
+      total += size_t(counts[r]);
+    }
+    std::vector<uint64_t> every(total);
+    check(MPI_Allgatherv(words.data(), mine, MPI_UINT64_T, every.data(), counts.data(),
+                         offsets.data(), MPI_UINT64_T, MPI_COMM_WORLD),
+          "exchanging the processes' shares");
+    record_.messages += 2;
+    record_.bytes_sent += words.size() * sizeof(uint64_t);
+    record_.bytes_received += (total - words.size()) * sizeof(uint64_t);
+    return every;
   }
 
   void sum(std::span<uint64_t> counts) override {

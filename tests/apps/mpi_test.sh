@@ -20,6 +20,7 @@ run_mpi() {  # run_mpi N ARGS...: lmm with N processes of one thread each
   local n=$1
   shift
   mpirun --allow-run-as-root --oversubscribe ${LMM_TEST_FAIL_RANK:+-x LMM_TEST_FAIL_RANK} \
+    ${LMM_TEST_KILL_RANK:+-x LMM_TEST_KILL_RANK} \
     -np "$n" "$LMM" "$@"
 }
 # The counters of a stats file: its integer and derived values outside the timings and outside
@@ -44,9 +45,12 @@ same_render() {  # same_render NAME A B: A's and B's images and counters are equ
   fi
 }
 
-for method in rrta lmm; do
+# LMM twice: its points from a view pass (the pass's tiles and the search split too) and every
+# point near a surface (the search split).
+for method in rrta lmm_view lmm_all; do
   for shadows in straight refracted; do
-    flags=(render "$scene" --res 96x54 --method "$method" --shadows "$shadows" --no-progress -q)
+    flags=(render "$scene" --res 96x54 --method "${method%%_*}" --shadows "$shadows" --no-progress -q)
+    [ "$method" = rrta ] || flags+=(--lattice-points "${method#lmm_}")
     name=${method}_$shadows
     "$LMM" "${flags[@]}" -o "$name.exr" --stats-json "$name.json" --no-preview || fail "$name single"
     [ "$(counters "$name.json" | wc -l)" -gt 5 ] || fail "$name: the stats hold no counters"
@@ -105,6 +109,17 @@ if [ "$rc" -ne 0 ] && [ "$ours" -eq 1 ] && printf '%s' "$err" | grep -q 'rank 1 
   ok "a failing process ends the job, named, with no output"
 else
   fail "a failing process ends the job (rc=$rc, $ours lines of ours, files: $(ls fault 2>&1)): $err"
+fi
+
+# A process killed mid-render (SIGKILL once its tiles are done, while process 0 waits for their
+# pixels): mpirun ends the job with a non-zero exit and nothing is written.
+LMM_TEST_KILL_RANK=1 run_mpi 2 render "$scene" --res 96x54 --method lmm --no-progress -q \
+  -o killed/out.exr --stats-json killed/out.json > killed.log 2>&1
+rc=$?
+if [ "$rc" -ne 0 ] && [ -z "$(ls -A killed 2> /dev/null)" ]; then
+  ok "a killed process ends the job with no output"
+else
+  fail "a killed process ends the job (rc=$rc, files: $(ls killed 2>&1)): $(tail -3 killed.log)"
 fi
 
 finish

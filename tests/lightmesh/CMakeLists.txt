@@ -2,6 +2,7 @@ lmm_test(lightmesh_tests SOURCES
   lattice_test.cpp
   needed_points_test.cpp
   preprocessing_test.cpp
+  shared_preprocessing_test.cpp
   interpolation_test.cpp
   psi_smooth_weight_test.cpp
   cache_test.cpp

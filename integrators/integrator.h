@@ -61,8 +61,8 @@ class DirectLighting {
 
 // What a method needs from the app beyond its settings.
 struct IntegratorContext {
-  WarningSink warn;  // what deserves a look but is no error (the app prints it)
-  bool force = false;  // preprocess even above the memory and work limits (resource_limits.h)
+  WarningSink warn;       // what deserves a look but is no error (the app prints it)
+  bool force = false;     // preprocess even above the memory and work limits (resource_limits.h)
   ProgressSink progress;  // where the preprocessing phases report; empty: nowhere
   // Processes that build the light mesh together (a distributed render); null: this one alone.
   LightMeshShare* light_mesh_share = nullptr;

@@ -87,10 +87,10 @@ class LmmIntegrator final : public Integrator {
     // A cache serves other views too, so it always holds every point.
     bool view_points = false;
     if (!cache.empty()) check_whole_mesh_estimate(source);
-    LightMeshLoad load = cache.empty() ? build_without_cache(source, stats, view_points)
-                                       : load_or_build_light_mesh(scene_, lattice_, source, cache,
-                                                                  context_.progress,
-                                                                  context_.light_mesh_share);
+    LightMeshLoad load =
+        cache.empty() ? build_without_cache(source, stats, view_points)
+                      : load_or_build_light_mesh(scene_, lattice_, source, cache, context_.progress,
+                                                 context_.light_mesh_share);
     const bool computed = !load.from_cache;
     std::string cache_state = "off";
     if (!cache.empty())

@@ -62,7 +62,8 @@ RenderJobResult run_render_job(const Scene& scene, const IntegratorSettings& set
 
   TileRenderResult result = render_tiles(scene, *tracer, integrator->direct_lighting(), tiles);
   if (distribution)
-    distribution->gather(result, image_tiles(tiles.window, scene.camera.width, scene.camera.height));
+    distribution->gather(result,
+                         image_tiles(tiles.window, scene.camera.width, scene.camera.height));
   out.image = std::move(result.image);
   out.counters = result.counters;
   out.render_seconds = result.seconds;
@@ -99,8 +100,7 @@ RenderJobResult run_render_job(const Scene& scene, const IntegratorSettings& set
   integrator->record_shading(c, shading);
   if (distribution) distribution->record(out, stats);
   warn_truncated_path_queries(truncated_path_queries(stats),
-                              seed_budget_of(light_path_options(settings.paths)),
-                              options.warn);
+                              seed_budget_of(light_path_options(settings.paths)), options.warn);
   return out;
 }
 

@@ -19,7 +19,7 @@ class RenderDistribution;
 struct RenderJobOptions {
   TileRenderOptions tiles;
   AccelOptions accel;
-  WarningSink warn;  // the method's warnings (a stale cache, a faceted refractor)
+  WarningSink warn;    // the method's warnings (a stale cache, a faceted refractor)
   bool force = false;  // skip the refusal of preprocessing above the limits (resource_limits.h)
   // Every phase's progress (BVH, preprocessing, tiles) unless accel's or tiles' own is set;
   // empty: none.

@@ -185,8 +185,8 @@ void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& so
 
 LightMesh::LightMesh(LightMeshData data) : d_(std::move(data)) {
   const size_t n = d_.points.point_count();
-  if (d_.channels == 0 || d_.values.size() != n * d_.columns() ||
-      d_.scale.size() != d_.columns() || d_.sole.size() != n)
+  if (d_.channels == 0 || d_.values.size() != n * d_.columns() || d_.scale.size() != d_.columns() ||
+      d_.sole.size() != n)
     throw Error("light mesh data sizes disagree (points, lights, values, surface ids)");
   for (double s : d_.scale)
     if (!(std::isfinite(s) && s > 0.0)) throw Error("light mesh value scale is not positive");
@@ -218,7 +218,8 @@ LightMesh::LightMesh(LightMeshData data) : d_(std::move(data)) {
     palette_step_ = d_.palette.size() > 1 ? double(d_.palette[1]) - double(d_.palette[0]) : 0.0;
     palette_affine_ = true;
     for (size_t q = 0; q < d_.palette.size(); ++q)
-      if (double(d_.palette[q]) != palette_offset_ + double(q) * palette_step_) palette_affine_ = false;
+      if (double(d_.palette[q]) != palette_offset_ + double(q) * palette_step_)
+        palette_affine_ = false;
     if (!palette_affine_ && d_.values.size() * sizeof(float) <= kMaxDecodedBytes) {
       decoded_.resize(d_.values.size());
       tbb::parallel_for(size_t(0), d_.values.size(),

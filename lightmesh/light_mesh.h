@@ -50,9 +50,9 @@ struct LightMeshData {
   Lattice lattice;
   SparseLattice points;
   size_t light_count = 0;
-  size_t channels = 1;           // values per (point, light): LatticeValueSource::channels()
+  size_t channels = 1;  // values per (point, light): LatticeValueSource::channels()
   size_t columns() const { return light_count * channels; }
-  std::vector<double> scale;     // per column: quantisation scale s_i (see quantisation.h)
+  std::vector<double> scale;  // per column: quantisation scale s_i (see quantisation.h)
   // When not empty, values are indices into this sorted table: the distinct values of the whole
   // mesh (lossless), or the logarithmic palette of continuous values (relative error 1.7e-4; see
   // quantisation.h); `scale` is then unused.
@@ -163,8 +163,8 @@ class LightMesh {
   // weight is 0 (the plain mean then).
   bool smooth_means(std::span<const uint32_t> visible, std::span<const double> distance2,
                     std::span<double> mean_values) const;
-  InterpolationResult query(const Vec3& position, const Vec3& side_normal,
-                            const Vec3& spawn_origin, bool face_normal, const RayTracer& tracer,
+  InterpolationResult query(const Vec3& position, const Vec3& side_normal, const Vec3& spawn_origin,
+                            bool face_normal, const RayTracer& tracer,
                             std::span<double> mean_values,
                             const InterpolationOptions& options) const;
 

@@ -62,7 +62,8 @@ class Reader {
   void get_array(T* out, uint64_t count) {
     static_assert(std::is_trivially_copyable_v<T>);
     if (count > (bytes_.size() - pos_) / sizeof(T)) throw Error("contents inconsistent with size");
-    // An empty array's data() may be null, and memcpy from or to null is undefined even for 0 bytes.
+    // An empty array's data() may be null, and memcpy from or to null is undefined even for 0
+    // bytes.
     if (count == 0) return;
     std::memcpy(out, bytes_.data() + pos_, count * sizeof(T));
     pos_ += count * sizeof(T);
@@ -147,7 +148,9 @@ std::string text(double v) {
   return os.str();
 }
 
-bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite(const Vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
 
 void check_surface(const SoleSurface& p) {
   const bool scalars = std::isfinite(p.offset) && std::isfinite(p.tolerance) &&
@@ -190,7 +193,8 @@ LightMesh decode_payload(const std::vector<unsigned char>& payload) {
   d.scale.resize(columns);
   r.get_array(d.scale.data(), columns);
   for (double s : d.scale)
-    if (!(std::isfinite(s) && s > 0.0)) throw Error("a value scale is not finite and > 0: " + text(s));
+    if (!(std::isfinite(s) && s > 0.0))
+      throw Error("a value scale is not finite and > 0: " + text(s));
   d.palette.resize(r.get_count(sizeof(float)));
   // Codes are uint16: a longer palette has entries no value can name.
   if (d.palette.size() > 65536) throw Error("a palette longer than 65536 entries");
@@ -259,8 +263,8 @@ void check_against(const LightMesh& mesh, const LightMeshCacheExpectation& e) {
   if (!(l.anchor() == e.lattice.anchor()))
     throw Error("its lattice key anchor differs from the scene's");
   if (mesh.data().near_distance != e.near_distance)
-    throw Error("its near distance " + text(mesh.data().near_distance) + " differs from the scene's " +
-                text(e.near_distance));
+    throw Error("its near distance " + text(mesh.data().near_distance) +
+                " differs from the scene's " + text(e.near_distance));
   if (mesh.light_count() != e.lights || mesh.channels() != e.channels)
     throw Error("it holds " + std::to_string(mesh.light_count()) + " lights x " +
                 std::to_string(mesh.channels()) + " channels, the scene " +

@@ -7,7 +7,8 @@
 // File layout (native byte order; version kLightMeshCacheVersion below):
 //   header:  char[8] magic "LMMLMESH", uint32 version, uint32 0, uint64 key,
 //            uint64 payload size, uint64 payload checksum (Hasher64 of the payload)
-//   payload: lattice (h, kl, origin, key anchor), near distance, channels; then arrays, each after its
+//   payload: lattice (h, kl, origin, key anchor), near distance, channels; then arrays, each after
+//   its
 //            uint64 count: per-column scales (columns = lights x channels), value palette,
 //            bricks (key, occupancy), values (uint16, row per point), sole-surface ids (uint16
 //            per point), surfaces (Plane, Sphere, ConvexMesh or Pair); last, the statistics of
@@ -25,13 +26,14 @@
 
 namespace lmm {
 
-inline constexpr uint32_t kLightMeshCacheVersion = 7;  // 6: the lattice key anchor; 7: logarithmic palette, cell means
+inline constexpr uint32_t kLightMeshCacheVersion =
+    7;  // 6: the lattice key anchor; 7: logarithmic palette, cell means
 
 // Hash of everything the lattice values depend on: all geometry (vertex positions, indices,
 // sphere centres and radii), each primitive's kt (and eta, for any mode but "straight", since
-// refracted paths depend on it), light positions, h, kl, the lattice origin and key anchor and the shadow mode
-// (LatticeValueSource::mode()). Light intensities, kd, ks, the camera and the image are not in
-// it: they do not change the values.
+// refracted paths depend on it), light positions, h, kl, the lattice origin and key anchor and the
+// shadow mode (LatticeValueSource::mode()). Light intensities, kd, ks, the camera and the image are
+// not in it: they do not change the values.
 uint64_t light_mesh_key(const Scene& scene, const Lattice& lattice, std::string_view mode);
 uint64_t light_mesh_key(const Scene& scene, const LightMeshSettings& settings,
                         std::string_view mode);
@@ -43,18 +45,18 @@ void write_light_mesh_cache(const std::string& path, const LightMesh& mesh, uint
 // crafted contents and a recomputed checksum passes every header check, so its payload is checked
 // value by value against what the scene would build.
 struct LightMeshCacheExpectation {
-  Lattice lattice;        // step, radius factor and origin must be equal to these
-  double near_distance;   // lmm::near_distance() of the scene and lattice
-  Bounds3 point_bounds;   // every stored point must lie in it (the scene's box grown by that)
-  size_t lights;          // columns must be lights x channels
+  Lattice lattice;       // step, radius factor and origin must be equal to these
+  double near_distance;  // lmm::near_distance() of the scene and lattice
+  Bounds3 point_bounds;  // every stored point must lie in it (the scene's box grown by that)
+  size_t lights;         // columns must be lights x channels
   size_t channels;
   std::optional<double> max_value;  // the value source's: palette entries must not exceed it
 };
 LightMeshCacheExpectation light_mesh_cache_expectation(const Scene& scene, const Lattice& lattice,
                                                        const LatticeValueSource& source);
 
-// The cached mesh if `path` holds a complete, uncorrupted cache of the current version whose key equals
-// expected_key; otherwise nullopt and, if `reason` is given, why (missing file, not a cache,
+// The cached mesh if `path` holds a complete, uncorrupted cache of the current version whose key
+// equals expected_key; otherwise nullopt and, if `reason` is given, why (missing file, not a cache,
 // other version, key mismatch, truncated, checksum mismatch, inconsistent contents). Every value
 // of the payload is checked (finite, in range, counts against the bytes left before anything is
 // allocated for them, indices against their tables), and with `expect` also against the scene.

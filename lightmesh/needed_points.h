@@ -79,7 +79,6 @@ class SparseLattice;
 class LightMeshShare;
 NeededPoints find_needed_points(const Scene& scene, const Lattice& lattice,
                                 const SparseLattice* only = nullptr,
-                                const ProgressSink& progress = {},
-                                LightMeshShare* share = nullptr);
+                                const ProgressSink& progress = {}, LightMeshShare* share = nullptr);
 
 }  // namespace lmm

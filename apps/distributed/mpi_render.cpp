@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
-#include <string>
 #include <numeric>
+#include <string>
 #include <type_traits>
 #include <vector>
 
@@ -44,8 +44,8 @@ struct ProcessRecord {
   double render_s = 0.0;
   double gather_s = 0.0;
   uint64_t tiles = 0;
-  uint64_t messages = 0;      // collective calls this process took part in
-  uint64_t bytes_sent = 0;    // its own values and pixels
+  uint64_t messages = 0;    // collective calls this process took part in
+  uint64_t bytes_sent = 0;  // its own values and pixels
   uint64_t bytes_received = 0;
 };
 
@@ -83,8 +83,8 @@ class MpiRender final : public DistributedRender, public LightMeshShare {
     record_.preprocess_s = job.prepare_seconds;
     static_assert(std::is_trivially_copyable_v<ProcessRecord>);
     std::vector<ProcessRecord> all(writes_outputs() ? size_t(size()) : 0);
-    check(MPI_Gather(&record_, sizeof(ProcessRecord), MPI_BYTE, all.data(),
-                     sizeof(ProcessRecord), MPI_BYTE, 0, MPI_COMM_WORLD),
+    check(MPI_Gather(&record_, sizeof(ProcessRecord), MPI_BYTE, all.data(), sizeof(ProcessRecord),
+                     MPI_BYTE, 0, MPI_COMM_WORLD),
           "gathering the process records");
     if (!writes_outputs()) return;
     Stats& section = stats.section("distributed");
@@ -144,8 +144,8 @@ class MpiRender final : public DistributedRender, public LightMeshShare {
     check(MPI_Type_contiguous(as_count(columns, "a light mesh row"), MPI_FLOAT, &row),
           "making the row type");
     MPI_Type_commit(&row);
-    const int status = MPI_Allgatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, raw.data(),
-                                      counts.data(), offsets.data(), row, MPI_COMM_WORLD);
+    const int status = MPI_Allgatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, raw.data(), counts.data(),
+                                      offsets.data(), row, MPI_COMM_WORLD);
     MPI_Type_free(&row);
     check(status, "combining the light mesh's values");
     const uint64_t row_bytes = columns * sizeof(float);
@@ -177,8 +177,8 @@ class MpiRender final : public DistributedRender, public LightMeshShare {
   }
 
   void sum(std::span<uint64_t> counts) override {
-    check(MPI_Allreduce(MPI_IN_PLACE, counts.data(), as_count(counts.size(), "a sum"),
-                        MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD),
+    check(MPI_Allreduce(MPI_IN_PLACE, counts.data(), as_count(counts.size(), "a sum"), MPI_UINT64_T,
+                        MPI_SUM, MPI_COMM_WORLD),
           "a sum");
     ++record_.messages;
   }
@@ -234,9 +234,8 @@ class MpiRender final : public DistributedRender, public LightMeshShare {
 
   void gather_pixels(Image& image, std::span<const PixelRect> tiles) {
     std::vector<float> mine;
-    for_each_span(image, tiles, rank(), size(), [&](float* data, size_t n) {
-      mine.insert(mine.end(), data, data + n);
-    });
+    for_each_span(image, tiles, rank(), size(),
+                  [&](float* data, size_t n) { mine.insert(mine.end(), data, data + n); });
     std::vector<int> counts, offsets;
     std::vector<float> all;
     if (writes_outputs()) {

@@ -235,9 +235,9 @@ TEST(PluggableSource, ChannelsAreStoredAndAveragedPerColumn) {
   mesh.points().for_each_point([&](uint32_t i, const LatticeCoord& k) {
     for (size_t light = 0; light < 2; ++light)
       for (size_t c = 0; c < 3; ++c)
-        ASSERT_NEAR(mesh.value(i, light * 3 + c), ThreeChannels::value(lattice.point(k), light, c),
-                    logarithmic_error_bound() *
-                        ThreeChannels::value(lattice.point(k), light, c) + 1e-6);
+        ASSERT_NEAR(
+            mesh.value(i, light * 3 + c), ThreeChannels::value(lattice.point(k), light, c),
+            logarithmic_error_bound() * ThreeChannels::value(lattice.point(k), light, c) + 1e-6);
   });
   // The interpolated means are the means of each column over the same set.
   const auto tracer = make_brute_force_tracer(scene);
@@ -270,7 +270,8 @@ TEST(PluggableSource, FewDistinctValuesAreStoredExactly) {
   ASSERT_TRUE(mesh.palette_coded());
   mesh.points().for_each_point([&](uint32_t i, const LatticeCoord& k) {
     for (size_t light = 0; light < 2; ++light)
-      ASSERT_EQ(mesh.value(i, light), double(float(SyntheticSource::expected(lattice.point(k), light))));
+      ASSERT_EQ(mesh.value(i, light),
+                double(float(SyntheticSource::expected(lattice.point(k), light))));
   });
 }
 

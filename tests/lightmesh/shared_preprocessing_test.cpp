@@ -78,7 +78,8 @@ class ThreadShare final : public LightMeshShare {
 
   uint64_t max(uint64_t local) override {
     uint64_t largest = 0;
-    meet(&local, [&](const void* o) { largest = std::max(largest, *static_cast<const uint64_t*>(o)); });
+    meet(&local,
+         [&](const void* o) { largest = std::max(largest, *static_cast<const uint64_t*>(o)); });
     return largest;
   }
 
@@ -145,7 +146,8 @@ std::vector<ViewSample> view_samples() {
       const double x = -3.9 + 7.8 * i / 39.0, y = -3.9 + 7.8 * j / 39.0;
       const Vec3 lean{0.6 * std::sin(0.7 * i), 0.6 * std::cos(1.3 * j), 1.0};
       out.push_back({{x, y, 0.0}, {0, 0, 1}, normalize(lean)});
-      if (x > 0.6 && x < 2.4 && y > -1.4 && y < 1.4) out.push_back({{x, y, 2.0}, {0, 0, 1}, {0, 0, 1}});
+      if (x > 0.6 && x < 2.4 && y > -1.4 && y < 1.4)
+        out.push_back({{x, y, 2.0}, {0, 0, 1}, {0, 0, 1}});
     }
   return out;
 }
@@ -211,7 +213,8 @@ TEST_F(SharedPreprocessing, AViewsPointsAreOneProcesss) {
   const LightMeshData whole_points = LightMesh::find_points(scene, lattice, &whole.points);
   const LightMask whole_mask = whole.mask_for(whole_points.points);
   ASSERT_GT(whole.points.point_count(), 1000u);
-  ASSERT_LT(whole_points.points.point_count(), LightMesh::find_points(scene, lattice).points.point_count());
+  ASSERT_LT(whole_points.points.point_count(),
+            LightMesh::find_points(scene, lattice).points.point_count());
 
   for (int processes : {2, 3}) {
     run_processes(processes, [&](int rank, ThreadShare& share) {

@@ -191,7 +191,7 @@ class LmmIntegrator final : public Integrator {
                               context_.force);
     LightMeshData d =
         LightMesh::find_points(scene_, lattice_, &used.points, context_.progress, share);
-    const LightMask mask = used.mask_for(d.points);
+    const LightMask mask = used.mask_for(d.points, share);
     Stats& section = stats.section("light_mesh_view_pass");
     section.set("seconds", pass.seconds);
     section.set("rays", pass_rays);

@@ -8,6 +8,7 @@
 #include <array>
 #include <bit>
 #include <cmath>
+#include <tuple>
 
 #include "core/error.h"
 #include "lightmesh/candidates.h"
@@ -207,16 +208,18 @@ LatticeUse::Points LatticeUse::take(LightMeshShare* share) {
   return out;
 }
 
-LightMask LatticeUse::Points::mask_for(const SparseLattice& kept) const {
+LightMask LatticeUse::Points::mask_for(const SparseLattice& kept, LightMeshShare* share) const {
   LightMask mask;
   if (light_positions.empty()) return mask;
   const size_t lights = light_positions.size();
   mask.words_per_point = (lights + 63) / 64;
-  mask.bits.assign(kept.point_count() * mask.words_per_point, 0);
+  size_t first = 0, end = kept.point_count();
+  if (share) std::tie(first, end) = share->own_run(std::vector<double>(kept.point_count(), 1.0));
+  std::vector<uint64_t> own((end - first) * mask.words_per_point, 0);
   const std::array<Cone, kBins>& cones = bin_cones();
   // A shading normal need not be exactly unit: its dot with x - P stays below r by a margin.
   const double r = lattice->radius() * (1.0 + 1e-6);
-  tbb::parallel_for(size_t(0), kept.point_count(), [&](size_t i) {
+  tbb::parallel_for(first, end, [&](size_t i) {
     const LatticeCoord k = kept.coord(uint32_t(i));
     const uint32_t j = points.find(k);
     if (j == SparseLattice::kAbsent)
@@ -224,7 +227,7 @@ LightMask LatticeUse::Points::mask_for(const SparseLattice& kept) const {
     const uint64_t bins = directions[j];
     const Vec3 x = lattice->point(k);
     const double x_norm = length(x) + r;
-    uint64_t* row = &mask.bits[i * mask.words_per_point];
+    uint64_t* row = &own[(i - first) * mask.words_per_point];
     for (size_t l = 0; l < lights; ++l) {
       const Vec3 v = light_positions[l] - x;
       const double v_length = length(v);
@@ -235,6 +238,8 @@ LightMask LatticeUse::Points::mask_for(const SparseLattice& kept) const {
       if (facing) row[l / 64] |= uint64_t(1) << (l % 64);
     }
   });
+  // The runs tile the points in process order, so their rows concatenate to the whole mask.
+  mask.bits = share ? share->gather_all(own) : std::move(own);
   return mask;
 }
 

@@ -59,7 +59,8 @@ class LatticeUse {
     // The light bits of `kept` (a subset of `points`), in its order: a light counts for a point
     // unless no normal of its bins, at no position within r of the point, faces it. A superset
     // of the lights shading reads with a weight above 0, whatever the points' exact normals.
-    LightMask mask_for(const SparseLattice& kept) const;
+    // With a share, each process finds the bits of a run of the points, and all get them all.
+    LightMask mask_for(const SparseLattice& kept, LightMeshShare* share = nullptr) const;
 
     std::vector<Vec3> light_positions;  // empty: every light of every point counts
     const Lattice* lattice = nullptr;   // the recorder's

@@ -6,7 +6,10 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cmath>
+#include <optional>
+#include <span>
 #include <sstream>
 #include <tuple>
 #include <unordered_set>
@@ -34,6 +37,77 @@ void check_value(float v, double bound) {
   throw Error(os.str());
 }
 
+// The distinct values of `raw` (a zero of either sign as +0), or nothing once there are more
+// than a palette holds. Most values repeat their neighbour (runs of 0 and 1), so the scan is
+// cheap, and it stops as soon as the palette would overflow.
+std::optional<std::vector<float>> distinct_values(std::span<const float> raw) {
+  std::unordered_set<float> seen;
+  float previous = -1.0f;
+  for (float v : raw) {
+    if (v == previous) continue;
+    previous = v;
+    if (seen.insert(v == 0.0f ? 0.0f : v).second && seen.size() > kMaxPaletteSize) return {};
+  }
+  std::vector<float> values(seen.begin(), seen.end());
+  std::sort(values.begin(), values.end());
+  return values;
+}
+
+// The palette of the whole mesh from each process's distinct values: their union, or nothing
+// if a process's or the union overflows.
+std::optional<std::vector<float>> shared_palette(const std::optional<std::vector<float>>& mine,
+                                                 LightMeshShare& share) {
+  // Per process: [overflowed, count, values as bits...].
+  std::vector<uint64_t> words{mine ? 0u : 1u, mine ? mine->size() : 0u};
+  if (mine)
+    for (float v : *mine) words.push_back(std::bit_cast<uint32_t>(v));
+  const std::vector<uint64_t> every = share.gather_all(words);
+  std::vector<float> all;
+  for (size_t at = 0; at < every.size(); at += 2 + every[at + 1]) {
+    if (every[at]) return {};
+    for (size_t k = 0; k < every[at + 1]; ++k)
+      all.push_back(std::bit_cast<float>(uint32_t(every[at + 2 + k])));
+  }
+  std::sort(all.begin(), all.end());
+  all.erase(std::unique(all.begin(), all.end()), all.end());
+  if (all.size() > kMaxPaletteSize) return {};
+  return all;
+}
+
+// Codes this process's rows (`raw`, from row `row_begin` on) into mesh.values: a lossless
+// palette of the mesh's few distinct values (always so in straight mode), else fixed point
+// against the source's bound, else (refracted mode) a logarithmic palette. Every choice is made
+// from the whole mesh's values, so a process's codes are those a single process gives its rows.
+void code_values(LightMeshData& mesh, std::span<const float> raw, size_t row_begin,
+                 std::optional<double> bound, LightMeshShare* share) {
+  uint16_t* out = mesh.values.data() + row_begin * mesh.columns();
+  std::optional<std::vector<float>> palette = distinct_values(raw);
+  if (share) palette = shared_palette(palette, *share);
+  if (palette) {
+    mesh.palette = std::move(*palette);
+    tbb::parallel_for(size_t(0), raw.size(), [&](size_t i) {
+      out[i] = uint16_t(std::lower_bound(mesh.palette.begin(), mesh.palette.end(), raw[i]) -
+                        mesh.palette.begin());
+    });
+  } else if (bound) {
+    tbb::parallel_for(size_t(0), raw.size(), [&](size_t i) { out[i] = quantise(raw[i], *bound); });
+  } else {
+    // Continuous values without a bound (refracted mode): a logarithmic palette, whose error is
+    // relative to each value, however small it is beside the largest (a caustic reaches hundreds
+    // of times the lit level; fixed point scaled by that maximum put contour rings into the dim
+    // refracted light).
+    float largest = 0.0f;
+    for (float v : raw) largest = std::max(largest, v);
+    // Non-negative floats order as their bits do.
+    if (share)
+      largest = std::bit_cast<float>(uint32_t(share->max(std::bit_cast<uint32_t>(largest))));
+    mesh.palette = logarithmic_palette(largest);
+    mesh.scale.assign(mesh.columns(), 1.0);
+    tbb::parallel_for(size_t(0), raw.size(),
+                      [&](size_t i) { out[i] = logarithmic_code(raw[i], mesh.palette); });
+  }
+}
+
 }  // namespace
 
 void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& source,
@@ -56,8 +130,6 @@ void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& so
   mesh.values.assign(n * columns, 0);
   mesh.scale.assign(columns, bound ? *bound : 1.0);
   mesh.palette.clear();
-  // The coding (palette or fixed point) needs every value first: keep floats until then.
-  std::vector<float> raw(n * columns);
   // A tiny slack for a source whose float results round up past its own bound (1.0f is exact).
   const double limit = bound ? *bound * (1.0 + 1e-6) : INFINITY;
 
@@ -83,6 +155,11 @@ void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& so
     });
     std::tie(brick_begin, brick_end) = share->own_run(costs);
   }
+  const auto first_row = [&](size_t b) { return b < bricks.size() ? bricks[b].first : n; };
+  const size_t row_begin = first_row(brick_begin), row_end = first_row(brick_end);
+  // The coding (palette or fixed point) needs every value first: keep floats of this process's
+  // rows until then.
+  std::vector<float> raw((row_end - row_begin) * columns);
   ProgressReporter reporter("light mesh", brick_end - brick_begin, progress);
 
   tbb::parallel_for(
@@ -121,7 +198,7 @@ void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& so
               for (size_t c = 0; c < channels; ++c) {
                 const float v = batch[k * channels + c];
                 check_value(v, limit);
-                const size_t slot = point * columns + light * channels + c;
+                const size_t slot = (point - row_begin) * columns + light * channels + c;
                 raw[slot] = bound ? float(std::min(double(v), *bound)) : v;
               }
             }
@@ -133,50 +210,13 @@ void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& so
       });
   reporter.done();
   uint64_t traced_segments = segments.load(), masked_values = masked.load();
+  code_values(mesh, raw, row_begin, bound, share);
   if (share) {
-    const auto first_row = [&](size_t b) { return b < bricks.size() ? bricks[b].first : n; };
-    share->combine(raw, columns, first_row(brick_begin), first_row(brick_end));
+    share->combine(mesh.values, columns, row_begin, row_end);
     uint64_t counts[2] = {traced_segments, masked_values};
     share->sum(counts);
     traced_segments = counts[0];
     masked_values = counts[1];
-  }
-
-  // Lossless palette coding when the mesh has few distinct values (always in straight mode).
-  // Most values repeat their neighbour (runs of 0 and 1), so the scan is cheap; it stops as soon
-  // as the palette would overflow.
-  std::unordered_set<float> seen;
-  bool fits = true;
-  float previous = -1.0f;
-  for (float v : raw) {
-    if (v == previous) continue;
-    previous = v;
-    if (seen.insert(v).second && seen.size() > kMaxPaletteSize) {
-      fits = false;
-      break;
-    }
-  }
-  if (fits) {
-    mesh.palette.assign(seen.begin(), seen.end());
-    std::sort(mesh.palette.begin(), mesh.palette.end());
-    tbb::parallel_for(size_t(0), raw.size(), [&](size_t i) {
-      mesh.values[i] = uint16_t(std::lower_bound(mesh.palette.begin(), mesh.palette.end(), raw[i]) -
-                                mesh.palette.begin());
-    });
-  } else if (bound) {
-    tbb::parallel_for(size_t(0), raw.size(),
-                      [&](size_t i) { mesh.values[i] = quantise(raw[i], *bound); });
-  } else {
-    // Continuous values without a bound (refracted mode): a logarithmic palette, whose error is
-    // relative to each value, however small it is beside the largest (a caustic reaches hundreds
-    // of times the lit level; fixed point scaled by that maximum put contour rings into the dim
-    // refracted light).
-    float largest = 0.0f;
-    for (float v : raw) largest = std::max(largest, v);
-    mesh.palette = logarithmic_palette(largest);
-    mesh.scale.assign(columns, 1.0);
-    tbb::parallel_for(size_t(0), raw.size(),
-                      [&](size_t i) { mesh.values[i] = logarithmic_code(raw[i], mesh.palette); });
   }
   mesh.stats.preprocessing_segments = traced_segments;
   mesh.stats.masked_values = masked_values;

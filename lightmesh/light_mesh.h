@@ -204,9 +204,10 @@ class LightMeshShare {
   virtual std::pair<size_t, size_t> own_run(std::span<const double> costs) = 0;
   // Every process's `words`, concatenated in process order.
   virtual std::vector<uint64_t> gather_all(std::span<const uint64_t> words) = 0;
-  // `raw` holds rows of `columns` values per point, this process's own rows [first_row, end_row)
-  // computed; fills every other row from the process that computed it.
-  virtual void combine(std::span<float> raw, size_t columns, size_t first_row, size_t end_row) = 0;
+  // `codes` holds rows of `columns` coded values per point, this process's own rows
+  // [first_row, end_row) filled in; fills every other row from the process that coded it.
+  virtual void combine(std::span<uint16_t> codes, size_t columns, size_t first_row,
+                       size_t end_row) = 0;
   // Each entry summed over the processes (in place).
   virtual void sum(std::span<uint64_t> counts) = 0;
   // The largest of the processes' `local`.

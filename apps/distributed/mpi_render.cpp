@@ -127,7 +127,8 @@ class MpiRender final : public DistributedRender, public LightMeshShare {
     return {boundary(rank()), std::max(boundary(rank()), boundary(rank() + 1))};
   }
 
-  void combine(std::span<float> raw, size_t columns, size_t first_row, size_t end_row) override {
+  void combine(std::span<uint16_t> codes, size_t columns, size_t first_row,
+               size_t end_row) override {
     if (columns == 0) return;
     const uint64_t own[2] = {first_row, end_row};
     std::vector<uint64_t> runs(2 * size_t(size()));
@@ -141,17 +142,17 @@ class MpiRender final : public DistributedRender, public LightMeshShare {
     }
     // A row of values per point, so that the counts stay small.
     MPI_Datatype row;
-    check(MPI_Type_contiguous(as_count(columns, "a light mesh row"), MPI_FLOAT, &row),
+    check(MPI_Type_contiguous(as_count(columns, "a light mesh row"), MPI_UINT16_T, &row),
           "making the row type");
     MPI_Type_commit(&row);
-    const int status = MPI_Allgatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, raw.data(), counts.data(),
-                                      offsets.data(), row, MPI_COMM_WORLD);
+    const int status = MPI_Allgatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, codes.data(),
+                                      counts.data(), offsets.data(), row, MPI_COMM_WORLD);
     MPI_Type_free(&row);
     check(status, "combining the light mesh's values");
-    const uint64_t row_bytes = columns * sizeof(float);
+    const uint64_t row_bytes = columns * sizeof(uint16_t);
     record_.messages += 2;
     record_.bytes_sent += (end_row - first_row) * row_bytes;
-    record_.bytes_received += (raw.size() / columns - (end_row - first_row)) * row_bytes;
+    record_.bytes_received += (codes.size() / columns - (end_row - first_row)) * row_bytes;
   }
 
   std::vector<uint64_t> gather_all(std::span<const uint64_t> words) override {
@@ -232,17 +233,25 @@ class MpiRender final : public DistributedRender, public LightMeshShare {
       }
   }
 
+  // Rank 0's own pixels stay where they are in its image; the others' are packed tile by tile.
   void gather_pixels(Image& image, std::span<const PixelRect> tiles) {
+    const auto count_of = [&](int r) {
+      size_t n = 0;
+      for_each_span(image, tiles, r, size(), [&](float*, size_t k) { n += k; });
+      return n;
+    };
     std::vector<float> mine;
-    for_each_span(image, tiles, rank(), size(),
-                  [&](float* data, size_t n) { mine.insert(mine.end(), data, data + n); });
+    if (!writes_outputs()) {
+      mine.reserve(count_of(rank()));
+      for_each_span(image, tiles, rank(), size(),
+                    [&](float* data, size_t n) { mine.insert(mine.end(), data, data + n); });
+    }
     std::vector<int> counts, offsets;
     std::vector<float> all;
     if (writes_outputs()) {
       size_t total = 0;
       for (int r = 0; r < size(); ++r) {
-        size_t n = 0;
-        for_each_span(image, tiles, r, size(), [&](float*, size_t k) { n += k; });
+        const size_t n = r == rank() ? 0 : count_of(r);
         counts.push_back(as_count(n, "the image"));
         offsets.push_back(as_count(total, "the image"));
         total += n;
@@ -257,7 +266,7 @@ class MpiRender final : public DistributedRender, public LightMeshShare {
       record_.bytes_sent += mine.size() * sizeof(float);
       return;
     }
-    record_.bytes_received += (all.size() - mine.size()) * sizeof(float);
+    record_.bytes_received += all.size() * sizeof(float);
     for (int r = 1; r < size(); ++r) {
       const float* from = all.data() + offsets[size_t(r)];
       for_each_span(image, tiles, r, size(), [&](float* data, size_t n) {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <barrier>
+#include <cmath>
 #include <functional>
 #include <optional>
 #include <thread>
@@ -13,6 +14,7 @@
 #include "accel/ray_tracer.h"
 #include "lightmesh/lattice_use.h"
 #include "lightmesh/light_mesh.h"
+#include "lightmesh/quantisation.h"
 #include "tests/lightmesh/test_scenes.h"
 
 namespace lmm {
@@ -52,19 +54,20 @@ class ThreadShare final : public LightMeshShare {
     return every;
   }
 
-  void combine(std::span<float> raw, size_t columns, size_t first_row, size_t end_row) override {
+  void combine(std::span<uint16_t> codes, size_t columns, size_t first_row,
+               size_t end_row) override {
     struct Rows {
-      const float* data;
+      const uint16_t* data;
       size_t first, end;
     };
-    const Rows mine{raw.data(), first_row * columns, end_row * columns};
-    std::vector<float> filled(raw.begin(), raw.end());
+    const Rows mine{codes.data(), first_row * columns, end_row * columns};
+    std::vector<uint16_t> filled(codes.begin(), codes.end());
     meet(&mine, [&](const void* other) {
       const Rows& r = *static_cast<const Rows*>(other);
       std::copy(r.data + r.first, r.data + r.end, filled.begin() + std::ptrdiff_t(r.first));
     });
-    std::copy(filled.begin(), filled.end(), raw.begin());
-    job_.barrier.arrive_and_wait();  // nobody writes raw while another still reads it
+    std::copy(filled.begin(), filled.end(), codes.begin());
+    job_.barrier.arrive_and_wait();  // nobody writes codes while another still reads it
   }
 
   void sum(std::span<uint64_t> counts) override {
@@ -205,6 +208,46 @@ TEST_F(SharedPreprocessing, TheWholeMeshIsOneProcesss) {
   }
 }
 
+// Nearly every value distinct (more than a palette holds), with or without a bound: the
+// coding falls back to fixed point, or to the logarithmic palette of the largest value.
+class ContinuousSource final : public LatticeValueSource {
+ public:
+  explicit ContinuousSource(std::optional<double> bound) : bound_(bound) {}
+  std::string mode() const override { return "continuous"; }
+  std::optional<double> max_value() const override { return bound_; }
+  uint64_t evaluate(std::span<const Vec3> points, size_t light,
+                    std::span<float> out) const override {
+    for (size_t k = 0; k < points.size(); ++k) {
+      const Vec3& p = points[k];
+      const double wave = 0.5 + 0.5 * std::sin(977.0 * p.x + 661.0 * p.y + 331.0 * p.z + light);
+      out[k] = float(bound_ ? *bound_ * wave : 40.0 * (light + 1) * wave);
+    }
+    return points.size();
+  }
+
+ private:
+  std::optional<double> bound_;
+};
+
+TEST_F(SharedPreprocessing, ContinuousValuesAreCodedAsOneProcessCodesThem) {
+  const Lattice fine(0.05, 1.5);
+  for (const std::optional<double> bound : {std::optional<double>(2.0), std::optional<double>()}) {
+    const ContinuousSource source(bound);
+    LightMeshData whole = LightMesh::find_points(scene, fine);
+    compute_light_mesh_values(whole, source);
+    ASSERT_GT(whole.points.point_count() * whole.light_count, kMaxPaletteSize);
+    // Fixed point (no palette) with the bound, the logarithmic palette without.
+    ASSERT_EQ(whole.palette.empty(), bound.has_value());
+    run_processes(3, [&](int rank, ThreadShare& share) {
+      LightMeshData d = LightMesh::find_points(scene, fine, nullptr, {}, &share);
+      compute_light_mesh_values(d, source, nullptr, {}, &share);
+      EXPECT_EQ(d.values, whole.values) << "rank " << rank;
+      EXPECT_EQ(d.palette, whole.palette) << "rank " << rank;
+      EXPECT_EQ(d.scale, whole.scale) << "rank " << rank;
+    });
+  }
+}
+
 TEST_F(SharedPreprocessing, AViewsPointsAreOneProcesss) {
   const std::vector<ViewSample> samples = view_samples();
   LatticeUse alone(lattice, scene.lights);
@@ -230,7 +273,7 @@ TEST_F(SharedPreprocessing, AViewsPointsAreOneProcesss) {
       EXPECT_EQ(used.directions, whole.directions) << "rank " << rank;
       const LightMeshData d = LightMesh::find_points(scene, lattice, &used.points, {}, &share);
       expect_same_points(d, whole_points, rank);
-      const LightMask mask = used.mask_for(d.points);
+      const LightMask mask = used.mask_for(d.points, &share);
       EXPECT_EQ(mask.bits, whole_mask.bits) << "rank " << rank;
     });
   }

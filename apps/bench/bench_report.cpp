@@ -12,12 +12,11 @@
 #include <map>
 #include <sstream>
 
-
 #include "apps/bench/bench_plot.h"
 #include "apps/bench/bench_report_compare.h"
 #include "apps/bench/bench_sheets.h"
-#include "apps/bench/report_html.h"
 #include "apps/bench/machine_load.h"
+#include "apps/bench/report_html.h"
 #include "core/error.h"
 
 extern char** environ;  // the environment gnuplot inherits; POSIX has programs declare it
@@ -58,14 +57,15 @@ std::string image_line(const std::string& name, bool drawn) {
 
 double speedup(const Pair& p) {
   return p.lmm.empty() || !(p.lmm.front()->total_s > 0) ? 0.0
-                                                       : p.rrta->total_s / p.lmm.front()->total_s;
+                                                        : p.rrta->total_s / p.lmm.front()->total_s;
 }
 
 void lights_section(std::ostream& md, const std::vector<Pair>& pairs, const std::string& title,
                     const std::string& name, const ReportOptions& o, ReportResult& result) {
   if (pairs.empty()) return;
   md << "## " << title << "\n\n";
-  md << "| lights | RRTA s | LMM s | speed-up | LMM preprocess s | LMM RMSE | PSNR dB | RRTA rays | "
+  md << "| lights | RRTA s | LMM s | speed-up | LMM preprocess s | LMM RMSE | PSNR dB | RRTA rays "
+        "| "
         "LMM rays | peak RSS MB |\n|---|---|---|---|---|---|---|---|---|---|\n";
   Series rrta{"RRTA", {}}, lmm{"LMM", {}};
   for (const Pair& p : pairs) {
@@ -86,14 +86,16 @@ void lights_section(std::ostream& md, const std::vector<Pair>& pairs, const std:
 // What the single-configuration sweeps render, for the page's readers.
 std::string single_description(const BenchRow& r) {
   if (r.sweep == "target")
-    return "The target, far view: a field of about a thousand ~1k-triangle unit spheres seen "
+    return "The far view: a field of about a thousand ~1k-triangle unit spheres seen "
            "from afar, about one lattice point per lit pixel (LMM's worst case)";
   if (r.sweep == "target_closeup")
-    return "The target, close-up: 16 unit spheres of ~62k triangles each filling the frame, many "
+    return "The close-up: 16 unit spheres of ~62k triangles each filling the frame, many "
            "pixels per lattice point";
   if (r.scene == "wuson")
-    return fmt::format("A real model: Wuson from Debian's assimp-testmodels, {} triangles with "
-                       "the floor, in glass", r.triangles);
+    return fmt::format(
+        "A real model: Wuson from Debian's assimp-testmodels, {} triangles with "
+        "the floor, in glass",
+        r.triangles);
   return fmt::format("A real model: {}, {} triangles", r.scene, r.triangles);
 }
 
@@ -105,17 +107,19 @@ void single_section(std::ostream& md, const std::vector<BenchRow>& rows) {
       if (p.lmm.empty()) continue;
       (p.rrta->sweep == "model" ? model : target) = true;
       const BenchRow& l = *p.lmm.front();
-      table << fmt::format("| {} | {} | {} | {}x{} | {} | {} | {} | {:.2f} | {:.3g} | {:.4f} | {} "
-                           "| {} / {} |\n",
-                           single_description(*p.rrta), p.rrta->triangles, p.rrta->lights,
-                           p.rrta->width, p.rrta->height, seconds(p.rrta->total_s),
-                           seconds(l.total_s), seconds(l.preprocess_s), speedup(p), l.step,
-                           l.rmse, psnr(l.psnr_db), megabytes(p.rrta->peak_rss_bytes),
-                           megabytes(l.peak_rss_bytes));
+      table << fmt::format(
+          "| {} | {} | {} | {}x{} | {} | {} | {} | {:.2f} | {:.3g} | {:.4f} | {} "
+          "| {} / {} |\n",
+          single_description(*p.rrta), p.rrta->triangles, p.rrta->lights, p.rrta->width,
+          p.rrta->height, seconds(p.rrta->total_s), seconds(l.total_s), seconds(l.preprocess_s),
+          speedup(p), l.step, l.rmse, psnr(l.psnr_db), megabytes(p.rrta->peak_rss_bytes),
+          megabytes(l.peak_rss_bytes));
     }
   if (table.str().empty()) return;
   md << "## "
-     << (target && model ? "The targets and a real model" : target ? "The targets" : "A real model")
+     << (target && model ? "The far view, the close-up and a real model"
+         : target        ? "The far view and the close-up"
+                         : "A real model")
      << "\n\n";
   md << "| configuration | triangles | lights | resolution | RRTA s | LMM s | LMM preprocess s | "
         "speed-up | LMM h | LMM RMSE | PSNR dB | peak RSS MB (RRTA / LMM) |\n"
@@ -163,10 +167,11 @@ std::string timing_quality(const std::vector<BenchRow>& rows) {
       "repetition; {} repetition(s) disturbed by more than {:.0f} % were run again. ",
       100.0 * worst_others, reruns, 100.0 * kDisturbanceLimit);
   if (widest)
-    text += fmt::format("The widest spread of a timing's repetitions (max / min of total time, "
-                        "columns total_min_s and total_max_s of bench.csv) is {:.2f} ({} {}, "
-                        "{} lights).",
-                        worst_spread, widest->scene, widest->method, widest->lights);
+    text += fmt::format(
+        "The widest spread of a timing's repetitions (max / min of total time, "
+        "columns total_min_s and total_max_s of bench.csv) is {:.2f} ({} {}, "
+        "{} lights).",
+        worst_spread, widest->scene, widest->method, widest->lights);
   return text + "\n\n";
 }
 
@@ -183,7 +188,8 @@ ReportResult write_report(const std::vector<BenchRow>& rows, const ReportOptions
   md << (o.info ? describe_bench_info(*o.info)
                 : std::string("The bench that wrote these rows recorded no machine or build "
                               "(bench_info.json, written since December 2026)."))
-     << " One process; every time is the median of " << rows.front().repeats << " runs with RRTA and LMM interleaved. Times are BVH build + "
+     << " One process; every time is the median of " << rows.front().repeats
+     << " runs with RRTA and LMM interleaved. Times are BVH build + "
         "preprocessing + render; LMM's error is against the RRTA render of the same scene, "
         "lights, resolution and shadow mode.\n\n";
   md << timing_quality(rows);
@@ -191,10 +197,11 @@ ReportResult write_report(const std::vector<BenchRow>& rows, const ReportOptions
   md << "Hand-written measurements (the paper's figures, the profiling passes, the refracted "
         "path search, raw Embree throughput): "
      << (fs::exists(fs::path(o.out_dir) / "notes.md") ? "[notes.md](notes.md)"
-                                                     : "`docs/results/notes.md` in the repository")
+                                                      : "`docs/results/notes.md` in the repository")
      << ".\n\n";
 
-  const std::vector<Pair> lights = pairs_of(rows, "lights"), refracted = pairs_of(rows, "refracted");
+  const std::vector<Pair> lights = pairs_of(rows, "lights"),
+                          refracted = pairs_of(rows, "refracted");
   const std::vector<Pair> triangles = pairs_of(rows, "triangles"),
                           resolution = pairs_of(rows, "resolution"),
                           frontier = pairs_of(rows, "frontier");
@@ -232,9 +239,10 @@ ReportResult write_report(const std::vector<BenchRow>& rows, const ReportOptions
       rt.push_back(p.rrta->total_s);
       lt.push_back(p.lmm.front()->total_s);
     }
-    md << fmt::format("- Time against {}: RRTA ~ {}^{:.2f}, LMM ~ {}^{:.2f} (least squares on "
-                      "log-log, {} points).\n",
-                      what, what, fitted_exponent(x, rt), what, fitted_exponent(x, lt), x.size());
+    md << fmt::format(
+        "- Time against {}: RRTA ~ {}^{:.2f}, LMM ~ {}^{:.2f} (least squares on "
+        "log-log, {} points).\n",
+        what, what, fitted_exponent(x, rt), what, fitted_exponent(x, lt), x.size());
   };
   growth(triangles, "triangles", [](const BenchRow& r) { return double(r.triangles); });
   growth(resolution, "pixels", [](const BenchRow& r) { return double(r.width) * r.height; });
@@ -244,26 +252,27 @@ ReportResult write_report(const std::vector<BenchRow>& rows, const ReportOptions
       best = std::min(best, l->rmse);
       worst = std::max(worst, l->rmse);
     }
-    md << fmt::format("- LMM's error over its (h, kl) settings: RMSE {:.4f} to {:.4f} (table "
-                      "below).\n", best, worst);
+    md << fmt::format(
+        "- LMM's error over its (h, kl) settings: RMSE {:.4f} to {:.4f} (table "
+        "below).\n",
+        best, worst);
   }
   for (const Pair& p : pairs_of(rows, "model"))
     if (!p.lmm.empty())
       md << fmt::format("- {}. {} lights, {}x{}: speed-up {:.2f}, LMM RMSE {:.4f} (h {:.3g}).\n",
-                        single_description(*p.rrta), p.rrta->lights, p.rrta->width,
-                        p.rrta->height, speedup(p), p.lmm.front()->rmse, p.lmm.front()->step);
+                        single_description(*p.rrta), p.rrta->lights, p.rrta->width, p.rrta->height,
+                        speedup(p), p.lmm.front()->rmse, p.lmm.front()->step);
   for (const char* sweep : {"target", "target_closeup"})
     for (const Pair& p : pairs_of(rows, sweep))
       if (!p.lmm.empty())
-        md << fmt::format("- {}. {} triangles, {} lights, {}x{}: RRTA {} s, LMM {} s ({} s "
-                          "preprocessing), speed-up {:.2f} (the target is 8), LMM RMSE {:.4f}, "
-                          "peak memory {} MB (LMM) / {} MB (RRTA).\n",
-                          single_description(*p.rrta), p.rrta->triangles, p.rrta->lights,
-                          p.rrta->width, p.rrta->height, seconds(p.rrta->total_s),
-                          seconds(p.lmm.front()->total_s), seconds(p.lmm.front()->preprocess_s),
-                          speedup(p), p.lmm.front()->rmse,
-                          megabytes(p.lmm.front()->peak_rss_bytes),
-                          megabytes(p.rrta->peak_rss_bytes));
+        md << fmt::format(
+            "- {}. {} triangles, {} lights, {}x{}: RRTA {} s, LMM {} s ({} s "
+            "preprocessing), speed-up {:.2f}, LMM RMSE {:.4f}, "
+            "peak memory {} MB (LMM) / {} MB (RRTA).\n",
+            single_description(*p.rrta), p.rrta->triangles, p.rrta->lights, p.rrta->width,
+            p.rrta->height, seconds(p.rrta->total_s), seconds(p.lmm.front()->total_s),
+            seconds(p.lmm.front()->preprocess_s), speedup(p), p.lmm.front()->rmse,
+            megabytes(p.lmm.front()->peak_rss_bytes), megabytes(p.rrta->peak_rss_bytes));
   // Against the raw Embree limit: the time the same rays take in Embree's own best loops.
   std::ostringstream limit_md;
   for (const std::string& scene : [&] {
@@ -291,10 +300,10 @@ ReportResult write_report(const std::vector<BenchRow>& rows, const ReportOptions
                               scene, r.method, r.intersect_rays, r.shadow_rays, r.segments,
                               double(r.rays) / r.render_s * 1e-6, r.render_s, raw, ratio);
       if (r.method == "rrta")
-        md << fmt::format("- Raw Embree limit, {}: RRTA's render takes {:.2f}x the time Embree's "
-                          "best loops need for the same rays ({:.0f} % of the limit; target "
-                          "within 1.5x).\n",
-                          scene, ratio, 100.0 / ratio);
+        md << fmt::format(
+            "- Raw Embree limit, {}: RRTA's render takes {:.2f}x the time Embree's "
+            "best loops need for the same rays ({:.0f} % of the limit).\n",
+            scene, ratio, 100.0 / ratio);
     }
   }
   if (o.limits.empty())
@@ -308,9 +317,10 @@ ReportResult write_report(const std::vector<BenchRow>& rows, const ReportOptions
                  "lights_refracted", o, result);
 
   if (!triangles.empty()) {
-    md << fmt::format("## Time against triangles (generated sphere fields, {} lights, h {:.3g})\n\n",
-                      triangles.front().rrta->lights,
-                      triangles.front().lmm.empty() ? 0.0 : triangles.front().lmm.front()->step);
+    md << fmt::format(
+        "## Time against triangles (generated sphere fields, {} lights, h {:.3g})\n\n",
+        triangles.front().rrta->lights,
+        triangles.front().lmm.empty() ? 0.0 : triangles.front().lmm.front()->step);
     md << "Peak memory is the resident set's peak during the run; the marginal bytes per "
           "triangle compare it with the smallest scene's run (the libraries' own ~130 MB "
           "cancel), the bytes per lattice point LMM's peak with RRTA's on the same scene.\n\n";
@@ -336,19 +346,20 @@ ReportResult write_report(const std::vector<BenchRow>& rows, const ReportOptions
               ? fmt::format("{:.0f}", double(l.peak_rss_bytes - p.rrta->peak_rss_bytes) /
                                           double(l.lattice_points))
               : std::string("-");
-      md << fmt::format("| {} | {} | {:.3f} | {} | {} | {:.2f} | {:.3g} | {:.4f} | {} | {} | {} | "
-                        "{} | {} | {} |\n",
-                        p.rrta->triangles, seconds(p.rrta->load_s),
-                        p.rrta->load_s / (double(p.rrta->triangles) * 1e-6),
-                        seconds(p.rrta->total_s), seconds(l.total_s), speedup(p), l.step, l.rmse,
-                        megabytes(p.rrta->peak_rss_bytes), megabytes(l.peak_rss_bytes),
-                        marginal(*p.rrta, *smallest->rrta), marginal(l, *smallest->lmm.front()),
-                        l.lattice_points, per_point);
+      md << fmt::format(
+          "| {} | {} | {:.3f} | {} | {} | {:.2f} | {:.3g} | {:.4f} | {} | {} | {} | "
+          "{} | {} | {} |\n",
+          p.rrta->triangles, seconds(p.rrta->load_s),
+          p.rrta->load_s / (double(p.rrta->triangles) * 1e-6), seconds(p.rrta->total_s),
+          seconds(l.total_s), speedup(p), l.step, l.rmse, megabytes(p.rrta->peak_rss_bytes),
+          megabytes(l.peak_rss_bytes), marginal(*p.rrta, *smallest->rrta),
+          marginal(l, *smallest->lmm.front()), l.lattice_points, per_point);
       rrta.points.push_back({double(p.rrta->triangles), p.rrta->total_s});
       lmm.points.push_back({double(l.triangles), l.total_s});
     }
-    md << "\n" << image_line("triangles", plot(o, "triangles", "triangles", "total time s", true,
-                                                 true, {rrta, lmm}, "", result));
+    md << "\n"
+       << image_line("triangles", plot(o, "triangles", "triangles", "total time s", true, true,
+                                       {rrta, lmm}, "", result));
   }
   if (!resolution.empty()) {
     md << "## Time against resolution (16 lights)\n\n";
@@ -364,8 +375,9 @@ ReportResult write_report(const std::vector<BenchRow>& rows, const ReportOptions
       rrta.points.push_back({pixels, p.rrta->total_s});
       lmm.points.push_back({pixels, p.lmm.front()->total_s});
     }
-    md << "\n" << image_line("resolution", plot(o, "resolution", "pixels", "total time s", true,
-                                                  true, {rrta, lmm}, "", result));
+    md << "\n"
+       << image_line("resolution", plot(o, "resolution", "pixels", "total time s", true, true,
+                                        {rrta, lmm}, "", result));
   }
   single_section(md, rows);
   if (!frontier.empty() && !frontier.front().lmm.empty()) {
@@ -392,8 +404,9 @@ ReportResult write_report(const std::vector<BenchRow>& rows, const ReportOptions
         "set arrow from {:.9g}, graph 0 to {:.9g}, graph 1 nohead lw 2 dt 2\n"
         "set label 'RRTA time' at {:.9g}, graph 0.95 offset 0.5,0\n",
         p.rrta->total_s, p.rrta->total_s, p.rrta->total_s);
-    md << "\n" << image_line("frontier", plot(o, "frontier", "LMM total time s", "RMSE against RRTA",
-                                                true, true, series, rrta_line, result));
+    md << "\n"
+       << image_line("frontier", plot(o, "frontier", "LMM total time s", "RMSE against RRTA", true,
+                                      true, series, rrta_line, result));
   }
   if (!limit_md.str().empty()) {
     md << "## Against the raw Embree limit\n\n";

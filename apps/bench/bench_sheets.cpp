@@ -106,7 +106,7 @@ std::string sheets_section(const std::vector<BenchRow>& rows, const fs::path& sh
   return fmt::format("## Images\n\nRRTA, LMM and a heat map of the Rec. 709 luminance of "
                      "`|RRTA - LMM|` per pixel (black 0, then purple, red, orange, to pale yellow "
                      "at {:.3g} and above), for the largest light count of each shadow mode, "
-                     "the target configurations and the real model. Renders wider than {} "
+                     "the far view, the close-up and the real model. Renders wider than {} "
                      "pixels are box-filtered down for the sheet; the full-resolution EXRs are in "
                      "the bench's `images/` folder.\n\n",
                      kSheetHeatMapFullScale, kSheetMaxCellWidth) +

@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -11,8 +12,6 @@
 #include <fstream>
 #include <set>
 #include <sstream>
-
-#include <unistd.h>
 
 #include "apps/bench/bench_report.h"
 #include "apps/bench/bench_runner.h"
@@ -269,11 +268,10 @@ TEST_F(TinyBench, ReportStatesBothTargetsWithTheirScenes) {
   page << in.rdbuf();
   const std::string text = page.str();
   const std::string answers = text.substr(0, text.find("\n## ", text.find("## The answers")));
-  for (const char* expected :
-       {"The target, far view: a field of", "The target, close-up: 16 unit",
-        "speed-up 5.00 (the target is 8)", "speed-up 10.00 (the target is 8)"})
+  for (const char* expected : {"The far view: a field of", "The close-up: 16 unit",
+                               "speed-up 5.00, LMM RMSE", "speed-up 10.00, LMM RMSE"})
     EXPECT_NE(answers.find(expected), std::string::npos) << expected;
-  EXPECT_NE(text.find("## The targets\n"), std::string::npos);
+  EXPECT_NE(text.find("## The far view and the close-up\n"), std::string::npos);
 }
 
 TEST_F(TinyBench, CsvRoundTrips) {

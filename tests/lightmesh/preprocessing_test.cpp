@@ -15,30 +15,9 @@
 namespace lmm {
 namespace {
 
-using lmtest::add_light;
-using lmtest::add_material;
-using lmtest::add_quad;
-using lmtest::add_sphere;
-
-// A floor under a light at (0, 0, 5), with three things at height ~2 between them: a
-// semitransparent quad (kt 0.6) over x < 0, an opaque quad over x > 0.5 and a sphere of kt 0.7
-// on the line from the light to (0, -3.3, 0).
-Scene shadow_casters_scene() {
-  Scene scene;
-  const uint32_t opaque = add_material(scene, 0.0);
-  const uint32_t film = add_material(scene, 0.6);
-  const uint32_t glass = add_material(scene, 0.7, 1.5);
-  add_quad(scene, {-4, -4, 0}, {8, 0, 0}, {0, 8, 0}, opaque);
-  add_quad(scene, {-2.5, -1.5, 2}, {2.2, 0, 0}, {0, 3, 0}, film);
-  add_quad(scene, {0.5, -1.5, 2}, {2, 0, 0}, {0, 3, 0}, opaque);
-  add_sphere(scene, {0, -2, 2}, 0.5, glass);
-  add_light(scene, {0, 0, 5});
-  return scene;
-}
-
 class Preprocessing : public ::testing::Test {
  protected:
-  Scene scene = shadow_casters_scene();
+  Scene scene = lmtest::shadow_casters_scene();
   std::unique_ptr<RayTracer> tracer = make_brute_force_tracer(scene);
   Lattice lattice{0.1, 1.5};
 

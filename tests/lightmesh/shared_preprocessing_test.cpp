@@ -20,11 +20,6 @@
 namespace lmm {
 namespace {
 
-using lmtest::add_light;
-using lmtest::add_material;
-using lmtest::add_quad;
-using lmtest::add_sphere;
-
 // What the processes of one job share: a barrier and, per process, a pointer to what it offers
 // in the collective call under way.
 struct Job {
@@ -122,18 +117,10 @@ void run_processes(int n, const std::function<void(int, ThreadShare&)>& body) {
   for (std::thread& t : threads) t.join();
 }
 
-// Semitransparent and opaque casters over a floor, lit from two sides.
+// lmtest::shadow_casters_scene, lit from two sides.
 Scene casters_scene() {
-  Scene scene;
-  const uint32_t opaque = add_material(scene, 0.0);
-  const uint32_t film = add_material(scene, 0.6);
-  const uint32_t glass = add_material(scene, 0.7, 1.5);
-  add_quad(scene, {-4, -4, 0}, {8, 0, 0}, {0, 8, 0}, opaque);
-  add_quad(scene, {-2.5, -1.5, 2}, {2.2, 0, 0}, {0, 3, 0}, film);
-  add_quad(scene, {0.5, -1.5, 2}, {2, 0, 0}, {0, 3, 0}, opaque);
-  add_sphere(scene, {0, -2, 2}, 0.5, glass);
-  add_light(scene, {0, 0, 5});
-  add_light(scene, {3, 2, 4});
+  Scene scene = lmtest::shadow_casters_scene();
+  lmtest::add_light(scene, {3, 2, 4});
   return scene;
 }
 

@@ -80,6 +80,22 @@ inline Scene floor_and_two_spheres(int lights = 1) {
   return scene;
 }
 
+// A floor under a light at (0, 0, 5), with three things at height ~2 between them: a
+// semitransparent quad (kt 0.6) over x < 0, an opaque quad over x > 0.5 and a sphere of kt 0.7
+// on the line from the light to (0, -3.3, 0).
+inline Scene shadow_casters_scene() {
+  Scene scene;
+  const uint32_t opaque = add_material(scene, 0.0);
+  const uint32_t film = add_material(scene, 0.6);
+  const uint32_t glass = add_material(scene, 0.7, 1.5);
+  add_quad(scene, {-4, -4, 0}, {8, 0, 0}, {0, 8, 0}, opaque);
+  add_quad(scene, {-2.5, -1.5, 2}, {2.2, 0, 0}, {0, 3, 0}, film);
+  add_quad(scene, {0.5, -1.5, 2}, {2, 0, 0}, {0, 3, 0}, opaque);
+  add_sphere(scene, {0, -2, 2}, 0.5, glass);
+  add_light(scene, {0, 0, 5});
+  return scene;
+}
+
 inline Vec3 random_in_box(std::mt19937_64& rng, const Vec3& lo, const Vec3& hi) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   return {lo.x + u(rng) * (hi.x - lo.x), lo.y + u(rng) * (hi.y - lo.y),

@@ -72,11 +72,12 @@ TEST(BenchCsv, RowsRoundTripWithTheirSpreadAndLoad) {
   EXPECT_EQ(back[0].reruns, 2);
 }
 
-// The committed docs/results/bench.csv has none of the newer columns: it reads, with them 0.
+// A bench.csv written before the spread, load and compare columns (the first rows of the one
+// committed then): it reads, with them 0.
 TEST(BenchCsv, FilesWithoutTheNewerColumnsStillRead) {
-  const std::vector<BenchRow> rows =
-      read_bench_csv(std::string(LMM_SOURCE_DIR) + "/docs/results/bench.csv");
-  ASSERT_FALSE(rows.empty());
+  const std::vector<BenchRow> rows = read_bench_csv(
+      std::string(LMM_SOURCE_DIR) + "/tests/apps/data/bench_before_spread_columns.csv");
+  ASSERT_EQ(rows.size(), 4u);
   for (const BenchRow& r : rows) {
     EXPECT_GT(r.total_s, 0.0) << r.scene;
     EXPECT_EQ(r.total_max_s, 0.0);

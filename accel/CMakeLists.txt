@@ -5,7 +5,8 @@ add_library(lmm_accel STATIC
   embree_tracer.cpp
   embree_scene.cpp
   embree_filters.cpp
-  brute_force_tracer.cpp)
+  brute_force_tracer.cpp
+  box_hierarchy.cpp)
 target_link_libraries(lmm_accel
   PUBLIC lmm_core TBB::tbb
   PRIVATE embree)

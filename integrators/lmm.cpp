@@ -16,6 +16,7 @@
 #include "lightmesh/lattice_use.h"
 #include "lightmesh/light_mesh_cache.h"
 #include "lightmesh/needed_points.h"
+#include "lightmesh/shaft_proofs.h"
 #include "lightmesh/value_source.h"
 
 namespace lmm {
@@ -75,7 +76,9 @@ class LmmIntegrator final : public Integrator {
     const Timer timer;
     if (settings_.shadows == ShadowMode::Refracted)
       paths_ = prepare_light_paths(scene_, tracer_, settings_, context_, stats);
-    const StraightTransmittanceSource straight(scene_, tracer_);
+    // Shaft proofs decide most straight values without a segment (shaft_proofs.h).
+    const StraightTransmittanceSource straight(scene_, tracer_,
+                                               double(kBrickEdge) * lattice_.step());
     std::optional<RefractedPathSource> refracted;
     if (paths_)
       refracted.emplace(scene_, tracer_, *paths_, settings_.caustic_weight, lattice_.step(),
@@ -126,6 +129,22 @@ class LmmIntegrator final : public Integrator {
     section.set("search_s", computed ? s.search_seconds : 0.0);
     section.set("values_s", computed ? s.preprocessing_seconds : 0.0);
     section.set("segments", computed ? s.preprocessing_segments : uint64_t(0));
+    if (!refracted && computed) {
+      // Summed over sharing processes, each of which calls this alike (a process that evaluated
+      // nothing built no proofs).
+      const ShaftProofs* proofs = straight.proofs();
+      uint64_t proven[3] = {straight.proven_lit(), straight.proven_blocked(),
+                            proofs ? uint64_t(proofs->occluder_count()) : 0};
+      if (LightMeshShare* share = context_.light_mesh_share) {
+        share->sum(std::span<uint64_t>(proven, 2));
+        proven[2] = share->max(proven[2]);
+      }
+      Stats& shafts = section.section("shaft_proofs");
+      shafts.set("build_s", proofs ? proofs->build_seconds() : 0.0);
+      shafts.set("occluders", proven[2]);
+      shafts.set("lit", proven[0]);
+      shafts.set("blocked", proven[1]);
+    }
     section.set("prepare_s", timer.seconds());
     if (refracted && computed) {
       Stats& lattice = stats.section("light_paths").section("lattice");

@@ -9,6 +9,7 @@ add_library(lmm_lightmesh STATIC
   needed_points_search.cpp
   sparse_lattice.cpp
   value_source.cpp
+  shaft_proofs.cpp
   light_mesh.cpp
   interpolation.cpp
   lattice_use.cpp

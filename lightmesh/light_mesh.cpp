@@ -8,6 +8,7 @@
 #include <atomic>
 #include <bit>
 #include <cmath>
+#include <mutex>
 #include <optional>
 #include <span>
 #include <sstream>
@@ -136,7 +137,6 @@ void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& so
   std::span<const Brick> bricks = mesh.points.bricks();
   const size_t per_brick = bricks.empty() ? 1 : std::max<size_t>(1, n / bricks.size());
   const size_t grain = std::max<size_t>(1, 2 * kBatchPoints / per_brick);
-  std::atomic<uint64_t> segments{0}, masked{0};
   const bool selective = mask && !mask->empty();
   // A share splits the bricks by their estimated cost: points x the lights evaluated at them.
   size_t brick_begin = 0, brick_end = bricks.size();
@@ -157,60 +157,128 @@ void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& so
   }
   const auto first_row = [&](size_t b) { return b < bricks.size() ? bricks[b].first : n; };
   const size_t row_begin = first_row(brick_begin), row_end = first_row(brick_end);
-  // The coding (palette or fixed point) needs every value first: keep floats of this process's
-  // rows until then.
-  std::vector<float> raw((row_end - row_begin) * columns);
   ProgressReporter reporter("light mesh", brick_end - brick_begin, progress);
+  std::atomic<uint64_t> segments{0}, masked{0};
 
-  tbb::parallel_for(
-      tbb::blocked_range<size_t>(brick_begin, brick_end, grain),
-      [&](const tbb::blocked_range<size_t>& range) {
-        std::vector<Vec3> positions;
-        std::vector<uint32_t> indices;  // of the block's points, into the mesh
-        const uint32_t first = bricks[range.begin()].first;
-        for (size_t b = range.begin(); b != range.end(); ++b)
-          SparseLattice::for_each_point_in(bricks[b], [&](uint32_t, const LatticeCoord& k) {
-            positions.push_back(mesh.lattice.point(k));
-          });
-        // With light bits, each light runs on the block's points that need it; without, on all
-        // of them, with no per-light copy.
-        std::vector<Vec3> chosen;  // the positions of the points this light is evaluated at
-        std::vector<float> out(kBatchPoints * channels);
-        uint64_t traced = 0, skipped = 0;
-        for (size_t light = 0; light < lights; ++light) {
-          if (selective) {
-            chosen.clear();
-            indices.clear();
-            for (uint32_t k = 0; k < positions.size(); ++k)
-              if (mask->test(first + k, light)) {
-                chosen.push_back(positions[k]);
-                indices.push_back(first + k);
-              }
-            skipped += positions.size() - chosen.size();
+  // The values of the bricks in `range` into rows of `out`, whose first row is point
+  // `out_first_row`; rows of points not evaluated for a light keep their 0.
+  const auto compute_bricks = [&](const tbb::blocked_range<size_t>& range, float* out_rows,
+                                  size_t out_first_row) {
+    std::vector<Vec3> positions;
+    std::vector<uint32_t> indices;  // of the block's points, into the mesh
+    const uint32_t first = bricks[range.begin()].first;
+    for (size_t b = range.begin(); b != range.end(); ++b)
+      SparseLattice::for_each_point_in(bricks[b], [&](uint32_t, const LatticeCoord& k) {
+        positions.push_back(mesh.lattice.point(k));
+      });
+    // With light bits, each light runs on the block's points that need it; without, on all
+    // of them, with no per-light copy.
+    std::vector<Vec3> chosen;  // the positions of the points this light is evaluated at
+    std::vector<float> out(kBatchPoints * channels);
+    uint64_t traced = 0, skipped = 0;
+    for (size_t light = 0; light < lights; ++light) {
+      if (selective) {
+        chosen.clear();
+        indices.clear();
+        for (uint32_t k = 0; k < positions.size(); ++k)
+          if (mask->test(first + k, light)) {
+            chosen.push_back(positions[k]);
+            indices.push_back(first + k);
           }
-          const std::span<const Vec3> at = selective ? chosen : positions;
-          for (size_t begin = 0; begin < at.size(); begin += kBatchPoints) {
-            const size_t count = std::min(kBatchPoints, at.size() - begin);
-            std::span<float> batch(out.data(), count * channels);
-            traced += source.evaluate(at.subspan(begin, count), light, batch);
-            for (size_t k = 0; k < count; ++k) {
-              const size_t point = selective ? indices[begin + k] : first + begin + k;
-              for (size_t c = 0; c < channels; ++c) {
-                const float v = batch[k * channels + c];
-                check_value(v, limit);
-                const size_t slot = (point - row_begin) * columns + light * channels + c;
-                raw[slot] = bound ? float(std::min(double(v), *bound)) : v;
-              }
-            }
+        skipped += positions.size() - chosen.size();
+      }
+      const std::span<const Vec3> at = selective ? chosen : positions;
+      for (size_t begin = 0; begin < at.size(); begin += kBatchPoints) {
+        const size_t count = std::min(kBatchPoints, at.size() - begin);
+        std::span<float> batch(out.data(), count * channels);
+        traced += source.evaluate(at.subspan(begin, count), light, batch);
+        for (size_t k = 0; k < count; ++k) {
+          const size_t point = selective ? indices[begin + k] : first + begin + k;
+          for (size_t c = 0; c < channels; ++c) {
+            const float v = batch[k * channels + c];
+            check_value(v, limit);
+            const size_t slot = (point - out_first_row) * columns + light * channels + c;
+            out_rows[slot] = bound ? float(std::min(double(v), *bound)) : v;
           }
         }
-        masked += skipped;
-        segments += traced;
-        reporter.update(range.size());
+      }
+    }
+    masked += skipped;
+    segments += traced;
+    reporter.update(range.size());
+  };
+  const tbb::blocked_range<size_t> own_bricks(brick_begin, brick_end, grain);
+
+  // A bounded source (straight transmittance) has few distinct values: each block codes its rows
+  // against a palette of its own at once, and the codes are renumbered into the union of the
+  // blocks' palettes afterwards, so no float copy of the values is kept (as many bytes again as
+  // the mesh, twice over). Should a palette overflow, the values are computed again below.
+  bool coded = false;
+  if (bound) {
+    struct BlockCodes {
+      size_t first_row, end_row;
+      std::vector<float> palette;
+    };
+    std::mutex blocks_mutex;
+    std::vector<BlockCodes> blocks;
+    std::atomic<bool> overflow{false};
+    tbb::parallel_for(own_bricks, [&](const tbb::blocked_range<size_t>& range) {
+      if (overflow.load()) return;
+      const size_t first = first_row(range.begin()), end = first_row(range.end());
+      thread_local std::vector<float> rows;
+      rows.assign((end - first) * columns, 0.0f);
+      compute_bricks(range, rows.data(), first);
+      std::optional<std::vector<float>> palette = distinct_values(rows);
+      if (!palette) {
+        overflow = true;
+        return;
+      }
+      uint16_t* codes = mesh.values.data() + first * columns;
+      for (size_t i = 0; i < rows.size(); ++i)
+        codes[i] = uint16_t(std::lower_bound(palette->begin(), palette->end(), rows[i]) -
+                            palette->begin());
+      const std::lock_guard<std::mutex> lock(blocks_mutex);
+      blocks.push_back({first, end, std::move(*palette)});
+    });
+    std::optional<std::vector<float>> palette;
+    if (!overflow.load()) {
+      std::vector<float> all;
+      for (const BlockCodes& b : blocks) all.insert(all.end(), b.palette.begin(), b.palette.end());
+      std::sort(all.begin(), all.end());
+      all.erase(std::unique(all.begin(), all.end()), all.end());
+      if (all.size() <= kMaxPaletteSize) palette = std::move(all);
+    }
+    if (share) palette = shared_palette(palette, *share);  // every process decides alike
+    if (palette) {
+      mesh.palette = std::move(*palette);
+      tbb::parallel_for(size_t(0), blocks.size(), [&](size_t k) {
+        const BlockCodes& b = blocks[k];
+        std::vector<uint16_t> renumber(b.palette.size());
+        for (size_t q = 0; q < b.palette.size(); ++q)
+          renumber[q] =
+              uint16_t(std::lower_bound(mesh.palette.begin(), mesh.palette.end(), b.palette[q]) -
+                       mesh.palette.begin());
+        uint16_t* codes = mesh.values.data() + b.first_row * columns;
+        for (size_t i = 0; i < (b.end_row - b.first_row) * columns; ++i)
+          codes[i] = renumber[codes[i]];
       });
+      coded = true;
+    } else {
+      segments = 0;
+      masked = 0;
+    }
+  }
+  if (!coded) {
+    // The coding (palette or fixed point) needs every value first: keep floats of this
+    // process's rows until then.
+    std::vector<float> raw((row_end - row_begin) * columns);
+    tbb::parallel_for(own_bricks, [&](const tbb::blocked_range<size_t>& range) {
+      compute_bricks(range, raw.data(), row_begin);
+    });
+    code_values(mesh, raw, row_begin, bound, share);
+  }
   reporter.done();
   uint64_t traced_segments = segments.load(), masked_values = masked.load();
-  code_values(mesh, raw, row_begin, bound, share);
   if (share) {
     share->combine(mesh.values, columns, row_begin, row_end);
     uint64_t counts[2] = {traced_segments, masked_values};

@@ -3,7 +3,30 @@
 #include <algorithm>
 #include <vector>
 
+#include "lightmesh/shaft_proofs.h"
+
 namespace lmm {
+
+StraightTransmittanceSource::StraightTransmittanceSource(const Scene& scene,
+                                                         const RayTracer& tracer,
+                                                         const ShaftProofs* proofs)
+    : scene_(scene), tracer_(tracer), proofs_(proofs) {}
+
+StraightTransmittanceSource::StraightTransmittanceSource(const Scene& scene,
+                                                         const RayTracer& tracer,
+                                                         double cluster_extent)
+    : scene_(scene), tracer_(tracer), proofs_(nullptr), cluster_extent_(cluster_extent) {}
+
+StraightTransmittanceSource::~StraightTransmittanceSource() = default;
+
+const ShaftProofs* StraightTransmittanceSource::proofs_for_use() const {
+  if (cluster_extent_ > 0.0)
+    std::call_once(build_once_, [&] {
+      owned_proofs_ = std::make_unique<ShaftProofs>(scene_, cluster_extent_);
+      proofs_ = owned_proofs_.get();
+    });
+  return proofs_;
+}
 
 uint64_t StraightTransmittanceSource::evaluate(std::span<const Vec3> points, size_t light,
                                                std::span<float> out) const {
@@ -16,8 +39,31 @@ uint64_t StraightTransmittanceSource::evaluate(std::span<const Vec3> points, siz
   // not blocked by that surface here either.
   for (size_t k = 0; k < points.size(); ++k)
     segments[k] = {shadow_segment_end(points[k], l), points[k]};
-  tracer_.transmittance(segments, out);
-  return points.size();
+  const ShaftProofs* proofs = proofs_for_use();
+  if (!proofs) {
+    tracer_.transmittance(segments, out);
+    return points.size();
+  }
+  std::vector<ShaftProofs::Verdict> verdicts(points.size());
+  proofs->decide(segments, l, verdicts);
+  size_t traced = 0, lit = 0;
+  for (size_t k = 0; k < points.size(); ++k) {
+    if (verdicts[k] == ShaftProofs::Verdict::Trace) {
+      segments[traced++] = segments[k];
+    } else {
+      const bool is_lit = verdicts[k] == ShaftProofs::Verdict::Lit;
+      out[k] = is_lit ? 1.0f : 0.0f;
+      lit += is_lit;
+    }
+  }
+  proven_lit_ += lit;
+  proven_blocked_ += points.size() - traced - lit;
+  if (traced == 0) return 0;
+  std::vector<float> values(traced);
+  tracer_.transmittance(std::span<const Segment>(segments.data(), traced), values);
+  for (size_t k = 0, j = 0; k < points.size(); ++k)
+    if (verdicts[k] == ShaftProofs::Verdict::Trace) out[k] = values[j++];
+  return traced;
 }
 
 }  // namespace lmm

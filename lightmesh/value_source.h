@@ -4,7 +4,10 @@
 // refraction) is provided here; the refracted-path source (formula 4 summed over refracted paths,
 // values possibly > 1; integrators/refracted_path_source.h) plugs in through the same interface.
 
+#include <atomic>
 #include <cstdint>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <span>
 #include <string>
@@ -51,20 +54,40 @@ inline constexpr size_t kRefractedChannels = 5;
 // v(i, x) = straight-segment transmittance between light i and x: 0 if an opaque surface blocks
 // the segment, else the product of kt of the surfaces it crosses (refraction ignored; figure 3
 // of the paper, "LMM without refraction").
+// With shaft proofs (shaft_proofs.h), the values they decide are not traced: the same values,
+// fewer segments.
+class ShaftProofs;
 class StraightTransmittanceSource final : public LatticeValueSource {
  public:
-  // Both must outlive the source.
-  StraightTransmittanceSource(const Scene& scene, const RayTracer& tracer)
-      : scene_(scene), tracer_(tracer) {}
+  // All must outlive the source. Without proofs, every value is traced.
+  StraightTransmittanceSource(const Scene& scene, const RayTracer& tracer,
+                              const ShaftProofs* proofs = nullptr);
+  // Shaft proofs over clusters of `cluster_extent` (4 lattice steps: a brick), built on the
+  // first evaluate(): a light mesh read from its cache file needs none.
+  StraightTransmittanceSource(const Scene& scene, const RayTracer& tracer, double cluster_extent);
+  ~StraightTransmittanceSource() override;
 
   std::string mode() const override { return "straight"; }
   std::optional<double> max_value() const override { return 1.0; }
   uint64_t evaluate(std::span<const Vec3> points, size_t light,
                     std::span<float> out) const override;
 
+  // Values the shaft proofs decided (not traced): lit and blocked.
+  uint64_t proven_lit() const { return proven_lit_.load(); }
+  uint64_t proven_blocked() const { return proven_blocked_.load(); }
+  // The proofs, once built (null before, or without them).
+  const ShaftProofs* proofs() const { return proofs_; }
+
  private:
+  const ShaftProofs* proofs_for_use() const;
+
   const Scene& scene_;
   const RayTracer& tracer_;
+  mutable const ShaftProofs* proofs_;
+  double cluster_extent_ = 0.0;  // > 0: build owned_proofs_ on first use
+  mutable std::once_flag build_once_;
+  mutable std::unique_ptr<ShaftProofs> owned_proofs_;
+  mutable std::atomic<uint64_t> proven_lit_{0}, proven_blocked_{0};
 };
 
 }  // namespace lmm

@@ -4,6 +4,7 @@ lmm_test(accel_tests SOURCES
   transmittance_test.cpp
   watertight_test.cpp
   instancing_test.cpp
+  box_hierarchy_test.cpp
   LIBS lmm_accel)
 
 # The raw Embree benchmark is a target of its own (lmm_raw_throughput), tested on its own.

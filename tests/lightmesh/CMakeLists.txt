@@ -8,4 +8,5 @@ lmm_test(lightmesh_tests SOURCES
   cache_test.cpp
   cache_from_memory_test.cpp
   instancing_test.cpp
+  shaft_proofs_test.cpp
   LIBS lmm_lightmesh)

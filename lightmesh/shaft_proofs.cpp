@@ -1,0 +1,244 @@
+#include "lightmesh/shaft_proofs.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/stats.h"
+#include "lightmesh/sole_surfaces.h"
+
+namespace lmm {
+namespace {
+
+// More groups than this in one shaft: its segments are traced (a fine mesh has a group per
+// triangle, and testing hundreds per point costs more than the segment).
+constexpr size_t kMaxShaftOccluders = 24;
+// Points per shaft at most (a brick's).
+constexpr size_t kMaxClusterPoints = 64;
+// The margin of every rule, relative to the magnitude of the coordinates: 256 float ulps, far
+// above the rounding of a float ray and of Embree's intersection tests.
+const double kRelativeMargin = std::ldexp(1.0, -16);
+
+double distance2_to_segment(const Vec3& c, const Vec3& s, const Vec3& x) {
+  const Vec3 d = x - s;
+  const double dd = length_squared(d);
+  const double t = dd > 0.0 ? std::clamp(dot(c - s, d) / dd, 0.0, 1.0) : 0.0;
+  return length_squared(s + d * t - c);
+}
+
+Bounds3 triangle_bounds(const Vec3 v[3]) {
+  Bounds3 b;
+  for (int i = 0; i < 3; ++i) b.extend(v[i]);
+  return b;
+}
+
+// What a run of consecutive triangles of one group adds to the group.
+struct Run {
+  uint32_t group = kNoGroup;  // kNoGroup: an ungrouped (degenerate) triangle, `first`
+  uint32_t first = 0;
+  Bounds3 bounds;
+  double deviation = 0.0;           // planes: vertices' largest distance from the reference
+  double face_distance = INFINITY;  // convex meshes: the centroid's least distance to a face
+};
+
+}  // namespace
+
+ShaftProofs::ShaftProofs(const Scene& scene, double cluster_extent)
+    : cluster_extent_(cluster_extent) {
+  const Timer timer;
+  double magnitude = coordinate_scale(scene);
+  for (const PointLight& light : scene.lights)
+    magnitude = std::max(magnitude, max_abs_component(light.position));
+  margin_ = kRelativeMargin * magnitude;
+  for (const Material& m : scene.materials)
+    if (m.kt > 0.0) opaque_ = false;
+
+  const SurfaceGroups groups = group_surfaces(scene);
+  const SceneTriangles tris(scene);
+  const size_t planes = groups.planes.size(), first_convex = planes + groups.sphere_count;
+  occluders_.resize(first_convex + groups.convex.size());
+  std::vector<Bounds3> boxes(occluders_.size());
+
+  // The reference plane of each plane group: its first triangle's.
+  tbb::parallel_for(size_t(0), planes, [&](size_t g) {
+    Vec3 v[3];
+    tris.corners(groups.planes[g].first, v);
+    const Vec3 n = cross(v[1] - v[0], v[2] - v[0]);
+    const double len = length(n);
+    Occluder& o = occluders_[g];
+    if (!(len > 0.0) || !std::isfinite(len)) return;  // stays Unknown
+    o.kind = Occluder::Kind::Plane;
+    o.normal = n / len;
+    o.offset = dot(o.normal, v[0]);
+  });
+
+  // Runs of consecutive triangles of one group, per chunk, merged in order below.
+  constexpr size_t kChunk = 1 << 15;
+  const size_t chunks = (tris.size() + kChunk - 1) / kChunk;
+  std::vector<std::vector<Run>> chunk_runs(chunks);
+  tbb::parallel_for(size_t(0), chunks, [&](size_t c) {
+    std::vector<Run>& runs = chunk_runs[c];
+    const size_t end = std::min(tris.size(), (c + 1) * kChunk);
+    for (size_t t = c * kChunk; t < end; ++t) {
+      const uint32_t g = groups.triangle[t];
+      Vec3 v[3];
+      tris.corners(t, v);
+      if (g == kNoGroup || runs.empty() || runs.back().group != g) {
+        runs.push_back({g, uint32_t(t)});
+      }
+      Run& run = runs.back();
+      run.bounds.extend(triangle_bounds(v));
+      if (g == kNoGroup) continue;
+      if (g < planes) {
+        const Occluder& o = occluders_[g];
+        for (int i = 0; i < 3; ++i)
+          run.deviation = std::max(run.deviation, std::abs(dot(o.normal, v[i]) - o.offset));
+      } else if (g >= first_convex) {
+        const Vec3 n = cross(v[1] - v[0], v[2] - v[0]);
+        const double len = length(n);
+        const Vec3 centre = groups.convex[g - first_convex].centroid;
+        run.face_distance =
+            len > 0.0 ? std::min(run.face_distance, dot(n / len, v[0] - centre)) : -INFINITY;
+      }
+    }
+  });
+  std::vector<double> deviation(planes, 0.0), face_distance(groups.convex.size(), INFINITY);
+  for (const std::vector<Run>& runs : chunk_runs)
+    for (const Run& run : runs) {
+      if (run.group == kNoGroup) {  // a triangle no rule covers: its shafts are traced
+        occluders_.push_back({});
+        boxes.push_back(run.bounds);
+        continue;
+      }
+      boxes[run.group].extend(run.bounds);
+      if (run.group < planes) deviation[run.group] = std::max(deviation[run.group], run.deviation);
+      if (run.group >= first_convex) {
+        double& f = face_distance[run.group - first_convex];
+        f = std::min(f, run.face_distance);
+      }
+    }
+  chunk_runs.clear();
+
+  for (size_t g = 0; g < planes; ++g) occluders_[g].half_width = deviation[g] + margin_;
+  for (size_t i = 0; i < groups.sphere_count; ++i) {
+    const Sphere& s = scene.spheres[i];
+    Occluder& o = occluders_[planes + i];
+    o.kind = Occluder::Kind::Ball;
+    o.centre = s.centre;
+    // Embree's sphere test runs on float rays: a relative 1e-6 of the radius on either side.
+    o.outer = s.radius * (1.0 + 1e-6) + margin_;
+    o.inner = s.radius * (1.0 - 1e-6) - margin_;
+    boxes[planes + i] = {s.centre - Vec3{o.outer, o.outer, o.outer},
+                         s.centre + Vec3{o.outer, o.outer, o.outer}};
+  }
+  for (size_t i = 0; i < groups.convex.size(); ++i) {
+    const SurfaceGroups::Convex& c = groups.convex[i];
+    Occluder& o = occluders_[first_convex + i];
+    o.kind = Occluder::Kind::Ball;
+    o.centre = c.centroid;
+    o.outer = c.radius + c.tolerance + margin_;
+    // The mesh holds the intersection of its faces' half-spaces, up to its rounding.
+    o.inner = face_distance[i] - c.tolerance - margin_;
+  }
+  for (Bounds3& b : boxes)
+    if (!b.empty())
+      b = {b.lo - Vec3{margin_, margin_, margin_}, b.hi + Vec3{margin_, margin_, margin_}};
+  hierarchy_ = std::make_unique<BoxHierarchy>(boxes);
+  build_seconds_ = timer.seconds();
+}
+
+ShaftProofs::~ShaftProofs() = default;
+
+ShaftProofs::Verdict ShaftProofs::test(const Occluder& o, const Vec3& s, const Vec3& x) const {
+  switch (o.kind) {
+    case Occluder::Kind::Plane: {
+      const double ds = dot(o.normal, s) - o.offset, dx = dot(o.normal, x) - o.offset;
+      const bool one_side =
+          (ds > o.half_width && dx > o.half_width) || (ds < -o.half_width && dx < -o.half_width);
+      return one_side ? Verdict::Lit : Verdict::Trace;
+    }
+    case Occluder::Kind::Ball: {
+      const double d2 = distance2_to_segment(o.centre, s, x);
+      if (d2 > o.outer * o.outer) return Verdict::Lit;
+      // Through the inner ball from outside the outer one: the segment enters the closed surface
+      // at least one margin from either end, where the tracer cannot miss it.
+      if (opaque_ && o.inner > 0.0 && d2 < o.inner * o.inner &&
+          length_squared(s - o.centre) > o.outer * o.outer)
+        return Verdict::Blocked;
+      return Verdict::Trace;
+    }
+    case Occluder::Kind::Unknown:
+      break;
+  }
+  return Verdict::Trace;
+}
+
+bool ShaftProofs::missed_by_all(const Occluder& o, const Bounds3& box, const Vec3& light) const {
+  switch (o.kind) {
+    case Occluder::Kind::Plane: {
+      // Every segment lies in the hull of the box's corners and the light.
+      double lo = dot(o.normal, light) - o.offset, hi = lo;
+      for (int corner = 0; corner < 8; ++corner) {
+        const Vec3 p{corner & 1 ? box.hi.x : box.lo.x, corner & 2 ? box.hi.y : box.lo.y,
+                     corner & 4 ? box.hi.z : box.lo.z};
+        const double d = dot(o.normal, p) - o.offset;
+        lo = std::min(lo, d);
+        hi = std::max(hi, d);
+      }
+      return lo > o.half_width || hi < -o.half_width;
+    }
+    case Occluder::Kind::Ball: {
+      // A segment from x to the light stays within |x - b| of the one from the box's centre b.
+      const Vec3 b = box.centre();
+      const double spread = 0.5 * box.extent();
+      const double d = std::sqrt(distance2_to_segment(o.centre, b, light));
+      return d > o.outer + spread;
+    }
+    case Occluder::Kind::Unknown:
+      break;
+  }
+  return false;
+}
+
+void ShaftProofs::decide(std::span<const Segment> segments, const Vec3& light,
+                         std::span<Verdict> out) const {
+  uint32_t found[kMaxShaftOccluders];
+  for (size_t begin = 0; begin < segments.size();) {
+    Bounds3 box;
+    box.extend(segments[begin].to);
+    size_t end = begin + 1;
+    for (; end < segments.size() && end - begin < kMaxClusterPoints; ++end) {
+      Bounds3 grown = box;
+      grown.extend(segments[end].to);
+      const Vec3 e = grown.diagonal();
+      if (std::max({e.x, e.y, e.z}) > cluster_extent_) break;
+      box = grown;
+    }
+    size_t n = hierarchy_->boxes_in_shaft(box, light, found);
+    if (n > kMaxShaftOccluders) {
+      std::fill(out.begin() + begin, out.begin() + end, Verdict::Trace);
+      begin = end;
+      continue;
+    }
+    // Occluders every segment of the cluster misses need no test per point.
+    n = size_t(
+        std::remove_if(found, found + n,
+                       [&](uint32_t k) { return missed_by_all(occluders_[k], box, light); }) -
+        found);
+    for (size_t i = begin; i < end; ++i) {
+      const Segment& seg = segments[i];
+      Verdict v = Verdict::Lit;
+      if (!(seg.from == seg.to)) {  // an empty segment is visible, as the tracer says
+        for (size_t k = 0; k < n && v != Verdict::Blocked; ++k) {
+          const Verdict w = test(occluders_[found[k]], seg.from, seg.to);
+          if (w != Verdict::Lit) v = w;
+        }
+      }
+      out[i] = v;
+    }
+    begin = end;
+  }
+}
+
+}  // namespace lmm

@@ -17,6 +17,7 @@
 #include "lightmesh/light_mesh_cache.h"
 #include "lightmesh/needed_points.h"
 #include "lightmesh/shaft_proofs.h"
+#include "lightmesh/sole_surfaces.h"
 #include "lightmesh/value_source.h"
 
 namespace lmm {
@@ -47,7 +48,8 @@ class LmmIntegrator final : public Integrator {
         tracer_(tracer),
         settings_(settings),
         context_(context),
-        lattice_(Lattice::for_scene(settings.light_mesh, scene.bounds())) {
+        lattice_(Lattice::for_scene(settings.light_mesh, scene.bounds())),
+        groups_(scene) {
     if (settings.light_samples > 0)
       throw UsageError(
           "integrator.light_samples (--light-samples) is RRTA's many-light baseline; LMM "
@@ -78,7 +80,7 @@ class LmmIntegrator final : public Integrator {
       paths_ = prepare_light_paths(scene_, tracer_, settings_, context_, stats);
     // Shaft proofs decide most straight values without a segment (shaft_proofs.h).
     const StraightTransmittanceSource straight(scene_, tracer_,
-                                               double(kBrickEdge) * lattice_.step());
+                                               double(kBrickEdge) * lattice_.step(), groups_);
     std::optional<RefractedPathSource> refracted;
     if (paths_)
       refracted.emplace(scene_, tracer_, *paths_, settings_.caustic_weight, lattice_.step(),
@@ -184,7 +186,7 @@ class LmmIntegrator final : public Integrator {
     if (!view_points) {
       check_whole_mesh_estimate(source);
       LightMeshData d = LightMesh::find_points(scene_, lattice_, nullptr, context_.progress,
-                                               context_.light_mesh_share);
+                                               context_.light_mesh_share, &groups_);
       compute_light_mesh_values(d, source, nullptr, context_.progress, context_.light_mesh_share);
       return {LightMesh(std::move(d)), false, "", ""};
     }
@@ -209,7 +211,7 @@ class LmmIntegrator final : public Integrator {
                                                   scene_.lights.size(), columns(source)),
                               context_.force);
     LightMeshData d =
-        LightMesh::find_points(scene_, lattice_, &used.points, context_.progress, share);
+        LightMesh::find_points(scene_, lattice_, &used.points, context_.progress, share, &groups_);
     const LightMask mask = used.mask_for(d.points, share);
     Stats& section = stats.section("light_mesh_view_pass");
     section.set("seconds", pass.seconds);
@@ -244,6 +246,8 @@ class LmmIntegrator final : public Integrator {
   IntegratorSettings settings_;
   IntegratorContext context_;
   Lattice lattice_;
+  // Grouped once for the needed-point search and the shaft proofs, when either runs.
+  LazySurfaceGroups groups_;
   std::unique_ptr<LightPathFinder> paths_;
   std::optional<LightMesh> mesh_;
   std::unique_ptr<LightMeshLighting> lighting_;

@@ -346,8 +346,8 @@ LightMesh::LightMesh(LightMeshData data) : d_(std::move(data)) {
 
 LightMeshData LightMesh::find_points(const Scene& scene, const Lattice& lattice,
                                      const SparseLattice* only, const ProgressSink& progress,
-                                     LightMeshShare* share) {
-  NeededPoints needed = find_needed_points(scene, lattice, only, progress, share);
+                                     LightMeshShare* share, const LazySurfaceGroups* groups) {
+  NeededPoints needed = find_needed_points(scene, lattice, only, progress, share, groups);
   LightMeshData d{lattice};
   d.points = SparseLattice(needed.keys);
   std::vector<PointKey>().swap(needed.keys);  // the bricks hold the same information

@@ -96,7 +96,8 @@ inline double smooth_psi_weight(double d2, double r2) {
   return t > 0.0 ? t * t : 0.0;
 }
 
-class LightMeshShare;  // below
+class LightMeshShare;     // below
+class LazySurfaceGroups;  // sole_surfaces.h
 
 class LightMesh {
  public:
@@ -110,10 +111,12 @@ class LightMesh {
   // The first half of build(): the needed points (among `only`, if given), their sole surfaces,
   // no values yet. With a share, the processes sharing it search a part each and all get the
   // whole result.
+  // `groups`: the scene's surface groups, shared with another user (the shaft proofs).
   static LightMeshData find_points(const Scene& scene, const Lattice& lattice,
                                    const SparseLattice* only = nullptr,
                                    const ProgressSink& progress = {},
-                                   LightMeshShare* share = nullptr);
+                                   LightMeshShare* share = nullptr,
+                                   const LazySurfaceGroups* groups = nullptr);
 
   const Lattice& lattice() const { return d_.lattice; }
   size_t light_count() const { return d_.light_count; }

@@ -133,9 +133,9 @@ std::vector<Emit> exchange_emits(const std::vector<Emit>& mine, LightMeshShare& 
 
 NeededPoints find_needed_points(const Scene& scene, const Lattice& lattice,
                                 const SparseLattice* only, const ProgressSink& progress,
-                                LightMeshShare* share) {
+                                LightMeshShare* share, const LazySurfaceGroups* groups) {
   const Timer timer;
-  Searcher searcher(scene, lattice, only);
+  Searcher searcher(scene, lattice, only, groups);
   std::vector<double> costs;
   const std::vector<WorkItem> items = plan_work(searcher, costs);
   size_t first_item = 0, end_item = items.size();

@@ -75,10 +75,13 @@ double estimated_needed_points(const Scene& scene, const Lattice& lattice);
 // the packed key. Reports its progress ("needed points") to `progress`. With a share
 // (light_mesh.h), each process searches a run of the work items and the processes exchange
 // what they found: every one gets the result of one process searching all of them.
+// `groups`: the scene's surface groups if another user shares them (else computed here).
 class SparseLattice;
 class LightMeshShare;
+class LazySurfaceGroups;
 NeededPoints find_needed_points(const Scene& scene, const Lattice& lattice,
                                 const SparseLattice* only = nullptr,
-                                const ProgressSink& progress = {}, LightMeshShare* share = nullptr);
+                                const ProgressSink& progress = {}, LightMeshShare* share = nullptr,
+                                const LazySurfaceGroups* groups = nullptr);
 
 }  // namespace lmm

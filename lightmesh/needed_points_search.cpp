@@ -9,7 +9,8 @@
 
 namespace lmm::needed_points_detail {
 
-Searcher::Searcher(const Scene& scene, const Lattice& lattice, const SparseLattice* only)
+Searcher::Searcher(const Scene& scene, const Lattice& lattice, const SparseLattice* only,
+                   const LazySurfaceGroups* groups)
     : scene_(scene),
       lattice_(lattice),
       only_(only),
@@ -20,7 +21,12 @@ Searcher::Searcher(const Scene& scene, const Lattice& lattice, const SparseLatti
   if (triangles_.size() + scene.spheres.size() >= UINT32_MAX)
     throw UsageError("light mesh: the scene renders 2^32 primitives or more");
   triangle_count_ = uint32_t(triangles_.size());
-  groups_ = group_surfaces(scene);
+  if (groups) {
+    groups_ = &groups->get();
+  } else {
+    own_groups_ = group_surfaces(scene);
+    groups_ = &own_groups_;
+  }
 }
 
 void Searcher::ranges(uint32_t prim, int64_t lo[3], int64_t hi[3], int& slab_axis) const {
@@ -118,12 +124,12 @@ bool Searcher::open_window(BrickWindow& window, const int64_t lo[3], const int64
 
 size_t Searcher::gather_cluster(uint32_t first, uint32_t last, Cluster& c) const {
   c.size = 0;
-  c.group = groups_.triangle[first];
+  c.group = groups_->triangle[first];
   c.box = Bounds3{};
   if (c.group == kNoGroup) return 0;
   const double limit = 2.0 * lattice_.step();
   for (uint32_t t = first; t < last && t < triangle_count_ && c.size < Cluster::kMax; ++t) {
-    if (groups_.triangle[t] != c.group) break;
+    if (groups_->triangle[t] != c.group) break;
     Vec3* v = c.v[c.size];
     triangle(t, v);
     Bounds3 grown = c.box;
@@ -193,7 +199,7 @@ template <int u>
 void Searcher::search_triangle(uint32_t prim, const Vec3 v[3], const int64_t lo[3],
                                const int64_t hi[3], int64_t slab_lo, int64_t slab_hi,
                                ItemPoints& out) const {
-  const uint32_t group = groups_.triangle[prim];
+  const uint32_t group = groups_->triangle[prim];
   const Vec3 n = cross(v[1] - v[0], v[2] - v[0]);
   constexpr int w = (u + 2) % 3, vv = (u + 1) % 3;
   const int64_t u_lo = std::max(lo[u], slab_lo), u_hi = std::min(hi[u], slab_hi);
@@ -243,7 +249,7 @@ void Searcher::search_given_points(uint32_t prim, ItemPoints& out) const {
   ranges(prim, lo, hi, axis);
   const bool sphere = prim >= triangle_count_;
   const size_t sphere_index = sphere ? prim - triangle_count_ : 0;
-  const uint32_t group = sphere ? groups_.sphere_group(sphere_index) : groups_.triangle[prim];
+  const uint32_t group = sphere ? groups_->sphere_group(sphere_index) : groups_->triangle[prim];
   Vec3 v[3];
   if (!sphere) triangle(prim, v);
   auto squared_distance = [&](const Vec3& x) {
@@ -277,7 +283,7 @@ void Searcher::search_given_points(uint32_t prim, ItemPoints& out) const {
 void Searcher::search_sphere(size_t index, int64_t slab_lo, int64_t slab_hi,
                              ItemPoints& out) const {
   const Sphere& s = scene_.spheres[index];
-  const uint32_t group = groups_.sphere_group(index);
+  const uint32_t group = groups_->sphere_group(index);
   int64_t lo[3], hi[3];
   int axis;
   ranges(triangle_count_ + uint32_t(index), lo, hi, axis);

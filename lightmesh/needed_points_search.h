@@ -25,10 +25,12 @@ struct WorkItem {
 class Searcher {
  public:
   // Throws UsageError if the scene has 2^32 primitives or more.
-  Searcher(const Scene& scene, const Lattice& lattice, const SparseLattice* only);
+  // `groups`: the scene's, if already known (else computed here).
+  Searcher(const Scene& scene, const Lattice& lattice, const SparseLattice* only,
+           const LazySurfaceGroups* groups = nullptr);
 
   uint32_t primitive_count() const { return triangle_count_ + uint32_t(scene_.spheres.size()); }
-  const SurfaceGroups& groups() const { return groups_; }
+  const SurfaceGroups& groups() const { return *groups_; }
 
   // Lattice index ranges of the primitive's bounds grown by the near distance; slab_axis is the
   // first column axis (the one work is split along).
@@ -104,7 +106,8 @@ class Searcher {
   double need2_, near_, near2_;
   SceneTriangles triangles_;
   uint32_t triangle_count_ = 0;
-  SurfaceGroups groups_;
+  SurfaceGroups own_groups_;  // without shared ones
+  const SurfaceGroups* groups_ = nullptr;
 };
 
 }  // namespace lmm::needed_points_detail

@@ -45,6 +45,9 @@ struct Run {
 }  // namespace
 
 ShaftProofs::ShaftProofs(const Scene& scene, double cluster_extent)
+    : ShaftProofs(scene, group_surfaces(scene), cluster_extent) {}
+
+ShaftProofs::ShaftProofs(const Scene& scene, const SurfaceGroups& groups, double cluster_extent)
     : cluster_extent_(cluster_extent) {
   const Timer timer;
   double magnitude = coordinate_scale(scene);
@@ -54,7 +57,6 @@ ShaftProofs::ShaftProofs(const Scene& scene, double cluster_extent)
   for (const Material& m : scene.materials)
     if (m.kt > 0.0) opaque_ = false;
 
-  const SurfaceGroups groups = group_surfaces(scene);
   const SceneTriangles tris(scene);
   const size_t planes = groups.planes.size(), first_convex = planes + groups.sphere_count;
   occluders_.resize(first_convex + groups.convex.size());

@@ -20,6 +20,7 @@
 #include "accel/box_hierarchy.h"
 #include "accel/ray_tracer.h"
 #include "core/scene.h"
+#include "lightmesh/sole_surfaces.h"
 
 namespace lmm {
 
@@ -28,7 +29,9 @@ class ShaftProofs {
   enum class Verdict : uint8_t { Trace, Lit, Blocked };
 
   // Points within `cluster_extent` of each other (a brick, 4 lattice steps) share a shaft.
-  ShaftProofs(const Scene& scene, double cluster_extent);
+  // `groups`: the scene's (group_surfaces()).
+  ShaftProofs(const Scene& scene, const SurfaceGroups& groups, double cluster_extent);
+  ShaftProofs(const Scene& scene, double cluster_extent);  // groups them itself
   ~ShaftProofs();
 
   // The verdict of each segment (towards the light at `light`, ending at a lattice point;

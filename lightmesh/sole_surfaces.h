@@ -9,9 +9,10 @@
 // nearly all its points are near several.
 
 #include <cstdint>
+#include <mutex>
 #include <optional>
-#include <utility>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "core/scene.h"
@@ -55,6 +56,22 @@ struct SurfaceGroups {
 // Groups the triangles of each closed convex part, then the other triangles by plane. Parallel;
 // the result does not depend on the thread count. Throws UsageError beyond 2^32 - 1 groups.
 SurfaceGroups group_surfaces(const Scene& scene);
+
+// The scene's surface groups, computed on first use (thread-safe) and then shared: the
+// needed-point search and the shaft proofs (shaft_proofs.h) group the same triangles.
+class LazySurfaceGroups {
+ public:
+  explicit LazySurfaceGroups(const Scene& scene) : scene_(scene) {}  // scene outlives this
+  const SurfaceGroups& get() const {
+    std::call_once(once_, [&] { groups_ = group_surfaces(scene_); });
+    return groups_;
+  }
+
+ private:
+  const Scene& scene_;
+  mutable std::once_flag once_;
+  mutable SurfaceGroups groups_;
+};
 
 struct SoleSurfaceTable {
   std::vector<uint16_t> id;       // per entry of `used`: its sole-surface id, or kNoSoleSurface

@@ -14,15 +14,20 @@ StraightTransmittanceSource::StraightTransmittanceSource(const Scene& scene,
 
 StraightTransmittanceSource::StraightTransmittanceSource(const Scene& scene,
                                                          const RayTracer& tracer,
-                                                         double cluster_extent)
-    : scene_(scene), tracer_(tracer), proofs_(nullptr), cluster_extent_(cluster_extent) {}
+                                                         double cluster_extent,
+                                                         const LazySurfaceGroups& groups)
+    : scene_(scene),
+      tracer_(tracer),
+      proofs_(nullptr),
+      cluster_extent_(cluster_extent),
+      groups_(&groups) {}
 
 StraightTransmittanceSource::~StraightTransmittanceSource() = default;
 
 const ShaftProofs* StraightTransmittanceSource::proofs_for_use() const {
   if (cluster_extent_ > 0.0)
     std::call_once(build_once_, [&] {
-      owned_proofs_ = std::make_unique<ShaftProofs>(scene_, cluster_extent_);
+      owned_proofs_ = std::make_unique<ShaftProofs>(scene_, groups_->get(), cluster_extent_);
       proofs_ = owned_proofs_.get();
     });
   return proofs_;

@@ -57,6 +57,7 @@ inline constexpr size_t kRefractedChannels = 5;
 // With shaft proofs (shaft_proofs.h), the values they decide are not traced: the same values,
 // fewer segments.
 class ShaftProofs;
+class LazySurfaceGroups;
 class StraightTransmittanceSource final : public LatticeValueSource {
  public:
   // All must outlive the source. Without proofs, every value is traced.
@@ -64,7 +65,9 @@ class StraightTransmittanceSource final : public LatticeValueSource {
                               const ShaftProofs* proofs = nullptr);
   // Shaft proofs over clusters of `cluster_extent` (4 lattice steps: a brick), built on the
   // first evaluate(): a light mesh read from its cache file needs none.
-  StraightTransmittanceSource(const Scene& scene, const RayTracer& tracer, double cluster_extent);
+  // `groups`: the scene's surface groups, shared with the needed-point search.
+  StraightTransmittanceSource(const Scene& scene, const RayTracer& tracer, double cluster_extent,
+                              const LazySurfaceGroups& groups);
   ~StraightTransmittanceSource() override;
 
   std::string mode() const override { return "straight"; }
@@ -85,6 +88,7 @@ class StraightTransmittanceSource final : public LatticeValueSource {
   const RayTracer& tracer_;
   mutable const ShaftProofs* proofs_;
   double cluster_extent_ = 0.0;  // > 0: build owned_proofs_ on first use
+  const LazySurfaceGroups* groups_ = nullptr;
   mutable std::once_flag build_once_;
   mutable std::unique_ptr<ShaftProofs> owned_proofs_;
   mutable std::atomic<uint64_t> proven_lit_{0}, proven_blocked_{0};

@@ -147,6 +147,7 @@ ShaftProofs::ShaftProofs(const Scene& scene, const SurfaceGroups& groups, double
     if (!b.empty())
       b = {b.lo - Vec3{margin_, margin_, margin_}, b.hi + Vec3{margin_, margin_, margin_}};
   hierarchy_ = std::make_unique<BoxHierarchy>(boxes);
+  for (const PointLight& light : scene.lights) lights_.push_back(light.position);
   build_seconds_ = timer.seconds();
 }
 
@@ -203,37 +204,69 @@ bool ShaftProofs::missed_by_all(const Occluder& o, const Bounds3& box, const Vec
   return false;
 }
 
-void ShaftProofs::decide(std::span<const Segment> segments, const Vec3& light,
+bool ShaftProofs::blocked_by_all(const Occluder& o, const Bounds3& box, const Vec3& light) const {
+  if (!opaque_ || o.kind != Occluder::Kind::Ball || !(o.inner > 0.0)) return false;
+  // The segment from x to the light at the parameter where the one from the box's centre passes
+  // nearest the centre is within |x - b| of it, so inside the inner ball; the light, and so each
+  // segment's start (a spawn offset from it, far less than the margin), is outside the outer one.
+  if (!(length(light - o.centre) > o.outer + margin_)) return false;
+  const double d = std::sqrt(distance2_to_segment(o.centre, box.centre(), light));
+  return d + 0.5 * box.extent() < o.inner;
+}
+
+bool ShaftProofs::occluders_in_shaft(const Bounds3& box, size_t light,
+                                     std::vector<uint32_t>& found) const {
+  uint32_t own[kMaxShaftOccluders];
+  const size_t n = hierarchy_->boxes_in_shaft(box, lights_[light], own);
+  if (n > kMaxShaftOccluders) return false;
+  found.assign(own, own + n);
+  return true;
+}
+
+void ShaftProofs::decide(std::span<const Vec3> points, size_t light_index,
                          std::span<Verdict> out) const {
-  uint32_t found[kMaxShaftOccluders];
-  for (size_t begin = 0; begin < segments.size();) {
+  const Vec3& light = lights_.at(light_index);
+  thread_local std::vector<uint32_t> found;
+  for (size_t begin = 0; begin < points.size();) {
     Bounds3 box;
-    box.extend(segments[begin].to);
+    box.extend(points[begin]);
     size_t end = begin + 1;
-    for (; end < segments.size() && end - begin < kMaxClusterPoints; ++end) {
+    for (; end < points.size() && end - begin < kMaxClusterPoints; ++end) {
       Bounds3 grown = box;
-      grown.extend(segments[end].to);
+      grown.extend(points[end]);
       const Vec3 e = grown.diagonal();
       if (std::max({e.x, e.y, e.z}) > cluster_extent_) break;
       box = grown;
     }
-    size_t n = hierarchy_->boxes_in_shaft(box, light, found);
-    if (n > kMaxShaftOccluders) {
-      std::fill(out.begin() + begin, out.begin() + end, Verdict::Trace);
+    const auto fill = [&](Verdict v) { std::fill(out.begin() + begin, out.begin() + end, v); };
+    if (!occluders_in_shaft(box, light_index, found)) {
+      fill(Verdict::Trace);
       begin = end;
       continue;
     }
-    // Occluders every segment of the cluster misses need no test per point.
-    n = size_t(
-        std::remove_if(found, found + n,
-                       [&](uint32_t k) { return missed_by_all(occluders_[k], box, light); }) -
-        found);
+    // Occluders every segment of the cluster misses need no test per point; one that blocks
+    // them all decides the cluster.
+    bool all_blocked = false;
+    found.erase(std::remove_if(found.begin(), found.end(),
+                               [&](uint32_t k) {
+                                 const Occluder& o = occluders_[k];
+                                 if (missed_by_all(o, box, light)) return true;
+                                 all_blocked = all_blocked || blocked_by_all(o, box, light);
+                                 return false;
+                               }),
+                found.end());
+    const size_t n = found.size();
+    if (all_blocked || n == 0) {
+      fill(all_blocked ? Verdict::Blocked : Verdict::Lit);
+      begin = end;
+      continue;
+    }
     for (size_t i = begin; i < end; ++i) {
-      const Segment& seg = segments[i];
+      const Vec3 s = shadow_segment_end(points[i], light);
       Verdict v = Verdict::Lit;
-      if (!(seg.from == seg.to)) {  // an empty segment is visible, as the tracer says
+      if (!(s == points[i])) {  // an empty segment is visible, as the tracer says
         for (size_t k = 0; k < n && v != Verdict::Blocked; ++k) {
-          const Verdict w = test(occluders_[found[k]], seg.from, seg.to);
+          const Verdict w = test(occluders_[found[k]], s, points[i]);
           if (w != Verdict::Lit) v = w;
         }
       }

@@ -34,9 +34,9 @@ class ShaftProofs {
   ShaftProofs(const Scene& scene, double cluster_extent);  // groups them itself
   ~ShaftProofs();
 
-  // The verdict of each segment (towards the light at `light`, ending at a lattice point;
-  // consecutive points of a brick are neighbours) into `out`.
-  void decide(std::span<const Segment> segments, const Vec3& light, std::span<Verdict> out) const;
+  // The verdict on the segment from scene light `light` (from shadow_segment_end()) to each of
+  // `points` (lattice points; consecutive points of a brick are neighbours) into `out`.
+  void decide(std::span<const Vec3> points, size_t light, std::span<Verdict> out) const;
 
   size_t occluder_count() const { return occluders_.size(); }
   double build_seconds() const { return build_seconds_; }
@@ -57,9 +57,15 @@ class ShaftProofs {
   Verdict test(const Occluder& o, const Vec3& s, const Vec3& x) const;
   // Whether every segment from a point of `box` towards `light` provably misses o.
   bool missed_by_all(const Occluder& o, const Bounds3& box, const Vec3& light) const;
+  // Whether o provably blocks every segment from a point of `box` towards `light`.
+  bool blocked_by_all(const Occluder& o, const Bounds3& box, const Vec3& light) const;
+
+  // The occluders in the shaft from `box` to `light`, or false when they are too many.
+  bool occluders_in_shaft(const Bounds3& box, size_t light, std::vector<uint32_t>& found) const;
 
   std::vector<Occluder> occluders_;
   std::unique_ptr<BoxHierarchy> hierarchy_;
+  std::vector<Vec3> lights_;
   double cluster_extent_ = 0.0;
   double margin_ = 0.0;
   bool opaque_ = true;

@@ -36,36 +36,38 @@ const ShaftProofs* StraightTransmittanceSource::proofs_for_use() const {
 uint64_t StraightTransmittanceSource::evaluate(std::span<const Vec3> points, size_t light,
                                                std::span<float> out) const {
   const Vec3 l = scene_.lights.at(light).position;
-  std::vector<Segment> segments(points.size());
   // From the light to the lattice point: a segment's end point does not count as a crossing, so
   // a lattice point lying exactly on a surface (a floor at y = 0 and the lattice origin at 0)
   // gets the value of the light's side instead of a coin toss of self-intersection. The start is
   // moved off the light as RRTA's segments end short of it, so that a light lying on a surface is
   // not blocked by that surface here either.
-  for (size_t k = 0; k < points.size(); ++k)
-    segments[k] = {shadow_segment_end(points[k], l), points[k]};
+  const auto segment_to = [&](const Vec3& x) { return Segment{shadow_segment_end(x, l), x}; };
   const ShaftProofs* proofs = proofs_for_use();
+  std::vector<Segment> segments;
+  segments.reserve(points.size());
   if (!proofs) {
+    for (const Vec3& x : points) segments.push_back(segment_to(x));
     tracer_.transmittance(segments, out);
     return points.size();
   }
   std::vector<ShaftProofs::Verdict> verdicts(points.size());
-  proofs->decide(segments, l, verdicts);
-  size_t traced = 0, lit = 0;
+  proofs->decide(points, light, verdicts);
+  size_t lit = 0;
   for (size_t k = 0; k < points.size(); ++k) {
     if (verdicts[k] == ShaftProofs::Verdict::Trace) {
-      segments[traced++] = segments[k];
+      segments.push_back(segment_to(points[k]));
     } else {
       const bool is_lit = verdicts[k] == ShaftProofs::Verdict::Lit;
       out[k] = is_lit ? 1.0f : 0.0f;
       lit += is_lit;
     }
   }
+  const size_t traced = segments.size();
   proven_lit_ += lit;
   proven_blocked_ += points.size() - traced - lit;
   if (traced == 0) return 0;
   std::vector<float> values(traced);
-  tracer_.transmittance(std::span<const Segment>(segments.data(), traced), values);
+  tracer_.transmittance(segments, values);
   for (size_t k = 0, j = 0; k < points.size(); ++k)
     if (verdicts[k] == ShaftProofs::Verdict::Trace) out[k] = values[j++];
   return traced;

@@ -53,16 +53,19 @@ Tally check_verdicts(const Scene& scene) {
   Tally tally;
   for (int cluster = 0; cluster < 150; ++cluster) {
     const Vec3 corner = lmtest::random_in_box(rng, {-5, -5, -0.3}, {5, 5, 2.8});
-    for (const PointLight& light : scene.lights) {
+    for (size_t l = 0; l < scene.lights.size(); ++l) {
+      const PointLight& light = scene.lights[l];
+      std::vector<Vec3> points;
       std::vector<Segment> segments;
       for (int a = 0; a < 4; ++a)
         for (int b = 0; b < 4; ++b)
           for (int c = 0; c < 4; ++c) {
             const Vec3 x = corner + Vec3{a * h, b * h, c * h};
+            points.push_back(x);
             segments.push_back({shadow_segment_end(x, light.position), x});
           }
-      std::vector<ShaftProofs::Verdict> verdicts(segments.size());
-      proofs.decide(segments, light.position, verdicts);
+      std::vector<ShaftProofs::Verdict> verdicts(points.size());
+      proofs.decide(points, l, verdicts);
       std::vector<float> traced(segments.size()), reference(segments.size());
       embree->transmittance(segments, traced);
       exact->transmittance(segments, reference);

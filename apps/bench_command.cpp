@@ -40,7 +40,8 @@ void run_bench_command(const BenchArgs& args) {
   o.scenes_dir = args.scenes_dir;
   o.model_scene = args.model_scene;
   o.work_dir = args.out_dir;
-  if (!args.quiet) o.progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+  if (!args.quiet)
+    o.progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   std::filesystem::create_directories(args.out_dir);
   const char* preset_name = o.preset == BenchPreset::Full    ? "full"
                             : o.preset == BenchPreset::Quick ? "quick"
@@ -107,14 +108,17 @@ void run_report_command(ReportArgs args) {
 CLI::App* add_bench_command(CLI::App& root) {
   auto args = std::make_shared<BenchArgs>();
   CLI::App* cmd = root.add_subcommand(
-      "bench", "Time RRTA against LMM over sweeps of lights, triangles, resolution and (h, kl), "
-               "a real model and the targets; write bench.csv, bench.json and contact sheets");
+      "bench",
+      "Time RRTA against LMM over sweeps of lights, triangles, resolution and (h, kl), "
+      "a real model and the targets; write bench.csv, bench.json and contact sheets");
   cmd->add_flag("--quick", args->quick, "The quick preset (under 5 minutes on 2 cores; default)");
   cmd->add_flag("--full", args->full, "The full preset (the committed results)");
   cmd->add_option("--preset", args->preset, "test, quick or full");
-  cmd->add_option("--sweep", args->sweeps,
-                  "Only these sweeps: lights, refracted, resolution, frontier, triangles, model, "
-                  "target, target_closeup (the targets: --full only), compare, crossover, frames")
+  cmd->add_option(
+         "--sweep", args->sweeps,
+         "Only these sweeps: lights, refracted, resolution, frontier, triangles, model, "
+         "target, target_closeup, target_large (the targets: --full only), compare, crossover, "
+         "frames")
       ->delimiter(',');
   cmd->add_option("--repeats", args->repeats, "Runs per timing (the median is reported)")
       ->check(CLI::Range(1, 1000));
@@ -136,8 +140,9 @@ CLI::App* add_bench_command(CLI::App& root) {
 CLI::App* add_report_command(CLI::App& root) {
   auto args = std::make_shared<ReportArgs>();
   CLI::App* cmd = root.add_subcommand(
-      "report", "Turn bench.csv into a page (README.md, in out/report by default) with tables, "
-                "plots (gnuplot) and the bench's contact sheets");
+      "report",
+      "Turn bench.csv into a page (README.md, in out/report by default) with tables, "
+      "plots (gnuplot) and the bench's contact sheets");
   cmd->add_option("-i,--input", args->input,
                   "The bench rows, or the bench's output folder holding them")
       ->capture_default_str();

@@ -33,14 +33,14 @@ struct Config {
   Scene scene;             // empty until load() for scenes from files
   std::string scene_file;  // generated scenes: loaded just before their runs, freed after, so
   std::pair<int, int> resolution{0, 0};  // that one run's peak memory is its own scene's
-  size_t size = 0;         // lights (paper scenes) or triangles (generated): picks the limit runs
+  size_t size = 0;  // lights (paper scenes) or triangles (generated): picks the limit runs
   double load_s = 0.0;
   ShadowMode shadows = ShadowMode::Straight;
-  std::vector<LmmSetting> lmm;  // comparisons: the first is the renderer's default setting
+  std::vector<LmmSetting> lmm;     // comparisons: the first is the renderer's default setting
   std::vector<int> light_samples;  // RRTA with K sampled shadow rays per shading point, each K
-  int frames = 0;  // > 0: an orbit of this many frames, LMM from one cached light mesh
-  int repeats = 0;  // 0: the run's
-  bool sheet = false;      // a representative configuration: keep its images in a contact sheet
+  int frames = 0;      // > 0: an orbit of this many frames, LMM from one cached light mesh
+  int repeats = 0;     // 0: the run's
+  bool sheet = false;  // a representative configuration: keep its images in a contact sheet
 
   Config loaded() const {
     Config c = *this;
@@ -67,6 +67,10 @@ struct Plan {
   // The target configuration (full preset): 1M triangles, 256 lights, 1080p, as a far
   // view of a sphere field and as a close-up of 16 finely tessellated spheres.
   bool target = false;
+  // The lights of the targets' rows (256 is the target itself; few lights are where LMM has
+  // the least to gain), and of the large target: the 10M-triangle field, at 1280x720.
+  std::vector<int> target_lights = {1, 2, 4, 8, 256};
+  std::vector<int> target_large_lights = {1, 16, 256};
   bool model = true;  // the real model (BenchOptions::model_scene) at the base resolution
 
   // The comparison at equal time and equal error (sweep "compare"): each configuration's LMM
@@ -79,10 +83,10 @@ struct Plan {
   std::vector<int> compare_field_lights;
   std::vector<double> compare_step_factors;  // of each scene's default step
   std::vector<double> compare_kls;
-  std::vector<int> light_samples;            // K, those below the scene's light count
+  std::vector<int> light_samples;  // K, those below the scene's light count
   // The crossover map (sweep "crossover"): RRTA against default LMM over lights x triangles.
   std::pair<int, int> crossover_resolution{320, 180};
-  std::vector<int> crossover_lights;         // generated sphere fields, straight shadows
+  std::vector<int> crossover_lights;  // generated sphere fields, straight shadows
   std::vector<size_t> crossover_triangles;
   std::vector<int> crossover_refracted_lights;  // the glass-mesh scene, refracted shadows
   std::vector<size_t> crossover_glass_triangles;

@@ -91,6 +91,8 @@ std::string single_description(const BenchRow& r) {
   if (r.sweep == "target_closeup")
     return "The close-up: 16 unit spheres of ~62k triangles each filling the frame, many "
            "pixels per lattice point";
+  if (r.sweep == "target_large")
+    return "The large field: ten thousand ~1k-triangle unit spheres seen from afar";
   if (r.scene == "wuson")
     return fmt::format(
         "A real model: Wuson from Debian's assimp-testmodels, {} triangles with "
@@ -102,7 +104,7 @@ std::string single_description(const BenchRow& r) {
 void single_section(std::ostream& md, const std::vector<BenchRow>& rows) {
   std::ostringstream table;
   bool model = false, target = false;
-  for (const char* sweep : {"model", "target", "target_closeup"})
+  for (const char* sweep : {"model", "target", "target_closeup", "target_large"})
     for (const Pair& p : pairs_of(rows, sweep)) {
       if (p.lmm.empty()) continue;
       (p.rrta->sweep == "model" ? model : target) = true;
@@ -262,7 +264,7 @@ ReportResult write_report(const std::vector<BenchRow>& rows, const ReportOptions
       md << fmt::format("- {}. {} lights, {}x{}: speed-up {:.2f}, LMM RMSE {:.4f} (h {:.3g}).\n",
                         single_description(*p.rrta), p.rrta->lights, p.rrta->width, p.rrta->height,
                         speedup(p), p.lmm.front()->rmse, p.lmm.front()->step);
-  for (const char* sweep : {"target", "target_closeup"})
+  for (const char* sweep : {"target", "target_closeup", "target_large"})
     for (const Pair& p : pairs_of(rows, sweep))
       if (!p.lmm.empty())
         md << fmt::format(

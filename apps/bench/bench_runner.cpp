@@ -13,10 +13,10 @@
 #include "apps/bench/bench_plan.h"
 #include "apps/bench/bench_sheets.h"
 #include "apps/bench/machine_load.h"
+#include "apps/generate/mesh_generator.h"
 #include "core/error.h"
 #include "core/image_compare.h"
 #include "core/json.h"
-#include "apps/generate/mesh_generator.h"
 #include "core/scene_loader.h"
 #include "core/shapes.h"
 #include "core/stats.h"
@@ -178,8 +178,10 @@ void run_frames(const Config& c, const BenchOptions& o, BenchResult& result) {
       reset_peak_rss();
       const MachineLoadMeter meter;
       RenderJobResult r = run_render_job(frame.scene, settings);
-      if (run.lmm) rmse_sum += compare_images(r.image, reference[size_t(f)]).rmse;
-      else reference.push_back(r.image);
+      if (run.lmm)
+        rmse_sum += compare_images(r.image, reference[size_t(f)]).rmse;
+      else
+        reference.push_back(r.image);
       record(frames, std::move(r), meter.others_fraction());
     }
     BenchRow row = row_of(c, run, frames, nullptr);
@@ -241,8 +243,7 @@ void run_config(const Config& c, int repeats, const BenchOptions& o, BenchResult
   }
 }
 
-std::vector<Config> configs(const BenchOptions& o, const Plan& p,
-                            std::vector<std::string>& notes) {
+std::vector<Config> configs(const BenchOptions& o, const Plan& p, std::vector<std::string>& notes) {
   const auto wanted = [&](const std::string& sweep) {
     return o.sweeps.empty() || std::find(o.sweeps.begin(), o.sweeps.end(), sweep) != o.sweeps.end();
   };
@@ -309,18 +310,24 @@ std::vector<Config> configs(const BenchOptions& o, const Plan& p,
       out.push_back(std::move(c));
     }
   }
-  if (p.target && wanted("target")) {
-    out.push_back(generated("target", 1000000, 256, {1920, 1080}));
-    out.back().sheet = true;
-  }
+  if (p.target && wanted("target"))
+    for (int lights : p.target_lights) {
+      out.push_back(generated("target", 1000000, lights, {1920, 1080}));
+      out.back().sheet = lights == 256;
+    }
   // The same target seen close: few spheres of many triangles fill the frame, so that many
   // pixels share each lattice point (the far view's lattice has about one per lit pixel). Unit
   // spheres again, so the same step.
-  if (p.target && wanted("target_closeup")) {
-    out.push_back(
-        generated("target_closeup", 1000000, 256, {1920, 1080}, GeneratedKind::CloseUpSpheres));
-    out.back().sheet = true;
-  }
+  if (p.target && wanted("target_closeup"))
+    for (int lights : p.target_lights) {
+      out.push_back(generated("target_closeup", 1000000, lights, {1920, 1080},
+                              GeneratedKind::CloseUpSpheres));
+      out.back().sheet = lights == 256;
+    }
+  // Ten times the triangles: where the needed-point search and the BVH grow with the scene.
+  if (p.target && wanted("target_large"))
+    for (int lights : p.target_large_lights)
+      out.push_back(generated("target_large", 10000000, lights, {1280, 720}));
   add_comparison_configs(make, p, wanted, out, notes);
   return out;
 }
@@ -335,8 +342,8 @@ BenchPreset parse_bench_preset(const std::string& name) {
 }
 
 std::vector<std::string> bench_sweep_names() {
-  return {"lights",  "refracted", "resolution", "frontier", "triangles", "model",
-          "target",  "target_closeup", "compare", "crossover", "frames"};
+  return {"lights", "refracted",      "resolution",   "frontier", "triangles", "model",
+          "target", "target_closeup", "target_large", "compare",  "crossover", "frames"};
 }
 
 BenchResult run_bench(const BenchOptions& options) {
@@ -359,8 +366,9 @@ BenchResult run_bench(const BenchOptions& options) {
       options.progress(fmt::format(
           "[{}/{}] {} {} {}x{} {} ({} LMM settings{}, {} {} each)", i + 1, all.size(), c.sweep,
           c.label, c.scene.camera.width, c.scene.camera.height, to_string(c.shadows), c.lmm.size(),
-          c.light_samples.empty() ? std::string()
-                                  : fmt::format(", {} sampled-light counts", c.light_samples.size()),
+          c.light_samples.empty()
+              ? std::string()
+              : fmt::format(", {} sampled-light counts", c.light_samples.size()),
           c.frames > 0 ? c.frames : runs, c.frames > 0 ? "frames" : "runs"));
     run_config(c, runs, options, result);
   }

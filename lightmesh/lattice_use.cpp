@@ -219,6 +219,8 @@ LightMask LatticeUse::Points::mask_for(const SparseLattice& kept, LightMeshShare
   const std::array<Cone, kBins>& cones = bin_cones();
   // A shading normal need not be exactly unit: its dot with x - P stays below r by a margin.
   const double r = lattice->radius() * (1.0 + 1e-6);
+  std::vector<double> light_norms(lights);
+  for (size_t l = 0; l < lights; ++l) light_norms[l] = length(light_positions[l]);
   tbb::parallel_for(first, end, [&](size_t i) {
     const LatticeCoord k = kept.coord(uint32_t(i));
     const uint32_t j = points.find(k);
@@ -230,11 +232,17 @@ LightMask LatticeUse::Points::mask_for(const SparseLattice& kept, LightMeshShare
     uint64_t* row = &own[(i - first) * mask.words_per_point];
     for (size_t l = 0; l < lights; ++l) {
       const Vec3 v = light_positions[l] - x;
-      const double v_length = length(v);
-      const double margin = 1e-4 * (length(light_positions[l]) + x_norm);
+      const double margin = 1e-4 * (light_norms[l] + x_norm);
+      // The cone's axis is one of its normals: facing along it settles the light (most lights,
+      // most bins) without the cone's bound.
       bool facing = false;
       for (uint64_t rest = bins; rest && !facing; rest &= rest - 1)
-        facing = may_face(cones[size_t(std::countr_zero(rest))], v, v_length, r, margin);
+        facing = dot(cones[size_t(std::countr_zero(rest))].axis, v) + r > -margin;
+      if (!facing) {
+        const double v_length = length(v);
+        for (uint64_t rest = bins; rest && !facing; rest &= rest - 1)
+          facing = may_face(cones[size_t(std::countr_zero(rest))], v, v_length, r, margin);
+      }
       if (facing) row[l / 64] |= uint64_t(1) << (l % 64);
     }
   });

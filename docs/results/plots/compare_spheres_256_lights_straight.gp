@@ -1,50 +1,50 @@
 $d0 << EOD
-0.396594 0.0146174
-0.407446 0.0308689
-0.447913 0.0303058
-0.474875 0.0109842
-0.512864 0.00740403
-0.692417 0.00537152
-0.914194 0.00379559
-1.18683 0.0162382
-1.21151 0.00273704
-1.27205 0.0411133
-1.64719 0.00709096
-2.68194 0.00335508
+0.390065 0.0146174
+0.401106 0.0308689
+0.435718 0.0303058
+0.475668 0.0109842
+0.485205 0.00740403
+0.671064 0.00537152
+0.726747 0.00379559
+0.974397 0.00273704
+1.14698 0.0162382
+1.20722 0.0411133
+1.51626 0.00709096
+2.18313 0.00335508
 EOD
 $d1 << EOD
-1.4659 0.0474494
-1.50266 0.0289443
-1.6282 0.0191217
-1.79722 0.0129867
-2.07475 0.00912831
-2.60542 0.00553173
-3.51402 0.00299514
-4.99303 0.00153036
+1.45773 0.0474494
+1.50413 0.0289443
+1.62797 0.0191217
+1.81836 0.0129867
+2.08148 0.00912831
+2.64117 0.00553173
+3.54332 0.00299514
+4.97058 0.00153036
 EOD
 $d2 << EOD
-0.396594 0.062008064
-0.407446 0.194272232
-0.447913 0.227412181
-0.474875 0.0552766678
-0.512864 0.0291363862
-0.692417 0.0221477764
-0.914194 0.0146494368
-1.18683 0.108977521
-1.21151 0.0102422654
-1.27205 0.333436651
-1.64719 0.0370361985
-2.68194 0.0145212947
+0.390065 0.062008064
+0.401106 0.194272232
+0.435718 0.227412181
+0.475668 0.0552766678
+0.485205 0.0291363862
+0.671064 0.0221477764
+0.726747 0.0146494368
+0.974397 0.0102422654
+1.14698 0.108977521
+1.20722 0.333436651
+1.51626 0.0370361985
+2.18313 0.0145212947
 EOD
 $d3 << EOD
-1.4659 0.14924376
-1.50266 0.0939107555
-1.6282 0.0625200768
-1.79722 0.0426926223
-2.07475 0.0299956664
-2.60542 0.0183432821
-3.51402 0.00995591784
-4.99303 0.00511296392
+1.45773 0.14924376
+1.50413 0.0939107555
+1.62797 0.0625200768
+1.81836 0.0426926223
+2.08148 0.0299956664
+2.64117 0.0183432821
+3.54332 0.00995591784
+4.97058 0.00511296392
 EOD
 set terminal svg size 960,420 dynamic font 'sans,12'
 set output 'docs/results/plots/compare_spheres_256_lights_straight.svg'
@@ -57,8 +57,8 @@ set logscale xy
 set xlabel 'total time s'
 set ylabel 'RMSE against exact RRTA'
 set title 'RMSE'
-set arrow from 5.20385, graph 0 to 5.20385, graph 1 nohead dt 2 lc rgb 'black'
-set label 'exact RRTA' at 5.20385, graph 0.95 right offset -0.5,0
+set arrow from 5.12442, graph 0 to 5.12442, graph 1 nohead dt 2 lc rgb 'black'
+set label 'exact RRTA' at 5.12442, graph 0.95 right offset -0.5,0
 plot $d0 using 1:2 with points lw 2 pt 7 title 'LMM (h, kl)', $d1 using 1:2 with linespoints lw 2 pt 7 title 'RRTA, K sampled lights'
 unset arrow
 unset label
@@ -68,8 +68,8 @@ set logscale xy
 set xlabel 'total time s'
 set ylabel 'relative RMSE against exact RRTA'
 set title 'relative RMSE'
-set arrow from 5.20385, graph 0 to 5.20385, graph 1 nohead dt 2 lc rgb 'black'
-set label 'exact RRTA' at 5.20385, graph 0.95 right offset -0.5,0
+set arrow from 5.12442, graph 0 to 5.12442, graph 1 nohead dt 2 lc rgb 'black'
+set label 'exact RRTA' at 5.12442, graph 0.95 right offset -0.5,0
 plot $d2 using 1:2 with points lw 2 pt 7 title 'LMM (h, kl)', $d3 using 1:2 with linespoints lw 2 pt 7 title 'RRTA, K sampled lights'
 unset multiplot
 set terminal pngcairo size 960,420 font 'sans,10'
@@ -83,8 +83,8 @@ set logscale xy
 set xlabel 'total time s'
 set ylabel 'RMSE against exact RRTA'
 set title 'RMSE'
-set arrow from 5.20385, graph 0 to 5.20385, graph 1 nohead dt 2 lc rgb 'black'
-set label 'exact RRTA' at 5.20385, graph 0.95 right offset -0.5,0
+set arrow from 5.12442, graph 0 to 5.12442, graph 1 nohead dt 2 lc rgb 'black'
+set label 'exact RRTA' at 5.12442, graph 0.95 right offset -0.5,0
 plot $d0 using 1:2 with points lw 2 pt 7 title 'LMM (h, kl)', $d1 using 1:2 with linespoints lw 2 pt 7 title 'RRTA, K sampled lights'
 unset arrow
 unset label
@@ -94,8 +94,8 @@ set logscale xy
 set xlabel 'total time s'
 set ylabel 'relative RMSE against exact RRTA'
 set title 'relative RMSE'
-set arrow from 5.20385, graph 0 to 5.20385, graph 1 nohead dt 2 lc rgb 'black'
-set label 'exact RRTA' at 5.20385, graph 0.95 right offset -0.5,0
+set arrow from 5.12442, graph 0 to 5.12442, graph 1 nohead dt 2 lc rgb 'black'
+set label 'exact RRTA' at 5.12442, graph 0.95 right offset -0.5,0
 plot $d2 using 1:2 with points lw 2 pt 7 title 'LMM (h, kl)', $d3 using 1:2 with linespoints lw 2 pt 7 title 'RRTA, K sampled lights'
 unset multiplot
 set output

@@ -54,6 +54,14 @@ std::optional<std::vector<float>> distinct_values(std::span<const float> raw) {
   return values;
 }
 
+// The sorted distinct values of `all`, or nothing beyond a palette's size.
+std::optional<std::vector<float>> palette_of(std::vector<float> all) {
+  std::sort(all.begin(), all.end());
+  all.erase(std::unique(all.begin(), all.end()), all.end());
+  if (all.size() > kMaxPaletteSize) return {};
+  return all;
+}
+
 // The palette of the whole mesh from each process's distinct values: their union, or nothing
 // if a process's or the union overflows.
 std::optional<std::vector<float>> shared_palette(const std::optional<std::vector<float>>& mine,
@@ -69,10 +77,7 @@ std::optional<std::vector<float>> shared_palette(const std::optional<std::vector
     for (size_t k = 0; k < every[at + 1]; ++k)
       all.push_back(std::bit_cast<float>(uint32_t(every[at + 2 + k])));
   }
-  std::sort(all.begin(), all.end());
-  all.erase(std::unique(all.begin(), all.end()), all.end());
-  if (all.size() > kMaxPaletteSize) return {};
-  return all;
+  return palette_of(std::move(all));
 }
 
 // Codes this process's rows (`raw`, from row `row_begin` on) into mesh.values: a lossless
@@ -244,9 +249,7 @@ void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& so
     if (!overflow.load()) {
       std::vector<float> all;
       for (const BlockCodes& b : blocks) all.insert(all.end(), b.palette.begin(), b.palette.end());
-      std::sort(all.begin(), all.end());
-      all.erase(std::unique(all.begin(), all.end()), all.end());
-      if (all.size() <= kMaxPaletteSize) palette = std::move(all);
+      palette = palette_of(std::move(all));
     }
     if (share) palette = shared_palette(palette, *share);  // every process decides alike
     if (palette) {

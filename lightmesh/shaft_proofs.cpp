@@ -35,8 +35,7 @@ Bounds3 triangle_bounds(const Vec3 v[3]) {
 
 // What a run of consecutive triangles of one group adds to the group.
 struct Run {
-  uint32_t group = kNoGroup;  // kNoGroup: an ungrouped (degenerate) triangle, `first`
-  uint32_t first = 0;
+  uint32_t group = kNoGroup;  // kNoGroup: an ungrouped (degenerate) triangle
   Bounds3 bounds;
   double deviation = 0.0;           // planes: vertices' largest distance from the reference
   double face_distance = INFINITY;  // convex meshes: the centroid's least distance to a face
@@ -87,7 +86,7 @@ ShaftProofs::ShaftProofs(const Scene& scene, const SurfaceGroups& groups, double
       Vec3 v[3];
       tris.corners(t, v);
       if (g == kNoGroup || runs.empty() || runs.back().group != g) {
-        runs.push_back({g, uint32_t(t)});
+        runs.emplace_back().group = g;
       }
       Run& run = runs.back();
       run.bounds.extend(triangle_bounds(v));
@@ -214,19 +213,10 @@ bool ShaftProofs::blocked_by_all(const Occluder& o, const Bounds3& box, const Ve
   return d + 0.5 * box.extent() < o.inner;
 }
 
-bool ShaftProofs::occluders_in_shaft(const Bounds3& box, size_t light,
-                                     std::vector<uint32_t>& found) const {
-  uint32_t own[kMaxShaftOccluders];
-  const size_t n = hierarchy_->boxes_in_shaft(box, lights_[light], own);
-  if (n > kMaxShaftOccluders) return false;
-  found.assign(own, own + n);
-  return true;
-}
-
 void ShaftProofs::decide(std::span<const Vec3> points, size_t light_index,
                          std::span<Verdict> out) const {
   const Vec3& light = lights_.at(light_index);
-  thread_local std::vector<uint32_t> found;
+  uint32_t found[kMaxShaftOccluders];
   for (size_t begin = 0; begin < points.size();) {
     Bounds3 box;
     box.extend(points[begin]);
@@ -239,7 +229,8 @@ void ShaftProofs::decide(std::span<const Vec3> points, size_t light_index,
       box = grown;
     }
     const auto fill = [&](Verdict v) { std::fill(out.begin() + begin, out.begin() + end, v); };
-    if (!occluders_in_shaft(box, light_index, found)) {
+    size_t n = hierarchy_->boxes_in_shaft(box, light, found);
+    if (n > kMaxShaftOccluders) {
       fill(Verdict::Trace);
       begin = end;
       continue;
@@ -247,15 +238,14 @@ void ShaftProofs::decide(std::span<const Vec3> points, size_t light_index,
     // Occluders every segment of the cluster misses need no test per point; one that blocks
     // them all decides the cluster.
     bool all_blocked = false;
-    found.erase(std::remove_if(found.begin(), found.end(),
-                               [&](uint32_t k) {
-                                 const Occluder& o = occluders_[k];
-                                 if (missed_by_all(o, box, light)) return true;
-                                 all_blocked = all_blocked || blocked_by_all(o, box, light);
-                                 return false;
-                               }),
-                found.end());
-    const size_t n = found.size();
+    n = size_t(std::remove_if(found, found + n,
+                              [&](uint32_t k) {
+                                const Occluder& o = occluders_[k];
+                                if (missed_by_all(o, box, light)) return true;
+                                all_blocked = all_blocked || blocked_by_all(o, box, light);
+                                return false;
+                              }) -
+               found);
     if (all_blocked || n == 0) {
       fill(all_blocked ? Verdict::Blocked : Verdict::Lit);
       begin = end;

@@ -60,9 +60,6 @@ class ShaftProofs {
   // Whether o provably blocks every segment from a point of `box` towards `light`.
   bool blocked_by_all(const Occluder& o, const Bounds3& box, const Vec3& light) const;
 
-  // The occluders in the shaft from `box` to `light`, or false when they are too many.
-  bool occluders_in_shaft(const Bounds3& box, size_t light, std::vector<uint32_t>& found) const;
-
   std::vector<Occluder> occluders_;
   std::unique_ptr<BoxHierarchy> hierarchy_;
   std::vector<Vec3> lights_;

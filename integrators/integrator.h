@@ -35,6 +35,7 @@ struct RenderCounters {
   uint64_t shading_points = 0;
   uint64_t lattice_fallbacks = 0;     // shading points with an empty interpolation set
   uint64_t interpolation_points = 0;  // sum of m over shading points that used the light mesh
+  uint64_t alike_sets = 0;  // of those, points whose set held one row of values (no m counted)
   LightPathCounters paths;            // refracted shadow paths searched at shading points
   uint64_t path_search_ns = 0;        // thread time in that search (statistics only)
 

@@ -70,8 +70,12 @@ class LmmIntegrator final : public Integrator {
     shading.set("lattice_fallbacks", c.lattice_fallbacks);
     shading.set("fallback_fraction",
                 c.shading_points ? double(c.lattice_fallbacks) / double(c.shading_points) : 0.0);
+    // Sets of one row of values stop at their first proven survivor (InterpolationOptions::
+    // shortcut_alike_sets): the mean size is that of the others.
+    const uint64_t counted = interpolated - c.alike_sets;
     shading.set("mean_interpolation_set",
-                interpolated ? double(c.interpolation_points) / double(interpolated) : 0.0);
+                counted ? double(c.interpolation_points) / double(counted) : 0.0);
+    shading.set("alike_fraction", interpolated ? double(c.alike_sets) / double(interpolated) : 0.0);
   }
 
   void prepare(Stats& stats) override {
@@ -279,7 +283,10 @@ Rgb LightMeshLighting::shade(const ShadingPoint& sp, RenderCounters& counters) c
     ++counters.lattice_fallbacks;
     return fallback_.shade(sp, counters);
   }
-  counters.interpolation_points += r.m;
+  if (r.alike)
+    ++counters.alike_sets;
+  else
+    counters.interpolation_points += r.m;
   if (mesh_.channels() == kRefractedChannels) return shade_with_arrival_directions(sp, means);
   return weighted_local_illumination(sp, lights_, means);
 }

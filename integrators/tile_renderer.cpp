@@ -179,6 +179,7 @@ void RenderCounters::add(const RenderCounters& o) {
   shading_points += o.shading_points;
   lattice_fallbacks += o.lattice_fallbacks;
   interpolation_points += o.interpolation_points;
+  alike_sets += o.alike_sets;
   paths.add(o.paths);
   path_search_ns += o.path_search_ns;
 }

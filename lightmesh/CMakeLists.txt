@@ -12,6 +12,7 @@ add_library(lmm_lightmesh STATIC
   shaft_proofs.cpp
   light_mesh.cpp
   interpolation.cpp
+  candidate_cells.cpp
   lattice_use.cpp
   light_mesh_cache.cpp)
 target_link_libraries(lmm_lightmesh PUBLIC lmm_accel TBB::tbb)

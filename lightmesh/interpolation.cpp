@@ -3,12 +3,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <new>
 #include <type_traits>
 #include <vector>
 
 #include "core/simd.h"
+#include "lightmesh/candidate_cells.h"
 #include "lightmesh/candidates.h"
 #include "lightmesh/light_mesh.h"
 
@@ -180,6 +182,30 @@ bool LightMesh::smooth_means(std::span<const uint32_t> visible, std::span<const 
   return true;
 }
 
+bool LightMesh::alike_mean(std::span<const uint32_t> front, std::span<const Vec3> front_x,
+                           std::span<const double> front_d2, const Vec3& position,
+                           const Vec3& side_normal, const Vec3& spawn_origin, bool face_normal,
+                           const InterpolationOptions& options,
+                           std::span<double> mean_values) const {
+  if (front.empty() || !options.skip_provably_visible) return false;
+  const size_t columns = d_.columns();
+  const uint16_t* first = d_.values.data() + size_t(front[0]) * columns;
+  for (size_t j = 1; j < front.size(); ++j)
+    if (std::memcmp(d_.values.data() + size_t(front[j]) * columns, first,
+                    columns * sizeof(uint16_t)) != 0)
+      return false;
+  // Every front point holds the same values, so any set of survivors has them as its weighted
+  // mean, exactly (smooth_means sums offsets of 0): one survivor of positive weight decides.
+  const double r = d_.lattice.radius();
+  for (size_t j = 0; j < front.size(); ++j) {
+    if (!(smooth_psi_weight(front_d2[j], r * r) > 0.0)) continue;
+    if (!provably_visible(front[j], front_x[j], spawn_origin, position, side_normal, face_normal))
+      continue;
+    return smooth_means(front.subspan(j, 1), front_d2.subspan(j, 1), mean_values);
+  }
+  return false;  // no survivor without a segment: the whole query decides
+}
+
 InterpolationResult LightMesh::interpolate(const SurfacePoint& sp, const Vec3& side_normal,
                                            const RayTracer& tracer, std::span<double> mean_values,
                                            const InterpolationOptions& options) const {
@@ -205,38 +231,59 @@ InterpolationResult LightMesh::query(const Vec3& position, const Vec3& side_norm
   InterpolationResult result;
   if (options.survivors) options.survivors->clear();
 
+  // Steps 1-2 of Psi: D(P) = stored points with |x - P| < r, then drop dot(n, x - P) < 0.
+  InlineBuffer<uint32_t, kInlineCandidates> front;
+  InlineBuffer<Vec3, kInlineCandidates> front_x;
+  InlineBuffer<double, kInlineCandidates> front_d2;  // |x - P|^2
+  auto keep = [&](uint32_t index, const Vec3& x, const Vec3& d) {
+    front.push_back(index);
+    front_x.push_back(x);
+    front_d2.push_back(length_squared(d));
+  };
+  const int64_t cached = for_each_cached_front_candidate(cache_owner_, d_.points, d_.lattice,
+                                                         position, side_normal, keep);
+  bool inside = cached >= 0;
+  if (inside) {
+    result.candidates = uint32_t(cached);
+  } else {
+    inside =
+        for_each_candidate(&d_.points, d_.lattice, position,
+                           [&](uint32_t index, const LatticeCoord&, const Vec3& x, const Vec3& d) {
+                             if (index == SparseLattice::kAbsent) return;
+                             ++result.candidates;
+                             if (!(dot(side_normal, d) < 0.0)) keep(index, x, d);
+                           });
+  }
+  if (!inside) {
+    std::fill(mean_values.begin(), mean_values.end(), 0.0);
+    return result;
+  }
+  result.front = uint32_t(front.size());
+  const bool smooth = options.weight == PsiWeight::Smooth;
+  if (smooth && options.shortcut_alike_sets && !options.survivors &&
+      alike_mean(front.span(), front_x.span(), front_d2.span(), position, side_normal, spawn_origin,
+                 face_normal, options, mean_values)) {
+    result.alike = true;
+    result.m = 1;
+    return result;
+  }
+
+  // Step 3: drop the points P cannot see, unless nothing can block the segment.
   InlineBuffer<uint32_t, kInlineCandidates> visible;  // survivors known without a test
   InlineBuffer<uint32_t, kInlineCandidates> tested;   // points whose segment is traced
   InlineBuffer<Segment, kInlineCandidates> segments;
   // |x - P|^2 of each point of `visible` and `tested`, for the smooth weight only.
-  const bool smooth = options.weight == PsiWeight::Smooth;
   InlineBuffer<double, kInlineCandidates> visible_d2, tested_d2;
-
-  // Steps 1-2 of Psi: D(P) = stored points with |x - P| < r, then drop dot(n, x - P) < 0.
-  const bool inside = for_each_candidate(
-      &d_.points, d_.lattice, position,
-      [&](uint32_t index, const LatticeCoord&, const Vec3& x, const Vec3& d) {
-        if (index == SparseLattice::kAbsent) {
-          ++result.unstored;
-          return;
-        }
-        ++result.candidates;
-        if (dot(side_normal, d) < 0.0) return;
-        ++result.front;
-        // Step 3: drop the points P cannot see, unless nothing can block the segment.
-        if (options.skip_provably_visible &&
-            provably_visible(index, x, spawn_origin, position, side_normal, face_normal)) {
-          visible.push_back(index);
-          if (smooth) visible_d2.push_back(length_squared(d));
-        } else {
-          tested.push_back(index);
-          segments.push_back({spawn_origin, x});
-          if (smooth) tested_d2.push_back(length_squared(d));
-        }
-      });
-  if (!inside) {
-    std::fill(mean_values.begin(), mean_values.end(), 0.0);
-    return result;
+  for (size_t j = 0; j < front.size(); ++j) {
+    if (options.skip_provably_visible &&
+        provably_visible(front[j], front_x[j], spawn_origin, position, side_normal, face_normal)) {
+      visible.push_back(front[j]);
+      if (smooth) visible_d2.push_back(front_d2[j]);
+    } else {
+      tested.push_back(front[j]);
+      segments.push_back({spawn_origin, front_x[j]});
+      if (smooth) tested_d2.push_back(front_d2[j]);
+    }
   }
   result.skipped_tests = uint32_t(visible.size());
   result.segment_tests = uint32_t(segments.size());
@@ -290,7 +337,8 @@ InterpolationResult LightMesh::query(const Vec3& position, const Vec3& side_norm
                              lights);
       } else {
         for (size_t i = 0; i < lights; ++i)
-          mean_values[i] = double(acc[i]) * (d_.scale[i] / (kQuantisationLevels * double(result.m)));
+          mean_values[i] =
+              double(acc[i]) * (d_.scale[i] / (kQuantisationLevels * double(result.m)));
       }
     }
   }

@@ -20,6 +20,7 @@
 #include "core/progress.h"
 #include "core/render_settings.h"
 #include "core/scene.h"
+#include "lightmesh/candidate_cells.h"
 #include "lightmesh/lattice.h"
 #include "lightmesh/needed_points.h"
 #include "lightmesh/quantisation.h"
@@ -69,10 +70,10 @@ struct InterpolationResult {
   uint32_t front = 0;          // of those, on the shaded side: dot(n, x - P) >= 0
   uint32_t segment_tests = 0;  // segments traced to test the visibility of front points
   uint32_t skipped_tests = 0;  // front points proven visible without one (InterpolationOptions)
-  uint32_t m = 0;              // survivors: front points visible from P
-  // Lattice points within r of P missing from the mesh. Zero whenever P lies on a surface of
-  // the scene the mesh was built for; otherwise those points are ignored.
-  uint32_t unstored = 0;
+  uint32_t m = 0;              // survivors: front points visible from P (1 when alike)
+  // Every front point holds the same values and one was proven visible: the mean is those
+  // values whichever others survive, so the rest went untested (InterpolationOptions).
+  bool alike = false;
 };
 
 struct InterpolationOptions {
@@ -85,6 +86,10 @@ struct InterpolationOptions {
   // near the sphere's edge counts little (smooth_psi_weight()). Mean: the paper's plain mean
   // over the survivors (formula 5).
   PsiWeight weight = PsiWeight::Smooth;
+  // With the smooth weight, when every front point holds the same values, stop at the first
+  // survivor proven without a segment: the mean is those values exactly, bit for bit, however
+  // many others survive. Off (or with `survivors` set): the whole set is found.
+  bool shortcut_alike_sets = true;
   // If set, receives the survivors' lattice coordinates (tests, debugging).
   std::vector<LatticeCoord>* survivors = nullptr;
 };
@@ -166,6 +171,12 @@ class LightMesh {
   // weight is 0 (the plain mean then).
   bool smooth_means(std::span<const uint32_t> visible, std::span<const double> distance2,
                     std::span<double> mean_values) const;
+  // The mean of a set of front points that all hold the same values (InterpolationOptions::
+  // shortcut_alike_sets), written to mean_values; false where the whole query must decide.
+  bool alike_mean(std::span<const uint32_t> front, std::span<const Vec3> front_x,
+                  std::span<const double> front_d2, const Vec3& position, const Vec3& side_normal,
+                  const Vec3& spawn_origin, bool face_normal, const InterpolationOptions& options,
+                  std::span<double> mean_values) const;
   InterpolationResult query(const Vec3& position, const Vec3& side_normal, const Vec3& spawn_origin,
                             bool face_normal, const RayTracer& tracer,
                             std::span<double> mean_values,
@@ -179,6 +190,9 @@ class LightMesh {
   // The values as floats, for a palette that is not affine (semitransparent surfaces), when they
   // fit kMaxDecodedBytes: a palette lookup per value is a gather, which does not vectorise.
   std::vector<float> decoded_;
+  // This mesh's entries in the threads' caches of candidate lists (candidate_cells.h); copies
+  // share it with the points.
+  uint64_t cache_owner_ = CandidateCells::new_owner();
 };
 
 // The values of `mesh` (points and light_count set) from `source`, in parallel over blocks of

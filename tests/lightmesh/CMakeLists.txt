@@ -5,6 +5,7 @@ lmm_test(lightmesh_tests SOURCES
   shared_preprocessing_test.cpp
   interpolation_test.cpp
   psi_smooth_weight_test.cpp
+  candidate_cells_test.cpp
   cache_test.cpp
   cache_from_memory_test.cpp
   instancing_test.cpp

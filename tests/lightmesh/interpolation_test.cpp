@@ -13,6 +13,7 @@
 #include "core/camera.h"
 #include "core/scene_loader.h"
 #include "core/shapes.h"
+#include "lightmesh/candidates.h"
 #include "lightmesh/light_mesh.h"
 #include "tests/lightmesh/psi_test_support.h"
 #include "tests/lightmesh/test_scenes.h"
@@ -28,6 +29,16 @@ using psitest::interpolation_set;
 using psitest::reference_scene;
 using psitest::shading_points;
 using psitest::ShadingPoint;
+
+// Lattice points within r of P that the mesh does not store.
+uint32_t unstored_near(const LightMesh& mesh, const Vec3& position) {
+  uint32_t unstored = 0;
+  for_each_candidate(&mesh.points(), mesh.lattice(), position,
+                     [&](uint32_t index, const LatticeCoord&, const Vec3&, const Vec3&) {
+                       unstored += index == SparseLattice::kAbsent;
+                     });
+  return unstored;
+}
 
 class Psi : public ::testing::TestWithParam<double> {};
 
@@ -52,7 +63,8 @@ TEST_P(Psi, InterpolationSetEqualsBruteForceFilter) {
       ASSERT_TRUE(got == expected) << "P = " << p.sp.position.x << " " << p.sp.position.y << " "
                                    << p.sp.position.z << " skip " << skip;
       ASSERT_EQ(r.m, expected.size());
-      ASSERT_EQ(r.unstored, 0u);  // P is on a surface: every point within r is stored
+      // P is on a surface: every point within r is stored.
+      ASSERT_EQ(unstored_near(mesh, p.sp.position), 0u);
       ASSERT_EQ(r.segment_tests + r.skipped_tests, r.front);
       ASSERT_LE(r.front, r.candidates);
       if (!skip) {
@@ -290,7 +302,8 @@ TEST(PsiMeans, NoLatticePointsNearPGivesMZero) {
   EXPECT_EQ(r.m, 0u);
   EXPECT_EQ(r.candidates, 0u);
   EXPECT_EQ(r.segment_tests, 0u);
-  EXPECT_GT(r.unstored, 0u);  // lattice points are there, but no surface is near them
+  // Lattice points are there, but no surface is near them.
+  EXPECT_GT(unstored_near(mesh, sp.position), 0u);
   EXPECT_EQ(mean, 0.0);
   // Far outside the packable lattice range.
   sp.position = {1e9, 0, 0};

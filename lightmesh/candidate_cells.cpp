@@ -27,9 +27,9 @@ struct Slot {
   CandidateCells::List list;
 };
 
-// A list's room in doubles: kMaxListSize points of three coordinates and a 32-bit index, rounded
-// up to whole cache lines.
-constexpr size_t kSlotDoubles = (CandidateCells::kMaxListSize * 7 / 2 + 8) / 8 * 8;
+// A list's room in doubles: kMaxListSize points of three coordinates and a key and a mark word
+// (or a 32-bit index), rounded up to whole cache lines.
+constexpr size_t kSlotDoubles = (CandidateCells::kMaxListSize * 5 + 7) / 8 * 8;
 
 struct alignas(64) Cache {
   Slot slots[kSlots];
@@ -40,7 +40,7 @@ struct alignas(64) Cache {
   // The query's flags: every query writes them.
   alignas(64) uint8_t scratch[3 * (CandidateCells::kMaxListSize + 1)];
   std::vector<Vec3> positions;  // a list being filled
-  std::vector<uint32_t> indices;
+  std::vector<uint64_t> payload;
 };
 
 // Allocated on a thread's first query: a static thread-local block this large would be reserved in
@@ -53,14 +53,16 @@ Cache& this_thread_cache() {
 }
 
 // False when the list would outgrow its room.
-bool fill(CandidateCells::List& list, double* room, const SparseLattice& points,
+// With `points`, the stored points and their indices; without, every lattice point, its key and a
+// mark word of 0.
+bool fill(CandidateCells::List& list, double* room, const SparseLattice* points,
           const Lattice& lattice, const int64_t cell[3], const int64_t lo[3], const int64_t hi[3],
           double reach2) {
   Cache& cache = this_thread_cache();
   std::vector<Vec3>& positions = cache.positions;
-  std::vector<uint32_t>& indices = cache.indices;
+  std::vector<uint64_t>& payload = cache.payload;
   positions.clear();
-  indices.clear();
+  payload.clear();
   int64_t key_lo[3], key_hi[3];
   double box_lo[3], box_hi[3];
   for (int axis = 0; axis < 3; ++axis) {
@@ -71,7 +73,8 @@ bool fill(CandidateCells::List& list, double* room, const SparseLattice& points,
   }
   const BrickRange range(key_lo, key_hi);
   cache.bricks.clear();
-  points.for_each_brick_in(range, [&](const Brick* brick) { cache.bricks.push_back(brick); });
+  if (points)
+    points->for_each_brick_in(range, [&](const Brick* brick) { cache.bricks.push_back(brick); });
   // The squared distance from the cell's box along one axis.
   auto gap2 = [&](int axis, double v) {
     const double g =
@@ -88,25 +91,36 @@ bool fill(CandidateCells::List& list, double* room, const SparseLattice& points,
         const LatticeCoord k = lattice.coord_at(a, b, c);
         const Vec3 x = lattice.point(k);
         if (gb + gap2(2, x.z) >= reach2) continue;
-        const Brick* brick = cache.bricks[range.number(k)];
-        if (!brick) continue;
-        const uint32_t index = SparseLattice::index_in(*brick, local_index_of(k));
-        if (index == SparseLattice::kAbsent) continue;
+        if (points) {
+          const Brick* brick = cache.bricks[range.number(k)];
+          if (!brick) continue;
+          const uint32_t index = SparseLattice::index_in(*brick, local_index_of(k));
+          if (index == SparseLattice::kAbsent) continue;
+          payload.push_back(index);
+        } else {
+          payload.push_back(point_key_of(k));
+        }
         positions.push_back(x);
-        indices.push_back(index);
       }
     }
   }
-  const size_t n = indices.size();
+  const size_t n = payload.size();
   if (n > CandidateCells::kMaxListSize) return false;
   for (size_t i = 0; i < n; ++i) {
     room[i] = positions[i].x;
     room[n + i] = positions[i].y;
     room[2 * n + i] = positions[i].z;
   }
-  std::memcpy(room + 3 * n, indices.data(), n * sizeof(uint32_t));
   list.block = room;
   list.count = n;
+  if (points) {
+    uint32_t* index = list.index();
+    for (size_t i = 0; i < n; ++i) index[i] = uint32_t(payload[i]);
+  } else {
+    uint64_t* keys = reinterpret_cast<uint64_t*>(room + 3 * n);
+    std::copy(payload.begin(), payload.end(), keys);
+    std::fill(keys + n, keys + 2 * n, uint64_t(0));
+  }
   return true;
 }
 
@@ -130,6 +144,23 @@ LMM_VECTOR_CLONES void classify(const CandidateCells::List& list, const Vec3& po
     front[i] = in & !(nx * dx + ny * dy + nz * dz < 0.0);
   }
 }
+
+const uint8_t* front_of(const CandidateCells::List& list, const Lattice& lattice,
+                        const Vec3& position, const Vec3& normal, size_t& count) {
+  const double r = lattice.radius();
+  const size_t n = list.size();
+  uint8_t* chosen = CandidateCells::scratch(3 * n);
+  uint8_t* front = chosen + n;
+  uint8_t* sphere = chosen + 2 * n;
+  classify(list, position, normal, r * r, sphere, front);
+  // Without a branch per point: which points pass is as good as random to a branch predictor.
+  count = 0;
+  for (size_t i = 0; i < n; ++i) {
+    chosen[count] = uint8_t(i);
+    count += front[i];
+  }
+  return chosen;
+}
 }  // namespace detail
 
 uint8_t* CandidateCells::scratch(size_t n) {
@@ -143,8 +174,8 @@ uint64_t CandidateCells::new_owner() {
   return next.fetch_add(1, std::memory_order_relaxed);
 }
 
-const CandidateCells::List* CandidateCells::near(uint64_t owner, const SparseLattice& points,
-                                                 const Lattice& lattice, const Vec3& position) {
+CandidateCells::List* CandidateCells::near(uint64_t owner, const SparseLattice* points,
+                                           const Lattice& lattice, const Vec3& position) {
   if (lattice.radius_factor() > kMaxCachedRadiusFactor) return nullptr;
   const double h = lattice.step();
   const double inv_h = 1.0 / h;

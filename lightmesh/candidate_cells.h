@@ -20,16 +20,20 @@ namespace lmm {
 
 class CandidateCells {
  public:
-  // The stored points near one cell, as structure of arrays for the distance loop, in one block:
-  // x, y and z of each point, then its index.
+  // The points near one cell, as structure of arrays for the distance loop, in one block: x, y
+  // and z of each point, then its index (stored points) or its key and a mark word (every
+  // lattice point).
   struct List {
-    const double* block = nullptr;
+    double* block = nullptr;
     size_t count = 0;
     size_t size() const { return count; }
     const double* x() const { return block; }
     const double* y() const { return block + count; }
     const double* z() const { return block + 2 * count; }
-    const uint32_t* index() const { return reinterpret_cast<const uint32_t*>(block + 3 * count); }
+    uint32_t* index() const { return reinterpret_cast<uint32_t*>(block + 3 * count); }
+    const uint64_t* keys() const { return reinterpret_cast<const uint64_t*>(block + 3 * count); }
+    // Free for the list's user: 0 when the list is made, lost when it is replaced.
+    uint64_t* marks() const { return reinterpret_cast<uint64_t*>(block + 4 * count); }
   };
 
   // A fresh number for each set of points queried through this cache (a LightMesh's): entries
@@ -43,16 +47,17 @@ class CandidateCells {
 
   // The list of P's cell, from this thread's cache or computed, or nullptr where the walk must
   // decide instead (kl beyond the cache's reach, P far outside the key range, or a list longer
-  // than kMaxListSize).
-  static const List* near(uint64_t owner, const SparseLattice& points, const Lattice& lattice,
-                          const Vec3& position);
+  // than kMaxListSize): the stored points of `points`, or every lattice point without.
+  static List* near(uint64_t owner, const SparseLattice* points, const Lattice& lattice,
+                    const Vec3& position);
 };
 
 namespace detail {
-// For each point i of the list: sphere[i] = |x_i - P|^2 < r2, front[i] = that and
-// dot(normal, x_i - P) >= 0 (as 0 or 1); the vectorised half of the query.
-void classify(const CandidateCells::List& list, const Vec3& position, const Vec3& normal, double r2,
-              uint8_t* sphere, uint8_t* front);
+// The places in `list` of its points with |x - P|^2 < r^2 and dot(normal, x - P) not below 0, in
+// list order (`count` of them), in the thread's scratch; after them, at 2 * list.size(), a flag
+// per point of the list: within r or not.
+const uint8_t* front_of(const CandidateCells::List& list, const Lattice& lattice,
+                        const Vec3& position, const Vec3& normal, size_t& count);
 }  // namespace detail
 
 // Calls visit(index, x, d) for every stored point with |x - P| < r and dot(normal, d) >= 0
@@ -62,22 +67,13 @@ template <class Visit>
 int64_t for_each_cached_front_candidate(uint64_t owner, const SparseLattice& points,
                                         const Lattice& lattice, const Vec3& position,
                                         const Vec3& normal, Visit&& visit) {
-  const CandidateCells::List* list = CandidateCells::near(owner, points, lattice, position);
+  const CandidateCells::List* list = CandidateCells::near(owner, &points, lattice, position);
   if (!list) return -1;
-  const double r = lattice.radius();
-  const size_t n = list->size();
-  uint8_t* sphere = CandidateCells::scratch(3 * n);
-  uint8_t* front = sphere + n;
-  detail::classify(*list, position, normal, r * r, sphere, front);
-  // The front points' positions in the list, without a branch per point: which points pass is
-  // as good as random to a branch predictor.
-  uint8_t* chosen = front + n;
-  size_t count = 0, inside = 0;
-  for (size_t i = 0; i < n; ++i) {
-    chosen[count] = uint8_t(i);
-    count += front[i];
-    inside += sphere[i];
-  }
+  size_t count = 0;
+  const uint8_t* chosen = detail::front_of(*list, lattice, position, normal, count);
+  size_t inside = 0;
+  const uint8_t* sphere = chosen + 2 * list->size();
+  for (size_t i = 0; i < list->size(); ++i) inside += sphere[i];
   const double* xs = list->x();
   const double* ys = list->y();
   const double* zs = list->z();
@@ -88,6 +84,24 @@ int64_t for_each_cached_front_candidate(uint64_t owner, const SparseLattice& poi
     visit(index[i], x, x - position);
   }
   return int64_t(inside);
+}
+
+// The recorder's form (LatticeUse): calls visit(key, mark) for every lattice point with
+// |x - P| < r and dot(normal, x - P) >= 0, in for_each_front_candidate's order; `mark` is the
+// thread's word for that point in P's cell list. Returns false, visiting nothing, where the cache
+// cannot serve P (or P or the normal is not finite: the walk's tests then decide).
+template <class Visit>
+bool for_each_cached_front_point(uint64_t owner, const Lattice& lattice, const Vec3& position,
+                                 const Vec3& normal, Visit&& visit) {
+  if (!is_finite(position) || !is_finite(normal)) return false;
+  CandidateCells::List* list = CandidateCells::near(owner, nullptr, lattice, position);
+  if (!list) return false;
+  size_t count = 0;
+  const uint8_t* chosen = detail::front_of(*list, lattice, position, normal, count);
+  const uint64_t* keys = list->keys();
+  uint64_t* marks = list->marks();
+  for (size_t j = 0; j < count; ++j) visit(keys[chosen[j]], marks[chosen[j]]);
+  return true;
 }
 
 }  // namespace lmm

@@ -11,6 +11,7 @@
 #include <tuple>
 
 #include "core/error.h"
+#include "lightmesh/candidate_cells.h"
 #include "lightmesh/candidates.h"
 #include "lightmesh/light_mesh.h"
 #include "lightmesh/point_key_table.h"
@@ -24,7 +25,10 @@ namespace {
 // them can face.
 constexpr int kCellsPerSide = 3;
 constexpr int kBins = 6 * kCellsPerSide * kCellsPerSide;
-static_assert(kBins <= 64);
+static_assert(kBins < 64);
+// The bit of a cell list's mark word (CandidateCells::List::marks) that says a point was marked,
+// with the bins of the others.
+constexpr uint64_t kMarked = uint64_t(1) << 63;
 
 struct Cone {
   Vec3 axis;
@@ -117,7 +121,9 @@ struct LatticeUse::Threads {
 };
 
 LatticeUse::LatticeUse(const Lattice& lattice, std::span<const PointLight> lights)
-    : lattice_(lattice), threads_(std::make_unique<Threads>()) {
+    : lattice_(lattice),
+      threads_(std::make_unique<Threads>()),
+      cache_owner_(CandidateCells::new_owner()) {
   for (const PointLight& light : lights) light_positions_.push_back(light.position);
 }
 
@@ -131,10 +137,20 @@ void LatticeUse::record(const Vec3& position, const Vec3& side_normal, const Vec
     const bool usable = is_finite(shading_normal) && shading_normal != Vec3{};
     bins = usable ? uint64_t(1) << direction_bin(shading_normal) : ~uint64_t(0);
   }
-  // Psi's own tests (steps 1-2): the front points are the ones it may average.
-  for_each_front_candidate(
-      lattice_, position, side_normal,
-      [&](const LatticeCoord& k, const Vec3&) { local.mark(point_key_of(k), bins); });
+  // Psi's own tests (steps 1-2): the front points are the ones it may average. Neighbouring
+  // shaded points mark the same points with the same bins; a point's word in the thread's cell
+  // list remembers what this thread has marked already, so most marks skip the table.
+  const uint64_t marking = bins | kMarked;
+  const bool cached = for_each_cached_front_point(cache_owner_, lattice_, position, side_normal,
+                                                  [&](PointKey key, uint64_t& marked) {
+                                                    if ((marked | marking) == marked) return;
+                                                    local.mark(key, bins);
+                                                    marked |= marking;
+                                                  });
+  if (!cached)
+    for_each_front_candidate(
+        lattice_, position, side_normal,
+        [&](const LatticeCoord& k, const Vec3&) { local.mark(point_key_of(k), bins); });
 }
 
 namespace {
@@ -205,6 +221,7 @@ LatticeUse::Points LatticeUse::take(LightMeshShare* share) {
   }
   out.points = SparseLattice(keys);
   threads_ = std::make_unique<Threads>();
+  cache_owner_ = CandidateCells::new_owner();  // the marks the cell lists remember are gone
   return out;
 }
 

@@ -77,6 +77,8 @@ class LatticeUse {
   const Lattice& lattice_;
   std::vector<Vec3> light_positions_;
   std::unique_ptr<Threads> threads_;
+  // This use's entries in the threads' cell lists (candidate_cells.h), renewed with the threads.
+  uint64_t cache_owner_;
 };
 
 }  // namespace lmm

@@ -6,13 +6,16 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <random>
 #include <vector>
 
 #include "accel/ray_tracer.h"
 #include "lightmesh/candidates.h"
+#include "lightmesh/lattice_use.h"
 #include "lightmesh/light_mesh.h"
 #include "tests/lightmesh/psi_test_support.h"
 #include "tests/lightmesh/test_scenes.h"
@@ -154,6 +157,58 @@ TEST(CachedCandidates, LeaveLargeRadiiAndFarPointsToTheWalk) {
   EXPECT_EQ(inside, -1);
   cached(owner + 1, near.points, lattice, {NAN, 0, 0}, {0, 0, 1}, inside);
   EXPECT_EQ(inside, -1);
+}
+
+// The view pass's recorder marks, from the cell lists and their mark words, the walk's front
+// points with the OR of the direction bins of the shaded points that reach them, whatever the
+// order of the shaded points and however often one recurs.
+TEST(CachedCandidates, TheRecorderMarksTheWalksFrontPointsWithEveryBin) {
+  const Scene scene = reference_scene();
+  const Lattice lattice(0.15, 1.5);
+  const auto tracer = make_brute_force_tracer(scene);
+  struct Sample {
+    Vec3 position, side_normal, shading_normal;
+  };
+  std::vector<Sample> samples;
+  std::mt19937_64 rng(17);
+  for (const ShadingPoint& s : shading_points(scene, *tracer, 400, 13)) {
+    // Shading normals leaning every way, so the points of one cell get several bins.
+    const Vec3 lean = normalize(s.side_normal + lmtest::random_unit(rng) * 0.8);
+    samples.push_back({s.sp.position, s.side_normal, lean});
+  }
+  samples.push_back({{0.5, 0.5, 0.01}, {0, 0, 1}, {NAN, 0, 1}});  // no usable shading normal
+  samples.push_back({{0.5, 0.5, 0.01}, {NAN, 0, 1}, {0, 0, 1}});  // nothing is in front
+  std::map<PointKey, uint64_t> expected;
+  for (const Sample& s : samples) {
+    LatticeUse one(lattice, scene.lights);
+    one.record(s.position, s.side_normal, s.shading_normal);
+    const LatticeUse::Points p = one.take();
+    std::vector<PointKey> walked_keys;
+    for_each_front_candidate(
+        lattice, s.position, s.side_normal,
+        [&](const LatticeCoord& k, const Vec3&) { walked_keys.push_back(point_key_of(k)); });
+    std::sort(walked_keys.begin(), walked_keys.end());
+    ASSERT_EQ(p.points.point_count(), walked_keys.size());
+    size_t i = 0;
+    p.points.for_each_point([&](uint32_t index, const LatticeCoord& k) {
+      EXPECT_EQ(point_key_of(k), walked_keys[i++]);
+      expected[point_key_of(k)] |= p.directions[index];
+    });
+  }
+  // All samples, twice, in two orders.
+  LatticeUse use(lattice, scene.lights);
+  for (int round = 0; round < 2; ++round) {
+    for (const Sample& s : samples) use.record(s.position, s.side_normal, s.shading_normal);
+    std::shuffle(samples.begin(), samples.end(), rng);
+  }
+  const LatticeUse::Points all = use.take();
+  ASSERT_EQ(all.points.point_count(), expected.size());
+  size_t mixed = 0;
+  all.points.for_each_point([&](uint32_t index, const LatticeCoord& k) {
+    ASSERT_EQ(all.directions[index], expected.at(point_key_of(k)));
+    mixed += std::popcount(all.directions[index]) > 1;
+  });
+  EXPECT_GT(mixed, expected.size() / 10);
 }
 
 // A set whose front points all hold one row of values stops at its first proven survivor; the

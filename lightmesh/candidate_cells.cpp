@@ -1,8 +1,11 @@
 #include "lightmesh/candidate_cells.h"
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <memory>
 
 #include "core/error.h"
@@ -29,7 +32,8 @@ struct Slot {
 
 // A list's room in doubles: kMaxListSize points of three coordinates and a key and a mark word
 // (or a 32-bit index), rounded up to whole cache lines.
-constexpr size_t kSlotDoubles = (CandidateCells::kMaxListSize * 5 + 7) / 8 * 8;
+constexpr size_t kSlotDoubles = CandidateCells::kMaxListSize * 5;
+static_assert(CandidateCells::kMaxListSize % CandidateCells::kPadding == 0);
 
 struct alignas(64) Cache {
   Slot slots[kSlots];
@@ -38,9 +42,16 @@ struct alignas(64) Cache {
   std::vector<double> arena;
   std::vector<const Brick*> bricks;
   // The query's flags: every query writes them.
-  alignas(64) uint8_t scratch[3 * (CandidateCells::kMaxListSize + 1)];
+  alignas(64) uint64_t sphere[CandidateCells::kMaxListSize];
+  alignas(64) uint64_t front[CandidateCells::kMaxListSize];
+  uint8_t chosen[CandidateCells::kMaxListSize];
   std::vector<Vec3> positions;  // a list being filled
   std::vector<uint64_t> payload;
+  // The offsets from a cell's corner index of the lattice points within `pattern_reach` steps of
+  // the cell, in for_each_candidate's order, and their extent per axis.
+  double pattern_reach = 0.0;
+  std::vector<std::array<int, 3>> pattern;
+  int pattern_lo = 0, pattern_hi = 0;
 };
 
 // Allocated on a thread's first query: a static thread-local block this large would be reserved in
@@ -53,71 +64,79 @@ Cache& this_thread_cache() {
 }
 
 // False when the list would outgrow its room.
+// The offsets of the lattice points within `reach` steps of the cell [0, 1]^3, in steps: the
+// distance from point i to the box is exactly the norm of its per-axis gaps max(0, -i, i - 1)
+// (times h), so a point outside the pattern lies farther than the reach from any point of the
+// cell. The same for every cell, so computed once per reach.
+void make_pattern(Cache& cache, double reach) {
+  if (cache.pattern_reach == reach) return;
+  cache.pattern.clear();
+  const int steps = int(std::ceil(reach));
+  auto gap = [](int i) { return i < 0 ? -i : (i > 1 ? i - 1 : 0); };
+  cache.pattern_lo = 0;
+  cache.pattern_hi = 1;
+  for (int a = -steps; a <= steps + 1; ++a)
+    for (int b = -steps; b <= steps + 1; ++b)
+      for (int c = -steps; c <= steps + 1; ++c) {
+        if (double(gap(a) * gap(a) + gap(b) * gap(b) + gap(c) * gap(c)) >= reach * reach) continue;
+        cache.pattern.push_back({a, b, c});
+        cache.pattern_lo = std::min({cache.pattern_lo, a, b, c});
+        cache.pattern_hi = std::max({cache.pattern_hi, a, b, c});
+      }
+  cache.pattern_reach = reach;
+}
+
 // With `points`, the stored points and their indices; without, every lattice point, its key and a
 // mark word of 0.
 bool fill(CandidateCells::List& list, double* room, const SparseLattice* points,
-          const Lattice& lattice, const int64_t cell[3], const int64_t lo[3], const int64_t hi[3],
-          double reach2) {
+          const Lattice& lattice, const int64_t cell[3], const int64_t lo[3], const int64_t hi[3]) {
   Cache& cache = this_thread_cache();
   std::vector<Vec3>& positions = cache.positions;
   std::vector<uint64_t>& payload = cache.payload;
   positions.clear();
   payload.clear();
   int64_t key_lo[3], key_hi[3];
-  double box_lo[3], box_hi[3];
   for (int axis = 0; axis < 3; ++axis) {
     key_lo[axis] = lattice.key_index(axis, lo[axis]);
     key_hi[axis] = lattice.key_index(axis, hi[axis]);
-    box_lo[axis] = lattice.coordinate(axis, cell[axis]);
-    box_hi[axis] = lattice.coordinate(axis, cell[axis] + 1);
   }
   const BrickRange range(key_lo, key_hi);
   cache.bricks.clear();
   if (points)
     points->for_each_brick_in(range, [&](const Brick* brick) { cache.bricks.push_back(brick); });
-  // The squared distance from the cell's box along one axis.
-  auto gap2 = [&](int axis, double v) {
-    const double g =
-        v < box_lo[axis] ? box_lo[axis] - v : (v > box_hi[axis] ? v - box_hi[axis] : 0.0);
-    return g * g;
-  };
-  for (int64_t a = lo[0]; a <= hi[0]; ++a) {
-    const double ga = gap2(0, lattice.coordinate(0, a));
-    if (ga >= reach2) continue;
-    for (int64_t b = lo[1]; b <= hi[1]; ++b) {
-      const double gb = ga + gap2(1, lattice.coordinate(1, b));
-      if (gb >= reach2) continue;
-      for (int64_t c = lo[2]; c <= hi[2]; ++c) {
-        const LatticeCoord k = lattice.coord_at(a, b, c);
-        const Vec3 x = lattice.point(k);
-        if (gb + gap2(2, x.z) >= reach2) continue;
-        if (points) {
-          const Brick* brick = cache.bricks[range.number(k)];
-          if (!brick) continue;
-          const uint32_t index = SparseLattice::index_in(*brick, local_index_of(k));
-          if (index == SparseLattice::kAbsent) continue;
-          payload.push_back(index);
-        } else {
-          payload.push_back(point_key_of(k));
-        }
-        positions.push_back(x);
-      }
+  for (const std::array<int, 3>& offset : cache.pattern) {
+    const LatticeCoord k =
+        lattice.coord_at(cell[0] + offset[0], cell[1] + offset[1], cell[2] + offset[2]);
+    if (points) {
+      const Brick* brick = cache.bricks[range.number(k)];
+      if (!brick) continue;
+      const uint32_t index = SparseLattice::index_in(*brick, local_index_of(k));
+      if (index == SparseLattice::kAbsent) continue;
+      payload.push_back(index);
+    } else {
+      payload.push_back(point_key_of(k));
     }
+    positions.push_back(lattice.point(k));
   }
   const size_t n = payload.size();
   if (n > CandidateCells::kMaxListSize) return false;
+  const size_t stride =
+      (n + CandidateCells::kPadding - 1) / CandidateCells::kPadding * CandidateCells::kPadding;
+  // Padding at infinity is never within r (|d|^2 is infinite, or NaN) and never in front.
+  std::fill(room, room + 3 * stride, std::numeric_limits<double>::infinity());
   for (size_t i = 0; i < n; ++i) {
     room[i] = positions[i].x;
-    room[n + i] = positions[i].y;
-    room[2 * n + i] = positions[i].z;
+    room[stride + i] = positions[i].y;
+    room[2 * stride + i] = positions[i].z;
   }
   list.block = room;
   list.count = n;
+  list.stride = stride;
   if (points) {
     uint32_t* index = list.index();
     for (size_t i = 0; i < n; ++i) index[i] = uint32_t(payload[i]);
   } else {
-    uint64_t* keys = reinterpret_cast<uint64_t*>(room + 3 * n);
+    uint64_t* keys = reinterpret_cast<uint64_t*>(room + 3 * stride);
     std::copy(payload.begin(), payload.end(), keys);
     std::fill(keys + n, keys + 2 * n, uint64_t(0));
   }
@@ -127,47 +146,44 @@ bool fill(CandidateCells::List& list, double* room, const SparseLattice* points,
 }  // namespace
 
 namespace detail {
+// Flags as 64-bit words and lists padded to whole vectors: a byte per flag would make the loop
+// 64 points wide, wider than most lists, which would then run in its scalar remainder.
 LMM_VECTOR_CLONES void classify(const CandidateCells::List& list, const Vec3& position,
-                                const Vec3& normal, double r2, uint8_t* __restrict sphere,
-                                uint8_t* __restrict front) {
+                                const Vec3& normal, double r2, uint64_t* __restrict sphere,
+                                uint64_t* __restrict front) {
   const double* __restrict xs = list.x();
   const double* __restrict ys = list.y();
   const double* __restrict zs = list.z();
   const double px = position.x, py = position.y, pz = position.z;
   const double nx = normal.x, ny = normal.y, nz = normal.z;
-  const size_t n = list.size();
+  const size_t n = list.stride;
   for (size_t i = 0; i < n; ++i) {
     // The expressions of length_squared(d) and dot(normal, d), operation for operation.
     const double dx = xs[i] - px, dy = ys[i] - py, dz = zs[i] - pz;
-    const bool in = dx * dx + dy * dy + dz * dz < r2;
+    const uint64_t in = dx * dx + dy * dy + dz * dz < r2;
     sphere[i] = in;
-    front[i] = in & !(nx * dx + ny * dy + nz * dz < 0.0);
+    front[i] = in & uint64_t(!(nx * dx + ny * dy + nz * dz < 0.0));
   }
 }
 
 const uint8_t* front_of(const CandidateCells::List& list, const Lattice& lattice,
-                        const Vec3& position, const Vec3& normal, size_t& count) {
+                        const Vec3& position, const Vec3& normal, size_t& count, size_t& inside) {
+  Cache& cache = this_thread_cache();
   const double r = lattice.radius();
-  const size_t n = list.size();
-  uint8_t* chosen = CandidateCells::scratch(3 * n);
-  uint8_t* front = chosen + n;
-  uint8_t* sphere = chosen + 2 * n;
-  classify(list, position, normal, r * r, sphere, front);
+  classify(list, position, normal, r * r, cache.sphere, cache.front);
   // Without a branch per point: which points pass is as good as random to a branch predictor.
-  count = 0;
-  for (size_t i = 0; i < n; ++i) {
-    chosen[count] = uint8_t(i);
-    count += front[i];
+  size_t chosen = 0, within = 0;  // locals: the compiler keeps them in registers
+  uint8_t* out = cache.chosen;
+  for (size_t i = 0; i < list.count; ++i) {
+    out[chosen] = uint8_t(i);
+    chosen += cache.front[i];
+    within += cache.sphere[i];
   }
-  return chosen;
+  count = chosen;
+  inside = within;
+  return out;
 }
 }  // namespace detail
-
-uint8_t* CandidateCells::scratch(size_t n) {
-  Cache& cache = this_thread_cache();
-  if (n > sizeof cache.scratch) throw Error("internal: candidate list beyond its bound");
-  return cache.scratch;
-}
 
 uint64_t CandidateCells::new_owner() {
   static std::atomic<uint64_t> next{1};
@@ -197,18 +213,18 @@ CandidateCells::List* CandidateCells::near(uint64_t owner, const SparseLattice* 
   // P may lie a rounding's width outside the cell it was put in, and |x - P|^2 < r^2 may accept
   // a point a rounding beyond r: the list reaches a little further than r.
   const double reach = lattice.radius() * (1.0 + 1e-6) + 1e-5 * h;
-  const int64_t steps = int64_t(std::ceil(reach * inv_h));
+  make_pattern(cache, reach * inv_h);
   int64_t lo[3], hi[3];
   for (int axis = 0; axis < 3; ++axis) {
-    lo[axis] = cell[axis] - steps;
-    hi[axis] = cell[axis] + 1 + steps;
+    lo[axis] = cell[axis] + cache.pattern_lo;
+    hi[axis] = cell[axis] + cache.pattern_hi;
   }
   if (!lattice.in_key_range(lo[0], lo[1], lo[2]) || !lattice.in_key_range(hi[0], hi[1], hi[2]))
     return nullptr;
   slot.owner = 0;  // until filled: an exception below must not leave a half list behind
   if (cache.arena.empty()) cache.arena.resize(kSlots * kSlotDoubles);
   if (!fill(slot.list, cache.arena.data() + slot_number * kSlotDoubles, points, lattice, cell, lo,
-            hi, reach * reach))
+            hi))
     return nullptr;
   slot.owner = owner;
   for (int axis = 0; axis < 3; ++axis) slot.cell[axis] = cell[axis];

@@ -26,14 +26,15 @@ class CandidateCells {
   struct List {
     double* block = nullptr;
     size_t count = 0;
+    size_t stride = 0;  // count rounded up to whole vectors; the padding lies at infinity
     size_t size() const { return count; }
     const double* x() const { return block; }
-    const double* y() const { return block + count; }
-    const double* z() const { return block + 2 * count; }
-    uint32_t* index() const { return reinterpret_cast<uint32_t*>(block + 3 * count); }
-    const uint64_t* keys() const { return reinterpret_cast<const uint64_t*>(block + 3 * count); }
+    const double* y() const { return block + stride; }
+    const double* z() const { return block + 2 * stride; }
+    uint32_t* index() const { return reinterpret_cast<uint32_t*>(block + 3 * stride); }
+    const uint64_t* keys() const { return reinterpret_cast<const uint64_t*>(block + 3 * stride); }
     // Free for the list's user: 0 when the list is made, lost when it is replaced.
-    uint64_t* marks() const { return reinterpret_cast<uint64_t*>(block + 4 * count); }
+    uint64_t* marks() const { return reinterpret_cast<uint64_t*>(block + 3 * stride + count); }
   };
 
   // A fresh number for each set of points queried through this cache (a LightMesh's): entries
@@ -41,9 +42,9 @@ class CandidateCells {
   static uint64_t new_owner();
 
   // The most points a list holds (a point's place in it fits a byte).
-  static constexpr size_t kMaxListSize = 255;
-  // A thread's buffer of at least n bytes.
-  static uint8_t* scratch(size_t n);
+  static constexpr size_t kMaxListSize = 248;
+  // Lists are padded to a multiple of this many points, the vector loop's width.
+  static constexpr size_t kPadding = 8;
 
   // The list of P's cell, from this thread's cache or computed, or nullptr where the walk must
   // decide instead (kl beyond the cache's reach, P far outside the key range, or a list longer
@@ -54,10 +55,9 @@ class CandidateCells {
 
 namespace detail {
 // The places in `list` of its points with |x - P|^2 < r^2 and dot(normal, x - P) not below 0, in
-// list order (`count` of them), in the thread's scratch; after them, at 2 * list.size(), a flag
-// per point of the list: within r or not.
+// list order (`count` of them), in the thread's scratch; `inside`: how many lie within r.
 const uint8_t* front_of(const CandidateCells::List& list, const Lattice& lattice,
-                        const Vec3& position, const Vec3& normal, size_t& count);
+                        const Vec3& position, const Vec3& normal, size_t& count, size_t& inside);
 }  // namespace detail
 
 // Calls visit(index, x, d) for every stored point with |x - P| < r and dot(normal, d) >= 0
@@ -69,11 +69,8 @@ int64_t for_each_cached_front_candidate(uint64_t owner, const SparseLattice& poi
                                         const Vec3& normal, Visit&& visit) {
   const CandidateCells::List* list = CandidateCells::near(owner, &points, lattice, position);
   if (!list) return -1;
-  size_t count = 0;
-  const uint8_t* chosen = detail::front_of(*list, lattice, position, normal, count);
-  size_t inside = 0;
-  const uint8_t* sphere = chosen + 2 * list->size();
-  for (size_t i = 0; i < list->size(); ++i) inside += sphere[i];
+  size_t count = 0, inside = 0;
+  const uint8_t* chosen = detail::front_of(*list, lattice, position, normal, count, inside);
   const double* xs = list->x();
   const double* ys = list->y();
   const double* zs = list->z();
@@ -96,8 +93,8 @@ bool for_each_cached_front_point(uint64_t owner, const Lattice& lattice, const V
   if (!is_finite(position) || !is_finite(normal)) return false;
   CandidateCells::List* list = CandidateCells::near(owner, nullptr, lattice, position);
   if (!list) return false;
-  size_t count = 0;
-  const uint8_t* chosen = detail::front_of(*list, lattice, position, normal, count);
+  size_t count = 0, inside = 0;
+  const uint8_t* chosen = detail::front_of(*list, lattice, position, normal, count, inside);
   const uint64_t* keys = list->keys();
   uint64_t* marks = list->marks();
   for (size_t j = 0; j < count; ++j) visit(keys[chosen[j]], marks[chosen[j]]);

@@ -55,6 +55,10 @@ ShaftProofs::ShaftProofs(const Scene& scene, const SurfaceGroups& groups, double
   margin_ = kRelativeMargin * magnitude;
   for (const Material& m : scene.materials)
     if (m.kt > 0.0) opaque_ = false;
+  for (const TriangleMesh& m : scene.meshes)
+    if (scene.materials.at(m.material).kt > 0.0) opaque_triangles_ = false;
+  for (const MeshInstance& i : scene.instances)
+    if (scene.materials.at(i.material).kt > 0.0) opaque_triangles_ = false;
 
   const SceneTriangles tris(scene);
   const size_t planes = groups.planes.size(), first_convex = planes + groups.sphere_count;
@@ -122,6 +126,49 @@ ShaftProofs::ShaftProofs(const Scene& scene, const SurfaceGroups& groups, double
   chunk_runs.clear();
 
   for (size_t g = 0; g < planes; ++g) occluders_[g].half_width = deviation[g] + margin_;
+  // The triangles of plane groups of a few (a floor, a wall), for the blocking rule: opaque
+  // triangles block in any scene, since the tracer stops at an opaque hit.
+  if (opaque_triangles_) {
+    constexpr uint32_t kMaxTriangles = 4;
+    // Convex meshes of a few faces too (a box): a segment into one crosses its surface.
+    constexpr uint32_t kMaxConvexTriangles = 16;
+    std::vector<uint32_t> count(occluders_.size(), 0);
+    for (size_t t = 0; t < tris.size(); ++t)
+      if (groups.triangle[t] < occluders_.size()) ++count[groups.triangle[t]];
+    auto kept = [&](size_t g) {
+      if (g < planes)
+        return count[g] <= kMaxTriangles && occluders_[g].kind == Occluder::Kind::Plane;
+      return g >= first_convex && count[g] <= kMaxConvexTriangles;
+    };
+    for (size_t g = 0; g < occluders_.size(); ++g) {
+      if (!kept(g)) continue;
+      occluders_[g].first_triangle = uint32_t(faces_.size());
+      faces_.resize(faces_.size() + count[g]);
+    }
+    for (size_t t = 0; t < tris.size(); ++t) {
+      const uint32_t g = groups.triangle[t];
+      if (g >= occluders_.size() || !kept(g)) continue;
+      Occluder& o = occluders_[g];
+      Vec3 v[3];
+      tris.corners(t, v);
+      Face& f = faces_[o.first_triangle + o.triangle_count++];
+      const Vec3 n = cross(v[1] - v[0], v[2] - v[0]);
+      const double n_length = length(n);
+      if (!(n_length > 0.0) || !std::isfinite(n_length)) continue;  // stays invalid
+      f.valid = true;
+      f.normal = n / n_length;
+      for (int e = 0; e < 3; ++e) {
+        const Vec3 edge = v[(e + 1) % 3] - v[e];
+        const double edge_length = length(edge);
+        if (!(edge_length > 0.0)) f.valid = false;
+        f.edge_normal[e] = cross(f.normal, edge / edge_length);
+        f.edge_offset[e] = dot(f.edge_normal[e], v[e]);
+      }
+      if (g >= first_convex && dot(f.normal, groups.convex[g - first_convex].centroid - v[0]) > 0.0)
+        f.normal = -f.normal;  // outwards (the edges' inside is only used for plane groups)
+      f.offset = dot(f.normal, v[0]);
+    }
+  }
   for (size_t i = 0; i < groups.sphere_count; ++i) {
     const Sphere& s = scene.spheres[i];
     Occluder& o = occluders_[planes + i];
@@ -130,6 +177,8 @@ ShaftProofs::ShaftProofs(const Scene& scene, const SurfaceGroups& groups, double
     // Embree's sphere test runs on float rays: a relative 1e-6 of the radius on either side.
     o.outer = s.radius * (1.0 + 1e-6) + margin_;
     o.inner = s.radius * (1.0 - 1e-6) - margin_;
+    o.kt = scene.materials.at(s.material).kt;
+    o.analytic = true;
     boxes[planes + i] = {s.centre - Vec3{o.outer, o.outer, o.outer},
                          s.centre + Vec3{o.outer, o.outer, o.outer}};
   }
@@ -139,6 +188,7 @@ ShaftProofs::ShaftProofs(const Scene& scene, const SurfaceGroups& groups, double
     o.kind = Occluder::Kind::Ball;
     o.centre = c.centroid;
     o.outer = c.radius + c.tolerance + margin_;
+    o.tolerance = c.tolerance;
     // The mesh holds the intersection of its faces' half-spaces, up to its rounding.
     o.inner = face_distance[i] - c.tolerance - margin_;
   }
@@ -152,28 +202,126 @@ ShaftProofs::ShaftProofs(const Scene& scene, const SurfaceGroups& groups, double
 
 ShaftProofs::~ShaftProofs() = default;
 
-ShaftProofs::Verdict ShaftProofs::test(const Occluder& o, const Vec3& s, const Vec3& x) const {
+ShaftProofs::Verdict ShaftProofs::test(const Occluder& o, const Vec3& s, const Vec3& x,
+                                       int& crossings) const {
   switch (o.kind) {
     case Occluder::Kind::Plane: {
       const double ds = dot(o.normal, s) - o.offset, dx = dot(o.normal, x) - o.offset;
       const bool one_side =
           (ds > o.half_width && dx > o.half_width) || (ds < -o.half_width && dx < -o.half_width);
-      return one_side ? Verdict::Lit : Verdict::Trace;
+      if (one_side) return Verdict::Lit;
+      const bool across =
+          (ds > o.half_width && dx < -o.half_width) || (ds < -o.half_width && dx > o.half_width);
+      return across && crosses_inside(o, s, x, ds, dx) ? Verdict::Blocked : Verdict::Trace;
     }
     case Occluder::Kind::Ball: {
       const double d2 = distance2_to_segment(o.centre, s, x);
       if (d2 > o.outer * o.outer) return Verdict::Lit;
       // Through the inner ball from outside the outer one: the segment enters the closed surface
       // at least one margin from either end, where the tracer cannot miss it.
-      if (opaque_ && o.inner > 0.0 && d2 < o.inner * o.inner &&
-          length_squared(s - o.centre) > o.outer * o.outer)
+      const double outer2 = o.outer * o.outer, inner2 = o.inner * o.inner;
+      // An opaque analytic sphere blocks in any scene: the tracer stops at an opaque hit.
+      const bool blocks = opaque_ || (o.analytic && o.kt == 0.0);
+      if (blocks && o.inner > 0.0 && d2 < inner2 && length_squared(s - o.centre) > outer2)
         return Verdict::Blocked;
+      // So does a closed convex mesh of opaque triangles that the segment enters.
+      if (!o.analytic && opaque_triangles_ && enters_convex(o, s, x)) return Verdict::Blocked;
+      // A semitransparent sphere: through the inner ball with both ends outside the outer one,
+      // both roots lie a margin inside the segment; from outside to a point inside the inner
+      // ball, one root does. Either way the tracer multiplies in kt per crossing, and nothing
+      // else may decide.
+      if (o.kt > 0.0 && o.inner > 0.0 && d2 < inner2 && length_squared(s - o.centre) > outer2) {
+        const double x2 = length_squared(x - o.centre);
+        crossings = x2 > outer2 ? 2 : (x2 < inner2 ? 1 : 0);
+        if (crossings > 0) return Verdict::Transmitted;
+      }
       return Verdict::Trace;
     }
     case Occluder::Kind::Unknown:
       break;
   }
   return Verdict::Trace;
+}
+
+bool ShaftProofs::crosses_inside(const Occluder& o, const Vec3& s, const Vec3& x, double ds,
+                                 double dx) const {
+  if (o.triangle_count == 0) return false;
+  // Where the segment meets the reference plane. A member triangle lies within the slab, so the
+  // segment meets its own plane within half_width / sin(angle) of there, along the segment.
+  const double t = ds / (ds - dx);
+  const Vec3 p = s + (x - s) * t;
+  const double slack = o.half_width * length(x - s) / std::abs(ds - dx) + margin_;
+  for (uint32_t i = 0; i < o.triangle_count; ++i) {
+    const Face& f = faces_[o.first_triangle + i];
+    bool inside = f.valid;
+    for (int e = 0; e < 3 && inside; ++e)
+      inside = dot(f.edge_normal[e], p) - f.edge_offset[e] > slack;
+    if (inside) return true;
+  }
+  return false;
+}
+
+bool ShaftProofs::enters_convex(const Occluder& o, const Vec3& s, const Vec3& x) const {
+  if (o.triangle_count == 0) return false;
+  // The segment's parameters inside every face's half-space shrunk by the rounding and the
+  // margin (Cyrus-Beck); the start must lie outside some face's plane by as much, so that the
+  // segment crosses the closed surface (watertight to Embree) between.
+  const double shrink = o.tolerance + margin_;
+  double t_lo = 0.0, t_hi = 1.0;
+  bool start_outside = false;
+  const Vec3 d = x - s;
+  for (uint32_t i = 0; i < o.triangle_count; ++i) {
+    const Face& f = faces_[o.first_triangle + i];
+    if (!f.valid) return false;
+    const Vec3& n = f.normal;
+    // Inside the shrunk half-space: dot(n, y) - offset < -shrink.
+    const double distance_s = dot(n, s) - f.offset;
+    const double at_s = distance_s + shrink;
+    const double slope = dot(n, d);
+    start_outside = start_outside || distance_s > shrink;
+    if (slope == 0.0) {
+      if (!(at_s < 0.0)) return false;
+      continue;
+    }
+    const double t = -at_s / slope;
+    if (slope > 0.0)
+      t_hi = std::min(t_hi, t);
+    else
+      t_lo = std::max(t_lo, t);
+    if (!(t_lo < t_hi)) return false;
+  }
+  return start_outside && t_lo < t_hi;
+}
+
+bool ShaftProofs::beyond_a_face(const Occluder& o, const Bounds3& box, const Vec3& light) const {
+  const double shrink = o.tolerance + 2.0 * margin_;
+  for (uint32_t i = 0; i < o.triangle_count; ++i) {
+    const Face& f = faces_[o.first_triangle + i];
+    if (!f.valid) return false;
+    // The box's corner nearest the plane: the least of dot(n, corner) over the corners.
+    const Vec3 nearest{f.normal.x > 0.0 ? box.lo.x : box.hi.x,
+                       f.normal.y > 0.0 ? box.lo.y : box.hi.y,
+                       f.normal.z > 0.0 ? box.lo.z : box.hi.z};
+    if (dot(f.normal, nearest) - f.offset > shrink && dot(f.normal, light) - f.offset > shrink)
+      return true;
+  }
+  return false;
+}
+
+bool ShaftProofs::inside_convex(const Occluder& o, const Bounds3& box, const Vec3& light) const {
+  const double shrink = o.tolerance + 2.0 * margin_;
+  bool light_outside = false;
+  for (uint32_t i = 0; i < o.triangle_count; ++i) {
+    const Face& f = faces_[o.first_triangle + i];
+    if (!f.valid) return false;
+    // The box's corner farthest out along the normal.
+    const Vec3 farthest{f.normal.x > 0.0 ? box.hi.x : box.lo.x,
+                        f.normal.y > 0.0 ? box.hi.y : box.lo.y,
+                        f.normal.z > 0.0 ? box.hi.z : box.lo.z};
+    if (!(dot(f.normal, farthest) - f.offset < -shrink)) return false;
+    light_outside = light_outside || dot(f.normal, light) - f.offset > shrink;
+  }
+  return light_outside;
 }
 
 bool ShaftProofs::missed_by_all(const Occluder& o, const Bounds3& box, const Vec3& light) const {
@@ -191,6 +339,9 @@ bool ShaftProofs::missed_by_all(const Occluder& o, const Bounds3& box, const Vec
       return lo > o.half_width || hi < -o.half_width;
     }
     case Occluder::Kind::Ball: {
+      // A convex mesh's face plane with the box and the light beyond it: every segment stays
+      // outside the mesh.
+      if (!o.analytic && o.triangle_count > 0 && beyond_a_face(o, box, light)) return true;
       // A segment from x to the light stays within |x - b| of the one from the box's centre b.
       const Vec3 b = box.centre();
       const double spread = 0.5 * box.extent();
@@ -204,7 +355,12 @@ bool ShaftProofs::missed_by_all(const Occluder& o, const Bounds3& box, const Vec
 }
 
 bool ShaftProofs::blocked_by_all(const Occluder& o, const Bounds3& box, const Vec3& light) const {
-  if (!opaque_ || o.kind != Occluder::Kind::Ball || !(o.inner > 0.0)) return false;
+  if (o.kind != Occluder::Kind::Ball) return false;
+  // The box inside a convex mesh of opaque triangles (shrunk by its rounding and the margin) and
+  // the light outside it: every segment crosses its closed surface.
+  if (!o.analytic && opaque_triangles_ && o.triangle_count > 0 && inside_convex(o, box, light))
+    return true;
+  if (!(opaque_ || (o.analytic && o.kt == 0.0)) || !(o.inner > 0.0)) return false;
   // The segment from x to the light at the parameter where the one from the box's centre passes
   // nearest the centre is within |x - b| of it, so inside the inner ball; the light, and so each
   // segment's start (a spawn offset from it, far less than the margin), is outside the outer one.
@@ -213,8 +369,8 @@ bool ShaftProofs::blocked_by_all(const Occluder& o, const Bounds3& box, const Ve
   return d + 0.5 * box.extent() < o.inner;
 }
 
-void ShaftProofs::decide(std::span<const Vec3> points, size_t light_index,
-                         std::span<Verdict> out) const {
+void ShaftProofs::decide(std::span<const Vec3> points, size_t light_index, std::span<Verdict> out,
+                         std::span<float> transmitted) const {
   const Vec3& light = lights_.at(light_index);
   uint32_t found[kMaxShaftOccluders];
   for (size_t begin = 0; begin < points.size();) {
@@ -254,12 +410,28 @@ void ShaftProofs::decide(std::span<const Vec3> points, size_t light_index,
     for (size_t i = begin; i < end; ++i) {
       const Vec3 s = shadow_segment_end(points[i], light);
       Verdict v = Verdict::Lit;
+      const Occluder* crossed = nullptr;  // the one Transmitted occluder
+      int crossings = 0;
       if (!(s == points[i])) {  // an empty segment is visible, as the tracer says
         for (size_t k = 0; k < n && v != Verdict::Blocked; ++k) {
-          const Verdict w = test(occluders_[found[k]], s, points[i]);
-          if (w != Verdict::Lit) v = w;
+          const Occluder& o = occluders_[found[k]];
+          int c = 0;
+          const Verdict w = test(o, s, points[i], c);
+          if (w == Verdict::Lit) continue;
+          // A second crossed sphere: the tracer's product depends on its order of hits.
+          if (w == Verdict::Transmitted && !crossed && v == Verdict::Lit) {
+            crossed = &o;
+            crossings = c;
+            v = w;
+            continue;
+          }
+          v = w == Verdict::Blocked ? w : Verdict::Trace;
         }
       }
+      // The tracer's arithmetic: a transmittance of 1.0 times kt * kt (both crossings in one
+      // call) or kt, rounded to float.
+      if (v == Verdict::Transmitted)
+        transmitted[i] = float(1.0 * (crossings == 2 ? crossed->kt * crossed->kt : crossed->kt));
       out[i] = v;
     }
     begin = end;

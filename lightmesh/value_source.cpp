@@ -51,20 +51,29 @@ uint64_t StraightTransmittanceSource::evaluate(std::span<const Vec3> points, siz
     return points.size();
   }
   std::vector<ShaftProofs::Verdict> verdicts(points.size());
-  proofs->decide(points, light, verdicts);
-  size_t lit = 0;
+  proofs->decide(points, light, verdicts, out);
+  size_t lit = 0, transmitted = 0;
   for (size_t k = 0; k < points.size(); ++k) {
-    if (verdicts[k] == ShaftProofs::Verdict::Trace) {
-      segments.push_back(segment_to(points[k]));
-    } else {
-      const bool is_lit = verdicts[k] == ShaftProofs::Verdict::Lit;
-      out[k] = is_lit ? 1.0f : 0.0f;
-      lit += is_lit;
+    switch (verdicts[k]) {
+      case ShaftProofs::Verdict::Trace:
+        segments.push_back(segment_to(points[k]));
+        break;
+      case ShaftProofs::Verdict::Lit:
+        out[k] = 1.0f;
+        ++lit;
+        break;
+      case ShaftProofs::Verdict::Blocked:
+        out[k] = 0.0f;
+        break;
+      case ShaftProofs::Verdict::Transmitted:
+        ++transmitted;
+        break;  // decide() wrote out[k]
     }
   }
   const size_t traced = segments.size();
   proven_lit_ += lit;
-  proven_blocked_ += points.size() - traced - lit;
+  proven_transmitted_ += transmitted;
+  proven_blocked_ += points.size() - traced - lit - transmitted;
   if (traced == 0) return 0;
   std::vector<float> values(traced);
   tracer_.transmittance(segments, values);

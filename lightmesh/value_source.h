@@ -78,6 +78,7 @@ class StraightTransmittanceSource final : public LatticeValueSource {
   // Values the shaft proofs decided (not traced): lit and blocked.
   uint64_t proven_lit() const { return proven_lit_.load(); }
   uint64_t proven_blocked() const { return proven_blocked_.load(); }
+  uint64_t proven_transmitted() const { return proven_transmitted_.load(); }
   // The proofs, once built (null before, or without them).
   const ShaftProofs* proofs() const { return proofs_; }
 
@@ -91,7 +92,7 @@ class StraightTransmittanceSource final : public LatticeValueSource {
   const LazySurfaceGroups* groups_ = nullptr;
   mutable std::once_flag build_once_;
   mutable std::unique_ptr<ShaftProofs> owned_proofs_;
-  mutable std::atomic<uint64_t> proven_lit_{0}, proven_blocked_{0};
+  mutable std::atomic<uint64_t> proven_lit_{0}, proven_blocked_{0}, proven_transmitted_{0};
 };
 
 }  // namespace lmm

@@ -18,16 +18,19 @@ namespace {
 
 // A floor, a field of tessellated balls (closed convex meshes), analytic spheres and a tilted
 // quad, under lights at several heights; `kt` is the material of one ball and one sphere.
-Scene field_scene(double kt) {
+// With `meshes_too` false, only the analytic sphere takes kt, and a box (a convex mesh of 12
+// triangles) lies on the floor.
+Scene field_scene(double kt, bool meshes_too = true) {
   Scene scene;
   const uint32_t opaque = lmtest::add_material(scene, 0.0);
   const uint32_t other = lmtest::add_material(scene, kt);
+  if (!meshes_too) lmtest::add_box(scene, {3.2, -1.5, 0}, {4.6, 1.2, 1.1}, opaque);
   lmtest::add_quad(scene, {-6, -6, 0}, {12, 0, 0}, {0, 12, 0}, opaque);
   int n = 0;
   for (int i = -2; i <= 2; ++i)
     for (int j = -2; j <= 2; ++j, ++n)
       lmtest::add_shape(scene, make_uv_sphere({2.0 * i, 2.0 * j, 0.8}, 0.8, 16, 8),
-                        n == 7 ? other : opaque);
+                        n == 7 && meshes_too ? other : opaque);
   lmtest::add_sphere(scene, {1, 1, 2.2}, 0.5, opaque);
   lmtest::add_sphere(scene, {-3, 1, 2.0}, 0.6, other);
   lmtest::add_quad(scene, {-1, -4, 2.5}, {2, 0, 0.5}, {0, 1.5, 0}, opaque);
@@ -38,21 +41,23 @@ Scene field_scene(double kt) {
 }
 
 struct Tally {
-  size_t lit = 0, blocked = 0, traced = 0;
+  size_t lit = 0, blocked = 0, transmitted = 0, traced = 0;
 };
 
 // Clusters of 64 lattice-like points (a 4 x 4 x 4 block of step h) across the scene, each
 // segment's verdict checked against the Embree tracer (whose values the light mesh stores) and
 // the double-precision brute-force tracer.
-Tally check_verdicts(const Scene& scene) {
+// `lo`, `hi`: where the clusters' corners go.
+Tally check_verdicts(const Scene& scene, const Vec3& lo = {-5, -5, -0.3},
+                     const Vec3& hi = {5, 5, 2.8}, int clusters = 150) {
   const auto embree = make_embree_tracer(scene);
   const auto exact = make_brute_force_tracer(scene);
   const double h = 0.11;
   const ShaftProofs proofs(scene, 4 * h);
   std::mt19937_64 rng(5);
   Tally tally;
-  for (int cluster = 0; cluster < 150; ++cluster) {
-    const Vec3 corner = lmtest::random_in_box(rng, {-5, -5, -0.3}, {5, 5, 2.8});
+  for (int cluster = 0; cluster < clusters; ++cluster) {
+    const Vec3 corner = lmtest::random_in_box(rng, lo, hi);
     for (size_t l = 0; l < scene.lights.size(); ++l) {
       const PointLight& light = scene.lights[l];
       std::vector<Vec3> points;
@@ -65,7 +70,8 @@ Tally check_verdicts(const Scene& scene) {
             segments.push_back({shadow_segment_end(x, light.position), x});
           }
       std::vector<ShaftProofs::Verdict> verdicts(points.size());
-      proofs.decide(points, l, verdicts);
+      std::vector<float> values(points.size(), -1.0f);
+      proofs.decide(points, l, verdicts, values);
       std::vector<float> traced(segments.size()), reference(segments.size());
       embree->transmittance(segments, traced);
       exact->transmittance(segments, reference);
@@ -74,10 +80,15 @@ Tally check_verdicts(const Scene& scene) {
           ++tally.traced;
           continue;
         }
-        const float proven = verdicts[i] == ShaftProofs::Verdict::Lit ? 1.0f : 0.0f;
+        const ShaftProofs::Verdict v = verdicts[i];
+        const float proven = v == ShaftProofs::Verdict::Lit       ? 1.0f
+                             : v == ShaftProofs::Verdict::Blocked ? 0.0f
+                                                                  : values[i];
         EXPECT_EQ(proven, traced[i]) << "cluster " << cluster << " point " << i;
         EXPECT_EQ(proven, reference[i]) << "cluster " << cluster << " point " << i;
-        ++(proven == 1.0f ? tally.lit : tally.blocked);
+        ++(v == ShaftProofs::Verdict::Lit       ? tally.lit
+           : v == ShaftProofs::Verdict::Blocked ? tally.blocked
+                                                : tally.transmitted);
       }
     }
   }
@@ -92,16 +103,43 @@ TEST(ShaftProofs, DecidedValuesAreTheTracersInAnOpaqueScene) {
   EXPECT_GT(t.traced, 0u);
 }
 
-TEST(ShaftProofs, SemitransparentScenesProveOnlyMisses) {
-  // A kt > 0 surface anywhere: a product of kt is the tracer's to compute, so nothing is proven
-  // blocked (the opaque balls too: one rule for the scene).
-  const Tally t = check_verdicts(field_scene(0.5));
-  EXPECT_EQ(t.blocked, 0u);
+TEST(ShaftProofs, SemitransparentScenesProveMissesBlocksAndOneSpheresProduct) {
+  // A kt > 0 surface: a segment through the semitransparent analytic sphere alone gets its kt
+  // once or twice, as the tracers multiply it; opaque spheres, balls and quads still block
+  // (the tracer stops at an opaque hit), unless a semitransparent mesh is in the scene.
+  const Tally t = check_verdicts(field_scene(0.3));
+  EXPECT_GT(t.lit, t.traced);
+  EXPECT_GT(t.transmitted, 50u);
+  EXPECT_GT(t.blocked, 50u);
+}
+
+TEST(ShaftProofs, OpaqueMeshesBlockBesideASemitransparentSphere) {
+  // Every mesh opaque: a segment into the box, across a quad or through a ball blocks, as the
+  // tracer stops at the opaque hit, whatever the semitransparent sphere adds.
+  const Tally t = check_verdicts(field_scene(0.3, false));
+  EXPECT_GT(t.transmitted, 50u);
+  EXPECT_GT(t.blocked, 2 * check_verdicts(field_scene(0.3)).blocked);
   EXPECT_GT(t.lit, t.traced);
 }
 
-TEST(ShaftProofs, TheLightMeshIsTheSameWithAndWithout) {
-  const Scene scene = field_scene(0.0);
+TEST(ShaftProofs, ClustersInsideOrAboveABoxAreDecidedWhole) {
+  // Clusters of 0.33 inside the box (3.2..4.6, -1.5..1.2, 0..1.1) are blocked whole, those above
+  // it see past its top face, and every decided value is the tracers'.
+  const Scene scene = field_scene(0.3, false);
+  const Tally inside = check_verdicts(scene, {3.3, -1.4, 0.05}, {4.1, 0.7, 0.65}, 30);
+  EXPECT_EQ(inside.traced, 0u);
+  EXPECT_EQ(inside.lit + inside.transmitted, 0u);
+  const Tally above = check_verdicts(scene, {3.3, -1.4, 1.2}, {4.1, 0.7, 1.5}, 30);
+  EXPECT_GT(above.lit + above.transmitted, above.traced);
+  // Beside it, its +x face between the clusters and two of the lights: those segments cross it.
+  const Tally beside = check_verdicts(scene, {4.7, -1.2, 0.1}, {5.0, 0.6, 0.6}, 30);
+  EXPECT_GT(beside.blocked, 0u);
+}
+
+class ShaftProofMesh : public ::testing::TestWithParam<double> {};
+
+TEST_P(ShaftProofMesh, IsTheSameWithAndWithout) {
+  const Scene scene = field_scene(GetParam());
   const auto tracer = make_embree_tracer(scene);
   const Lattice lattice(0.2, 1.5);
   const ShaftProofs proofs(scene, 4 * lattice.step());
@@ -114,9 +152,16 @@ TEST(ShaftProofs, TheLightMeshIsTheSameWithAndWithout) {
   EXPECT_EQ(a.palette, b.palette);
   const uint64_t values = a.points.point_count() * scene.lights.size();
   EXPECT_EQ(a.stats.preprocessing_segments, values);
-  EXPECT_LT(b.stats.preprocessing_segments, values / 4);
-  EXPECT_EQ(proven.proven_lit() + proven.proven_blocked() + b.stats.preprocessing_segments, values);
+  // A semitransparent scene proves nothing blocked: its opaque balls' shadows are traced.
+  EXPECT_LT(double(b.stats.preprocessing_segments),
+            double(values) * (GetParam() > 0.0 ? 0.9 : 0.25));
+  EXPECT_EQ(proven.proven_lit() + proven.proven_blocked() + proven.proven_transmitted() +
+                b.stats.preprocessing_segments,
+            values);
+  EXPECT_EQ(proven.proven_transmitted() > 0, GetParam() > 0.0);
 }
+
+INSTANTIATE_TEST_SUITE_P(OpaqueAndSemitransparent, ShaftProofMesh, ::testing::Values(0.0, 0.3));
 
 }  // namespace
 }  // namespace lmm

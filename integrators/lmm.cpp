@@ -297,8 +297,11 @@ void LightMeshLighting::explain(const ShadingPoint& sp, ShadeExplanation& out) c
   fallback_.explain(sp, out);
   if (reflects_no_direct_light(*sp.material)) return;
   std::vector<double> means(mesh_.columns());
+  // The whole set, for its size: the shortcut of alike sets stops at one survivor.
+  InterpolationOptions whole = psi_options_;
+  whole.shortcut_alike_sets = false;
   const InterpolationResult r =
-      mesh_.interpolate(sp.surface, sp.geometric_normal, tracer_, means, psi_options_);
+      mesh_.interpolate(sp.surface, sp.geometric_normal, tracer_, means, whole);
   out.interpolation_set = r.m;
   if (r.m == 0) return;  // the fallback's terms are what the render used
   const size_t channels = mesh_.channels();

@@ -27,6 +27,12 @@ double distance2_to_segment(const Vec3& c, const Vec3& s, const Vec3& x) {
   return length_squared(s + d * t - c);
 }
 
+// The corner of `box` farthest along n: the largest of dot(n, corner) over the corners.
+Vec3 corner_towards(const Bounds3& box, const Vec3& n) {
+  return {n.x > 0.0 ? box.hi.x : box.lo.x, n.y > 0.0 ? box.hi.y : box.lo.y,
+          n.z > 0.0 ? box.hi.z : box.lo.z};
+}
+
 Bounds3 triangle_bounds(const Vec3 v[3]) {
   Bounds3 b;
   for (int i = 0; i < 3; ++i) b.extend(v[i]);
@@ -298,10 +304,7 @@ bool ShaftProofs::beyond_a_face(const Occluder& o, const Bounds3& box, const Vec
   for (uint32_t i = 0; i < o.triangle_count; ++i) {
     const Face& f = faces_[o.first_triangle + i];
     if (!f.valid) return false;
-    // The box's corner nearest the plane: the least of dot(n, corner) over the corners.
-    const Vec3 nearest{f.normal.x > 0.0 ? box.lo.x : box.hi.x,
-                       f.normal.y > 0.0 ? box.lo.y : box.hi.y,
-                       f.normal.z > 0.0 ? box.lo.z : box.hi.z};
+    const Vec3 nearest = corner_towards(box, -f.normal);
     if (dot(f.normal, nearest) - f.offset > shrink && dot(f.normal, light) - f.offset > shrink)
       return true;
   }
@@ -314,10 +317,7 @@ bool ShaftProofs::inside_convex(const Occluder& o, const Bounds3& box, const Vec
   for (uint32_t i = 0; i < o.triangle_count; ++i) {
     const Face& f = faces_[o.first_triangle + i];
     if (!f.valid) return false;
-    // The box's corner farthest out along the normal.
-    const Vec3 farthest{f.normal.x > 0.0 ? box.hi.x : box.lo.x,
-                        f.normal.y > 0.0 ? box.hi.y : box.lo.y,
-                        f.normal.z > 0.0 ? box.hi.z : box.lo.z};
+    const Vec3 farthest = corner_towards(box, f.normal);
     if (!(dot(f.normal, farthest) - f.offset < -shrink)) return false;
     light_outside = light_outside || dot(f.normal, light) - f.offset > shrink;
   }

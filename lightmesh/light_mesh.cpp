@@ -133,7 +133,14 @@ void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& so
   if (mask && !mask->empty() &&
       (mask->bits.size() != n * mask->words_per_point || mask->words_per_point * 64 < lights))
     throw Error("internal: the light mask does not fit the light mesh's points and lights");
-  mesh.values.assign(n * columns, 0);
+  // Zeroed in parallel: the first touch of the values' pages costs as much as the zeros.
+  mesh.values.clear();
+  mesh.values.resize(n * columns);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, mesh.values.size(), size_t(1) << 16),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      std::fill(mesh.values.begin() + std::ptrdiff_t(r.begin()),
+                                mesh.values.begin() + std::ptrdiff_t(r.end()), uint16_t(0));
+                    });
   mesh.scale.assign(columns, bound ? *bound : 1.0);
   mesh.palette.clear();
   // A tiny slack for a source whose float results round up past its own bound (1.0f is exact).

@@ -12,6 +12,7 @@
 //   if (r.m == 0) -> shadow rays (formula 1), else sum_i means[i] * Q(i, P) (formula 5).
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <utility>
 #include <vector>
@@ -28,6 +29,29 @@
 #include "lightmesh/value_source.h"
 
 namespace lmm {
+
+// An allocator whose resize() leaves new elements uninitialised: the light mesh's values are
+// written in parallel right after, and a zero fill first (110 MB on the far view) ran on one
+// thread.
+template <class T>
+struct UninitialisedAllocator : std::allocator<T> {
+  template <class U>
+  struct rebind {
+    using other = UninitialisedAllocator<U>;
+  };
+  UninitialisedAllocator() = default;
+  template <class U>
+  UninitialisedAllocator(const UninitialisedAllocator<U>&) noexcept {}
+  template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+using LatticeValues = std::vector<uint16_t, UninitialisedAllocator<uint16_t>>;
 
 struct LightMeshStats {
   uint64_t needed_points = 0;  // stored lattice points
@@ -58,8 +82,8 @@ struct LightMeshData {
   // mesh (lossless), or the logarithmic palette of continuous values (relative error 1.7e-4; see
   // quantisation.h); `scale` is then unused.
   std::vector<float> palette;
-  std::vector<uint16_t> values;  // row per point, columns() entries per row (light-major)
-  std::vector<uint16_t> sole;    // per point, see NeededPoints::sole
+  LatticeValues values;        // row per point, columns() entries per row (light-major)
+  std::vector<uint16_t> sole;  // per point, see NeededPoints::sole
   std::vector<SoleSurface> surfaces;
   double near_distance = 0.0;  // see lmm::near_distance(); bounds Psi's skipping
   LightMeshStats stats;

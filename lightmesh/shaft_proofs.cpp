@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
+#include "core/simd.h"
 #include "core/stats.h"
 #include "lightmesh/sole_surfaces.h"
 
@@ -31,6 +33,45 @@ double distance2_to_segment(const Vec3& c, const Vec3& s, const Vec3& x) {
 Vec3 corner_towards(const Bounds3& box, const Vec3& n) {
   return {n.x > 0.0 ? box.hi.x : box.lo.x, n.y > 0.0 ? box.hi.y : box.lo.y,
           n.z > 0.0 ? box.hi.z : box.lo.z};
+}
+
+// A cluster's segments as arrays, and each point's state as the occluders are tested.
+struct ClusterSegments {
+  alignas(64) double sx[kMaxClusterPoints], sy[kMaxClusterPoints], sz[kMaxClusterPoints];
+  alignas(64) double xx[kMaxClusterPoints], xy[kMaxClusterPoints], xz[kMaxClusterPoints];
+  alignas(64) uint64_t clear[kMaxClusterPoints];
+  ShaftProofs::Verdict verdict[kMaxClusterPoints];
+  const ShaftProofs::Occluder* crossed[kMaxClusterPoints];  // the one Transmitted occluder
+  int crossings[kMaxClusterPoints];
+  bool done[kMaxClusterPoints];  // Blocked, or an empty segment: no occluder changes it
+};
+
+ClusterSegments& cluster_segments() {
+  thread_local std::unique_ptr<ClusterSegments> segments = std::make_unique<ClusterSegments>();
+  return *segments;
+}
+
+// clear[i] = the segment s_i -> x_i stays farther than sqrt(outer2) from c: distance2_to_segment
+// operation for operation (with -ffp-contract=off every lane rounds as the scalar code does).
+LMM_VECTOR_CLONES void clear_of_ball_lanes(const double* __restrict sx, const double* __restrict sy,
+                                           const double* __restrict sz, const double* __restrict xx,
+                                           const double* __restrict xy, const double* __restrict xz,
+                                           size_t n, double cx, double cy, double cz, double outer2,
+                                           uint64_t* __restrict clear) {
+  for (size_t i = 0; i < n; ++i) {
+    const double dx = xx[i] - sx[i], dy = xy[i] - sy[i], dz = xz[i] - sz[i];
+    const double dd = dx * dx + dy * dy + dz * dz;
+    const double along = ((cx - sx[i]) * dx + (cy - sy[i]) * dy + (cz - sz[i]) * dz) / dd;
+    // std::clamp(along, 0, 1), and 0 for an empty segment.
+    const double t = dd > 0.0 ? (along < 0.0 ? 0.0 : (1.0 < along ? 1.0 : along)) : 0.0;
+    const double px = sx[i] + dx * t - cx, py = sy[i] + dy * t - cy, pz = sz[i] + dz * t - cz;
+    clear[i] = px * px + py * py + pz * pz > outer2;
+  }
+}
+
+void clear_of_ball(ClusterSegments& c, size_t n, const Vec3& centre, double outer2) {
+  clear_of_ball_lanes(c.sx, c.sy, c.sz, c.xx, c.xy, c.xz, n, centre.x, centre.y, centre.z, outer2,
+                      c.clear);
 }
 
 Bounds3 triangle_bounds(const Vec3 v[3]) {
@@ -407,32 +448,51 @@ void ShaftProofs::decide(std::span<const Vec3> points, size_t light_index, std::
       begin = end;
       continue;
     }
-    for (size_t i = begin; i < end; ++i) {
-      const Vec3 s = shadow_segment_end(points[i], light);
-      Verdict v = Verdict::Lit;
-      const Occluder* crossed = nullptr;  // the one Transmitted occluder
-      int crossings = 0;
-      if (!(s == points[i])) {  // an empty segment is visible, as the tracer says
-        for (size_t k = 0; k < n && v != Verdict::Blocked; ++k) {
-          const Occluder& o = occluders_[found[k]];
-          int c = 0;
-          const Verdict w = test(o, s, points[i], c);
-          if (w == Verdict::Lit) continue;
-          // A second crossed sphere: the tracer's product depends on its order of hits.
-          if (w == Verdict::Transmitted && !crossed && v == Verdict::Lit) {
-            crossed = &o;
-            crossings = c;
-            v = w;
-            continue;
-          }
-          v = w == Verdict::Blocked ? w : Verdict::Trace;
+    // Each occluder against all of the cluster's segments, in the order a point would test
+    // them, so that each point's verdict is the one its own loop over the occluders gives; the
+    // first rule of a ball (the segment clear of it) for all of them at once, vectorised.
+    const size_t m = end - begin;
+    ClusterSegments& c = cluster_segments();
+    for (size_t i = 0; i < m; ++i) {
+      const Vec3& x = points[begin + i];
+      const Vec3 s = shadow_segment_end(x, light);
+      c.sx[i] = s.x, c.sy[i] = s.y, c.sz[i] = s.z;
+      c.xx[i] = x.x, c.xy[i] = x.y, c.xz[i] = x.z;
+      c.verdict[i] = Verdict::Lit;
+      c.crossed[i] = nullptr;
+      c.crossings[i] = 0;
+      c.done[i] = s == x;  // an empty segment is visible, as the tracer says
+    }
+    for (size_t k = 0; k < n; ++k) {
+      const Occluder& o = occluders_[found[k]];
+      const bool ball = o.kind == Occluder::Kind::Ball;
+      if (ball) clear_of_ball(c, m, o.centre, o.outer * o.outer);
+      for (size_t i = 0; i < m; ++i) {
+        if (c.done[i] || (ball && c.clear[i])) continue;
+        const Vec3 s{c.sx[i], c.sy[i], c.sz[i]};
+        int crossings = 0;
+        const Verdict w = test(o, s, points[begin + i], crossings);
+        if (w == Verdict::Lit) continue;
+        // A second crossed sphere: the tracer's product depends on its order of hits.
+        if (w == Verdict::Transmitted && !c.crossed[i] && c.verdict[i] == Verdict::Lit) {
+          c.crossed[i] = &o;
+          c.crossings[i] = crossings;
+          c.verdict[i] = w;
+          continue;
         }
+        c.verdict[i] = w == Verdict::Blocked ? w : Verdict::Trace;
+        c.done[i] = w == Verdict::Blocked;
       }
+    }
+    for (size_t i = 0; i < m; ++i) {
+      const Verdict v = c.verdict[i];
       // The tracer's arithmetic: a transmittance of 1.0 times kt * kt (both crossings in one
       // call) or kt, rounded to float.
-      if (v == Verdict::Transmitted)
-        transmitted[i] = float(1.0 * (crossings == 2 ? crossed->kt * crossed->kt : crossed->kt));
-      out[i] = v;
+      if (v == Verdict::Transmitted) {
+        const double kt = c.crossed[i]->kt;
+        transmitted[begin + i] = float(1.0 * (c.crossings[i] == 2 ? kt * kt : kt));
+      }
+      out[begin + i] = v;
     }
     begin = end;
   }

@@ -1,42 +1,42 @@
 $d0 << EOD
-0.450994 0.0548585
-0.495252 0.0291397
-0.534213 0.0592939
-0.588466 0.0268954
-0.606186 0.0201449
-0.767562 0.0181423
-0.768875 0.0123991
-1.04975 0.0113898
-1.08262 0.0662279
-1.08993 0.0300951
-1.45445 0.0185749
-2.34443 0.0127601
+0.451382 0.0548585
+0.469191 0.0291397
+0.493105 0.0592939
+0.543302 0.0268954
+0.634331 0.0201449
+0.735571 0.0181423
+0.777868 0.0123991
+0.984279 0.0300951
+0.999568 0.0662279
+1.04873 0.0113898
+1.30436 0.0185749
+2.26703 0.0127601
 EOD
 $d1 << EOD
-0.247446 0.0976112
-0.271504 0.0655501
-0.321264 0.0411024
-0.403675 0.0234256
+0.245717 0.0976112
+0.270493 0.0655501
+0.318211 0.0411024
+0.39866 0.0234256
 EOD
 $d2 << EOD
-0.450994 0.217954812
-0.495252 0.116268224
-0.534213 0.268389828
-0.588466 0.123314638
-0.606186 0.0853456502
-0.767562 0.0771039558
-0.768875 0.0537678343
-1.04975 0.0497641437
-1.08262 0.298230783
-1.08993 0.143645745
-1.45445 0.0784851578
-2.34443 0.0549250398
+0.451382 0.217954812
+0.469191 0.116268224
+0.493105 0.268389828
+0.543302 0.123314638
+0.634331 0.0853456502
+0.735571 0.0771039558
+0.777868 0.0537678343
+0.984279 0.143645745
+0.999568 0.298230783
+1.04873 0.0497641437
+1.30436 0.0784851578
+2.26703 0.0549250398
 EOD
 $d3 << EOD
-0.247446 0.349200515
-0.271504 0.232782517
-0.321264 0.148172197
-0.403675 0.0851977112
+0.245717 0.349200515
+0.270493 0.232782517
+0.318211 0.148172197
+0.39866 0.0851977112
 EOD
 set terminal svg size 960,420 dynamic font 'sans,12'
 set output 'docs/results/plots/compare_spheres_1000000_16_lights_straight.svg'
@@ -49,8 +49,8 @@ set logscale xy
 set xlabel 'total time s'
 set ylabel 'RMSE against exact RRTA'
 set title 'RMSE'
-set arrow from 0.443532, graph 0 to 0.443532, graph 1 nohead dt 2 lc rgb 'black'
-set label 'exact RRTA' at 0.443532, graph 0.95 right offset -0.5,0
+set arrow from 0.435487, graph 0 to 0.435487, graph 1 nohead dt 2 lc rgb 'black'
+set label 'exact RRTA' at 0.435487, graph 0.95 right offset -0.5,0
 plot $d0 using 1:2 with points lw 2 pt 7 title 'LMM (h, kl)', $d1 using 1:2 with linespoints lw 2 pt 7 title 'RRTA, K sampled lights'
 unset arrow
 unset label
@@ -60,8 +60,8 @@ set logscale xy
 set xlabel 'total time s'
 set ylabel 'relative RMSE against exact RRTA'
 set title 'relative RMSE'
-set arrow from 0.443532, graph 0 to 0.443532, graph 1 nohead dt 2 lc rgb 'black'
-set label 'exact RRTA' at 0.443532, graph 0.95 right offset -0.5,0
+set arrow from 0.435487, graph 0 to 0.435487, graph 1 nohead dt 2 lc rgb 'black'
+set label 'exact RRTA' at 0.435487, graph 0.95 right offset -0.5,0
 plot $d2 using 1:2 with points lw 2 pt 7 title 'LMM (h, kl)', $d3 using 1:2 with linespoints lw 2 pt 7 title 'RRTA, K sampled lights'
 unset multiplot
 set terminal pngcairo size 960,420 font 'sans,10'
@@ -75,8 +75,8 @@ set logscale xy
 set xlabel 'total time s'
 set ylabel 'RMSE against exact RRTA'
 set title 'RMSE'
-set arrow from 0.443532, graph 0 to 0.443532, graph 1 nohead dt 2 lc rgb 'black'
-set label 'exact RRTA' at 0.443532, graph 0.95 right offset -0.5,0
+set arrow from 0.435487, graph 0 to 0.435487, graph 1 nohead dt 2 lc rgb 'black'
+set label 'exact RRTA' at 0.435487, graph 0.95 right offset -0.5,0
 plot $d0 using 1:2 with points lw 2 pt 7 title 'LMM (h, kl)', $d1 using 1:2 with linespoints lw 2 pt 7 title 'RRTA, K sampled lights'
 unset arrow
 unset label
@@ -86,8 +86,8 @@ set logscale xy
 set xlabel 'total time s'
 set ylabel 'relative RMSE against exact RRTA'
 set title 'relative RMSE'
-set arrow from 0.443532, graph 0 to 0.443532, graph 1 nohead dt 2 lc rgb 'black'
-set label 'exact RRTA' at 0.443532, graph 0.95 right offset -0.5,0
+set arrow from 0.435487, graph 0 to 0.435487, graph 1 nohead dt 2 lc rgb 'black'
+set label 'exact RRTA' at 0.435487, graph 0.95 right offset -0.5,0
 plot $d2 using 1:2 with points lw 2 pt 7 title 'LMM (h, kl)', $d3 using 1:2 with linespoints lw 2 pt 7 title 'RRTA, K sampled lights'
 unset multiplot
 set output

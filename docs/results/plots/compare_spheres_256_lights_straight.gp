@@ -1,50 +1,50 @@
 $d0 << EOD
-0.390065 0.0146174
-0.401106 0.0308689
-0.435718 0.0303058
-0.475668 0.0109842
-0.485205 0.00740403
-0.671064 0.00537152
-0.726747 0.00379559
-0.974397 0.00273704
-1.14698 0.0162382
-1.20722 0.0411133
-1.51626 0.00709096
-2.18313 0.00335508
+0.33551 0.0146174
+0.344602 0.0303058
+0.36803 0.0308689
+0.376188 0.0109842
+0.407523 0.00740403
+0.459607 0.00537152
+0.591978 0.00379559
+0.713071 0.00273704
+0.863546 0.0162382
+0.949558 0.0411133
+0.973771 0.00709096
+1.39592 0.00335508
 EOD
 $d1 << EOD
-1.45773 0.0474494
-1.50413 0.0289443
-1.62797 0.0191217
-1.81836 0.0129867
-2.08148 0.00912831
-2.64117 0.00553173
-3.54332 0.00299514
-4.97058 0.00153036
+1.42332 0.0474494
+1.49 0.0289443
+1.5827 0.0191217
+1.7545 0.0129867
+2.03654 0.00912831
+2.56992 0.00553173
+3.48739 0.00299514
+4.87755 0.00153036
 EOD
 $d2 << EOD
-0.390065 0.062008064
-0.401106 0.194272232
-0.435718 0.227412181
-0.475668 0.0552766678
-0.485205 0.0291363862
-0.671064 0.0221477764
-0.726747 0.0146494368
-0.974397 0.0102422654
-1.14698 0.108977521
-1.20722 0.333436651
-1.51626 0.0370361985
-2.18313 0.0145212947
+0.33551 0.062008064
+0.344602 0.227412181
+0.36803 0.194272232
+0.376188 0.0552766678
+0.407523 0.0291363862
+0.459607 0.0221477764
+0.591978 0.0146494368
+0.713071 0.0102422654
+0.863546 0.108977521
+0.949558 0.333436651
+0.973771 0.0370361985
+1.39592 0.0145212947
 EOD
 $d3 << EOD
-1.45773 0.14924376
-1.50413 0.0939107555
-1.62797 0.0625200768
-1.81836 0.0426926223
-2.08148 0.0299956664
-2.64117 0.0183432821
-3.54332 0.00995591784
-4.97058 0.00511296392
+1.42332 0.14924376
+1.49 0.0939107555
+1.5827 0.0625200768
+1.7545 0.0426926223
+2.03654 0.0299956664
+2.56992 0.0183432821
+3.48739 0.00995591784
+4.87755 0.00511296392
 EOD
 set terminal svg size 960,420 dynamic font 'sans,12'
 set output 'docs/results/plots/compare_spheres_256_lights_straight.svg'
@@ -57,8 +57,8 @@ set logscale xy
 set xlabel 'total time s'
 set ylabel 'RMSE against exact RRTA'
 set title 'RMSE'
-set arrow from 5.12442, graph 0 to 5.12442, graph 1 nohead dt 2 lc rgb 'black'
-set label 'exact RRTA' at 5.12442, graph 0.95 right offset -0.5,0
+set arrow from 5.07081, graph 0 to 5.07081, graph 1 nohead dt 2 lc rgb 'black'
+set label 'exact RRTA' at 5.07081, graph 0.95 right offset -0.5,0
 plot $d0 using 1:2 with points lw 2 pt 7 title 'LMM (h, kl)', $d1 using 1:2 with linespoints lw 2 pt 7 title 'RRTA, K sampled lights'
 unset arrow
 unset label
@@ -68,8 +68,8 @@ set logscale xy
 set xlabel 'total time s'
 set ylabel 'relative RMSE against exact RRTA'
 set title 'relative RMSE'
-set arrow from 5.12442, graph 0 to 5.12442, graph 1 nohead dt 2 lc rgb 'black'
-set label 'exact RRTA' at 5.12442, graph 0.95 right offset -0.5,0
+set arrow from 5.07081, graph 0 to 5.07081, graph 1 nohead dt 2 lc rgb 'black'
+set label 'exact RRTA' at 5.07081, graph 0.95 right offset -0.5,0
 plot $d2 using 1:2 with points lw 2 pt 7 title 'LMM (h, kl)', $d3 using 1:2 with linespoints lw 2 pt 7 title 'RRTA, K sampled lights'
 unset multiplot
 set terminal pngcairo size 960,420 font 'sans,10'
@@ -83,8 +83,8 @@ set logscale xy
 set xlabel 'total time s'
 set ylabel 'RMSE against exact RRTA'
 set title 'RMSE'
-set arrow from 5.12442, graph 0 to 5.12442, graph 1 nohead dt 2 lc rgb 'black'
-set label 'exact RRTA' at 5.12442, graph 0.95 right offset -0.5,0
+set arrow from 5.07081, graph 0 to 5.07081, graph 1 nohead dt 2 lc rgb 'black'
+set label 'exact RRTA' at 5.07081, graph 0.95 right offset -0.5,0
 plot $d0 using 1:2 with points lw 2 pt 7 title 'LMM (h, kl)', $d1 using 1:2 with linespoints lw 2 pt 7 title 'RRTA, K sampled lights'
 unset arrow
 unset label
@@ -94,8 +94,8 @@ set logscale xy
 set xlabel 'total time s'
 set ylabel 'relative RMSE against exact RRTA'
 set title 'relative RMSE'
-set arrow from 5.12442, graph 0 to 5.12442, graph 1 nohead dt 2 lc rgb 'black'
-set label 'exact RRTA' at 5.12442, graph 0.95 right offset -0.5,0
+set arrow from 5.07081, graph 0 to 5.07081, graph 1 nohead dt 2 lc rgb 'black'
+set label 'exact RRTA' at 5.07081, graph 0.95 right offset -0.5,0
 plot $d2 using 1:2 with points lw 2 pt 7 title 'LMM (h, kl)', $d3 using 1:2 with linespoints lw 2 pt 7 title 'RRTA, K sampled lights'
 unset multiplot
 set output

@@ -10,6 +10,7 @@ add_library(lmm_lightmesh STATIC
   sparse_lattice.cpp
   value_source.cpp
   shaft_proofs.cpp
+  shaft_faces.cpp
   light_mesh.cpp
   interpolation.cpp
   candidate_cells.cpp

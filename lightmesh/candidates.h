@@ -68,6 +68,9 @@ bool for_each_candidate(const SparseLattice* points, const Lattice& lattice, con
 template <class Visit>
 void for_each_front_candidate(const Lattice& lattice, const Vec3& position, const Vec3& normal,
                               Visit&& visit) {
+  // No point passes dot(normal, d) >= 0 for a normal that is not finite, and the rows' clipping
+  // would convert its NaN bound to an integer.
+  if (!is_finite(normal)) return;
   for_each_candidate(
       nullptr, lattice, position,
       [&](uint32_t, const LatticeCoord& k, const Vec3&, const Vec3& d) {

@@ -10,7 +10,7 @@
 
 namespace lmm {
 
-bool box_meets_shaft(const Bounds3& node, const Bounds3& box, const Vec3& apex) {
+bool box_meets_hull(const Bounds3& node, const Bounds3& box, const Bounds3& far, double slack) {
   double t_lo = 0.0, t_hi = 1.0;
   // c0 + c1 t <= 0 for t in [t_lo, t_hi].
   auto keep = [&](double c0, double c1) {
@@ -23,11 +23,20 @@ bool box_meets_shaft(const Bounds3& node, const Bounds3& box, const Vec3& apex) 
     }
   };
   for (int a = 0; a < 3 && t_lo <= t_hi; ++a) {
-    keep(box.lo[a] - node.hi[a], apex[a] - box.lo[a]);     // the moving box's lo <= node's hi
-    keep(node.lo[a] - box.hi[a], -(apex[a] - box.hi[a]));  // the moving box's hi >= node's lo
+    keep(box.lo[a] - node.hi[a], far.lo[a] - box.lo[a]);     // the moving box's lo <= node's hi
+    keep(node.lo[a] - box.hi[a], -(far.hi[a] - box.hi[a]));  // the moving box's hi >= node's lo
   }
-  // A relative slack for the rounding of the divisions: erring towards meeting.
-  return t_lo <= t_hi + 1e-9;
+  return t_lo <= t_hi + slack;
+}
+
+namespace {
+// A relative slack for the rounding of the divisions: erring towards meeting. The hull's is far
+// wider, so that it never rejects a box a shaft inside it meets by rounding alone.
+constexpr double kShaftSlack = 1e-9, kHullSlack = 1e-6;
+}  // namespace
+
+bool box_meets_shaft(const Bounds3& node, const Bounds3& box, const Vec3& apex) {
+  return box_meets_hull(node, box, Bounds3{apex, apex}, kShaftSlack);
 }
 
 namespace {
@@ -137,10 +146,10 @@ BoxHierarchy::BoxHierarchy(std::span<const Bounds3> boxes) : impl_(std::make_uni
 
 BoxHierarchy::~BoxHierarchy() = default;
 
-size_t BoxHierarchy::boxes_in_shaft(const Bounds3& box, const Vec3& apex,
-                                    std::span<uint32_t> found) const {
+template <class Meets>
+size_t BoxHierarchy::walk(Meets&& meets, std::span<uint32_t> found) const {
   size_t n = 0;
-  if (!impl_->root || !box_meets_shaft(impl_->root_bounds, box, apex)) return 0;
+  if (!impl_->root || !meets(impl_->root_bounds)) return 0;
   const Node* stack[64];
   size_t depth = 0;
   stack[depth++] = impl_->root;
@@ -149,19 +158,34 @@ size_t BoxHierarchy::boxes_in_shaft(const Bounds3& box, const Vec3& apex,
     if (node->leaf) {
       for (uint32_t i = 0; i < node->count; ++i) {
         const uint32_t index = node->index[i];
-        if (!box_meets_shaft(impl_->widened[index], box, apex)) continue;
+        if (!meets(impl_->widened[index])) continue;
         if (n == found.size()) return found.size() + 1;
         found[n++] = index;
       }
       continue;
     }
     for (int c = 0; c < 2; ++c)
-      if (node->child[c] && box_meets_shaft(node->bounds[c], box, apex)) {
+      if (node->child[c] && meets(node->bounds[c])) {
         if (depth == 64) throw Error("internal: the box hierarchy is deeper than 64");
         stack[depth++] = node->child[c];
       }
   }
   return n;
+}
+
+size_t BoxHierarchy::boxes_in_shaft(const Bounds3& box, const Vec3& apex,
+                                    std::span<uint32_t> found) const {
+  return walk([&](const Bounds3& node) { return box_meets_shaft(node, box, apex); }, found);
+}
+
+size_t BoxHierarchy::boxes_in_hull(const Bounds3& box, const Bounds3& far,
+                                   std::span<uint32_t> found) const {
+  return walk([&](const Bounds3& node) { return box_meets_hull(node, box, far, kHullSlack); },
+              found);
+}
+
+bool BoxHierarchy::box_in_shaft(uint32_t index, const Bounds3& box, const Vec3& apex) const {
+  return box_meets_shaft(impl_->widened[index], box, apex);
 }
 
 }  // namespace lmm

@@ -25,9 +25,19 @@ class BoxHierarchy {
   // found.size(), returns found.size() + 1 with `found` filled.
   size_t boxes_in_shaft(const Bounds3& box, const Vec3& apex, std::span<uint32_t> found) const;
 
+  // The same for the convex hull of `box` and `far` (a cluster and a group of lights), with a
+  // wider slack: it finds every box that boxes_in_shaft(box, apex) finds for an apex in `far`,
+  // so those can be picked from its result with box_in_shaft().
+  size_t boxes_in_hull(const Bounds3& box, const Bounds3& far, std::span<uint32_t> found) const;
+
+  // boxes_in_shaft()'s test of box `index` alone.
+  bool box_in_shaft(uint32_t index, const Bounds3& box, const Vec3& apex) const;
+
   size_t box_count() const { return count_; }
 
  private:
+  template <class Meets>
+  size_t walk(Meets&& meets, std::span<uint32_t> found) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
   size_t count_ = 0;
@@ -38,5 +48,10 @@ class BoxHierarchy {
 // every axis, the interval lo + t (apex - lo) .. hi + t (apex - hi) meets the node's (a linear
 // inequality in t per bound).
 bool box_meets_shaft(const Bounds3& node, const Bounds3& box, const Vec3& apex);
+
+// Whether `node` meets the convex hull of boxes `box` and `far`, the union over t in [0, 1] of
+// the box with bounds lo + t (far.lo - lo) .. hi + t (far.hi - hi); `slack` widens the interval
+// of t, towards meeting.
+bool box_meets_hull(const Bounds3& node, const Bounds3& box, const Bounds3& far, double slack);
 
 }  // namespace lmm

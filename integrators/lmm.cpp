@@ -139,16 +139,19 @@ class LmmIntegrator final : public Integrator {
       // Summed over sharing processes, each of which calls this alike (a process that evaluated
       // nothing built no proofs).
       const ShaftProofs* proofs = straight.proofs();
-      uint64_t proven[4] = {straight.proven_lit(), straight.proven_blocked(),
+      uint64_t proven[5] = {straight.proven_lit(), straight.proven_blocked(),
                             straight.proven_transmitted(),
-                            proofs ? uint64_t(proofs->occluder_count()) : 0};
+                            proofs ? uint64_t(proofs->occluder_count()) : 0,
+                            proofs ? uint64_t(proofs->light_runs()) : 0};
       if (LightMeshShare* share = context_.light_mesh_share) {
         share->sum(std::span<uint64_t>(proven, 3));
         proven[3] = share->max(proven[3]);
+        proven[4] = share->max(proven[4]);
       }
       Stats& shafts = section.section("shaft_proofs");
       shafts.set("build_s", proofs ? proofs->build_seconds() : 0.0);
       shafts.set("occluders", proven[3]);
+      shafts.set("light_runs", proven[4]);
       shafts.set("lit", proven[0]);
       shafts.set("blocked", proven[1]);
       shafts.set("transmitted", proven[2]);

@@ -42,16 +42,57 @@ void check_value(float v, double bound) {
 // than a palette holds. Most values repeat their neighbour (runs of 0 and 1), so the scan is
 // cheap, and it stops as soon as the palette would overflow.
 std::optional<std::vector<float>> distinct_values(std::span<const float> raw) {
+  // Straight values have a handful of distinct values (0, 1 and a few products of kt): a small
+  // array holds them until a seventeenth appears, and only then the hash set takes over.
+  constexpr size_t kFew = 16;
+  float few[kFew];
+  size_t count = 0;
   std::unordered_set<float> seen;
   float previous = -1.0f;
   for (float v : raw) {
     if (v == previous) continue;
     previous = v;
-    if (seen.insert(v == 0.0f ? 0.0f : v).second && seen.size() > kMaxPaletteSize) return {};
+    const float value = v == 0.0f ? 0.0f : v;
+    if (count <= kFew) {
+      if (std::find(few, few + count, value) != few + count) continue;
+      if (count < kFew) {
+        few[count++] = value;
+        continue;
+      }
+      seen.insert(few, few + count);
+      count = kFew + 1;  // the set from here on
+    }
+    if (seen.insert(value).second && seen.size() > kMaxPaletteSize) return {};
   }
-  std::vector<float> values(seen.begin(), seen.end());
+  std::vector<float> values;
+  if (count <= kFew)
+    values.assign(few, few + count);
+  else
+    values.assign(seen.begin(), seen.end());
   std::sort(values.begin(), values.end());
   return values;
+}
+
+// The code of each value of `raw` in `palette` (sorted, holding every value): its lower bound.
+// A short palette is searched by counting the entries below each value, without a branch, which
+// is the lower bound's index exactly.
+void code_in_palette(std::span<const float> raw, std::span<const float> palette, uint16_t* out) {
+  constexpr size_t kCounted = 8;
+  if (palette.size() > kCounted) {
+    for (size_t i = 0; i < raw.size(); ++i)
+      out[i] = uint16_t(std::lower_bound(palette.begin(), palette.end(), raw[i]) - palette.begin());
+    return;
+  }
+  float entries[kCounted];
+  const size_t n = palette.size();
+  for (size_t q = 0; q < kCounted; ++q) entries[q] = q < n ? palette[q] : INFINITY;
+  const float* __restrict in = raw.data();
+  uint16_t* __restrict codes = out;
+  for (size_t i = 0; i < raw.size(); ++i) {
+    uint16_t below = 0;
+    for (size_t q = 0; q < kCounted; ++q) below += uint16_t(entries[q] < in[i]);
+    codes[i] = below;
+  }
 }
 
 // The sorted distinct values of `all`, or nothing beyond a palette's size.
@@ -174,8 +215,8 @@ void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& so
 
   // The values of the bricks in `range` into rows of `out`, whose first row is point
   // `out_first_row`; rows of points not evaluated for a light keep their 0.
-  const auto compute_bricks = [&](const tbb::blocked_range<size_t>& range, float* out_rows,
-                                  size_t out_first_row) {
+  const auto compute_chunk = [&](const tbb::blocked_range<size_t>& range, float* out_rows,
+                                 size_t out_first_row, uint64_t& traced, uint64_t& skipped) {
     std::vector<Vec3> positions;
     std::vector<uint32_t> indices;  // of the block's points, into the mesh
     const uint32_t first = bricks[range.begin()].first;
@@ -187,7 +228,6 @@ void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& so
     // of them, with no per-light copy.
     std::vector<Vec3> chosen;  // the positions of the points this light is evaluated at
     std::vector<float> out(kBatchPoints * channels);
-    uint64_t traced = 0, skipped = 0;
     for (size_t light = 0; light < lights; ++light) {
       if (selective) {
         chosen.clear();
@@ -215,6 +255,15 @@ void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& so
         }
       }
     }
+  };
+  // A range in chunks of about two batches of points, each for every light in turn: the chunk's
+  // clusters are what the shaft proofs' cache of hull queries holds from one light to the next.
+  const auto compute_bricks = [&](const tbb::blocked_range<size_t>& range, float* out_rows,
+                                  size_t out_first_row) {
+    uint64_t traced = 0, skipped = 0;
+    for (size_t b = range.begin(); b < range.end(); b += grain)
+      compute_chunk({b, std::min(range.end(), b + grain)}, out_rows, out_first_row, traced,
+                    skipped);
     masked += skipped;
     segments += traced;
     reporter.update(range.size());
@@ -245,10 +294,7 @@ void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& so
         overflow = true;
         return;
       }
-      uint16_t* codes = mesh.values.data() + first * columns;
-      for (size_t i = 0; i < rows.size(); ++i)
-        codes[i] = uint16_t(std::lower_bound(palette->begin(), palette->end(), rows[i]) -
-                            palette->begin());
+      code_in_palette(rows, *palette, mesh.values.data() + first * columns);
       const std::lock_guard<std::mutex> lock(blocks_mutex);
       blocks.push_back({first, end, std::move(*palette)});
     });
@@ -264,10 +310,14 @@ void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& so
       tbb::parallel_for(size_t(0), blocks.size(), [&](size_t k) {
         const BlockCodes& b = blocks[k];
         std::vector<uint16_t> renumber(b.palette.size());
-        for (size_t q = 0; q < b.palette.size(); ++q)
+        bool same = true;  // codes of the block's own palette that are the mesh's already
+        for (size_t q = 0; q < b.palette.size(); ++q) {
           renumber[q] =
               uint16_t(std::lower_bound(mesh.palette.begin(), mesh.palette.end(), b.palette[q]) -
                        mesh.palette.begin());
+          same = same && renumber[q] == q;
+        }
+        if (same) return;
         uint16_t* codes = mesh.values.data() + b.first_row * columns;
         for (size_t i = 0; i < (b.end_row - b.first_row) * columns; ++i)
           codes[i] = renumber[codes[i]];

@@ -1,5 +1,6 @@
 #include "lightmesh/needed_points.h"
 
+#include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
@@ -7,6 +8,7 @@
 #include <algorithm>
 #include <tuple>
 
+#include "core/error.h"
 #include "core/stats.h"
 #include "lightmesh/light_mesh.h"
 #include "lightmesh/needed_points_search.h"
@@ -36,27 +38,62 @@ void reduce_sorted(std::vector<Emit>& items) {
   items.resize(out);
 }
 
+// A primitive's size for the plan, from a parallel pass (one ranges() per primitive was most
+// of the planning, serially, on a 10M-triangle scene): its columns, or one of these.
+constexpr uint32_t kOverGivenPoints = UINT32_MAX, kManyColumns = UINT32_MAX - 1,
+                   kRangeFailed = UINT32_MAX - 2;
+constexpr int64_t kColumnsPerItem = 1 << 14;
+
+std::vector<uint32_t> primitive_sizes(const Searcher& searcher) {
+  std::vector<uint32_t> sizes(searcher.primitive_count());
+  tbb::parallel_for(tbb::blocked_range<uint32_t>(0, searcher.primitive_count(), 4096),
+                    [&](const tbb::blocked_range<uint32_t>& r) {
+                      for (uint32_t prim = r.begin(); prim != r.end(); ++prim) {
+                        int64_t lo[3], hi[3];
+                        int s;
+                        try {
+                          searcher.ranges(prim, lo, hi, s);
+                        } catch (const UsageError&) {
+                          // Thrown again by the serial pass at the first such primitive, so
+                          // that the message does not depend on which thread failed first.
+                          sizes[prim] = kRangeFailed;
+                          continue;
+                        }
+                        const int t = (s + 1) % 3;
+                        const int64_t columns = std::max<int64_t>(hi[s] - lo[s] + 1, 1) *
+                                                std::max<int64_t>(hi[t] - lo[t] + 1, 1);
+                        if (searcher.searched_over_given_points(double(hi[s] - lo[s] + 1) *
+                                                                double(hi[t] - lo[t] + 1)))
+                          sizes[prim] = kOverGivenPoints;
+                        else
+                          sizes[prim] =
+                              columns > kColumnsPerItem ? kManyColumns : uint32_t(columns);
+                      }
+                    });
+  return sizes;
+}
+
 // Splits the primitives into work items of roughly kColumnsPerItem lattice columns each; the
 // columns each item walks go to `costs` (a share balances processes by them).
 std::vector<WorkItem> plan_work(const Searcher& searcher, std::vector<double>& costs) {
-  constexpr int64_t kColumnsPerItem = 1 << 14;
+  const std::vector<uint32_t> sizes = primitive_sizes(searcher);
   std::vector<WorkItem> items;
   costs.clear();
   int64_t pending = 0;  // columns of the open item of small primitives
   for (uint32_t prim = 0; prim < searcher.primitive_count(); ++prim) {
-    int64_t lo[3], hi[3];
-    int s;
-    searcher.ranges(prim, lo, hi, s);
-    const int t = (s + 1) % 3;  // the second column axis
-    const int64_t width = std::max<int64_t>(hi[s] - lo[s] + 1, 1);
-    const int64_t columns = width * std::max<int64_t>(hi[t] - lo[t] + 1, 1);
-    if (searcher.searched_over_given_points(prim)) {
-      items.push_back({prim, prim + 1, INT64_MIN, INT64_MAX});
+    if (sizes[prim] == kOverGivenPoints) {
+      items.push_back({prim, prim + 1, INT64_MIN, INT64_MAX, true});
       costs.push_back(double(kColumnsPerItem));  // a walk over the given bricks: the view's size
       pending = 0;
       continue;
     }
-    if (columns > kColumnsPerItem) {
+    if (sizes[prim] == kManyColumns || sizes[prim] == kRangeFailed) {
+      int64_t lo[3], hi[3];
+      int s;
+      searcher.ranges(prim, lo, hi, s);
+      const int t = (s + 1) % 3;
+      const int64_t width = std::max<int64_t>(hi[s] - lo[s] + 1, 1);
+      const int64_t columns = width * std::max<int64_t>(hi[t] - lo[t] + 1, 1);
       const int64_t per_slab = std::max<int64_t>(1, kColumnsPerItem / (columns / width));
       for (int64_t a = lo[s]; a <= hi[s]; a += per_slab) {
         const int64_t b = std::min(hi[s], a + per_slab - 1);
@@ -66,6 +103,7 @@ std::vector<WorkItem> plan_work(const Searcher& searcher, std::vector<double>& c
       pending = 0;
       continue;
     }
+    const int64_t columns = sizes[prim];
     if (pending > 0 && pending + columns <= kColumnsPerItem && items.back().last == prim) {
       items.back().last = prim + 1;
       costs.back() += double(columns);

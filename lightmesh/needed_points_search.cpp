@@ -62,25 +62,14 @@ void Searcher::ranges(uint32_t prim, int64_t lo[3], int64_t hi[3], int& slab_axi
   }
 }
 
-bool Searcher::searched_over_given_points(uint32_t prim) const {
-  if (!only_) return false;
-  int64_t lo[3], hi[3];
-  int s;
-  ranges(prim, lo, hi, s);
-  const int t = (s + 1) % 3;
-  const double columns = double(hi[s] - lo[s] + 1) * double(hi[t] - lo[t] + 1);
-  return columns > double(only_->brick_count());
-}
-
 void Searcher::search(const WorkItem& item, ItemPoints& out) const {
+  if (item.over_given_points) {
+    search_given_points(item.first, out);
+    return;
+  }
   const bool whole = item.slab_lo == INT64_MIN && item.slab_hi == INT64_MAX;
   Cluster cluster;
   for (uint32_t prim = item.first; prim < item.last;) {
-    if (whole && searched_over_given_points(prim)) {
-      search_given_points(prim, out);
-      ++prim;
-      continue;
-    }
     if (prim >= triangle_count_) {
       search_sphere(prim - triangle_count_, item.slab_lo, item.slab_hi, out);
       ++prim;

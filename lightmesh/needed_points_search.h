@@ -20,6 +20,7 @@ namespace lmm::needed_points_detail {
 struct WorkItem {
   uint32_t first, last;  // primitive range [first, last)
   int64_t slab_lo, slab_hi;
+  bool over_given_points = false;  // one primitive, searched_over_given_points()
 };
 
 class Searcher {
@@ -42,7 +43,10 @@ class Searcher {
   // around a scene at h = 0.15 walks 1.8e10 columns, while a frame reads a few thousand points
   // of it. Either walk considers every given point within the near distance, so the result is
   // the same; this one costs the view's size, not the primitive's area.
-  bool searched_over_given_points(uint32_t prim) const;
+  // `columns`: the primitive's ranges() over its slab axis and the next.
+  bool searched_over_given_points(double columns) const {
+    return only_ && columns > double(only_->brick_count());
+  }
 
   // Reports into `out` every lattice point within the near distance of the item's primitives.
   void search(const WorkItem& item, ItemPoints& out) const;

@@ -16,6 +16,7 @@
 // as are the segments of a shaft that meets too many groups. The tracer would have returned the
 // same values: the rules leave to it every segment that float rounding could decide.
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -48,6 +49,11 @@ class ShaftProofs {
               std::span<float> transmitted) const;
 
   size_t occluder_count() const { return occluders_.size(); }
+  // Runs of two or more lights whose shafts share hull queries.
+  size_t light_runs() const {
+    return size_t(
+        std::count_if(runs_.begin(), runs_.end(), [](const LightRun& r) { return r.size > 1; }));
+  }
   double build_seconds() const { return build_seconds_; }
 
   struct Occluder {
@@ -100,6 +106,19 @@ class ShaftProofs {
   std::vector<Face> faces_;
   std::unique_ptr<BoxHierarchy> hierarchy_;
   std::vector<Vec3> lights_;
+  // Runs of neighbouring lights (a patch of a many-light grid): the occluders in the hull of a
+  // cluster and a run's box, found once, hold those of each of its lights' shafts.
+  struct LightRun {
+    Bounds3 box;
+    uint32_t size = 1;
+  };
+  std::vector<LightRun> runs_;
+  std::vector<uint32_t> run_of_light_;
+  uint64_t cache_owner_ = 0;  // this object's id in the per-thread cache of hull queries
+  // The occluders of the shaft from `box` to light `light_index` (at `light`), as
+  // BoxHierarchy::boxes_in_shaft() returns them, from the light's run where it has one.
+  size_t occluders_in_shaft(const Bounds3& box, size_t light_index, const Vec3& light,
+                            std::span<uint32_t> found) const;
   double cluster_extent_ = 0.0;
   double margin_ = 0.0;
   bool opaque_ = true;

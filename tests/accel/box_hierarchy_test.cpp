@@ -48,12 +48,16 @@ TEST(BoxMeetsShaft, AgreesWithSamplesOfTheHull) {
       const Vec3 x = uniform_in(rng, box.lo, box.hi);
       sampled = inside(node, x + (apex - x) * u(rng));
     }
-    if (sampled) EXPECT_TRUE(meets) << "trial " << trial;
+    if (sampled) {
+      EXPECT_TRUE(meets) << "trial " << trial;
+    }
     // A node said to miss holds no point of the segments from the box to the apex.
     if (!meets) {
       for (int s = 0; s < 2000; ++s) {
         const Vec3 x = uniform_in(rng, box.lo, box.hi);
-        for (int k = 0; k <= 50; ++k) ASSERT_FALSE(inside(node, x + (apex - x) * (k / 50.0)));
+        for (int k = 0; k <= 50; ++k) {
+          ASSERT_FALSE(inside(node, x + (apex - x) * (k / 50.0)));
+        }
       }
       ++missed;
     } else {
@@ -108,6 +112,54 @@ TEST(BoxHierarchy, ReportsOverflowPastTheSpaceGiven) {
   EXPECT_EQ(hierarchy.boxes_in_shaft({{-1, 0, 0}, {0, 1, 1}}, {20, 0.5, 0.5}, room), 10u);
   const BoxHierarchy none(std::vector<Bounds3>{});
   EXPECT_EQ(none.boxes_in_shaft({{-1, 0, 0}, {0, 1, 1}}, {20, 0.5, 0.5}, room), 0u);
+}
+
+// The hull of a cluster box and a group of lights holds every shaft from the box to one of
+// them: its query finds all the shaft's boxes, which box_in_shaft() then picks out exactly.
+TEST(BoxHierarchy, AHullHoldsTheBoxesOfEveryShaftInside) {
+  std::mt19937_64 rng(23);
+  std::vector<Bounds3> boxes;
+  for (int i = 0; i < 3000; ++i) boxes.push_back(random_box(rng, 0.3));
+  const BoxHierarchy hierarchy(boxes);
+  std::vector<uint32_t> in_hull(boxes.size()), in_shaft(boxes.size());
+  size_t shafts_found = 0, hulls_found = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    const Bounds3 box = random_box(rng, 0.5);
+    const Bounds3 far = random_box(rng, 2.0);
+    const size_t h = hierarchy.boxes_in_hull(box, far, in_hull);
+    ASSERT_LE(h, in_hull.size());
+    std::vector<uint32_t> hull(in_hull.begin(), in_hull.begin() + long(h));
+    std::sort(hull.begin(), hull.end());
+    hulls_found += h;
+    for (int light = 0; light < 8; ++light) {
+      const Vec3 apex = uniform_in(rng, far.lo, far.hi);
+      const size_t n = hierarchy.boxes_in_shaft(box, apex, in_shaft);
+      std::vector<uint32_t> shaft(in_shaft.begin(), in_shaft.begin() + long(n));
+      std::sort(shaft.begin(), shaft.end());
+      ASSERT_TRUE(std::includes(hull.begin(), hull.end(), shaft.begin(), shaft.end()))
+          << "trial " << trial;
+      std::vector<uint32_t> picked;
+      for (uint32_t k : hull)
+        if (hierarchy.box_in_shaft(k, box, apex)) picked.push_back(k);
+      EXPECT_EQ(picked, shaft) << "trial " << trial;
+      shafts_found += n;
+    }
+  }
+  EXPECT_GT(shafts_found, 100u);
+  EXPECT_GT(hulls_found, shafts_found / 8);  // the hulls are wider than their shafts
+}
+
+TEST(BoxMeetsHull, APointFarBoxIsTheShaft) {
+  std::mt19937_64 rng(5);
+  for (int trial = 0; trial < 2000; ++trial) {
+    const Bounds3 box = random_box(rng, 1.0), node = random_box(rng, 1.0);
+    const Vec3 apex = uniform_in(rng, {-12, -12, -12}, {12, 12, 12});
+    EXPECT_EQ(box_meets_hull(node, box, {apex, apex}, 1e-9), box_meets_shaft(node, box, apex));
+  }
+  // A node between the two boxes meets their hull, one off to the side does not.
+  const Bounds3 a{{0, 0, 0}, {1, 1, 1}}, b{{10, 0, 0}, {11, 1, 1}};
+  EXPECT_TRUE(box_meets_hull({{5, 0.4, 0.4}, {5.2, 0.6, 0.6}}, a, b, 1e-6));
+  EXPECT_FALSE(box_meets_hull({{5, 3, 0}, {5.2, 4, 1}}, a, b, 1e-6));
 }
 
 }  // namespace

@@ -143,6 +143,57 @@ class SyntheticSource final : public LatticeValueSource {
   float poison_;
 };
 
+// A bounded source with a given number of distinct values in [0, 1]: its block palettes hold a
+// few (coded by counting the entries below), more than 8 (by binary search) or more than the 16
+// the gathering keeps before its hash set. Every stored value is the source's, exactly.
+class FewValues final : public LatticeValueSource {
+ public:
+  explicit FewValues(int distinct) : distinct_(distinct) {}
+  std::string mode() const override { return "few values"; }
+  std::optional<double> max_value() const override { return 1.0; }
+  uint64_t evaluate(std::span<const Vec3> points, size_t light,
+                    std::span<float> out) const override {
+    for (size_t k = 0; k < points.size(); ++k) out[k] = value(points[k], light);
+    return 0;
+  }
+  float value(const Vec3& p, size_t light) const {
+    const double phase = std::sin(97.0 * p.x + 61.0 * p.y + 37.0 * p.z + double(light));
+    const int q = int(std::floor((phase + 1.0) * 0.5 * distinct_)) % distinct_;
+    // -0.0 for the first: stored as the palette's +0.
+    return q == 0 ? -0.0f : float(q) / float(distinct_ - 1);
+  }
+
+ private:
+  int distinct_;
+};
+
+TEST(PluggableSource, BoundedValuesAreStoredExactlyWhateverTheirPaletteSize) {
+  Scene scene = lmtest::floor_and_two_spheres(2);
+  const Lattice lattice(0.08, 1.5);
+  for (int distinct : {2, 5, 8, 9, 16, 17, 40}) {
+    const FewValues source(distinct);
+    const LightMesh mesh = LightMesh::build(scene, lattice, source);
+    ASSERT_TRUE(mesh.palette_coded()) << distinct;
+    EXPECT_EQ(mesh.data().palette.size(), size_t(distinct)) << distinct;
+    // A (point, light) the light mask skips (the light behind every surface near the point)
+    // keeps a 0.
+    size_t wrong = 0, stored = 0;
+    ASSERT_GE(mesh.light_count(), 2u);
+    mesh.points().for_each_point([&](uint32_t i, const LatticeCoord& k) {
+      for (size_t light = 0; light < mesh.light_count(); ++light) {
+        const double v = mesh.value(i, light);
+        const double want = double(source.value(lattice.point(k), light));
+        if (v == want)
+          ++stored;
+        else if (v != 0.0)
+          ++wrong;
+      }
+    });
+    EXPECT_EQ(wrong, 0u) << distinct;
+    EXPECT_GT(stored, mesh.light_count() * mesh.point_count() / 2) << distinct;
+  }
+}
+
 // Continuous values, more distinct ones than a palette holds, without a bound: the logarithmic
 // palette, whose error is relative to each value, so that small values beside a large maximum
 // (the lit floor beside a caustic) keep their precision. Fixed point scaled by the maximum fails

@@ -136,6 +136,44 @@ TEST(ShaftProofs, ClustersInsideOrAboveABoxAreDecidedWhole) {
   EXPECT_GT(beside.blocked, 0u);
 }
 
+TEST(ShaftProofs, LightsOfARunGetTheVerdictsEachGetsAlone) {
+  // Eight close lights high above the field form one run, whose hull queries serve each of
+  // them: every verdict is the one a scene lit by that light alone gets.
+  Scene together = field_scene(0.0);
+  together.lights.clear();
+  for (int i = 0; i < 8; ++i) lmtest::add_light(together, {2.0 + 0.15 * i, 1.5 - 0.1 * i, 9});
+  const double h = 0.11;
+  const ShaftProofs run(together, 4 * h);
+  EXPECT_EQ(run.light_runs(), 1u);
+  std::mt19937_64 rng(9);
+  std::vector<std::vector<Vec3>> clusters;
+  for (int k = 0; k < 120; ++k) {
+    const Vec3 corner = lmtest::random_in_box(rng, {-5, -5, -0.3}, {5, 5, 2.8});
+    std::vector<Vec3>& points = clusters.emplace_back();
+    for (int a = 0; a < 4; ++a)
+      for (int b = 0; b < 4; ++b)
+        for (int c = 0; c < 4; ++c) points.push_back(corner + Vec3{a * h, b * h, c * h});
+  }
+  size_t decided = 0, traced = 0;
+  for (size_t l = 0; l < together.lights.size(); ++l) {
+    Scene alone = together;
+    alone.lights = {together.lights[l]};
+    const ShaftProofs single(alone, 4 * h);
+    EXPECT_EQ(single.light_runs(), 0u);
+    for (const std::vector<Vec3>& points : clusters) {
+      std::vector<ShaftProofs::Verdict> a(points.size()), b(points.size());
+      std::vector<float> va(points.size(), -1.0f), vb(points.size(), -1.0f);
+      run.decide(points, l, a, va);
+      single.decide(points, 0, b, vb);
+      ASSERT_EQ(a, b) << "light " << l;
+      ASSERT_EQ(va, vb) << "light " << l;
+      for (ShaftProofs::Verdict v : a) ++(v == ShaftProofs::Verdict::Trace ? traced : decided);
+    }
+  }
+  EXPECT_GT(decided, 5 * traced);
+  EXPECT_GT(traced, 0u);
+}
+
 class ShaftProofMesh : public ::testing::TestWithParam<double> {};
 
 TEST_P(ShaftProofMesh, IsTheSameWithAndWithout) {

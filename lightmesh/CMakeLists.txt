@@ -11,6 +11,7 @@ add_library(lmm_lightmesh STATIC
   value_source.cpp
   shaft_proofs.cpp
   shaft_faces.cpp
+  shaft_light_runs.cpp
   light_mesh.cpp
   interpolation.cpp
   candidate_cells.cpp

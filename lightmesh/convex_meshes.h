@@ -18,7 +18,11 @@ struct ConvexParts {
 // Each connected part of a scene mesh or instance that is closed (every edge shared by exactly
 // two triangles of opposite winding), convex at every edge within `tolerance` and has its
 // centroid behind every face, in scene order. Parallel; the result does not depend on the
-// thread count.
-ConvexParts find_convex_parts(const Scene& scene, double tolerance);
+// thread count. Parts of at most `local_part_limit` triangles are checked one by one in
+// parallel (a field of balls); a mesh with a larger part is checked vertex by vertex over
+// the whole mesh. Both give the same parts.
+inline constexpr size_t kLocalPartLimit = 1 << 16;
+ConvexParts find_convex_parts(const Scene& scene, double tolerance,
+                              size_t local_part_limit = kLocalPartLimit);
 
 }  // namespace lmm

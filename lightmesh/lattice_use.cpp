@@ -11,6 +11,7 @@
 #include <tuple>
 
 #include "core/error.h"
+#include "core/simd.h"
 #include "lightmesh/candidate_cells.h"
 #include "lightmesh/candidates.h"
 #include "lightmesh/light_mesh.h"
@@ -98,6 +99,21 @@ bool may_face(const Cone& cone, const Vec3& v, double v_length, double r, double
     best = v_length * (cos_a * cone.cos_half + sin_a * cone.sin_half);
   }
   return best + r > -margin;
+}
+
+// Whether each light faces along `axis` from x, as mask_for()'s first test, for all lights at
+// once (the same double expressions, so the same answers): or-ed into `facing`.
+LMM_VECTOR_CLONES void face_along_axis(const double* __restrict lx, const double* __restrict ly,
+                                       const double* __restrict lz,
+                                       const double* __restrict light_norms, size_t lights,
+                                       const Vec3& x, double x_norm, double r, const Vec3& axis,
+                                       uint8_t* __restrict facing) {
+  const double px = x.x, py = x.y, pz = x.z, ax = axis.x, ay = axis.y, az = axis.z;
+  for (size_t l = 0; l < lights; ++l) {
+    const double vx = lx[l] - px, vy = ly[l] - py, vz = lz[l] - pz;
+    const double margin = 1e-4 * (light_norms[l] + x_norm);
+    facing[l] |= uint8_t((ax * vx + ay * vy + az * vz) + r > -margin);
+  }
 }
 
 }  // namespace
@@ -236,8 +252,13 @@ LightMask LatticeUse::Points::mask_for(const SparseLattice& kept, LightMeshShare
   const std::array<Cone, kBins>& cones = bin_cones();
   // A shading normal need not be exactly unit: its dot with x - P stays below r by a margin.
   const double r = lattice->radius() * (1.0 + 1e-6);
-  std::vector<double> light_norms(lights);
-  for (size_t l = 0; l < lights; ++l) light_norms[l] = length(light_positions[l]);
+  std::vector<double> light_norms(lights), lx(lights), ly(lights), lz(lights);
+  for (size_t l = 0; l < lights; ++l) {
+    light_norms[l] = length(light_positions[l]);
+    lx[l] = light_positions[l].x;
+    ly[l] = light_positions[l].y;
+    lz[l] = light_positions[l].z;
+  }
   tbb::parallel_for(first, end, [&](size_t i) {
     const LatticeCoord k = kept.coord(uint32_t(i));
     const uint32_t j = points.find(k);
@@ -247,20 +268,23 @@ LightMask LatticeUse::Points::mask_for(const SparseLattice& kept, LightMeshShare
     const Vec3 x = lattice->point(k);
     const double x_norm = length(x) + r;
     uint64_t* row = &own[(i - first) * mask.words_per_point];
+    // The cone's axis is one of its normals: facing along it settles the light (most lights,
+    // most bins) without the cone's bound; that test runs for every light at once.
+    thread_local std::vector<uint8_t> facing;
+    facing.assign(lights, 0);
+    for (uint64_t rest = bins; rest; rest &= rest - 1)
+      face_along_axis(lx.data(), ly.data(), lz.data(), light_norms.data(), lights, x, x_norm, r,
+                      cones[size_t(std::countr_zero(rest))].axis, facing.data());
     for (size_t l = 0; l < lights; ++l) {
-      const Vec3 v = light_positions[l] - x;
-      const double margin = 1e-4 * (light_norms[l] + x_norm);
-      // The cone's axis is one of its normals: facing along it settles the light (most lights,
-      // most bins) without the cone's bound.
-      bool facing = false;
-      for (uint64_t rest = bins; rest && !facing; rest &= rest - 1)
-        facing = dot(cones[size_t(std::countr_zero(rest))].axis, v) + r > -margin;
-      if (!facing) {
+      bool faces = facing[l] != 0;
+      if (!faces) {
+        const Vec3 v = light_positions[l] - x;
+        const double margin = 1e-4 * (light_norms[l] + x_norm);
         const double v_length = length(v);
-        for (uint64_t rest = bins; rest && !facing; rest &= rest - 1)
-          facing = may_face(cones[size_t(std::countr_zero(rest))], v, v_length, r, margin);
+        for (uint64_t rest = bins; rest && !faces; rest &= rest - 1)
+          faces = may_face(cones[size_t(std::countr_zero(rest))], v, v_length, r, margin);
       }
-      if (facing) row[l / 64] |= uint64_t(1) << (l % 64);
+      if (faces) row[l / 64] |= uint64_t(1) << (l % 64);
     }
   });
   // The runs tile the points in process order, so their rows concatenate to the whole mask.

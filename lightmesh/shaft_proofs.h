@@ -115,6 +115,9 @@ class ShaftProofs {
   std::vector<LightRun> runs_;
   std::vector<uint32_t> run_of_light_;
   uint64_t cache_owner_ = 0;  // this object's id in the per-thread cache of hull queries
+  // Consecutive lights form a run while its box stays narrow beside its distance from the
+  // scene's box; lights inside that box run alone.
+  void form_light_runs(const Bounds3& scene_box);
   // The occluders of the shaft from `box` to light `light_index` (at `light`), as
   // BoxHierarchy::boxes_in_shaft() returns them, from the light's run where it has one.
   size_t occluders_in_shaft(const Bounds3& box, size_t light_index, const Vec3& light,

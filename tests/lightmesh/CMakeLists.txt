@@ -10,4 +10,5 @@ lmm_test(lightmesh_tests SOURCES
   cache_from_memory_test.cpp
   instancing_test.cpp
   shaft_proofs_test.cpp
+  convex_meshes_test.cpp
   LIBS lmm_lightmesh)

@@ -213,7 +213,7 @@ class LightMesh {
   double palette_offset_ = 0.0, palette_step_ = 0.0;
   // The values as floats, for a palette that is not affine (semitransparent surfaces), when they
   // fit kMaxDecodedBytes: a palette lookup per value is a gather, which does not vectorise.
-  std::vector<float> decoded_;
+  std::vector<float, UninitialisedAllocator<float>> decoded_;  // every entry written at once
   // This mesh's entries in the threads' caches of candidate lists (candidate_cells.h); copies
   // share it with the points.
   uint64_t cache_owner_ = CandidateCells::new_owner();

@@ -10,10 +10,12 @@
 #include <numeric>
 #include <span>
 
+#include "lightmesh/large_arrays.h"
+
 namespace lmm {
 namespace {
 
-uint32_t find_root(std::vector<uint32_t>& parent, uint32_t v) {
+uint32_t find_root(std::span<uint32_t> parent, uint32_t v) {
   while (parent[v] != v) v = parent[v] = parent[parent[v]];
   return v;
 }
@@ -66,7 +68,7 @@ void find_in_mesh(const TriangleMesh& mesh, Vertex&& vertex, double outward, siz
     const double twice_area = length(c);
     return twice_area > 0.0 ? c / twice_area : Vec3{};
   };
-  std::vector<uint32_t> parent(mesh.vertex_count());
+  LargeVector<uint32_t> parent(mesh.vertex_count());
   std::iota(parent.begin(), parent.end(), 0u);
   for (size_t t = 0; t < n; ++t) {
     const uint32_t* i = &index[3 * t];
@@ -75,10 +77,10 @@ void find_in_mesh(const TriangleMesh& mesh, Vertex&& vertex, double outward, siz
       if (a != b) parent[std::max(a, b)] = std::min(a, b);
     }
   }
-  std::vector<uint32_t> part_of(n);
+  LargeVector<uint32_t> part_of(n);
   std::vector<Part> parts;
   {
-    std::vector<int32_t> part_of_root(mesh.vertex_count(), -1);
+    LargeVector<int32_t> part_of_root(mesh.vertex_count(), -1);
     for (size_t t = 0; t < n; ++t) {
       const uint32_t root = find_root(parent, index[3 * t]);
       if (part_of_root[root] < 0) {
@@ -89,7 +91,7 @@ void find_in_mesh(const TriangleMesh& mesh, Vertex&& vertex, double outward, siz
       part_of[t] = uint32_t(part_of_root[root]);
     }
   }
-  std::vector<uint32_t>().swap(parent);
+  LargeVector<uint32_t>().swap(parent);
   std::vector<PartChecks> checks(parts.size());
   for (size_t t = 0; t < n; ++t) {
     const Vec3 v0 = vertex(index[3 * t]), v1 = vertex(index[3 * t + 1]),
@@ -158,7 +160,8 @@ void find_in_mesh(const TriangleMesh& mesh, Vertex&& vertex, double outward, siz
   if (largest <= local_part_limit) {
     // Small parts (the balls of a field), each in parallel with its own vertex rows: the
     // corners of a part's vertices are all its own, and its rows stay in cache.
-    std::vector<uint32_t> part_start(parts.size() + 1, 0), part_triangles(n);
+    std::vector<uint32_t> part_start(parts.size() + 1, 0);
+    LargeVector<uint32_t> part_triangles(n);
     for (size_t t = 0; t < n; ++t) ++part_start[part_of[t] + 1];
     for (size_t k = 0; k < parts.size(); ++k) part_start[k + 1] += part_start[k];
     {
@@ -222,10 +225,10 @@ void find_in_mesh(const TriangleMesh& mesh, Vertex&& vertex, double outward, siz
         });
   } else {
     // Each vertex's corners as compressed rows over the whole mesh, checked in parallel.
-    std::vector<uint32_t> start(mesh.vertex_count() + 1, 0);
+    LargeVector<uint32_t> start(mesh.vertex_count() + 1, 0);
     for (size_t c = 0; c < 3 * n; ++c) ++start[index[c] + 1];
     for (size_t v = 0; v < mesh.vertex_count(); ++v) start[v + 1] += start[v];
-    std::vector<uint32_t> corners(3 * n);
+    LargeVector<uint32_t> corners(3 * n);
     {
       std::vector<uint32_t> fill(start.begin(), start.end() - 1);
       for (size_t c = 0; c < 3 * n; ++c) corners[fill[index[c]]++] = uint32_t(c);

@@ -12,7 +12,7 @@ namespace lmm {
 
 struct ConvexParts {
   std::vector<SurfaceGroups::Convex> parts;
-  std::vector<uint32_t> part_of;  // per SceneTriangles index: its index in `parts`, or kNoGroup
+  LargeVector<uint32_t> part_of;  // per SceneTriangles index: its index in `parts`, or kNoGroup
 };
 
 // Each connected part of a scene mesh or instance that is closed (every edge shared by exactly

@@ -374,25 +374,28 @@ LightMesh::LightMesh(LightMeshData data) : d_(std::move(data)) {
     throw Error("light mesh near distance is smaller than the interpolation radius");
   if (!d_.palette.empty()) {
     const size_t codes = d_.palette.size();
-    const bool valid = tbb::parallel_reduce(
-        tbb::blocked_range<size_t>(0, d_.values.size()), true,
-        [&](const tbb::blocked_range<size_t>& r, bool ok) {
-          for (size_t i = r.begin(); ok && i != r.end(); ++i) ok = d_.values[i] < codes;
-          return ok;
-        },
-        [](bool a, bool b) { return a && b; });
-    if (!valid) throw Error("light mesh value outside its palette");
     palette_offset_ = d_.palette[0];
     palette_step_ = d_.palette.size() > 1 ? double(d_.palette[1]) - double(d_.palette[0]) : 0.0;
     palette_affine_ = true;
     for (size_t q = 0; q < d_.palette.size(); ++q)
       if (double(d_.palette[q]) != palette_offset_ + double(q) * palette_step_)
         palette_affine_ = false;
-    if (!palette_affine_ && d_.values.size() * sizeof(float) <= kMaxDecodedBytes) {
-      decoded_.resize(d_.values.size());
-      tbb::parallel_for(size_t(0), d_.values.size(),
-                        [&](size_t i) { decoded_[i] = d_.palette[d_.values[i]]; });
-    }
+    const bool decode = !palette_affine_ && d_.values.size() * sizeof(float) <= kMaxDecodedBytes;
+    if (decode) decoded_.resize(d_.values.size());
+    // One pass checks the codes (their largest, without a branch per value) and decodes them.
+    const uint16_t* values = d_.values.data();
+    const float* palette = d_.palette.data();
+    const uint16_t largest = tbb::parallel_reduce(
+        tbb::blocked_range<size_t>(0, d_.values.size(), size_t(1) << 14), uint16_t(0),
+        [&](const tbb::blocked_range<size_t>& r, uint16_t most) {
+          for (size_t i = r.begin(); i != r.end(); ++i) most = std::max(most, values[i]);
+          if (decode)
+            for (size_t i = r.begin(); i != r.end(); ++i)
+              decoded_[i] = palette[std::min(size_t(values[i]), codes - 1)];
+          return most;
+        },
+        [](uint16_t a, uint16_t b) { return std::max(a, b); });
+    if (!d_.values.empty() && largest >= codes) throw Error("light mesh value outside its palette");
   }
   d_.stats.needed_points = n;
   d_.stats.bricks = d_.points.brick_count();

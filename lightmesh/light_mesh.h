@@ -22,6 +22,7 @@
 #include "core/render_settings.h"
 #include "core/scene.h"
 #include "lightmesh/candidate_cells.h"
+#include "lightmesh/large_arrays.h"
 #include "lightmesh/lattice.h"
 #include "lightmesh/needed_points.h"
 #include "lightmesh/quantisation.h"
@@ -30,27 +31,6 @@
 
 namespace lmm {
 
-// An allocator whose resize() leaves new elements uninitialised: the light mesh's values are
-// written in parallel right after, and a zero fill first (110 MB on the far view) ran on one
-// thread.
-template <class T>
-struct UninitialisedAllocator : std::allocator<T> {
-  template <class U>
-  struct rebind {
-    using other = UninitialisedAllocator<U>;
-  };
-  UninitialisedAllocator() = default;
-  template <class U>
-  UninitialisedAllocator(const UninitialisedAllocator<U>&) noexcept {}
-  template <class U>
-  void construct(U* p) noexcept {
-    ::new (static_cast<void*>(p)) U;
-  }
-  template <class U, class... Args>
-  void construct(U* p, Args&&... args) {
-    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
-  }
-};
 using LatticeValues = std::vector<uint16_t, UninitialisedAllocator<uint16_t>>;
 
 struct LightMeshStats {

@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "core/stats.h"
+#include "lightmesh/large_arrays.h"
 #include "lightmesh/light_mesh.h"
 #include "lightmesh/needed_points_search.h"
 
@@ -23,7 +24,7 @@ using needed_points_detail::WorkItem;
 
 // Reduces a key-sorted run of emits to one entry per key: needed if any primitive needs it; a
 // group only if every near primitive belongs to that same group.
-void reduce_sorted(std::vector<Emit>& items) {
+void reduce_sorted(LargeVector<Emit>& items) {
   size_t out = 0;
   for (size_t i = 0; i < items.size();) {
     Emit merged = items[i];
@@ -44,8 +45,8 @@ constexpr uint32_t kOverGivenPoints = UINT32_MAX, kManyColumns = UINT32_MAX - 1,
                    kRangeFailed = UINT32_MAX - 2;
 constexpr int64_t kColumnsPerItem = 1 << 14;
 
-std::vector<uint32_t> primitive_sizes(const Searcher& searcher) {
-  std::vector<uint32_t> sizes(searcher.primitive_count());
+LargeVector<uint32_t> primitive_sizes(const Searcher& searcher) {
+  LargeVector<uint32_t> sizes(searcher.primitive_count());
   tbb::parallel_for(tbb::blocked_range<uint32_t>(0, searcher.primitive_count(), 4096),
                     [&](const tbb::blocked_range<uint32_t>& r) {
                       for (uint32_t prim = r.begin(); prim != r.end(); ++prim) {
@@ -76,7 +77,7 @@ std::vector<uint32_t> primitive_sizes(const Searcher& searcher) {
 // Splits the primitives into work items of roughly kColumnsPerItem lattice columns each; the
 // columns each item walks go to `costs` (a share balances processes by them).
 std::vector<WorkItem> plan_work(const Searcher& searcher, std::vector<double>& costs) {
-  const std::vector<uint32_t> sizes = primitive_sizes(searcher);
+  const LargeVector<uint32_t> sizes = primitive_sizes(searcher);
   std::vector<WorkItem> items;
   costs.clear();
   int64_t pending = 0;  // columns of the open item of small primitives
@@ -142,14 +143,14 @@ namespace {
 // Sorts by key and reduces. The merge is commutative, associative and idempotent (OR of needed,
 // union of groups), so the unstable parallel sort, and reducing parts first, still yield one
 // deterministic result.
-void sort_and_reduce(std::vector<Emit>& all) {
+void sort_and_reduce(LargeVector<Emit>& all) {
   tbb::parallel_sort(all.begin(), all.end(),
                      [](const Emit& x, const Emit& y) { return x.key < y.key; });
   reduce_sorted(all);
 }
 
 // Every process's reduced emits, as one process's: three words per emit.
-std::vector<Emit> exchange_emits(const std::vector<Emit>& mine, LightMeshShare& share) {
+LargeVector<Emit> exchange_emits(const LargeVector<Emit>& mine, LightMeshShare& share) {
   std::vector<uint64_t> words;
   words.reserve(3 * mine.size());
   for (const Emit& e : mine) {
@@ -158,7 +159,7 @@ std::vector<Emit> exchange_emits(const std::vector<Emit>& mine, LightMeshShare& 
     words.push_back(e.needed);
   }
   const std::vector<uint64_t> every = share.gather_all(words);
-  std::vector<Emit> all(every.size() / 3);
+  LargeVector<Emit> all(every.size() / 3);
   for (size_t i = 0; i < all.size(); ++i) {
     const uint64_t groups = every[3 * i + 1];
     all[i] = {every[3 * i], {uint32_t(groups >> 32), uint32_t(groups)}, uint8_t(every[3 * i + 2])};
@@ -194,7 +195,7 @@ NeededPoints find_needed_points(const Scene& scene, const Lattice& lattice,
 
   size_t total = 0;
   for (const auto& p : partial) total += p.size();
-  std::vector<Emit> all;
+  LargeVector<Emit> all;
   all.reserve(total);
   for (auto& p : partial) {
     all.insert(all.end(), p.begin(), p.end());

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/scene.h"
+#include "lightmesh/large_arrays.h"
 #include "lightmesh/needed_points.h"
 
 namespace lmm {
@@ -35,7 +36,7 @@ struct SurfaceGroups {
   // The area of a group of one triangle, nearly every group of a fine mesh: its area and
   // tolerance are those of that triangle and its own plane, computed only if the group is used.
   static constexpr double kSingle = -1.0;
-  std::vector<uint32_t> triangle;  // group per SceneTriangles index, or kNoGroup
+  LargeVector<uint32_t> triangle;  // group per SceneTriangles index, or kNoGroup
   std::vector<Plane> planes;       // group ids [0, planes.size())
   size_t sphere_count = 0;         // group id planes.size() + i is sphere i
   // Closed convex meshes (connected parts of a scene mesh), whose triangles take this group

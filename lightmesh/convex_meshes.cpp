@@ -152,17 +152,14 @@ void find_in_mesh(const TriangleMesh& mesh, Vertex&& vertex, double outward, siz
       if (h1 > tolerance || h2 > tolerance) p.violate();
     }
   };
-  size_t largest = 0;
-  {
-    std::vector<uint32_t> size(parts.size(), 0);
-    for (size_t t = 0; t < n; ++t) largest = std::max<size_t>(largest, ++size[part_of[t]]);
-  }
+  // Each part's triangle count, then (prefix sums) where its triangles start.
+  std::vector<uint32_t> part_start(parts.size() + 1, 0);
+  for (size_t t = 0; t < n; ++t) ++part_start[part_of[t] + 1];
+  const size_t largest = *std::max_element(part_start.begin(), part_start.end());
   if (largest <= local_part_limit) {
     // Small parts (the balls of a field), each in parallel with its own vertex rows: the
     // corners of a part's vertices are all its own, and its rows stay in cache.
-    std::vector<uint32_t> part_start(parts.size() + 1, 0);
     LargeVector<uint32_t> part_triangles(n);
-    for (size_t t = 0; t < n; ++t) ++part_start[part_of[t] + 1];
     for (size_t k = 0; k < parts.size(); ++k) part_start[k + 1] += part_start[k];
     {
       std::vector<uint32_t> fill(part_start.begin(), part_start.end() - 1);

@@ -182,15 +182,18 @@ class LmmIntegrator final : public Integrator {
                                     bool& view_points) const {
     using Choice = LatticePoints;
     // The pass costs about a Whitted tree and a sphere query per sample; a value costs a segment
-    // (or a path search). Auto takes the pass when the lattice over the scene's surfaces holds
-    // eight times more values than there are samples (docs/results/notes.md).
+    // (or a path search), and the search for every point a walk of every triangle, which costs
+    // about what a sample of the pass does (0.4 us each here). Auto takes the pass when the
+    // lattice over the scene's surfaces holds eight times more values than there are samples,
+    // or the scene more triangles than samples (docs/results/notes.md).
     const double samples = double(scene_.camera.width) * double(scene_.camera.height) *
                            double(scene_.render.samples_per_pixel);
     const LatticePoints choice = settings_.light_mesh.lattice_points;
     view_points = choice == Choice::View;
     if (choice == Choice::Auto) {
       const double points = estimated_needed_points(scene_, lattice_);
-      view_points = points * double(scene_.lights.size()) > 8.0 * samples;
+      view_points = points * double(scene_.lights.size()) > 8.0 * samples ||
+                    double(scene_.triangle_count()) > samples;
     }
     if (!view_points) {
       check_whole_mesh_estimate(source);

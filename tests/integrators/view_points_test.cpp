@@ -91,6 +91,27 @@ TEST(ViewLatticePoints, AutoChoosesTheViewOnlyWhenValuesOutnumberTheSamples) {
   EXPECT_EQ(large.stats.find_section("light_mesh_view_pass"), nullptr);
 }
 
+// The search for every point walks every triangle, at about the cost of a sample of the pass: a
+// scene with more triangles than the frame has samples takes the view, however few its values.
+TEST(ViewLatticePoints, AutoChoosesTheViewWhenTrianglesOutnumberTheSamples) {
+  Scene scene = test::paper_scene(1.0, 320, 240);
+  // A 0.5 x 0.5 patch above the floor in 2 x 220 x 220 triangles: a few lattice points, more
+  // triangles (96,800) than the 76,800 samples.
+  TriangleMesh patch;
+  constexpr int kSide = 220;
+  for (int i = 0; i <= kSide; ++i)
+    for (int j = 0; j <= kSide; ++j)
+      patch.add_vertex({-4.0 + 0.5 * i / kSide, 0.3, -3.0 + 0.5 * j / kSide});
+  for (uint32_t i = 0; i < kSide; ++i)
+    for (uint32_t j = 0; j < kSide; ++j) {
+      const uint32_t a = i * (kSide + 1) + j, b = a + 1, c = a + kSide + 1, d = c + 1;
+      patch.indices.insert(patch.indices.end(), {a, b, d, a, d, c});
+    }
+  scene.meshes.push_back(std::move(patch));
+  const ViewRender with_patch = render(scene, LatticePoints::Auto, ShadowMode::Straight, 0.6);
+  EXPECT_NE(with_patch.stats.find_section("light_mesh_view_pass"), nullptr);
+}
+
 // A sky dome (an opaque sphere of radius 1e4 around the scene) has 1.7e11 lattice points near it
 // at h = 0.15, and a frame reads a few thousand of them. The view's search walked every lattice
 // column of the dome's box (1.8e10) and took minutes even at 32x24; RRTA takes a fraction of a

@@ -5,6 +5,7 @@ add_library(lmm_integrators STATIC
   whitted_walker.cpp
   shading.cpp
   tile_renderer.cpp
+  hit_tape.cpp
   rrta.cpp
   light_sampling.cpp
   lmm.cpp

@@ -24,6 +24,7 @@
 namespace lmm {
 
 class LightMeshShare;  // lightmesh/light_mesh.h
+class HitTape;         // integrators/hit_tape.h
 
 // Work counted per thread and summed at the end (integers, so the sums are deterministic).
 struct RenderCounters {
@@ -35,9 +36,9 @@ struct RenderCounters {
   uint64_t shading_points = 0;
   uint64_t lattice_fallbacks = 0;     // shading points with an empty interpolation set
   uint64_t interpolation_points = 0;  // sum of m over shading points that used the light mesh
-  uint64_t alike_sets = 0;  // of those, points whose set held one row of values (no m counted)
-  LightPathCounters paths;            // refracted shadow paths searched at shading points
-  uint64_t path_search_ns = 0;        // thread time in that search (statistics only)
+  uint64_t alike_sets = 0;      // of those, points whose set held one row of values (no m counted)
+  LightPathCounters paths;      // refracted shadow paths searched at shading points
+  uint64_t path_search_ns = 0;  // thread time in that search (statistics only)
 
   void add(const RenderCounters& o);
   uint64_t rays_traced() const {
@@ -101,6 +102,9 @@ class Integrator {
   // Work done once per scene before any pixel; records what it did in `stats`.
   virtual void prepare(Stats& stats) { (void)stats; }
   virtual const DirectLighting& direct_lighting() const = 0;
+  // The hits of the camera's Whitted trees where prepare() already traced them (LMM's view
+  // pass), for the render to read back (TileRenderOptions::replay_hits); null: none.
+  virtual const HitTape* traced_hits() const { return nullptr; }
   // What the method's own shading counted, into the summary's "shading" section.
   virtual void record_shading(const RenderCounters& counters, Stats& shading) const {
     (void)counters;

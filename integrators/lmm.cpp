@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "core/stats.h"
+#include "integrators/hit_tape.h"
 #include "integrators/light_path_setup.h"
 #include "integrators/refracted_path_source.h"
 #include "integrators/resource_limits.h"
@@ -23,6 +24,10 @@
 namespace lmm {
 
 namespace {
+
+// The view pass's hits kept for the render at most (24 bytes a ray: 50 MB at 1080p with one
+// sample); the tiles past it are traced again.
+constexpr size_t kHitTapeBytes = size_t(256) << 20;
 
 // The first pass of a view's light mesh: the Whitted tree of every pixel, which does not depend
 // on the lighting, with a direct lighting that only notes what Psi will read.
@@ -164,6 +169,8 @@ class LmmIntegrator final : public Integrator {
     }
   }
 
+  const HitTape* traced_hits() const override { return traced_hits_.get(); }
+
   const DirectLighting& direct_lighting() const override {
     if (!lighting_) throw Error("internal: the LMM integrator was used before prepare()");
     return *lighting_;
@@ -179,7 +186,7 @@ class LmmIntegrator final : public Integrator {
   }
 
   LightMeshLoad build_without_cache(const LatticeValueSource& source, Stats& stats,
-                                    bool& view_points) const {
+                                    bool& view_points) {
     using Choice = LatticePoints;
     // The pass costs about a Whitted tree and a sphere query per sample; a value costs a segment
     // (or a path search), and the search for every point a walk of every triangle, which costs
@@ -212,13 +219,20 @@ class LmmIntegrator final : public Integrator {
     pass_options.keep_image = false;
     pass_options.progress = context_.progress;
     pass_options.progress_title = "view pass";
+    // The render walks the same trees: it reads their hits back rather than tracing them again.
+    traced_hits_ = std::make_unique<HitTape>(
+        hit_tape_tiles(scene_.camera.width, scene_.camera.height), kHitTapeBytes);
+    pass_options.record_hits = traced_hits_.get();
     // Sharing processes each render a part of the pass and search a part of the points.
     LightMeshShare* share = context_.light_mesh_share;
     if (share) pass_options.renders_tile = context_.renders_tile;
     const TileRenderResult pass = render_tiles(scene_, tracer_, recorder, pass_options);
     const LatticeUse::Points used = use.take(share);
-    uint64_t pass_rays = pass.counters.rays_traced();
-    if (share) share->sum(std::span<uint64_t>(&pass_rays, 1));
+    // The pass's rays, and the hits kept for the render, of every process that shares it.
+    uint64_t pass_counts[3] = {pass.counters.rays_traced(), traced_hits_->bytes(),
+                               traced_hits_->kept_tiles()};
+    if (share) share->sum(std::span<uint64_t>(pass_counts));
+    const uint64_t pass_rays = pass_counts[0];
     check_light_mesh_estimate(estimate_light_mesh(double(used.points.point_count()),
                                                   scene_.lights.size(), columns(source)),
                               context_.force);
@@ -229,6 +243,8 @@ class LmmIntegrator final : public Integrator {
     section.set("seconds", pass.seconds);
     section.set("rays", pass_rays);
     section.set("shading_points", used.recorded);
+    section.set("hit_tape_bytes", pass_counts[1]);
+    section.set("hit_tape_tiles", pass_counts[2]);
     compute_light_mesh_values(d, source, &mask, context_.progress, share);
     return {LightMesh(std::move(d)), false, "", ""};
   }
@@ -261,6 +277,7 @@ class LmmIntegrator final : public Integrator {
   // Grouped once for the needed-point search and the shaft proofs, when either runs.
   LazySurfaceGroups groups_;
   std::unique_ptr<LightPathFinder> paths_;
+  std::unique_ptr<HitTape> traced_hits_;  // the view pass's, when it ran
   std::optional<LightMesh> mesh_;
   std::unique_ptr<LightMeshLighting> lighting_;
 };
@@ -276,6 +293,8 @@ LightMeshLighting::LightMeshLighting(const Scene& scene, const RayTracer& tracer
       fallback_(scene, tracer, paths, weight),
       lights_(scene.lights) {
   psi_options_.weight = psi_weight;
+  // Formula 5's loop reads the means in float: an alike set's row serves as it is.
+  psi_options_.alike_row = mesh.channels() == 1;
 }
 
 Rgb LightMeshLighting::shade(const ShadingPoint& sp, RenderCounters& counters) const {
@@ -296,6 +315,9 @@ Rgb LightMeshLighting::shade(const ShadingPoint& sp, RenderCounters& counters) c
   else
     counters.interpolation_points += r.m;
   if (mesh_.channels() == kRefractedChannels) return shade_with_arrival_directions(sp, means);
+  if (r.alike_row)
+    return weighted_local_illumination(sp, lights_,
+                                       std::span<const float>(r.alike_row, means.size()));
   return weighted_local_illumination(sp, lights_, means);
 }
 

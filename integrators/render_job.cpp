@@ -60,6 +60,7 @@ RenderJobResult run_render_job(const Scene& scene, const IntegratorSettings& set
   integrator->prepare(stats);
   out.prepare_seconds = timer.seconds();
 
+  if (!tiles.replay_hits) tiles.replay_hits = integrator->traced_hits();
   TileRenderResult result = render_tiles(scene, *tracer, integrator->direct_lighting(), tiles);
   if (distribution)
     distribution->gather(result,

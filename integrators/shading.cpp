@@ -74,18 +74,24 @@ double phong_power(double x, double exponent) {
   return std::pow(x, exponent);
 }
 
+Rgb weighted_local_illumination(const ShadingPoint& sp, const LightTable& lights,
+                                std::span<const double> weights) {
+  thread_local std::vector<float> lane_weight;
+  lane_weight.resize(lights.size());
+  for (size_t i = 0; i < lights.size(); ++i) lane_weight[i] = float(weights[i]);
+  return weighted_local_illumination(sp, lights, std::span<const float>(lane_weight));
+}
+
 LMM_VECTOR_CLONES Rgb weighted_local_illumination(const ShadingPoint& sp, const LightTable& lights,
-                                                  std::span<const double> weights) {
+                                                  std::span<const float> weights) {
   const Material& m = *sp.material;
   const size_t count = lights.size();
-  thread_local std::vector<float> lane_weight, lane_n_dot_l, lane_inv_d;
-  lane_weight.resize(count);
+  thread_local std::vector<float> lane_n_dot_l, lane_inv_d;
   lane_n_dot_l.resize(count);
   lane_inv_d.resize(count);
   const float px = float(sp.surface.position.x), py = float(sp.surface.position.y),
               pz = float(sp.surface.position.z);
   const float nx = float(sp.normal.x), ny = float(sp.normal.y), nz = float(sp.normal.z);
-  for (size_t i = 0; i < count; ++i) lane_weight[i] = float(weights[i]);
 
   // Diffuse term of every light at once, branch-free so that it vectorises: a light with weight
   // 0 or behind the surface contributes an exact 0. The reduction order is fixed at compile time,
@@ -98,7 +104,7 @@ LMM_VECTOR_CLONES Rgb weighted_local_illumination(const ShadingPoint& sp, const 
   const float* __restrict G = lights.g.data();
   const float* __restrict B = lights.b.data();
   const float* __restrict square = lights.inverse_square.data();
-  const float* __restrict w = lane_weight.data();
+  const float* __restrict w = weights.data();
   float* __restrict ndl_out = lane_n_dot_l.data();
   float* __restrict inv_d_out = lane_inv_d.data();
 #pragma omp simd reduction(+ : dr, dg, db)

@@ -68,5 +68,9 @@ void phong_power_in_place(std::span<float> x, double exponent);
 
 Rgb weighted_local_illumination(const ShadingPoint& sp, const LightTable& lights,
                                 std::span<const double> weights);
+// The same with the weights in float, as the loop reads them (each double weight is rounded to
+// float first): the same result for the same floats.
+Rgb weighted_local_illumination(const ShadingPoint& sp, const LightTable& lights,
+                                std::span<const float> weights);
 
 }  // namespace lmm

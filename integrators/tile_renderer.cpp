@@ -70,13 +70,15 @@ Film film_for(Image& image, const TileRenderOptions& options) {
 class TileRenderer {
  public:
   TileRenderer(const Scene& scene, const RayTracer& tracer, const DirectLighting& lighting,
-               Film film, PixelRect window, TraceObserver* observer)
+               Film film, PixelRect window, const TileRenderOptions& options)
       : camera_(scene.camera),
         samples_(scene.render.samples_per_pixel),
         tracer_(tracer),
-        walker_(scene, tracer, lighting, observer),
+        walker_(scene, tracer, lighting, options.observer),
         film_(film),
-        window_(window) {}
+        window_(window),
+        record_hits_(options.record_hits),
+        replay_hits_(options.replay_hits) {}
 
   int first_tile_x() const { return window_.x0 / kTileSize; }
   int first_tile_y() const { return window_.y0 / kTileSize; }
@@ -88,25 +90,40 @@ class TileRenderer {
   void render_tile(int tx, int ty, RenderCounters& counters) const {
     const int y_end = std::min(window_.y1, (ty + 1) * kTileSize);
     const int x_end = std::min(window_.x1, (tx + 1) * kTileSize);
+    // The tile's hits from a pass that traced them, or noted for a pass to come.
+    const size_t tape_index =
+        size_t(ty) * size_t((camera_.width() + kTileSize - 1) / kTileSize) + size_t(tx);
+    const PixelRect rect{std::max(window_.x0, tx * kTileSize), x_end,
+                         std::max(window_.y0, ty * kTileSize), y_end};
+    HitTape::Track track;
+    HitTape::Track* tape = nullptr;
+    if (replay_hits_ && replay_hits_->replay(tape_index, rect, track))
+      tape = &track;
+    else if (record_hits_) {
+      track = record_hits_->start_recording();
+      tape = &track;
+    }
     for (int by = ty * kTileSize; by < y_end; by += kBlock)
       for (int bx = tx * kTileSize; bx < x_end; bx += kBlock) {
         const int x0 = std::max(bx, window_.x0), y0 = std::max(by, window_.y0);
         const int x1 = std::min(bx + kBlock, x_end), y1 = std::min(by + kBlock, y_end);
         if (x1 <= x0 || y1 <= y0) continue;
         PixelBlock block(x0, y0, x1 - x0, y1 - y0);
-        render_block(block, counters);
+        render_block(block, counters, tape);
         write_block(block);
       }
+    if (record_hits_ && tape && !tape->replaying()) record_hits_->keep(tape_index, rect, track);
   }
 
  private:
-  void render_block(PixelBlock& block, RenderCounters& counters) const {
-    for (int k = 0; k < samples_; ++k) shade_sample(k, block, counters);
+  void render_block(PixelBlock& block, RenderCounters& counters, HitTape::Track* tape) const {
+    for (int k = 0; k < samples_; ++k) shade_sample(k, block, counters, tape);
   }
 
   // Sample k of every pixel of the block: the camera rays intersected as one packet, then each
   // followed through the Whitted tree.
-  void shade_sample(int k, PixelBlock& block, RenderCounters& counters) const {
+  void shade_sample(int k, PixelBlock& block, RenderCounters& counters,
+                    HitTape::Track* tape) const {
     double dx, dy;
     stratified_sample_offset(k, samples_, dx, dy);
     const int n = block.size();
@@ -122,15 +139,21 @@ class TileRenderer {
       differentials[i] = {camera_.ray(px + cell_x, py).direction - rays[i].direction,
                           camera_.ray(px, py + cell_y).direction - rays[i].direction};
     }
-    tracer_.intersect_coherent(std::span<const Ray>(rays, size_t(n)),
-                               std::span<SurfaceHit>(hits, size_t(n)));
+    if (tape && tape->replaying()) {
+      for (int i = 0; i < n; ++i) hits[i] = tape->next();
+    } else {
+      tracer_.intersect_coherent(std::span<const Ray>(rays, size_t(n)),
+                                 std::span<SurfaceHit>(hits, size_t(n)));
+      if (tape)
+        for (int i = 0; i < n; ++i) tape->record(hits[i]);
+    }
     for (int i = 0; i < n; ++i) {
       const uint64_t before = traced_rays(counters);
       const uint64_t pixel =
           uint64_t(block.pixel_y(i)) * uint64_t(camera_.width()) + uint64_t(block.pixel_x(i));
       block.sum[i] +=
           walker_.trace_camera_ray(rays[i], hits[i], counters, k == 0 ? &block.first[i] : nullptr,
-                                   &differentials[i], camera_sample_key(pixel, k));
+                                   &differentials[i], camera_sample_key(pixel, k), tape);
       block.traced[i] += traced_rays(counters) - before;
       block.covered[i] += hits[i].hit ? 1 : 0;
     }
@@ -158,6 +181,8 @@ class TileRenderer {
   const WhittedWalker walker_;
   const Film film_;
   const PixelRect window_;  // within the camera's image
+  HitTape* const record_hits_;
+  const HitTape* const replay_hits_;
 };
 
 // A stride near count / golden ratio that is coprime to count: i -> i * stride mod count visits
@@ -184,6 +209,11 @@ void RenderCounters::add(const RenderCounters& o) {
   path_search_ns += o.path_search_ns;
 }
 
+size_t hit_tape_tiles(int image_width, int image_height) {
+  return size_t((image_width + kTileSize - 1) / kTileSize) *
+         size_t((image_height + kTileSize - 1) / kTileSize);
+}
+
 std::vector<PixelRect> image_tiles(const PixelRect& window, int image_width, int image_height) {
   const PixelRect w = window.empty() ? PixelRect{0, image_width, 0, image_height} : window;
   std::vector<PixelRect> tiles;
@@ -207,7 +237,7 @@ TileRenderResult render_tiles(const Scene& scene, const RayTracer& tracer,
   TileRenderResult result{
       options.keep_image ? Image(window.width(), window.height()) : Image(), {}, 0.0};
   const TileRenderer renderer(scene, tracer, lighting, film_for(result.image, options), window,
-                              options.observer);
+                              options);
 
   const int tx0 = renderer.first_tile_x(), tx1 = renderer.end_tile_x();
   const int ty0 = renderer.first_tile_y(), ty1 = renderer.end_tile_y();
@@ -227,16 +257,15 @@ TileRenderResult render_tiles(const Scene& scene, const RayTracer& tracer,
   ProgressReporter progress(options.progress_title, order.size(), options.progress);
   tbb::enumerable_thread_specific<RenderCounters> thread_counters;
   const Timer timer;
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, order.size(), 1),
-                    [&](const tbb::blocked_range<size_t>& range) {
-                      RenderCounters& counters = thread_counters.local();
-                      for (size_t i = range.begin(); i != range.end(); ++i) {
-                        const uint64_t tile = order[i];
-                        renderer.render_tile(tx0 + int(tile % columns), ty0 + int(tile / columns),
-                                             counters);
-                        progress.update(1);
-                      }
-                    });
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, order.size(), 1), [&](const tbb::blocked_range<size_t>& range) {
+        RenderCounters& counters = thread_counters.local();
+        for (size_t i = range.begin(); i != range.end(); ++i) {
+          const uint64_t tile = order[i];
+          renderer.render_tile(tx0 + int(tile % columns), ty0 + int(tile / columns), counters);
+          progress.update(1);
+        }
+      });
   progress.done();
   result.seconds = timer.seconds();
   for (const RenderCounters& c : thread_counters) result.counters.add(c);

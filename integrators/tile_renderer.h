@@ -9,6 +9,7 @@
 
 #include "core/image.h"
 #include "core/progress.h"
+#include "integrators/hit_tape.h"
 #include "integrators/integrator.h"
 
 namespace lmm {
@@ -33,7 +34,15 @@ struct TileRenderOptions {
   // Renders only the tiles it accepts, by their index into image_tiles(window) (the others' pixels
   // stay 0, their counters uncounted): a process's share of a distributed render. Empty: all.
   std::function<bool(size_t tile)> renders_tile;
+  // Where the camera rays' Whitted trees note their hits (a tape of hit_tape_tiles() tiles), or
+  // read them back from instead of tracing them; null: neither. A replay must walk the trees the
+  // recording walked: the same scene, camera, tracer and Whitted settings.
+  HitTape* record_hits = nullptr;
+  const HitTape* replay_hits = nullptr;
 };
+
+// The tiles of a HitTape for a camera's image: every tile of the whole image.
+size_t hit_tape_tiles(int image_width, int image_height);
 
 // The tiles of `window` (within the camera's image; the whole image when empty) in raster order,
 // in the image's coordinates, each clipped to the window.

@@ -44,16 +44,23 @@ Rgb WhittedWalker::trace_camera_ray(const Ray& ray, RenderCounters& counters,
 
 Rgb WhittedWalker::trace_camera_ray(const Ray& ray, const SurfaceHit& hit, RenderCounters& counters,
                                     PrimaryHitInfo* info, const RayDifferentials* differentials,
-                                    uint64_t sample_key) const {
+                                    uint64_t sample_key, HitTape::Track* track) const {
   ++counters.primary_rays;
-  return shade_hit(ray, hit, RayKind::Camera, 1, 1.0, counters, info, differentials, sample_key);
+  return shade_hit(ray, hit, RayKind::Camera, 1, 1.0, counters, info, differentials, sample_key,
+                   track);
 }
 
 Rgb WhittedWalker::trace(const Ray& ray, RayKind kind, int depth, double weight,
-                         RenderCounters& counters, PrimaryHitInfo* info,
-                         uint64_t sample_key) const {
-  return shade_hit(ray, tracer_.intersect(ray), kind, depth, weight, counters, info, nullptr,
-                   sample_key);
+                         RenderCounters& counters, PrimaryHitInfo* info, uint64_t sample_key,
+                         HitTape::Track* track) const {
+  SurfaceHit hit;
+  if (track && track->replaying()) {
+    hit = track->next();
+  } else {
+    hit = tracer_.intersect(ray);
+    if (track) track->record(hit);
+  }
+  return shade_hit(ray, hit, kind, depth, weight, counters, info, nullptr, sample_key, track);
 }
 
 void WhittedWalker::report_hit(const Ray& ray, const ShadingPoint& sp, RayKind kind, int depth,
@@ -74,7 +81,8 @@ void WhittedWalker::report_hit(const Ray& ray, const ShadingPoint& sp, RayKind k
 
 Rgb WhittedWalker::shade_hit(const Ray& ray, const SurfaceHit& hit, RayKind kind, int depth,
                              double weight, RenderCounters& counters, PrimaryHitInfo* info,
-                             const RayDifferentials* differentials, uint64_t sample_key) const {
+                             const RayDifferentials* differentials, uint64_t sample_key,
+                             HitTape::Track* track) const {
   if (!hit.hit) {
     if (observer_)
       observer_->on_miss(
@@ -111,7 +119,7 @@ Rgb WhittedWalker::shade_hit(const Ray& ray, const SurfaceHit& hit, RayKind kind
         ++counters.refraction_rays;
         Ray next{sp.surface.spawn_point(refracted), refracted};
         radiance += m.kt * trace(next, RayKind::Refraction, depth + 1, weight * m.kt, counters,
-                                 nullptr, sample_key ? branch_key(sample_key, 1) : 0);
+                                 nullptr, sample_key ? branch_key(sample_key, 1) : 0, track);
       }
     } else {
       reflect_weight += m.kt;  // total internal reflection: the transmitted share is reflected
@@ -121,9 +129,9 @@ Rgb WhittedWalker::shade_hit(const Ray& ray, const SurfaceHit& hit, RayKind kind
     const Vec3 reflected = reflect(d, sp.normal);
     ++counters.reflection_rays;
     Ray next{sp.surface.spawn_point(reflected), reflected};
-    radiance +=
-        reflect_weight * trace(next, RayKind::Reflection, depth + 1, weight * reflect_weight,
-                               counters, nullptr, sample_key ? branch_key(sample_key, 0) : 0);
+    radiance += reflect_weight * trace(next, RayKind::Reflection, depth + 1,
+                                       weight * reflect_weight, counters, nullptr,
+                                       sample_key ? branch_key(sample_key, 0) : 0, track);
   }
   return radiance;
 }

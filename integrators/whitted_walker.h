@@ -4,6 +4,7 @@
 
 #include "accel/ray_tracer.h"
 #include "core/scene.h"
+#include "integrators/hit_tape.h"
 #include "integrators/integrator.h"
 
 namespace lmm {
@@ -34,17 +35,19 @@ class WhittedWalker {
   // Radiance along a camera ray (unit direction).
   Rgb trace_camera_ray(const Ray& ray, RenderCounters& counters, PrimaryHitInfo* info) const;
   // The same, given the ray's closest hit (traced with others, RayTracer::intersect_coherent),
-  // and optionally the ray's differentials (the primary hit's footprint).
+  // and optionally the ray's differentials (the primary hit's footprint). With a track, the
+  // tree's other hits are recorded into it, or read back from it instead of traced.
   Rgb trace_camera_ray(const Ray& ray, const SurfaceHit& hit, RenderCounters& counters,
                        PrimaryHitInfo* info, const RayDifferentials* differentials = nullptr,
-                       uint64_t sample_key = 0) const;
+                       uint64_t sample_key = 0, HitTape::Track* track = nullptr) const;
 
  private:
   Rgb trace(const Ray& ray, RayKind kind, int depth, double weight, RenderCounters& counters,
-            PrimaryHitInfo* info, uint64_t sample_key = 0) const;
+            PrimaryHitInfo* info, uint64_t sample_key = 0, HitTape::Track* track = nullptr) const;
   Rgb shade_hit(const Ray& ray, const SurfaceHit& hit, RayKind kind, int depth, double weight,
                 RenderCounters& counters, PrimaryHitInfo* info,
-                const RayDifferentials* differentials = nullptr, uint64_t sample_key = 0) const;
+                const RayDifferentials* differentials = nullptr, uint64_t sample_key = 0,
+                HitTape::Track* track = nullptr) const;
   void report_hit(const Ray& ray, const ShadingPoint& sp, RayKind kind, int depth, double weight,
                   const Rgb& ambient, const Rgb& direct) const;
 

@@ -185,8 +185,8 @@ bool LightMesh::smooth_means(std::span<const uint32_t> visible, std::span<const 
 bool LightMesh::alike_mean(std::span<const uint32_t> front, std::span<const Vec3> front_x,
                            std::span<const double> front_d2, const Vec3& position,
                            const Vec3& side_normal, const Vec3& spawn_origin, bool face_normal,
-                           const InterpolationOptions& options,
-                           std::span<double> mean_values) const {
+                           const InterpolationOptions& options, std::span<double> mean_values,
+                           const float*& row) const {
   if (front.empty() || !options.skip_provably_visible) return false;
   const size_t columns = d_.columns();
   const uint16_t* first = d_.values.data() + size_t(front[0]) * columns;
@@ -201,6 +201,11 @@ bool LightMesh::alike_mean(std::span<const uint32_t> front, std::span<const Vec3
     if (!(smooth_psi_weight(front_d2[j], r * r) > 0.0)) continue;
     if (!provably_visible(front[j], front_x[j], spawn_origin, position, side_normal, face_normal))
       continue;
+    // One survivor's smooth mean is its row plus offsets of 0: the decoded floats exactly.
+    if (options.alike_row && !decoded_.empty()) {
+      row = decoded_.data() + size_t(front[j]) * columns;
+      return true;
+    }
     return smooth_means(front.subspan(j, 1), front_d2.subspan(j, 1), mean_values);
   }
   return false;  // no survivor without a segment: the whole query decides
@@ -262,7 +267,7 @@ InterpolationResult LightMesh::query(const Vec3& position, const Vec3& side_norm
   const bool smooth = options.weight == PsiWeight::Smooth;
   if (smooth && options.shortcut_alike_sets && !options.survivors &&
       alike_mean(front.span(), front_x.span(), front_d2.span(), position, side_normal, spawn_origin,
-                 face_normal, options, mean_values)) {
+                 face_normal, options, mean_values, result.alike_row)) {
     result.alike = true;
     result.m = 1;
     return result;

@@ -78,6 +78,9 @@ struct InterpolationResult {
   // Every front point holds the same values and one was proven visible: the mean is those
   // values whichever others survive, so the rest went untested (InterpolationOptions).
   bool alike = false;
+  // With InterpolationOptions::alike_row, an alike set's values as the mesh holds them
+  // (columns() floats, each mean exactly): mean_values was left unwritten. Null otherwise.
+  const float* alike_row = nullptr;
 };
 
 struct InterpolationOptions {
@@ -94,6 +97,10 @@ struct InterpolationOptions {
   // survivor proven without a segment: the mean is those values exactly, bit for bit, however
   // many others survive. Off (or with `survivors` set): the whole set is found.
   bool shortcut_alike_sets = true;
+  // Where the mesh holds its values as floats, hand an alike set's row back instead of writing
+  // it into mean_values as doubles (InterpolationResult::alike_row): a shading loop in float
+  // reads it as it is.
+  bool alike_row = false;
   // If set, receives the survivors' lattice coordinates (tests, debugging).
   std::vector<LatticeCoord>* survivors = nullptr;
 };
@@ -180,7 +187,7 @@ class LightMesh {
   bool alike_mean(std::span<const uint32_t> front, std::span<const Vec3> front_x,
                   std::span<const double> front_d2, const Vec3& position, const Vec3& side_normal,
                   const Vec3& spawn_origin, bool face_normal, const InterpolationOptions& options,
-                  std::span<double> mean_values) const;
+                  std::span<double> mean_values, const float*& row) const;
   InterpolationResult query(const Vec3& position, const Vec3& side_normal, const Vec3& spawn_origin,
                             bool face_normal, const RayTracer& tracer,
                             std::span<double> mean_values,

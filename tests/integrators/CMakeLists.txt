@@ -13,6 +13,7 @@ lmm_test(integrators_tests SOURCES
   resource_limits_test.cpp
   light_sampling_test.cpp
   crop_and_trace_test.cpp
+  hit_tape_test.cpp
   LIBS lmm_integrators
   SLOW RefractedShadows.IdenticalForAnyThreadCount
        RefractedShadows.SmoothGlassMeshCastsARefractedShadowInBothMethods

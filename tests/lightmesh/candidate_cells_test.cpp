@@ -226,10 +226,12 @@ TEST_P(AlikeSets, GiveTheWholeQuerysMeansBitForBit) {
   std::vector<ShadingPoint> points = shading_points(scene, *tracer, 600, 21);
   const std::vector<ShadingPoint> tilted = shading_points(scene, *tracer, 200, 22, true);
   points.insert(points.end(), tilted.begin(), tilted.end());
-  std::vector<double> shortcut(mesh.columns()), whole(mesh.columns());
+  std::vector<double> shortcut(mesh.columns()), whole(mesh.columns()), unwritten(mesh.columns());
   InterpolationOptions full;
   full.shortcut_alike_sets = false;
-  size_t alike = 0, mixed = 0;
+  InterpolationOptions row;  // an alike set's floats handed back (where the mesh decodes them)
+  row.alike_row = true;
+  size_t alike = 0, mixed = 0, rows = 0;
   for (const ShadingPoint& p : points) {
     const InterpolationResult a = mesh.interpolate(p.sp, p.side_normal, *tracer, shortcut);
     const InterpolationResult b = mesh.interpolate(p.sp, p.side_normal, *tracer, whole, full);
@@ -243,6 +245,22 @@ TEST_P(AlikeSets, GiveTheWholeQuerysMeansBitForBit) {
     } else if (b.m > 1) {
       ++mixed;
     }
+    std::fill(unwritten.begin(), unwritten.end(), -1.0);
+    const InterpolationResult c = mesh.interpolate(p.sp, p.side_normal, *tracer, unwritten, row);
+    ASSERT_EQ(c.alike, a.alike);
+    if (c.alike_row) {
+      ++rows;
+      ASSERT_TRUE(c.alike);
+      for (size_t i = 0; i < whole.size(); ++i) ASSERT_EQ(double(c.alike_row[i]), whole[i]);
+      EXPECT_EQ(unwritten[0], -1.0);  // the row instead of the doubles
+    } else {
+      ASSERT_EQ(std::memcmp(unwritten.data(), whole.data(), whole.size() * sizeof(double)), 0);
+    }
+    EXPECT_EQ(a.alike_row, nullptr);  // only when asked for
+  }
+  // The semitransparent scene's palette is decoded: its alike sets hand their rows back.
+  if (GetParam()) {
+    EXPECT_EQ(rows, alike);
   }
   // Both kinds of sets occur: most points are lit or in shadow throughout their sphere.
   EXPECT_GT(alike, points.size() / 3);

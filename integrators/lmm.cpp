@@ -293,8 +293,9 @@ LightMeshLighting::LightMeshLighting(const Scene& scene, const RayTracer& tracer
       fallback_(scene, tracer, paths, weight),
       lights_(scene.lights) {
   psi_options_.weight = psi_weight;
-  // Formula 5's loop reads the means in float: an alike set's row serves as it is.
-  psi_options_.alike_row = mesh.channels() == 1;
+  // Formula 5's loop reads the means in float: they may come in float (an alike set's row as
+  // it is).
+  psi_options_.float_means = mesh.channels() == 1;
 }
 
 Rgb LightMeshLighting::shade(const ShadingPoint& sp, RenderCounters& counters) const {
@@ -315,9 +316,9 @@ Rgb LightMeshLighting::shade(const ShadingPoint& sp, RenderCounters& counters) c
   else
     counters.interpolation_points += r.m;
   if (mesh_.channels() == kRefractedChannels) return shade_with_arrival_directions(sp, means);
-  if (r.alike_row)
+  if (r.float_means)
     return weighted_local_illumination(sp, lights_,
-                                       std::span<const float>(r.alike_row, means.size()));
+                                       std::span<const float>(r.float_means, means.size()));
   return weighted_local_illumination(sp, lights_, means);
 }
 
@@ -328,6 +329,7 @@ void LightMeshLighting::explain(const ShadingPoint& sp, ShadeExplanation& out) c
   // The whole set, for its size: the shortcut of alike sets stops at one survivor.
   InterpolationOptions whole = psi_options_;
   whole.shortcut_alike_sets = false;
+  whole.float_means = false;  // the explanation reports the means as doubles
   const InterpolationResult r =
       mesh_.interpolate(sp.surface, sp.geometric_normal, tracer_, means, whole);
   out.interpolation_set = r.m;

@@ -51,12 +51,23 @@ LMM_VECTOR_CLONES void offset_means(const float* __restrict base, const double* 
                                     double inv_total, double* __restrict out, size_t n) {
   for (size_t i = 0; i < n; ++i) out[i] = double(base[i]) + sums[i] * inv_total;
 }
+LMM_VECTOR_CLONES void offset_means(const float* __restrict base, const double* __restrict sums,
+                                    double inv_total, float* __restrict out, size_t n) {
+  for (size_t i = 0; i < n; ++i) out[i] = float(double(base[i]) + sums[i] * inv_total);
+}
 // Codes of an affine palette: value = offset + step * code.
 LMM_VECTOR_CLONES void affine_offset_means(const uint16_t* __restrict base,
                                            const double* __restrict sums, double inv_total,
                                            double step, double offset, double* __restrict out,
                                            size_t n) {
   for (size_t i = 0; i < n; ++i) out[i] = offset + step * (double(base[i]) + sums[i] * inv_total);
+}
+LMM_VECTOR_CLONES void affine_offset_means(const uint16_t* __restrict base,
+                                           const double* __restrict sums, double inv_total,
+                                           double step, double offset, float* __restrict out,
+                                           size_t n) {
+  for (size_t i = 0; i < n; ++i)
+    out[i] = float(offset + step * (double(base[i]) + sums[i] * inv_total));
 }
 
 }  // namespace detail
@@ -125,7 +136,7 @@ bool LightMesh::clear_of(const SoleSurface& s, const Vec3& x, const Vec3& origin
 }
 
 bool LightMesh::smooth_means(std::span<const uint32_t> visible, std::span<const double> distance2,
-                             std::span<double> mean_values) const {
+                             std::span<double> mean_values, float* floats) const {
   const double r = d_.lattice.radius();
   const double r2 = r * r;
   thread_local std::vector<double> weights;
@@ -150,7 +161,10 @@ bool LightMesh::smooth_means(std::span<const uint32_t> visible, std::span<const 
     for (size_t j = 1; j < visible.size(); ++j)
       detail::add_weighted_offsets(decoded_.data() + size_t(visible[j]) * columns, base, weights[j],
                                    acc, columns);
-    detail::offset_means(base, acc, inv_total, mean_values.data(), columns);
+    if (floats)
+      detail::offset_means(base, acc, inv_total, floats, columns);
+    else
+      detail::offset_means(base, acc, inv_total, mean_values.data(), columns);
     return true;
   }
   const uint16_t* values = d_.values.data();
@@ -172,7 +186,10 @@ bool LightMesh::smooth_means(std::span<const uint32_t> visible, std::span<const 
   for (size_t j = 1; j < visible.size(); ++j)
     detail::add_weighted_offsets(values + size_t(visible[j]) * columns, base, weights[j], acc,
                                  columns);
-  if (palette_affine_) {
+  if (palette_affine_ && floats) {
+    detail::affine_offset_means(base, acc, inv_total, palette_step_, palette_offset_, floats,
+                                columns);
+  } else if (palette_affine_) {
     detail::affine_offset_means(base, acc, inv_total, palette_step_, palette_offset_,
                                 mean_values.data(), columns);
   } else {
@@ -186,7 +203,7 @@ bool LightMesh::alike_mean(std::span<const uint32_t> front, std::span<const Vec3
                            std::span<const double> front_d2, const Vec3& position,
                            const Vec3& side_normal, const Vec3& spawn_origin, bool face_normal,
                            const InterpolationOptions& options, std::span<double> mean_values,
-                           const float*& row) const {
+                           float* floats, const float*& float_means) const {
   if (front.empty() || !options.skip_provably_visible) return false;
   const size_t columns = d_.columns();
   const uint16_t* first = d_.values.data() + size_t(front[0]) * columns;
@@ -202,11 +219,14 @@ bool LightMesh::alike_mean(std::span<const uint32_t> front, std::span<const Vec3
     if (!provably_visible(front[j], front_x[j], spawn_origin, position, side_normal, face_normal))
       continue;
     // One survivor's smooth mean is its row plus offsets of 0: the decoded floats exactly.
-    if (options.alike_row && !decoded_.empty()) {
-      row = decoded_.data() + size_t(front[j]) * columns;
+    if (floats && !decoded_.empty()) {
+      float_means = decoded_.data() + size_t(front[j]) * columns;
       return true;
     }
-    return smooth_means(front.subspan(j, 1), front_d2.subspan(j, 1), mean_values);
+    if (!smooth_means(front.subspan(j, 1), front_d2.subspan(j, 1), mean_values, floats))
+      return false;
+    float_means = floats;
+    return true;
   }
   return false;  // no survivor without a segment: the whole query decides
 }
@@ -265,9 +285,16 @@ InterpolationResult LightMesh::query(const Vec3& position, const Vec3& side_norm
   }
   result.front = uint32_t(front.size());
   const bool smooth = options.weight == PsiWeight::Smooth;
+  // Where the smooth means can come out in float: this thread's buffer for them.
+  float* floats = nullptr;
+  if (smooth && options.float_means && (!decoded_.empty() || palette_affine_)) {
+    thread_local std::vector<float> buffer;
+    buffer.resize(d_.columns());
+    floats = buffer.data();
+  }
   if (smooth && options.shortcut_alike_sets && !options.survivors &&
       alike_mean(front.span(), front_x.span(), front_d2.span(), position, side_normal, spawn_origin,
-                 face_normal, options, mean_values, result.alike_row)) {
+                 face_normal, options, mean_values, floats, result.float_means)) {
     result.alike = true;
     result.m = 1;
     return result;
@@ -310,8 +337,9 @@ InterpolationResult LightMesh::query(const Vec3& position, const Vec3& side_norm
   result.m = uint32_t(visible.size());
   // Integer sums (an affine palette, as every straight-mode mesh has, or fixed point) write each
   // mean; the float paths accumulate into it.
-  const bool weighted =
-      smooth && result.m > 0 && smooth_means(visible.span(), visible_d2.span(), mean_values);
+  const bool weighted = smooth && result.m > 0 &&
+                        smooth_means(visible.span(), visible_d2.span(), mean_values, floats);
+  if (weighted) result.float_means = floats;
   if (!weighted && (result.m == 0 || (!d_.palette.empty() && !palette_affine_)))
     std::fill(mean_values.begin(), mean_values.end(), 0.0);
   if (!weighted && result.m > 0) {

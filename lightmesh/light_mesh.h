@@ -78,9 +78,11 @@ struct InterpolationResult {
   // Every front point holds the same values and one was proven visible: the mean is those
   // values whichever others survive, so the rest went untested (InterpolationOptions).
   bool alike = false;
-  // With InterpolationOptions::alike_row, an alike set's values as the mesh holds them
-  // (columns() floats, each mean exactly): mean_values was left unwritten. Null otherwise.
-  const float* alike_row = nullptr;
+  // With InterpolationOptions::float_means, where the smooth weight's means came out in float:
+  // columns() floats, each the float of the mean mean_values would hold (an alike set's row as
+  // the mesh decodes it, or this thread's buffer until its next query), and mean_values was left
+  // unwritten. Null where mean_values holds the means.
+  const float* float_means = nullptr;
 };
 
 struct InterpolationOptions {
@@ -97,10 +99,10 @@ struct InterpolationOptions {
   // survivor proven without a segment: the mean is those values exactly, bit for bit, however
   // many others survive. Off (or with `survivors` set): the whole set is found.
   bool shortcut_alike_sets = true;
-  // Where the mesh holds its values as floats, hand an alike set's row back instead of writing
-  // it into mean_values as doubles (InterpolationResult::alike_row): a shading loop in float
-  // reads it as it is.
-  bool alike_row = false;
+  // The smooth weight's means rounded to float (InterpolationResult::float_means) rather than
+  // written to mean_values, where the values are decoded floats or affine codes: a shading
+  // loop in float reads them as they are, and an alike set's decoded row is not copied at all.
+  bool float_means = false;
   // If set, receives the survivors' lattice coordinates (tests, debugging).
   std::vector<LatticeCoord>* survivors = nullptr;
 };
@@ -180,14 +182,16 @@ class LightMesh {
                 const Vec3& side_normal, bool face_normal) const;
   // The smooth weight's means (InterpolationOptions::weight) over `visible`; false when every
   // weight is 0 (the plain mean then).
+  // With `floats` (only where the values are decoded or affine codes), the means go there in
+  // float instead.
   bool smooth_means(std::span<const uint32_t> visible, std::span<const double> distance2,
-                    std::span<double> mean_values) const;
+                    std::span<double> mean_values, float* floats = nullptr) const;
   // The mean of a set of front points that all hold the same values (InterpolationOptions::
   // shortcut_alike_sets), written to mean_values; false where the whole query must decide.
   bool alike_mean(std::span<const uint32_t> front, std::span<const Vec3> front_x,
                   std::span<const double> front_d2, const Vec3& position, const Vec3& side_normal,
                   const Vec3& spawn_origin, bool face_normal, const InterpolationOptions& options,
-                  std::span<double> mean_values, const float*& row) const;
+                  std::span<double> mean_values, float* floats, const float*& float_means) const;
   InterpolationResult query(const Vec3& position, const Vec3& side_normal, const Vec3& spawn_origin,
                             bool face_normal, const RayTracer& tracer,
                             std::span<double> mean_values,

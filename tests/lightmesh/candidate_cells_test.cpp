@@ -229,9 +229,9 @@ TEST_P(AlikeSets, GiveTheWholeQuerysMeansBitForBit) {
   std::vector<double> shortcut(mesh.columns()), whole(mesh.columns()), unwritten(mesh.columns());
   InterpolationOptions full;
   full.shortcut_alike_sets = false;
-  InterpolationOptions row;  // an alike set's floats handed back (where the mesh decodes them)
-  row.alike_row = true;
-  size_t alike = 0, mixed = 0, rows = 0;
+  InterpolationOptions in_float;  // the means in float, an alike set's decoded row as it is
+  in_float.float_means = true;
+  size_t alike = 0, mixed = 0, floats = 0;
   for (const ShadingPoint& p : points) {
     const InterpolationResult a = mesh.interpolate(p.sp, p.side_normal, *tracer, shortcut);
     const InterpolationResult b = mesh.interpolate(p.sp, p.side_normal, *tracer, whole, full);
@@ -246,22 +246,22 @@ TEST_P(AlikeSets, GiveTheWholeQuerysMeansBitForBit) {
       ++mixed;
     }
     std::fill(unwritten.begin(), unwritten.end(), -1.0);
-    const InterpolationResult c = mesh.interpolate(p.sp, p.side_normal, *tracer, unwritten, row);
+    const InterpolationResult c =
+        mesh.interpolate(p.sp, p.side_normal, *tracer, unwritten, in_float);
     ASSERT_EQ(c.alike, a.alike);
-    if (c.alike_row) {
-      ++rows;
-      ASSERT_TRUE(c.alike);
-      for (size_t i = 0; i < whole.size(); ++i) ASSERT_EQ(double(c.alike_row[i]), whole[i]);
-      EXPECT_EQ(unwritten[0], -1.0);  // the row instead of the doubles
+    ASSERT_EQ(c.m, a.m);
+    if (c.float_means) {
+      ++floats;
+      for (size_t i = 0; i < whole.size(); ++i) ASSERT_EQ(c.float_means[i], float(whole[i]));
+      EXPECT_EQ(unwritten[0], -1.0);  // the floats instead of the doubles
     } else {
       ASSERT_EQ(std::memcmp(unwritten.data(), whole.data(), whole.size() * sizeof(double)), 0);
     }
-    EXPECT_EQ(a.alike_row, nullptr);  // only when asked for
+    EXPECT_EQ(a.float_means, nullptr);  // only when asked for
   }
-  // The semitransparent scene's palette is decoded: its alike sets hand their rows back.
-  if (GetParam()) {
-    EXPECT_EQ(rows, alike);
-  }
+  // Both codings (affine codes, a decoded palette) give their means in float wherever a
+  // survivor weighs more than 0, which is nearly everywhere.
+  EXPECT_GT(floats, points.size() / 2);
   // Both kinds of sets occur: most points are lit or in shadow throughout their sphere.
   EXPECT_GT(alike, points.size() / 3);
   EXPECT_GT(mixed, points.size() / 20);

@@ -38,6 +38,14 @@ void check_value(float v, double bound) {
   throw Error(os.str());
 }
 
+// Whether every value passes check_value(), without a branch per value (check_value() then names
+// the first that does not). NaN fails v >= 0, infinity v < INFINITY.
+bool all_valid(std::span<const float> values, double bound) {
+  bool ok = true;
+  for (const float v : values) ok &= (v >= 0.0f) & (v < INFINITY) & (double(v) <= bound);
+  return ok;
+}
+
 // The distinct values of `raw` (a zero of either sign as +0), or nothing once there are more
 // than a palette holds. Most values repeat their neighbour (runs of 0 and 1), so the scan is
 // cheap, and it stops as soon as the palette would overflow.
@@ -226,32 +234,40 @@ void compute_light_mesh_values(LightMeshData& mesh, const LatticeValueSource& so
       });
     // With light bits, each light runs on the block's points that need it; without, on all
     // of them, with no per-light copy.
-    std::vector<Vec3> chosen;  // the positions of the points this light is evaluated at
+    // The positions of the points this light is evaluated at: the first `chosen_count`.
+    std::vector<Vec3> chosen(selective ? positions.size() : 0);
+    if (selective) indices.resize(positions.size());
+    size_t chosen_count = 0;
     std::vector<float> out(kBatchPoints * channels);
     for (size_t light = 0; light < lights; ++light) {
       if (selective) {
-        chosen.clear();
-        indices.clear();
-        for (uint32_t k = 0; k < positions.size(); ++k)
-          if (mask->test(first + k, light)) {
-            chosen.push_back(positions[k]);
-            indices.push_back(first + k);
-          }
-        skipped += positions.size() - chosen.size();
+        // Without a branch per point: which points a light needs is as good as random to a
+        // branch predictor. Each point is written and kept by its bit.
+        const uint64_t* bits = mask->bits.data() + light / 64;
+        const size_t words = mask->words_per_point;
+        const unsigned shift = unsigned(light % 64);
+        chosen_count = 0;
+        for (uint32_t k = 0; k < positions.size(); ++k) {
+          chosen[chosen_count] = positions[k];
+          indices[chosen_count] = first + k;
+          chosen_count += size_t((bits[size_t(first + k) * words] >> shift) & 1u);
+        }
+        skipped += positions.size() - chosen_count;
       }
-      const std::span<const Vec3> at = selective ? chosen : positions;
+      const std::span<const Vec3> at =
+          selective ? std::span<const Vec3>(chosen.data(), chosen_count) : positions;
       for (size_t begin = 0; begin < at.size(); begin += kBatchPoints) {
         const size_t count = std::min(kBatchPoints, at.size() - begin);
         std::span<float> batch(out.data(), count * channels);
         traced += source.evaluate(at.subspan(begin, count), light, batch);
+        if (!all_valid(batch, limit))
+          for (const float v : batch) check_value(v, limit);
+        const double most = bound ? *bound : INFINITY;
         for (size_t k = 0; k < count; ++k) {
           const size_t point = selective ? indices[begin + k] : first + begin + k;
-          for (size_t c = 0; c < channels; ++c) {
-            const float v = batch[k * channels + c];
-            check_value(v, limit);
-            const size_t slot = (point - out_first_row) * columns + light * channels + c;
-            out_rows[slot] = bound ? float(std::min(double(v), *bound)) : v;
-          }
+          float* row = out_rows + (point - out_first_row) * columns + light * channels;
+          for (size_t c = 0; c < channels; ++c)
+            row[c] = float(std::min(double(batch[k * channels + c]), most));
         }
       }
     }

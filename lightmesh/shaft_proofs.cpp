@@ -63,6 +63,35 @@ LMM_VECTOR_CLONES void clear_of_ball_lanes(const double* __restrict sx, const do
   }
 }
 
+}  // namespace
+
+namespace detail {
+// max_abs_component is the larger of the larger, whatever the order, without NaNs: coordinates
+// are finite.
+LMM_VECTOR_CLONES void segment_starts_lanes(const double* __restrict xx,
+                                            const double* __restrict xy,
+                                            const double* __restrict xz, size_t n, double lx,
+                                            double ly, double lz, double light_magnitude,
+                                            double* __restrict sx, double* __restrict sy,
+                                            double* __restrict sz) {
+  for (size_t i = 0; i < n; ++i) {
+    const double bx = xx[i] - lx, by = xy[i] - ly, bz = xz[i] - lz;
+    const double distance = std::sqrt(bx * bx + by * by + bz * bz);
+    const double ax = std::abs(xx[i]), ay = std::abs(xy[i]), az = std::abs(xz[i]);
+    const double from_magnitude = std::max(std::max(ax, ay), az);
+    const double magnitude = std::max(std::max(from_magnitude, light_magnitude), distance);
+    const double offset = kRelativeSpawnOffset * magnitude;
+    const double scale = offset / distance;
+    const bool at_light = !(distance > offset);
+    sx[i] = at_light ? xx[i] : lx + bx * scale;
+    sy[i] = at_light ? xy[i] : ly + by * scale;
+    sz[i] = at_light ? xz[i] : lz + bz * scale;
+  }
+}
+}  // namespace detail
+
+namespace {
+
 void clear_of_ball(ClusterSegments& c, size_t n, const Vec3& centre, double outer2) {
   clear_of_ball_lanes(c.sx, c.sy, c.sz, c.xx, c.xy, c.xz, n, centre.x, centre.y, centre.z, outer2,
                       c.clear);
@@ -375,13 +404,16 @@ void ShaftProofs::decide(std::span<const Vec3> points, size_t light_index, std::
     ClusterSegments& c = cluster_segments();
     for (size_t i = 0; i < m; ++i) {
       const Vec3& x = points[begin + i];
-      const Vec3 s = shadow_segment_end(x, light);
-      c.sx[i] = s.x, c.sy[i] = s.y, c.sz[i] = s.z;
       c.xx[i] = x.x, c.xy[i] = x.y, c.xz[i] = x.z;
+    }
+    detail::segment_starts_lanes(c.xx, c.xy, c.xz, m, light.x, light.y, light.z,
+                                 max_abs_component(light), c.sx, c.sy, c.sz);
+    for (size_t i = 0; i < m; ++i) {
       c.verdict[i] = Verdict::Lit;
       c.crossed[i] = nullptr;
       c.crossings[i] = 0;
-      c.done[i] = s == x;  // an empty segment is visible, as the tracer says
+      // An empty segment is visible, as the tracer says.
+      c.done[i] = c.sx[i] == c.xx[i] && c.sy[i] == c.xy[i] && c.sz[i] == c.xz[i];
     }
     for (size_t k = 0; k < n; ++k) {
       const Occluder& o = occluders_[found[k]];

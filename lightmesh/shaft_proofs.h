@@ -30,6 +30,15 @@
 
 namespace lmm {
 
+namespace detail {
+// (sx, sy, sz)[i] = shadow_segment_end(x_i, light) for the n points x_i = (xx, xy, xz)[i],
+// operation for operation (the same doubles), vectorised; light_magnitude =
+// max_abs_component(light).
+void segment_starts_lanes(const double* xx, const double* xy, const double* xz, size_t n, double lx,
+                          double ly, double lz, double light_magnitude, double* sx, double* sy,
+                          double* sz);
+}  // namespace detail
+
 class ShaftProofs {
  public:
   // Transmitted: the segment crosses one semitransparent analytic sphere (once or twice) and

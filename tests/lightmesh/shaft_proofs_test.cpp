@@ -203,3 +203,45 @@ INSTANTIATE_TEST_SUITE_P(OpaqueAndSemitransparent, ShaftProofMesh, ::testing::Va
 
 }  // namespace
 }  // namespace lmm
+
+namespace lmm {
+namespace {
+
+// The cluster's segment starts, all lanes at once, are shadow_segment_end()'s doubles bit for bit:
+// far, near and at the light (where the segment is empty), at small and large coordinates.
+TEST(ShaftProofs, SegmentStartsInLanesAreShadowSegmentEndsExactly) {
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (const double scale : {1e-3, 1.0, 37.0, 1e6}) {
+    const Vec3 light{scale * unit(rng), scale * unit(rng), scale * unit(rng)};
+    const double offset = kRelativeSpawnOffset * scale;
+    std::vector<Vec3> points{light, light + Vec3{0.5 * offset, 0, 0},
+                             light + Vec3{0, 0, 4.0 * offset}};
+    while (points.size() < 61) {
+      const double reach = points.size() % 3 == 0 ? 10.0 * offset : scale;
+      points.push_back(light + Vec3{unit(rng), unit(rng), unit(rng)} * reach);
+    }
+    std::vector<double> xx, xy, xz;
+    for (const Vec3& p : points) {
+      xx.push_back(p.x);
+      xy.push_back(p.y);
+      xz.push_back(p.z);
+    }
+    std::vector<double> sx(points.size()), sy(points.size()), sz(points.size());
+    detail::segment_starts_lanes(xx.data(), xy.data(), xz.data(), points.size(), light.x, light.y,
+                                 light.z, max_abs_component(light), sx.data(), sy.data(),
+                                 sz.data());
+    size_t empty = 0;
+    for (size_t i = 0; i < points.size(); ++i) {
+      const Vec3 expected = shadow_segment_end(points[i], light);
+      ASSERT_EQ(sx[i], expected.x) << "scale " << scale << ", point " << i;
+      ASSERT_EQ(sy[i], expected.y) << "scale " << scale << ", point " << i;
+      ASSERT_EQ(sz[i], expected.z) << "scale " << scale << ", point " << i;
+      empty += expected == points[i];
+    }
+    EXPECT_GE(empty, 2u);  // the light itself and the point within the offset
+  }
+}
+
+}  // namespace
+}  // namespace lmm

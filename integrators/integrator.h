@@ -59,6 +59,9 @@ class DirectLighting {
     (void)point;
     (void)out;
   }
+  // Whether shade() reads ShadingPoint::footprint; where it does not, camera rays are traced
+  // without the differentials it is measured from.
+  virtual bool reads_footprint() const { return true; }
 };
 
 // What a method needs from the app beyond its settings.

@@ -40,6 +40,7 @@ class LatticeUseRecorder final : public DirectLighting {
       use_.record(sp.surface.position, sp.geometric_normal, sp.normal);
     return {};
   }
+  bool reads_footprint() const override { return false; }
 
  private:
   LatticeUse& use_;

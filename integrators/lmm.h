@@ -25,6 +25,8 @@ class LightMeshLighting final : public DirectLighting {
   Rgb shade(const ShadingPoint& point, RenderCounters& counters) const override;
   // Each light's exact visibility (the shadow rays') beside the light mesh's interpolated value.
   void explain(const ShadingPoint& point, ShadeExplanation& out) const override;
+  // Psi reads positions and normals; only the shadow-ray fallback may read the footprint.
+  bool reads_footprint() const override { return fallback_.reads_footprint(); }
 
  private:
   Rgb shade_with_arrival_directions(const ShadingPoint& point, std::span<const double> means) const;

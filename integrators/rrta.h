@@ -23,6 +23,10 @@ class ShadowRayLighting final : public DirectLighting {
                     CausticWeight weight = CausticWeight::Paper, int light_samples = 0);
   Rgb shade(const ShadingPoint& point, RenderCounters& counters) const override;
   void explain(const ShadingPoint& point, ShadeExplanation& out) const override;
+  // Only the physical weight of refracted paths averages over the footprint.
+  bool reads_footprint() const override {
+    return paths_ != nullptr && weight_ == CausticWeight::Physical;
+  }
 
  private:
   Rgb shade_refracted(const ShadingPoint& point, RenderCounters& counters) const;

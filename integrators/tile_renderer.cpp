@@ -77,6 +77,7 @@ class TileRenderer {
         walker_(scene, tracer, lighting, options.observer),
         film_(film),
         window_(window),
+        differentials_(lighting.reads_footprint()),
         record_hits_(options.record_hits),
         replay_hits_(options.replay_hits) {}
 
@@ -136,8 +137,9 @@ class TileRenderer {
     for (int i = 0; i < n; ++i) {
       const double px = block.pixel_x(i) + dx, py = block.pixel_y(i) + dy;
       rays[i] = camera_.ray(px, py);
-      differentials[i] = {camera_.ray(px + cell_x, py).direction - rays[i].direction,
-                          camera_.ray(px, py + cell_y).direction - rays[i].direction};
+      if (differentials_)
+        differentials[i] = {camera_.ray(px + cell_x, py).direction - rays[i].direction,
+                            camera_.ray(px, py + cell_y).direction - rays[i].direction};
     }
     if (tape && tape->replaying()) {
       for (int i = 0; i < n; ++i) hits[i] = tape->next();
@@ -151,9 +153,9 @@ class TileRenderer {
       const uint64_t before = traced_rays(counters);
       const uint64_t pixel =
           uint64_t(block.pixel_y(i)) * uint64_t(camera_.width()) + uint64_t(block.pixel_x(i));
-      block.sum[i] +=
-          walker_.trace_camera_ray(rays[i], hits[i], counters, k == 0 ? &block.first[i] : nullptr,
-                                   &differentials[i], camera_sample_key(pixel, k), tape);
+      block.sum[i] += walker_.trace_camera_ray(
+          rays[i], hits[i], counters, k == 0 ? &block.first[i] : nullptr,
+          differentials_ ? &differentials[i] : nullptr, camera_sample_key(pixel, k), tape);
       block.traced[i] += traced_rays(counters) - before;
       block.covered[i] += hits[i].hit ? 1 : 0;
     }
@@ -180,7 +182,8 @@ class TileRenderer {
   const RayTracer& tracer_;
   const WhittedWalker walker_;
   const Film film_;
-  const PixelRect window_;  // within the camera's image
+  const PixelRect window_;    // within the camera's image
+  const bool differentials_;  // the lighting reads the primary hits' footprints
   HitTape* const record_hits_;
   const HitTape* const replay_hits_;
 };

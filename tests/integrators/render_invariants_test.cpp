@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstring>
 
@@ -66,7 +67,7 @@ TEST(RenderInvariants, NoNanOrInfEvenOnStiffMaterials) {
   Scene scene = test::paper_scene(1.0, 64, 48);
   scene.materials[2].eta = 4.0;  // strongly refracting, lots of total internal reflection
   scene.materials[2].kt = 1.0;
-  scene.materials[2].kr = 1.0;   // weights above one per bounce: the depth limit must stop it
+  scene.materials[2].kr = 1.0;  // weights above one per bounce: the depth limit must stop it
   scene.materials[1].exponent = 1e4;
   scene.render.max_depth = 12;
   scene.render.min_weight = 0.0;
@@ -128,6 +129,34 @@ TEST(RenderInvariants, PaperSceneShadowRatios) {
 
 // A distributed render's pieces: the processes' tile subsets, each rendered alone, hold every
 // pixel of the whole render once and add up to its counters.
+// Notes whether the camera rays' hits came with a footprint.
+class FootprintProbe final : public DirectLighting {
+ public:
+  explicit FootprintProbe(bool reads) : reads_(reads) {}
+  Rgb shade(const ShadingPoint& sp, RenderCounters&) const override {
+    ++(sp.footprint.empty() ? without : with);
+    return {};
+  }
+  bool reads_footprint() const override { return reads_; }
+  mutable std::atomic<uint64_t> with{0}, without{0};
+
+ private:
+  const bool reads_;
+};
+
+// The camera rays' differentials are traced only for a lighting that reads the footprints
+// measured from them (RRTA's physical caustics): the others are spared two camera rays a sample.
+TEST(RenderInvariants, FootprintsOnlyForALightingThatReadsThem) {
+  Scene scene = test::paper_scene(1.0, 40, 30);
+  const auto tracer = make_embree_tracer(scene);
+  const FootprintProbe reads(true), ignores(false);
+  render_tiles(scene, *tracer, reads, {});
+  render_tiles(scene, *tracer, ignores, {});
+  EXPECT_GT(reads.with.load(), uint64_t(40 * 30 / 2));  // most camera rays hit the floor
+  EXPECT_EQ(ignores.with.load(), 0u);
+  EXPECT_EQ(ignores.without.load(), reads.with.load() + reads.without.load());
+}
+
 TEST(RenderInvariants, TileSubsetsMakeUpTheWholeImage) {
   const Scene scene = test::paper_scene(1.0, 70, 45);  // tiles clipped at the right and bottom
   const auto tracer = make_embree_tracer(scene);

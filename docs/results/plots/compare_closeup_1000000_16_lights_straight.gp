@@ -1,42 +1,42 @@
 $d0 << EOD
-0.527551 0.0213571
-0.587206 0.0140239
-0.601706 0.0194806
-0.605145 0.00794408
-0.629728 0.0125687
-0.667903 0.00696003
-0.668291 0.018628
-0.796529 0.0281967
-0.967519 0.00915574
-1.12389 0.0123521
-1.61321 0.0201733
-1.83555 0.0646623
+0.483678 0.0140239
+0.500776 0.0213571
+0.504266 0.00794408
+0.533335 0.0125687
+0.569299 0.00696003
+0.616095 0.0194806
+0.62323 0.018628
+0.818105 0.0281967
+0.884464 0.00915574
+1.03623 0.0123521
+1.53494 0.0201733
+1.89318 0.0646623
 EOD
 $d1 << EOD
-0.393946 0.0380032
-0.470089 0.0259585
-0.577451 0.0164331
-0.754127 0.00930956
+0.397122 0.0380032
+0.46722 0.0259585
+0.582731 0.0164331
+0.764863 0.00930956
 EOD
 $d2 << EOD
-0.527551 0.11855969
-0.587206 0.0838584522
-0.601706 0.113593134
-0.605145 0.0546573874
-0.629728 0.0758424683
-0.667903 0.0480896039
-0.668291 0.108173934
-0.796529 0.216358961
-0.967519 0.0606974464
-1.12389 0.0749535856
-1.61321 0.146848561
-1.83555 0.528278336
+0.483678 0.0838584522
+0.500776 0.11855969
+0.504266 0.0546573874
+0.533335 0.0758424683
+0.569299 0.0480896039
+0.616095 0.113593134
+0.62323 0.108173934
+0.818105 0.216358961
+0.884464 0.0606974464
+1.03623 0.0749535856
+1.53494 0.146848561
+1.89318 0.528278336
 EOD
 $d3 << EOD
-0.393946 0.255755938
-0.470089 0.173498703
-0.577451 0.111181833
-0.754127 0.0637811101
+0.397122 0.255755938
+0.46722 0.173498703
+0.582731 0.111181833
+0.764863 0.0637811101
 EOD
 set terminal svg size 960,420 dynamic font 'sans,12'
 set output 'docs/results/plots/compare_closeup_1000000_16_lights_straight.svg'
@@ -49,8 +49,8 @@ set logscale xy
 set xlabel 'total time s'
 set ylabel 'RMSE against exact RRTA'
 set title 'RMSE'
-set arrow from 0.840699, graph 0 to 0.840699, graph 1 nohead dt 2 lc rgb 'black'
-set label 'exact RRTA' at 0.840699, graph 0.95 right offset -0.5,0
+set arrow from 0.862283, graph 0 to 0.862283, graph 1 nohead dt 2 lc rgb 'black'
+set label 'exact RRTA' at 0.862283, graph 0.95 right offset -0.5,0
 plot $d0 using 1:2 with points lw 2 pt 7 title 'LMM (h, kl)', $d1 using 1:2 with linespoints lw 2 pt 7 title 'RRTA, K sampled lights'
 unset arrow
 unset label
@@ -60,8 +60,8 @@ set logscale xy
 set xlabel 'total time s'
 set ylabel 'relative RMSE against exact RRTA'
 set title 'relative RMSE'
-set arrow from 0.840699, graph 0 to 0.840699, graph 1 nohead dt 2 lc rgb 'black'
-set label 'exact RRTA' at 0.840699, graph 0.95 right offset -0.5,0
+set arrow from 0.862283, graph 0 to 0.862283, graph 1 nohead dt 2 lc rgb 'black'
+set label 'exact RRTA' at 0.862283, graph 0.95 right offset -0.5,0
 plot $d2 using 1:2 with points lw 2 pt 7 title 'LMM (h, kl)', $d3 using 1:2 with linespoints lw 2 pt 7 title 'RRTA, K sampled lights'
 unset multiplot
 set terminal pngcairo size 960,420 font 'sans,10'
@@ -75,8 +75,8 @@ set logscale xy
 set xlabel 'total time s'
 set ylabel 'RMSE against exact RRTA'
 set title 'RMSE'
-set arrow from 0.840699, graph 0 to 0.840699, graph 1 nohead dt 2 lc rgb 'black'
-set label 'exact RRTA' at 0.840699, graph 0.95 right offset -0.5,0
+set arrow from 0.862283, graph 0 to 0.862283, graph 1 nohead dt 2 lc rgb 'black'
+set label 'exact RRTA' at 0.862283, graph 0.95 right offset -0.5,0
 plot $d0 using 1:2 with points lw 2 pt 7 title 'LMM (h, kl)', $d1 using 1:2 with linespoints lw 2 pt 7 title 'RRTA, K sampled lights'
 unset arrow
 unset label
@@ -86,8 +86,8 @@ set logscale xy
 set xlabel 'total time s'
 set ylabel 'relative RMSE against exact RRTA'
 set title 'relative RMSE'
-set arrow from 0.840699, graph 0 to 0.840699, graph 1 nohead dt 2 lc rgb 'black'
-set label 'exact RRTA' at 0.840699, graph 0.95 right offset -0.5,0
+set arrow from 0.862283, graph 0 to 0.862283, graph 1 nohead dt 2 lc rgb 'black'
+set label 'exact RRTA' at 0.862283, graph 0.95 right offset -0.5,0
 plot $d2 using 1:2 with points lw 2 pt 7 title 'LMM (h, kl)', $d3 using 1:2 with linespoints lw 2 pt 7 title 'RRTA, K sampled lights'
 unset multiplot
 set output

@@ -1,50 +1,50 @@
 $d0 << EOD
-0.33551 0.0146174
-0.344602 0.0303058
-0.36803 0.0308689
-0.376188 0.0109842
-0.407523 0.00740403
-0.459607 0.00537152
-0.591978 0.00379559
-0.713071 0.00273704
-0.863546 0.0162382
-0.949558 0.0411133
-0.973771 0.00709096
-1.39592 0.00335508
+0.316824 0.0146174
+0.334566 0.0303058
+0.344575 0.0109842
+0.350444 0.0308689
+0.35374 0.00740403
+0.400817 0.00537152
+0.43711 0.00379559
+0.515024 0.00273704
+0.828198 0.0162382
+0.876371 0.00709096
+1.00423 0.0411133
+1.10203 0.00335508
 EOD
 $d1 << EOD
-1.42332 0.0474494
-1.49 0.0289443
-1.5827 0.0191217
-1.7545 0.0129867
-2.03654 0.00912831
-2.56992 0.00553173
-3.48739 0.00299514
-4.87755 0.00153036
+1.42614 0.0474494
+1.50481 0.0289443
+1.58203 0.0191217
+1.76891 0.0129867
+2.05934 0.00912831
+2.58525 0.00553173
+3.51755 0.00299514
+4.95412 0.00153036
 EOD
 $d2 << EOD
-0.33551 0.062008064
-0.344602 0.227412181
-0.36803 0.194272232
-0.376188 0.0552766678
-0.407523 0.0291363862
-0.459607 0.0221477764
-0.591978 0.0146494368
-0.713071 0.0102422654
-0.863546 0.108977521
-0.949558 0.333436651
-0.973771 0.0370361985
-1.39592 0.0145212947
+0.316824 0.062008064
+0.334566 0.227412181
+0.344575 0.0552766678
+0.350444 0.194272232
+0.35374 0.0291363862
+0.400817 0.0221477764
+0.43711 0.0146494368
+0.515024 0.0102422654
+0.828198 0.108977521
+0.876371 0.0370361985
+1.00423 0.333436651
+1.10203 0.0145212947
 EOD
 $d3 << EOD
-1.42332 0.14924376
-1.49 0.0939107555
-1.5827 0.0625200768
-1.7545 0.0426926223
-2.03654 0.0299956664
-2.56992 0.0183432821
-3.48739 0.00995591784
-4.87755 0.00511296392
+1.42614 0.14924376
+1.50481 0.0939107555
+1.58203 0.0625200768
+1.76891 0.0426926223
+2.05934 0.0299956664
+2.58525 0.0183432821
+3.51755 0.00995591784
+4.95412 0.00511296392
 EOD
 set terminal svg size 960,420 dynamic font 'sans,12'
 set output 'docs/results/plots/compare_spheres_256_lights_straight.svg'
@@ -57,8 +57,8 @@ set logscale xy
 set xlabel 'total time s'
 set ylabel 'RMSE against exact RRTA'
 set title 'RMSE'
-set arrow from 5.07081, graph 0 to 5.07081, graph 1 nohead dt 2 lc rgb 'black'
-set label 'exact RRTA' at 5.07081, graph 0.95 right offset -0.5,0
+set arrow from 5.15153, graph 0 to 5.15153, graph 1 nohead dt 2 lc rgb 'black'
+set label 'exact RRTA' at 5.15153, graph 0.95 right offset -0.5,0
 plot $d0 using 1:2 with points lw 2 pt 7 title 'LMM (h, kl)', $d1 using 1:2 with linespoints lw 2 pt 7 title 'RRTA, K sampled lights'
 unset arrow
 unset label
@@ -68,8 +68,8 @@ set logscale xy
 set xlabel 'total time s'
 set ylabel 'relative RMSE against exact RRTA'
 set title 'relative RMSE'
-set arrow from 5.07081, graph 0 to 5.07081, graph 1 nohead dt 2 lc rgb 'black'
-set label 'exact RRTA' at 5.07081, graph 0.95 right offset -0.5,0
+set arrow from 5.15153, graph 0 to 5.15153, graph 1 nohead dt 2 lc rgb 'black'
+set label 'exact RRTA' at 5.15153, graph 0.95 right offset -0.5,0
 plot $d2 using 1:2 with points lw 2 pt 7 title 'LMM (h, kl)', $d3 using 1:2 with linespoints lw 2 pt 7 title 'RRTA, K sampled lights'
 unset multiplot
 set terminal pngcairo size 960,420 font 'sans,10'
@@ -83,8 +83,8 @@ set logscale xy
 set xlabel 'total time s'
 set ylabel 'RMSE against exact RRTA'
 set title 'RMSE'
-set arrow from 5.07081, graph 0 to 5.07081, graph 1 nohead dt 2 lc rgb 'black'
-set label 'exact RRTA' at 5.07081, graph 0.95 right offset -0.5,0
+set arrow from 5.15153, graph 0 to 5.15153, graph 1 nohead dt 2 lc rgb 'black'
+set label 'exact RRTA' at 5.15153, graph 0.95 right offset -0.5,0
 plot $d0 using 1:2 with points lw 2 pt 7 title 'LMM (h, kl)', $d1 using 1:2 with linespoints lw 2 pt 7 title 'RRTA, K sampled lights'
 unset arrow
 unset label
@@ -94,8 +94,8 @@ set logscale xy
 set xlabel 'total time s'
 set ylabel 'relative RMSE against exact RRTA'
 set title 'relative RMSE'
-set arrow from 5.07081, graph 0 to 5.07081, graph 1 nohead dt 2 lc rgb 'black'
-set label 'exact RRTA' at 5.07081, graph 0.95 right offset -0.5,0
+set arrow from 5.15153, graph 0 to 5.15153, graph 1 nohead dt 2 lc rgb 'black'
+set label 'exact RRTA' at 5.15153, graph 0.95 right offset -0.5,0
 plot $d2 using 1:2 with points lw 2 pt 7 title 'LMM (h, kl)', $d3 using 1:2 with linespoints lw 2 pt 7 title 'RRTA, K sampled lights'
 unset multiplot
 set output

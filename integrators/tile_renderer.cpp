@@ -23,6 +23,9 @@ constexpr int kTileSize = 16;
 constexpr int kBlock = 4;  // camera rays are traced 4 x 4 at a time
 constexpr int kBlockPixels = kBlock * kBlock;
 
+// Tiles along an image side of `pixels`, the last one partial.
+size_t tiles_across(int pixels) { return size_t((pixels + kTileSize - 1) / kTileSize); }
+
 // Shadow rays, light-mesh segment tests and light-path traces: the shadow_rays AOV.
 uint64_t traced_rays(const RenderCounters& c) {
   return c.shadow_rays + c.segment_tests + c.paths.traces;
@@ -92,8 +95,7 @@ class TileRenderer {
     const int y_end = std::min(window_.y1, (ty + 1) * kTileSize);
     const int x_end = std::min(window_.x1, (tx + 1) * kTileSize);
     // The tile's hits from a pass that traced them, or noted for a pass to come.
-    const size_t tape_index =
-        size_t(ty) * size_t((camera_.width() + kTileSize - 1) / kTileSize) + size_t(tx);
+    const size_t tape_index = size_t(ty) * tiles_across(camera_.width()) + size_t(tx);
     const PixelRect rect{std::max(window_.x0, tx * kTileSize), x_end,
                          std::max(window_.y0, ty * kTileSize), y_end};
     HitTape::Track track;
@@ -213,8 +215,7 @@ void RenderCounters::add(const RenderCounters& o) {
 }
 
 size_t hit_tape_tiles(int image_width, int image_height) {
-  return size_t((image_width + kTileSize - 1) / kTileSize) *
-         size_t((image_height + kTileSize - 1) / kTileSize);
+  return tiles_across(image_width) * tiles_across(image_height);
 }
 
 std::vector<PixelRect> image_tiles(const PixelRect& window, int image_width, int image_height) {

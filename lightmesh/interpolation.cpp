@@ -35,6 +35,20 @@ LMM_VECTOR_CLONES void affine_means(const uint32_t* __restrict sums, double step
                                     double* __restrict out, size_t n) {
   for (size_t i = 0; i < n; ++i) out[i] = double(sums[i]) * step + offset;
 }
+// The plain mean's loops with the means rounded to float where they are made: the expressions
+// of the double loops, so each float is the float of the double those give.
+LMM_VECTOR_CLONES void affine_means(const uint32_t* __restrict sums, double step, double offset,
+                                    float* __restrict out, size_t n) {
+  for (size_t i = 0; i < n; ++i) out[i] = float(double(sums[i]) * step + offset);
+}
+LMM_VECTOR_CLONES void affine_means(const uint16_t* __restrict codes, double step, double offset,
+                                    float* __restrict out, size_t n) {
+  for (size_t i = 0; i < n; ++i) out[i] = float(double(codes[i]) * step + offset);
+}
+LMM_VECTOR_CLONES void scaled_means(const double* __restrict sums, double scale,
+                                    float* __restrict out, size_t n) {
+  for (size_t i = 0; i < n; ++i) out[i] = float(sums[i] * scale);
+}
 // The smooth weight's loops: a survivor's row as offsets from the first survivor's (`base`),
 // weighted; offsets of equal values are exactly 0, which keeps property P1 for any weights.
 LMM_VECTOR_CLONES void add_weighted_offsets(const float* __restrict row,
@@ -211,16 +225,25 @@ bool LightMesh::alike_mean(std::span<const uint32_t> front, std::span<const Vec3
     if (std::memcmp(d_.values.data() + size_t(front[j]) * columns, first,
                     columns * sizeof(uint16_t)) != 0)
       return false;
-  // Every front point holds the same values, so any set of survivors has them as its weighted
-  // mean, exactly (smooth_means sums offsets of 0): one survivor of positive weight decides.
+  // Every front point holds the same values, so any set of survivors has them as its mean:
+  // exactly for the smooth weight (smooth_means sums offsets of 0), and in float for the plain
+  // mean, whose double may differ in its last bit with the survivors' count (query() asks this
+  // of the plain mean only where the floats hold that exactly): one survivor decides.
+  const bool smooth = options.weight == PsiWeight::Smooth;
   const double r = d_.lattice.radius();
   for (size_t j = 0; j < front.size(); ++j) {
-    if (!(smooth_psi_weight(front_d2[j], r * r) > 0.0)) continue;
+    if (smooth && !(smooth_psi_weight(front_d2[j], r * r) > 0.0)) continue;
     if (!provably_visible(front[j], front_x[j], spawn_origin, position, side_normal, face_normal))
       continue;
-    // One survivor's smooth mean is its row plus offsets of 0: the decoded floats exactly.
+    // One survivor's mean is its row: the decoded floats exactly.
     if (floats && !decoded_.empty()) {
       float_means = decoded_.data() + size_t(front[j]) * columns;
+      return true;
+    }
+    if (!smooth) {
+      detail::affine_means(d_.values.data() + size_t(front[j]) * columns, palette_step_,
+                           palette_offset_, floats, columns);
+      float_means = floats;
       return true;
     }
     if (!smooth_means(front.subspan(j, 1), front_d2.subspan(j, 1), mean_values, floats))
@@ -285,14 +308,18 @@ InterpolationResult LightMesh::query(const Vec3& position, const Vec3& side_norm
   }
   result.front = uint32_t(front.size());
   const bool smooth = options.weight == PsiWeight::Smooth;
-  // Where the smooth means can come out in float: this thread's buffer for them.
+  // Where the means can come out in float: this thread's buffer for them.
   float* floats = nullptr;
-  if (smooth && options.float_means && (!decoded_.empty() || palette_affine_)) {
+  if (options.float_means && (!decoded_.empty() || palette_affine_)) {
     thread_local std::vector<float> buffer;
     buffer.resize(d_.columns());
     floats = buffer.data();
   }
-  if (smooth && options.shortcut_alike_sets && !options.survivors &&
+  // The plain mean of equal values is their value only once rounded to float, and for codes only
+  // where offset and step cannot cancel (plain_alike_in_float_).
+  const bool alike_exact =
+      smooth || (floats && (!decoded_.empty() || plain_alike_in_float_));
+  if (alike_exact && options.shortcut_alike_sets && !options.survivors &&
       alike_mean(front.span(), front_x.span(), front_d2.span(), position, side_normal, spawn_origin,
                  face_normal, options, mean_values, floats, result.float_means)) {
     result.alike = true;
@@ -340,15 +367,25 @@ InterpolationResult LightMesh::query(const Vec3& position, const Vec3& side_norm
   const bool weighted = smooth && result.m > 0 &&
                         smooth_means(visible.span(), visible_d2.span(), mean_values, floats);
   if (weighted) result.float_means = floats;
-  if (!weighted && (result.m == 0 || (!d_.palette.empty() && !palette_affine_)))
+  // The double sums of a palette start from 0 (a float mean has buffers of its own).
+  if (!weighted && (result.m == 0 || (!d_.palette.empty() && !palette_affine_ && !floats)))
     std::fill(mean_values.begin(), mean_values.end(), 0.0);
   if (!weighted && result.m > 0) {
     const uint16_t* values = d_.values.data();
     const double inv_m = 1.0 / double(result.m);
     if (!decoded_.empty()) {
+      // The float means leave mean_values unwritten: their sums go to this thread's buffer.
+      thread_local std::vector<double> float_sums;
+      if (floats) float_sums.assign(lights, 0.0);
+      double* sums = floats ? float_sums.data() : mean_values.data();
       for (size_t j = 0; j < visible.size(); ++j)
-        detail::add_row(decoded_.data() + size_t(visible[j]) * lights, mean_values.data(), lights);
-      for (size_t i = 0; i < lights; ++i) mean_values[i] *= inv_m;
+        detail::add_row(decoded_.data() + size_t(visible[j]) * lights, sums, lights);
+      if (floats) {
+        detail::scaled_means(sums, inv_m, floats, lights);
+        result.float_means = floats;
+      } else {
+        for (size_t i = 0; i < lights; ++i) mean_values[i] *= inv_m;
+      }
     } else if (!d_.palette.empty() && !palette_affine_) {
       const float* palette = d_.palette.data();
       for (size_t j = 0; j < visible.size(); ++j) {
@@ -364,8 +401,11 @@ InterpolationResult LightMesh::query(const Vec3& position, const Vec3& side_norm
       for (size_t j = 0; j < visible.size(); ++j)
         detail::add_row(values + size_t(visible[j]) * lights, sums.data(), lights);
       const uint32_t* acc = sums.data();
-      if (palette_affine_) {
+      if (palette_affine_ && floats) {
         // palette[q] = offset + q * step exactly, so the mean is offset + step * mean(q).
+        detail::affine_means(acc, palette_step_ * inv_m, palette_offset_, floats, lights);
+        result.float_means = floats;
+      } else if (palette_affine_) {
         detail::affine_means(acc, palette_step_ * inv_m, palette_offset_, mean_values.data(),
                              lights);
       } else {

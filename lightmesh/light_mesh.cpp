@@ -396,6 +396,7 @@ LightMesh::LightMesh(LightMeshData data) : d_(std::move(data)) {
     for (size_t q = 0; q < d_.palette.size(); ++q)
       if (double(d_.palette[q]) != palette_offset_ + double(q) * palette_step_)
         palette_affine_ = false;
+    plain_alike_in_float_ = palette_affine_ && palette_offset_ >= 0.0 && palette_step_ >= 0.0;
     const bool decode = !palette_affine_ && d_.values.size() * sizeof(float) <= kMaxDecodedBytes;
     if (decode) decoded_.resize(d_.values.size());
     // One pass checks the codes (their largest, without a branch per value) and decodes them.

@@ -78,7 +78,7 @@ struct InterpolationResult {
   // Every front point holds the same values and one was proven visible: the mean is those
   // values whichever others survive, so the rest went untested (InterpolationOptions).
   bool alike = false;
-  // With InterpolationOptions::float_means, where the smooth weight's means came out in float:
+  // With InterpolationOptions::float_means, where the means came out in float:
   // columns() floats, each the float of the mean mean_values would hold (an alike set's row as
   // the mesh decodes it, or this thread's buffer until its next query), and mean_values was left
   // unwritten. Null where mean_values holds the means.
@@ -95,13 +95,15 @@ struct InterpolationOptions {
   // near the sphere's edge counts little (smooth_psi_weight()). Mean: the paper's plain mean
   // over the survivors (formula 5).
   PsiWeight weight = PsiWeight::Smooth;
-  // With the smooth weight, when every front point holds the same values, stop at the first
-  // survivor proven without a segment: the mean is those values exactly, bit for bit, however
-  // many others survive. Off (or with `survivors` set): the whole set is found.
+  // When every front point holds the same values, stop at the first survivor proven without a
+  // segment: the mean is those values exactly, bit for bit, however many others survive. With
+  // the plain mean only where its means come out in float (float_means): its double may differ
+  // in the last bit with the survivors' count, its float does not. Off (or with `survivors`
+  // set): the whole set is found.
   bool shortcut_alike_sets = true;
-  // The smooth weight's means rounded to float (InterpolationResult::float_means) rather than
-  // written to mean_values, where the values are decoded floats or affine codes: a shading
-  // loop in float reads them as they are, and an alike set's decoded row is not copied at all.
+  // The means rounded to float (InterpolationResult::float_means) rather than written to
+  // mean_values, where the values are decoded floats or affine codes: a shading loop in float
+  // reads them as they are, and an alike set's decoded row is not copied at all.
   bool float_means = false;
   // If set, receives the survivors' lattice coordinates (tests, debugging).
   std::vector<LatticeCoord>* survivors = nullptr;
@@ -202,6 +204,10 @@ class LightMesh {
   // palette of an opaque scene): Psi then averages codes in integers.
   bool palette_affine_ = false;
   double palette_offset_ = 0.0, palette_step_ = 0.0;
+  // Affine codes whose offset and step are both >= 0: a plain mean of m equal codes, however
+  // its m rounds it, is then within a few double ulps of the code's value, a float, so its
+  // float is that value (the plain mean's alike sets, InterpolationOptions::float_means).
+  bool plain_alike_in_float_ = false;
   // The values as floats, for a palette that is not affine (semitransparent surfaces), when they
   // fit kMaxDecodedBytes: a palette lookup per value is a gather, which does not vectorise.
   std::vector<float, UninitialisedAllocator<float>> decoded_;  // every entry written at once

@@ -11,6 +11,8 @@
 #include <cstring>
 #include <map>
 #include <random>
+#include <string>
+#include <tuple>
 #include <vector>
 
 #include "accel/ray_tracer.h"
@@ -213,12 +215,15 @@ TEST(CachedCandidates, TheRecorderMarksTheWalksFrontPointsWithEveryBin) {
 
 // A set whose front points all hold one row of values stops at its first proven survivor; the
 // means must be the whole query's, bit for bit, in every value coding: the opaque scene's
-// affine codes and the semitransparent one's decoded palette.
-class AlikeSets : public ::testing::TestWithParam<bool> {};
+// affine codes and the semitransparent one's decoded palette. The plain mean stops only where
+// its means come out in float, which must then be the whole query's doubles rounded.
+class AlikeSets : public ::testing::TestWithParam<std::tuple<bool, PsiWeight>> {};
 
 TEST_P(AlikeSets, GiveTheWholeQuerysMeansBitForBit) {
+  const auto [semitransparent, weight] = GetParam();
+  const bool smooth = weight == PsiWeight::Smooth;
   Scene scene = reference_scene();
-  if (!GetParam())
+  if (!semitransparent)
     for (Material& m : scene.materials) m.kt = 0.0;
   const auto tracer = make_brute_force_tracer(scene);
   const LightMesh mesh =
@@ -227,29 +232,42 @@ TEST_P(AlikeSets, GiveTheWholeQuerysMeansBitForBit) {
   const std::vector<ShadingPoint> tilted = shading_points(scene, *tracer, 200, 22, true);
   points.insert(points.end(), tilted.begin(), tilted.end());
   std::vector<double> shortcut(mesh.columns()), whole(mesh.columns()), unwritten(mesh.columns());
-  InterpolationOptions full;
+  InterpolationOptions in_double;
+  in_double.weight = weight;
+  InterpolationOptions full = in_double;
   full.shortcut_alike_sets = false;
-  InterpolationOptions in_float;  // the means in float, an alike set's decoded row as it is
+  InterpolationOptions in_float = in_double;  // the means in float, an alike row as it is
   in_float.float_means = true;
   size_t alike = 0, mixed = 0, floats = 0;
   for (const ShadingPoint& p : points) {
-    const InterpolationResult a = mesh.interpolate(p.sp, p.side_normal, *tracer, shortcut);
+    const InterpolationResult a =
+        mesh.interpolate(p.sp, p.side_normal, *tracer, shortcut, in_double);
     const InterpolationResult b = mesh.interpolate(p.sp, p.side_normal, *tracer, whole, full);
     ASSERT_FALSE(b.alike);
     ASSERT_EQ(a.m == 0, b.m == 0);
     ASSERT_EQ(std::memcmp(shortcut.data(), whole.data(), whole.size() * sizeof(double)), 0)
         << "P = " << p.sp.position.x << " " << p.sp.position.y << " " << p.sp.position.z;
+    if (!smooth) {
+      ASSERT_FALSE(a.alike);  // its doubles would differ in the last bit
+    }
     if (a.alike) {
-      ++alike;
       EXPECT_EQ(a.segment_tests, 0u);
-    } else if (b.m > 1) {
-      ++mixed;
     }
     std::fill(unwritten.begin(), unwritten.end(), -1.0);
     const InterpolationResult c =
         mesh.interpolate(p.sp, p.side_normal, *tracer, unwritten, in_float);
-    ASSERT_EQ(c.alike, a.alike);
-    ASSERT_EQ(c.m, a.m);
+    if (smooth) {
+      ASSERT_EQ(c.alike, a.alike);
+      ASSERT_EQ(c.m, a.m);
+    }
+    ASSERT_EQ(c.m == 0, b.m == 0);
+    if (c.alike) {
+      ++alike;
+      EXPECT_EQ(c.segment_tests, 0u);
+      EXPECT_EQ(c.m, 1u);
+    } else if (b.m > 1) {
+      ++mixed;
+    }
     if (c.float_means) {
       ++floats;
       for (size_t i = 0; i < whole.size(); ++i) ASSERT_EQ(c.float_means[i], float(whole[i]));
@@ -267,7 +285,16 @@ TEST_P(AlikeSets, GiveTheWholeQuerysMeansBitForBit) {
   EXPECT_GT(mixed, points.size() / 20);
 }
 
-INSTANTIATE_TEST_SUITE_P(Codings, AlikeSets, ::testing::Values(false, true));
+INSTANTIATE_TEST_SUITE_P(CodingsAndWeights, AlikeSets,
+                         ::testing::Combine(::testing::Values(false, true),
+                                            ::testing::Values(PsiWeight::Smooth,
+                                                              PsiWeight::Mean)),
+                         [](const auto& param_info) {
+                           return std::string(std::get<0>(param_info.param) ? "Semitransparent"
+                                                                      : "Opaque") +
+                                  (std::get<1>(param_info.param) == PsiWeight::Smooth ? "Smooth"
+                                                                                : "Mean");
+                         });
 
 }  // namespace
 }  // namespace lmm

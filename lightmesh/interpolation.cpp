@@ -317,8 +317,7 @@ InterpolationResult LightMesh::query(const Vec3& position, const Vec3& side_norm
   }
   // The plain mean of equal values is their value only once rounded to float, and for codes only
   // where offset and step cannot cancel (plain_alike_in_float_).
-  const bool alike_exact =
-      smooth || (floats && (!decoded_.empty() || plain_alike_in_float_));
+  const bool alike_exact = smooth || (floats && (!decoded_.empty() || plain_alike_in_float_));
   if (alike_exact && options.shortcut_alike_sets && !options.survivors &&
       alike_mean(front.span(), front_x.span(), front_d2.span(), position, side_normal, spawn_origin,
                  face_normal, options, mean_values, floats, result.float_means)) {

@@ -110,6 +110,13 @@ class BrickWindow {
     return true;
   }
   bool any() const { return any_; }
+  // The window's bricks of the set, each once (after an open() that returned true).
+  template <class F>
+  void for_each_brick(F&& f) const {
+    const size_t n = size_t(range_.count[0] * range_.count[1] * range_.count[2]);
+    for (size_t i = 0; i < n; ++i)
+      if (bricks_[i]) f(*bricks_[i]);
+  }
   bool contains(const LatticeCoord& k) const {
     const Brick* b = bricks_[range_.number(k)];
     return b && ((b->occupancy >> local_index_of(k)) & 1u);

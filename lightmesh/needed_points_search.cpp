@@ -150,22 +150,43 @@ void Searcher::search_cluster(const Cluster& c, ItemPoints& out) const {
   const Vec3 middle = (c.box.lo + c.box.hi) * 0.5;
   const double reach = length(c.box.hi - middle) + near_;
   const double reach2 = reach * reach;
+  const auto visit = [&](const LatticeCoord& k) {
+    const Vec3 x = lattice_.point(k);
+    if (length_squared(x - middle) >= reach2) return;
+    const PointKey key = point_key_of(k);
+    if (out.settled(key, c.group)) return;
+    double best = INFINITY;
+    for (size_t t = 0; t < c.size && !(best < need2_); ++t) {
+      if (length_squared(x - c.centre[t]) >= c.bound2[t]) continue;
+      best = std::min(best, squared_distance_to_triangle(x, c.v[t][0], c.v[t][1], c.v[t][2]));
+    }
+    if (best < near2_) out.merge(key, c.group, best < need2_);
+  };
+  if (windowed) {
+    // Only the set's points of the window's bricks: a frame's points are a fraction of the
+    // box's (a sixth on the 10M-triangle field). The visits come in another order, which merges
+    // do not see (they commute).
+    int64_t key_lo[3], key_hi[3];
+    for (int axis = 0; axis < 3; ++axis) {
+      key_lo[axis] = lattice_.key_index(axis, lo[axis]);
+      key_hi[axis] = lattice_.key_index(axis, hi[axis]);
+    }
+    window.for_each_brick([&](const Brick& brick) {
+      SparseLattice::for_each_point_in(brick, [&](uint32_t, const LatticeCoord& k) {
+        if (int64_t(k.a) < key_lo[0] || int64_t(k.a) > key_hi[0] || int64_t(k.b) < key_lo[1] ||
+            int64_t(k.b) > key_hi[1] || int64_t(k.c) < key_lo[2] || int64_t(k.c) > key_hi[2])
+          return;
+        visit(k);
+      });
+    });
+    return;
+  }
   for (int64_t a = lo[0]; a <= hi[0]; ++a)
     for (int64_t b = lo[1]; b <= hi[1]; ++b)
       for (int64_t k3 = lo[2]; k3 <= hi[2]; ++k3) {
         const LatticeCoord k = lattice_.coord_at(a, b, k3);
-        const Vec3 x = lattice_.point(k);
-        if (length_squared(x - middle) >= reach2) continue;
-        if (only_ && !(windowed ? window.contains(k) : only_->find(k) != SparseLattice::kAbsent))
-          continue;
-        const PointKey key = point_key_of(k);
-        if (out.settled(key, c.group)) continue;
-        double best = INFINITY;
-        for (size_t t = 0; t < c.size && !(best < need2_); ++t) {
-          if (length_squared(x - c.centre[t]) >= c.bound2[t]) continue;
-          best = std::min(best, squared_distance_to_triangle(x, c.v[t][0], c.v[t][1], c.v[t][2]));
-        }
-        if (best < near2_) out.merge(key, c.group, best < need2_);
+        if (only_ && only_->find(k) == SparseLattice::kAbsent) continue;
+        visit(k);
       }
 }
 

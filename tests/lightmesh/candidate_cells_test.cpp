@@ -287,13 +287,12 @@ TEST_P(AlikeSets, GiveTheWholeQuerysMeansBitForBit) {
 
 INSTANTIATE_TEST_SUITE_P(CodingsAndWeights, AlikeSets,
                          ::testing::Combine(::testing::Values(false, true),
-                                            ::testing::Values(PsiWeight::Smooth,
-                                                              PsiWeight::Mean)),
+                                            ::testing::Values(PsiWeight::Smooth, PsiWeight::Mean)),
                          [](const auto& param_info) {
                            return std::string(std::get<0>(param_info.param) ? "Semitransparent"
-                                                                      : "Opaque") +
+                                                                            : "Opaque") +
                                   (std::get<1>(param_info.param) == PsiWeight::Smooth ? "Smooth"
-                                                                                : "Mean");
+                                                                                      : "Mean");
                          });
 
 }  // namespace

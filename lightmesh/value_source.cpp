@@ -43,14 +43,17 @@ uint64_t StraightTransmittanceSource::evaluate(std::span<const Vec3> points, siz
   // not blocked by that surface here either.
   const auto segment_to = [&](const Vec3& x) { return Segment{shadow_segment_end(x, l), x}; };
   const ShaftProofs* proofs = proofs_for_use();
-  std::vector<Segment> segments;
-  segments.reserve(points.size());
+  // This thread's buffers: a call per light and batch of points.
+  thread_local std::vector<Segment> segments;
+  thread_local std::vector<ShaftProofs::Verdict> verdicts;
+  thread_local std::vector<float> values;
+  segments.clear();
   if (!proofs) {
     for (const Vec3& x : points) segments.push_back(segment_to(x));
     tracer_.transmittance(segments, out);
     return points.size();
   }
-  std::vector<ShaftProofs::Verdict> verdicts(points.size());
+  verdicts.resize(points.size());
   proofs->decide(points, light, verdicts, out);
   size_t lit = 0, transmitted = 0;
   for (size_t k = 0; k < points.size(); ++k) {
@@ -71,11 +74,12 @@ uint64_t StraightTransmittanceSource::evaluate(std::span<const Vec3> points, siz
     }
   }
   const size_t traced = segments.size();
-  proven_lit_ += lit;
-  proven_transmitted_ += transmitted;
-  proven_blocked_ += points.size() - traced - lit - transmitted;
+  ProvenCounts& counts = proven_.local();
+  counts.lit += lit;
+  counts.transmitted += transmitted;
+  counts.blocked += points.size() - traced - lit - transmitted;
   if (traced == 0) return 0;
-  std::vector<float> values(traced);
+  values.resize(traced);
   tracer_.transmittance(segments, values);
   for (size_t k = 0, j = 0; k < points.size(); ++k)
     if (verdicts[k] == ShaftProofs::Verdict::Trace) out[k] = values[j++];

@@ -4,13 +4,14 @@
 // refraction) is provided here; the refracted-path source (formula 4 summed over refracted paths,
 // values possibly > 1; integrators/refracted_path_source.h) plugs in through the same interface.
 
-#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <span>
 #include <string>
+
+#include <tbb/enumerable_thread_specific.h>
 
 #include "accel/ray_tracer.h"
 #include "core/scene.h"
@@ -76,9 +77,10 @@ class StraightTransmittanceSource final : public LatticeValueSource {
                     std::span<float> out) const override;
 
   // Values the shaft proofs decided (not traced): lit and blocked.
-  uint64_t proven_lit() const { return proven_lit_.load(); }
-  uint64_t proven_blocked() const { return proven_blocked_.load(); }
-  uint64_t proven_transmitted() const { return proven_transmitted_.load(); }
+  // Sums over the threads: read them once no evaluate() runs.
+  uint64_t proven_lit() const { return proven_total(&ProvenCounts::lit); }
+  uint64_t proven_blocked() const { return proven_total(&ProvenCounts::blocked); }
+  uint64_t proven_transmitted() const { return proven_total(&ProvenCounts::transmitted); }
   // The proofs, once built (null before, or without them).
   const ShaftProofs* proofs() const { return proofs_; }
 
@@ -92,7 +94,17 @@ class StraightTransmittanceSource final : public LatticeValueSource {
   const LazySurfaceGroups* groups_ = nullptr;
   mutable std::once_flag build_once_;
   mutable std::unique_ptr<ShaftProofs> owned_proofs_;
-  mutable std::atomic<uint64_t> proven_lit_{0}, proven_blocked_{0}, proven_transmitted_{0};
+  // Per thread: an evaluate() per light and batch of points, each adding to shared atomics,
+  // kept the two threads' cores trading one cache line.
+  struct ProvenCounts {
+    uint64_t lit = 0, blocked = 0, transmitted = 0;
+  };
+  uint64_t proven_total(uint64_t ProvenCounts::*count) const {
+    uint64_t total = 0;
+    for (const ProvenCounts& c : proven_) total += c.*count;
+    return total;
+  }
+  mutable tbb::enumerable_thread_specific<ProvenCounts> proven_;
 };
 
 }  // namespace lmm

@@ -275,16 +275,25 @@ LightMask LatticeUse::Points::mask_for(const SparseLattice& kept, LightMeshShare
     for (uint64_t rest = bins; rest; rest &= rest - 1)
       face_along_axis(lx.data(), ly.data(), lz.data(), light_norms.data(), lights, x, x_norm, r,
                       cones[size_t(std::countr_zero(rest))].axis, facing.data());
-    for (size_t l = 0; l < lights; ++l) {
-      bool faces = facing[l] != 0;
-      if (!faces) {
+    // A word of 64 lights at a time: the facing ones' bits without a branch per light, then
+    // the cones' bound for the few others (a branch per light was most of this function).
+    for (size_t w = 0; w < mask.words_per_point; ++w) {
+      const size_t base = 64 * w, count = std::min<size_t>(64, lights - base);
+      uint64_t word = 0;
+      for (size_t b = 0; b < count; ++b) word |= uint64_t(facing[base + b] != 0) << b;
+      const uint64_t all = count == 64 ? ~uint64_t(0) : (uint64_t(1) << count) - 1;
+      for (uint64_t others = ~word & all; others; others &= others - 1) {
+        const unsigned b = unsigned(std::countr_zero(others));
+        const size_t l = base + b;
         const Vec3 v = light_positions[l] - x;
         const double margin = 1e-4 * (light_norms[l] + x_norm);
         const double v_length = length(v);
+        bool faces = false;
         for (uint64_t rest = bins; rest && !faces; rest &= rest - 1)
           faces = may_face(cones[size_t(std::countr_zero(rest))], v, v_length, r, margin);
+        word |= uint64_t(faces) << b;
       }
-      if (faces) row[l / 64] |= uint64_t(1) << (l % 64);
+      row[w] = word;
     }
   });
   // The runs tile the points in process order, so their rows concatenate to the whole mask.

@@ -1,50 +1,50 @@
 $d0 << EOD
-0.316824 0.0146174
-0.334566 0.0303058
-0.344575 0.0109842
-0.350444 0.0308689
-0.35374 0.00740403
-0.400817 0.00537152
-0.43711 0.00379559
-0.515024 0.00273704
-0.828198 0.0162382
-0.876371 0.00709096
-1.00423 0.0411133
-1.10203 0.00335508
+0.313276 0.0146174
+0.340671 0.0303058
+0.345102 0.0109842
+0.350731 0.0308689
+0.354219 0.00740403
+0.422108 0.00537152
+0.433391 0.00379559
+0.510058 0.00273704
+0.837734 0.0162382
+0.881607 0.00709096
+1.00007 0.0411133
+1.08617 0.00335508
 EOD
 $d1 << EOD
-1.42614 0.0474494
-1.50481 0.0289443
-1.58203 0.0191217
-1.76891 0.0129867
-2.05934 0.00912831
-2.58525 0.00553173
-3.51755 0.00299514
-4.95412 0.00153036
+1.43614 0.0474494
+1.49458 0.0289443
+1.57238 0.0191217
+1.74243 0.0129867
+2.0238 0.00912831
+2.52686 0.00553173
+3.42151 0.00299514
+4.82151 0.00153036
 EOD
 $d2 << EOD
-0.316824 0.062008064
-0.334566 0.227412181
-0.344575 0.0552766678
-0.350444 0.194272232
-0.35374 0.0291363862
-0.400817 0.0221477764
-0.43711 0.0146494368
-0.515024 0.0102422654
-0.828198 0.108977521
-0.876371 0.0370361985
-1.00423 0.333436651
-1.10203 0.0145212947
+0.313276 0.062008064
+0.340671 0.227412181
+0.345102 0.0552766678
+0.350731 0.194272232
+0.354219 0.0291363862
+0.422108 0.0221477764
+0.433391 0.0146494368
+0.510058 0.0102422654
+0.837734 0.108977521
+0.881607 0.0370361985
+1.00007 0.333436651
+1.08617 0.0145212947
 EOD
 $d3 << EOD
-1.42614 0.14924376
-1.50481 0.0939107555
-1.58203 0.0625200768
-1.76891 0.0426926223
-2.05934 0.0299956664
-2.58525 0.0183432821
-3.51755 0.00995591784
-4.95412 0.00511296392
+1.43614 0.14924376
+1.49458 0.0939107555
+1.57238 0.0625200768
+1.74243 0.0426926223
+2.0238 0.0299956664
+2.52686 0.0183432821
+3.42151 0.00995591784
+4.82151 0.00511296392
 EOD
 set terminal svg size 960,420 dynamic font 'sans,12'
 set output 'docs/results/plots/compare_spheres_256_lights_straight.svg'
@@ -57,8 +57,8 @@ set logscale xy
 set xlabel 'total time s'
 set ylabel 'RMSE against exact RRTA'
 set title 'RMSE'
-set arrow from 5.15153, graph 0 to 5.15153, graph 1 nohead dt 2 lc rgb 'black'
-set label 'exact RRTA' at 5.15153, graph 0.95 right offset -0.5,0
+set arrow from 5.05905, graph 0 to 5.05905, graph 1 nohead dt 2 lc rgb 'black'
+set label 'exact RRTA' at 5.05905, graph 0.95 right offset -0.5,0
 plot $d0 using 1:2 with points lw 2 pt 7 title 'LMM (h, kl)', $d1 using 1:2 with linespoints lw 2 pt 7 title 'RRTA, K sampled lights'
 unset arrow
 unset label
@@ -68,8 +68,8 @@ set logscale xy
 set xlabel 'total time s'
 set ylabel 'relative RMSE against exact RRTA'
 set title 'relative RMSE'
-set arrow from 5.15153, graph 0 to 5.15153, graph 1 nohead dt 2 lc rgb 'black'
-set label 'exact RRTA' at 5.15153, graph 0.95 right offset -0.5,0
+set arrow from 5.05905, graph 0 to 5.05905, graph 1 nohead dt 2 lc rgb 'black'
+set label 'exact RRTA' at 5.05905, graph 0.95 right offset -0.5,0
 plot $d2 using 1:2 with points lw 2 pt 7 title 'LMM (h, kl)', $d3 using 1:2 with linespoints lw 2 pt 7 title 'RRTA, K sampled lights'
 unset multiplot
 set terminal pngcairo size 960,420 font 'sans,10'
@@ -83,8 +83,8 @@ set logscale xy
 set xlabel 'total time s'
 set ylabel 'RMSE against exact RRTA'
 set title 'RMSE'
-set arrow from 5.15153, graph 0 to 5.15153, graph 1 nohead dt 2 lc rgb 'black'
-set label 'exact RRTA' at 5.15153, graph 0.95 right offset -0.5,0
+set arrow from 5.05905, graph 0 to 5.05905, graph 1 nohead dt 2 lc rgb 'black'
+set label 'exact RRTA' at 5.05905, graph 0.95 right offset -0.5,0
 plot $d0 using 1:2 with points lw 2 pt 7 title 'LMM (h, kl)', $d1 using 1:2 with linespoints lw 2 pt 7 title 'RRTA, K sampled lights'
 unset arrow
 unset label
@@ -94,8 +94,8 @@ set logscale xy
 set xlabel 'total time s'
 set ylabel 'relative RMSE against exact RRTA'
 set title 'relative RMSE'
-set arrow from 5.15153, graph 0 to 5.15153, graph 1 nohead dt 2 lc rgb 'black'
-set label 'exact RRTA' at 5.15153, graph 0.95 right offset -0.5,0
+set arrow from 5.05905, graph 0 to 5.05905, graph 1 nohead dt 2 lc rgb 'black'
+set label 'exact RRTA' at 5.05905, graph 0.95 right offset -0.5,0
 plot $d2 using 1:2 with points lw 2 pt 7 title 'LMM (h, kl)', $d3 using 1:2 with linespoints lw 2 pt 7 title 'RRTA, K sampled lights'
 unset multiplot
 set output
